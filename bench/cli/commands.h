@@ -1,0 +1,37 @@
+// The subcommands of the `modalbench` command-line tool. Each returns the
+// process exit code, or throws: InputError for bad input (exit 2), any other
+// exception for a failure (exit 1).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "scenarios/scenario.h"
+
+namespace modalbench::cli {
+
+/// The options every command that reads a scenario shares.
+struct ScenarioOptions {
+  std::string scenario = "paper";   ///< built-in name or .toml path
+  std::vector<std::string> sets;    ///< "name=value" overrides, in order
+  std::vector<Override> extra;      ///< overrides from dedicated flags (--dt)
+
+  /// The scenario with every override applied and validated.
+  Scenario resolve() const;
+};
+
+int run_list();
+
+struct AnalyzeOptions {
+  ScenarioOptions scenario;
+  bool json = false;
+};
+int run_analyze(const AnalyzeOptions& options);
+
+struct ReferenceOptions {
+  ScenarioOptions scenario;
+  std::string out;
+};
+int run_reference(const ReferenceOptions& options);
+
+}  // namespace modalbench::cli

@@ -1,0 +1,92 @@
+// modalbench: the command-line tool. Parses the command line and dispatches
+// to the subcommands of commands.h; maps errors to exit codes (0 success,
+// 2 bad input or usage, 1 any other failure) with a one-line message.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "bench/cli/commands.h"
+#include "core/error.h"
+
+namespace {
+
+using modalbench::cli::ScenarioOptions;
+
+void add_scenario_options(CLI::App* cmd, ScenarioOptions& options) {
+  cmd->add_option("--scenario", options.scenario,
+                  "Built-in scenario name or path to a scenario .toml file")
+      ->capture_default_str();
+  cmd->add_option("--set", options.sets,
+                  "Override one field, e.g. --set k=200 --set theta0_deg=10 (repeatable)")
+      ->type_name("NAME=VALUE")
+      ->take_all()
+      ->allow_extra_args(false);
+}
+
+// A flag that is a named --set override (--dt 1e-4 means --set dt=1e-4, with
+// the same validation), kept apart so that errors name the flag.
+void add_override_flag(CLI::App* cmd, ScenarioOptions& options, const std::string& field,
+                       const std::string& help) {
+  cmd->add_option_function<std::string>(
+         "--" + field,
+         [&options, field](const std::string& value) {
+           options.extra.push_back({field, value, "--" + field});
+         },
+         help)
+      ->type_name("SECONDS");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "modalbench: physics engines benchmarked on a 2-DOF pendulum-spring-cart with a known "
+      "answer (shared/MODEL.md).",
+      "modalbench"};
+  app.require_subcommand(1, 1);
+  app.set_help_all_flag("--help-all", "Show the help of every subcommand");
+
+  CLI::App* list = app.add_subcommand("list", "List the built-in scenarios");
+
+  modalbench::cli::AnalyzeOptions analyze_options;
+  CLI::App* analyze = app.add_subcommand(
+      "analyze", "The eigen-solution of a scenario, like the paper's section 4");
+  add_scenario_options(analyze, analyze_options.scenario);
+  analyze->add_flag("--json", analyze_options.json, "Print one JSON object instead of text");
+
+  modalbench::cli::ReferenceOptions reference_options;
+  CLI::App* reference = app.add_subcommand(
+      "reference", "Write the nonlinear reference and the eigen-solution sampled every dt as CSV");
+  add_scenario_options(reference, reference_options.scenario);
+  add_override_flag(reference, reference_options.scenario, "dt",
+                    "Sampling interval (default: the scenario's dt)");
+  add_override_flag(reference, reference_options.scenario, "duration",
+                    "Time span (default: the scenario's duration)");
+  reference->add_option("--out", reference_options.out, "CSV file to write")
+      ->required()
+      ->type_name("FILE");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::fprintf(stderr, "modalbench: %s (see 'modalbench --help')\n", e.what());
+    return 2;
+  }
+
+  try {
+    if (*list) return modalbench::cli::run_list();
+    if (*analyze) return modalbench::cli::run_analyze(analyze_options);
+    if (*reference) return modalbench::cli::run_reference(reference_options);
+    return 2;  // unreachable: require_subcommand(1, 1)
+  } catch (const modalbench::InputError& e) {
+    std::fprintf(stderr, "modalbench: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "modalbench: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,35 @@
+// An output file that appears whole or not at all: written to a temporary
+// beside the target and renamed over it on commit(), removed if never
+// committed (an error, an exception, a crash before commit()).
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <string_view>
+
+namespace modalbench::cli {
+
+class OutputFile {
+ public:
+  /// Opens a temporary beside `path`. Throws InputError when the folder does
+  /// not exist or cannot be written.
+  explicit OutputFile(std::string path);
+  ~OutputFile();
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  /// Appends text; throws std::runtime_error on a write failure.
+  void write(std::string_view text);
+
+  /// Flushes, closes and renames the temporary onto the path.
+  void commit();
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::string temp_;
+  std::FILE* file_ = nullptr;
+};
+
+}  // namespace modalbench::cli

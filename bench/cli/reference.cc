@@ -1,0 +1,56 @@
+// modalbench reference: the nonlinear reference and the eigen-solution
+// sampled every dt, as CSV.
+#include <algorithm>
+#include <cstdint>
+#include <iterator>
+
+#include <fmt/format.h>
+
+#include "bench/cli/commands.h"
+#include "bench/cli/output_file.h"
+#include "core/modal.h"
+#include "core/reference.h"
+
+namespace modalbench::cli {
+
+int run_reference(const ReferenceOptions& options) {
+  const Scenario s = options.scenario.resolve();
+  OutputFile out(options.out);  // checks the destination before the work
+
+  const std::int64_t samples = s.steps(s.dt);
+  // The last sample may pass the duration by round-off: cover it.
+  const double t_end = std::max(s.duration, static_cast<double>(samples) * s.dt);
+  const State s0 = s.initial_state();
+  const NonlinearReference reference(s.parameters, s0, t_end);
+  const ModalResponse linear = linear_response(s.parameters, s0);
+
+  fmt::memory_buffer buffer;
+  buffer.reserve(1 << 16);
+  auto flush = [&] {
+    out.write({buffer.data(), buffer.size()});
+    buffer.clear();
+  };
+  fmt::format_to(std::back_inserter(buffer),
+                 "t,theta,x,thetadot,xdot,theta_lin,x_lin,thetadot_lin,xdot_lin,energy\n");
+  for (std::int64_t i = 0; i <= samples; ++i) {
+    // t from the index, not accumulated: no drift over a long run.
+    const double t = static_cast<double>(i) * s.dt;
+    const State q = reference.state(t);
+    const State l = linear.state(t);
+    // {} prints the shortest representation that reads back to the same double.
+    fmt::format_to(std::back_inserter(buffer), "{},{},{},{},{},{},{},{},{},{}\n", t, q.theta, q.x,
+                   q.thetadot, q.xdot, l.theta, l.x, l.thetadot, l.xdot,
+                   energy(s.parameters, q));
+    if (buffer.size() > (1 << 16)) flush();
+  }
+  flush();
+  out.commit();
+  fmt::print(stderr,
+             "modalbench: wrote {} ({} samples, dt {} s, 0 to {} s); reference: {} steps, "
+             "max relative energy error {:.3g}\n",
+             out.path(), samples + 1, s.dt, static_cast<double>(samples) * s.dt,
+             reference.steps(), reference.max_relative_energy_error());
+  return 0;
+}
+
+}  // namespace modalbench::cli

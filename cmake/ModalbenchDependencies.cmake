@@ -1,0 +1,42 @@
+# Finds every third-party library modalbench uses. Each one is a Debian 12
+# package (scripts/install-deps.sh installs them all); a missing one stops
+# configuration with the name of the package to install.
+
+# modalbench_require(<found-var> <what> <debian-package>)
+function(modalbench_require found what package)
+  if(NOT ${found})
+    message(FATAL_ERROR
+      "modalbench needs ${what}, which was not found. "
+      "Install the Debian package '${package}' (apt-get install ${package}), "
+      "or run scripts/install-deps.sh as root to install every dependency.")
+  endif()
+endfunction()
+
+find_package(Eigen3 3.3 QUIET NO_MODULE)
+modalbench_require(Eigen3_FOUND "Eigen 3" libeigen3-dev)
+
+# Boost.Odeint and Boost.Math are header-only.
+find_package(Boost 1.74 QUIET)
+modalbench_require(Boost_FOUND "Boost (Odeint, Math)" libboost-dev)
+
+find_package(fmt QUIET)
+modalbench_require(fmt_FOUND "fmt" libfmt-dev)
+
+find_package(nlohmann_json 3.10 QUIET)
+modalbench_require(nlohmann_json_FOUND "nlohmann-json" nlohmann-json3-dev)
+
+find_package(tomlplusplus 3 QUIET)
+modalbench_require(tomlplusplus_FOUND "toml++" libtomlplusplus-dev)
+
+find_package(CLI11 2 QUIET)
+modalbench_require(CLI11_FOUND "CLI11" libcli11-dev)
+
+if(MODALBENCH_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  modalbench_require(benchmark_FOUND "Google Benchmark" libbenchmark-dev)
+endif()
+
+if(MODALBENCH_BUILD_TESTS)
+  find_package(GTest QUIET)
+  modalbench_require(GTest_FOUND "GoogleTest" libgtest-dev)
+endif()

@@ -1,0 +1,67 @@
+#include "core/model.h"
+
+#include <cmath>
+
+namespace modalbench {
+
+double bob_inertia_cm(const Parameters& p) { return 0.4 * p.m1 * p.bob_radius * p.bob_radius; }
+
+double pivot_inertia(const Parameters& p) { return p.m1 * p.L * p.L + bob_inertia_cm(p); }
+
+double spring_elongation(const Parameters& p, double theta, double x) {
+  return x - p.a * std::sin(theta);
+}
+
+Accelerations accelerations(const Parameters& p, double theta, double x) {
+  const double s = std::sin(theta);
+  const double c = std::cos(theta);
+  const double e = x - p.a * s;
+  return {(-p.m1 * p.g * p.L * s + p.k * p.a * c * e) / pivot_inertia(p), -p.k * e / p.m2};
+}
+
+Accelerations jerk(const Parameters& p, const State& st) {
+  const double s = std::sin(st.theta);
+  const double c = std::cos(st.theta);
+  const double e = st.x - p.a * s;
+  const double edot = st.xdot - p.a * c * st.thetadot;
+  // d/dt of the accelerations above, by the chain rule.
+  const double theta3 =
+      (-p.m1 * p.g * p.L * c * st.thetadot + p.k * p.a * (c * edot - s * st.thetadot * e)) /
+      pivot_inertia(p);
+  return {theta3, -p.k * edot / p.m2};
+}
+
+State derivative(const Parameters& p, const State& s) {
+  const Accelerations acc = accelerations(p, s.theta, s.x);
+  return {s.thetadot, s.xdot, acc.theta, acc.x};
+}
+
+double kinetic_energy(const Parameters& p, const State& s) {
+  return 0.5 * pivot_inertia(p) * s.thetadot * s.thetadot + 0.5 * p.m2 * s.xdot * s.xdot;
+}
+
+double potential_energy(const Parameters& p, const State& s) {
+  // 1 - cos(theta) written as 2 sin^2(theta/2): the direct form loses all its
+  // digits to cancellation at small angles (at 0.01 deg only 8 remain).
+  const double half = std::sin(0.5 * s.theta);
+  const double e = spring_elongation(p, s.theta, s.x);
+  return p.m1 * p.g * p.L * 2.0 * half * half + 0.5 * p.k * e * e;
+}
+
+double energy(const Parameters& p, const State& s) {
+  return kinetic_energy(p, s) + potential_energy(p, s);
+}
+
+Eigen::Matrix2d mass_matrix(const Parameters& p) {
+  Eigen::Matrix2d m;
+  m << pivot_inertia(p), 0.0, 0.0, p.m2;
+  return m;
+}
+
+Eigen::Matrix2d stiffness_matrix(const Parameters& p) {
+  Eigen::Matrix2d k;
+  k << p.m1 * p.g * p.L + p.k * p.a * p.a, -p.k * p.a, -p.k * p.a, p.k;
+  return k;
+}
+
+}  // namespace modalbench

@@ -1,0 +1,62 @@
+// The nonlinear reference: the equations of motion of shared/MODEL.md
+// integrated by a high-order adaptive method to a tolerance far below any
+// engine's error, with dense output so that it can be evaluated at any time
+// (engines are compared with it at their own step times).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <boost/math/interpolators/septic_hermite.hpp>
+
+#include "core/model.h"
+
+namespace modalbench {
+
+struct ReferenceOptions {
+  /// Relative tolerance of the adaptive step; the absolute tolerance is this
+  /// times the largest initial state component, so that tiny amplitudes are
+  /// resolved as finely as large ones.
+  double tolerance = 1e-13;
+};
+
+/// An immutable, thread-safe trajectory on [0, t_end]. Copies share storage.
+class NonlinearReference {
+ public:
+  /// Integrates from s0 at t = 0 to t_end > 0. Throws std::invalid_argument
+  /// for a t_end that is not positive and finite.
+  NonlinearReference(const Parameters& p, const State& s0, double t_end,
+                     ReferenceOptions options = {});
+
+  /// The state at time t in [0, t_end]; throws std::out_of_range outside.
+  State state(double t) const;
+
+  double t_end() const { return t_end_; }
+  const Parameters& parameters() const { return p_; }
+
+  /// Number of accepted integrator steps.
+  std::size_t steps() const { return steps_; }
+
+  /// Largest |E(t) - E(0)| / E(0) over the integrator's nodes (|E(t) - E(0)|
+  /// in joules when E(0) = 0, the system at rest).
+  double max_relative_energy_error() const { return max_energy_error_; }
+
+ private:
+  using Interpolant = boost::math::interpolators::septic_hermite<std::vector<double>>;
+  // Built by the constructor's helper before the members are initialised.
+  struct Nodes;
+  static Nodes integrate(const Parameters& p, const State& s0, double t_end,
+                         ReferenceOptions options);
+  NonlinearReference(const Parameters& p, double t_end, Nodes&& nodes);
+
+  Parameters p_;
+  double t_end_;
+  std::size_t steps_;
+  double max_energy_error_;
+  // Positions as septic Hermite interpolants through (q, q', q'', q''') at
+  // every node: 8th order between nodes; velocities are their derivatives.
+  Interpolant theta_;
+  Interpolant x_;
+};
+
+}  // namespace modalbench

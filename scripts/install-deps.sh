@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package modalbench needs to build, test and run.
+# Idempotent: packages already present are left as they are. Run as root
+# (or through sudo) on a fresh Debian 12 machine.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config git clang-format
+  # core libraries
+  libeigen3-dev   # dense linear algebra, the generalised eigenproblem
+  libboost-dev    # Boost.Odeint (header-only) for the nonlinear reference
+  libcli11-dev    # command-line parsing
+  nlohmann-json3-dev
+  libtomlplusplus-dev  # scenario files
+  libfmt-dev
+  # tests and timing
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # physics engines (adapters under engines/)
+  libmujoco-dev libqhull-dev   # mujocoConfig.cmake needs libqhull-dev's headers
+  libsimbody-dev
+  libode-dev
+  libbullet-dev
+)
+
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then
+    exec sudo -E bash "$0" "$@"
+  fi
+  echo "install-deps.sh: must run as root (apt-get install); sudo not found" >&2
+  exit 1
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps.sh: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+echo "install-deps.sh: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}"

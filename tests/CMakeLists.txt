@@ -1,0 +1,28 @@
+include(GoogleTest)
+
+# modalbench_test(<name> <source>...): one GoogleTest binary, its tests
+# registered with ctest one by one.
+function(modalbench_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE
+    modalbench::core modalbench::scenarios GTest::gtest_main modalbench::warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+modalbench_test(core_test
+  core/model_test.cc
+  core/modal_test.cc
+  core/paper_test.cc
+  core/reference_test.cc
+)
+modalbench_test(scenarios_test
+  scenarios/scenario_test.cc
+)
+modalbench_test(cli_test
+  cli/cli_test.cc
+)
+target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_definitions(cli_test PRIVATE
+  MODALBENCH_CLI="$<TARGET_FILE:modalbench>"
+  MODALBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(cli_test modalbench)
