@@ -6,6 +6,7 @@ function(modalbench_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE
     modalbench::core modalbench::scenarios GTest::gtest_main modalbench::warnings)
+  target_compile_definitions(${name} PRIVATE MODALBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -23,6 +24,5 @@ modalbench_test(cli_test
 )
 target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(cli_test PRIVATE
-  MODALBENCH_CLI="$<TARGET_FILE:modalbench>"
-  MODALBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  MODALBENCH_CLI="$<TARGET_FILE:modalbench>")
 add_dependencies(cli_test modalbench)

@@ -1,15 +1,18 @@
 // modalbench: the command-line tool. Parses the command line and dispatches
 // to the subcommands of commands.h; maps errors to exit codes (0 success,
 // 2 bad input or usage, 1 any other failure) with a one-line message.
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include "bench/cli/commands.h"
 #include "core/error.h"
+#include "scenarios/scenario.h"
 
 namespace {
 
@@ -68,6 +71,22 @@ int main(int argc, char** argv) {
   reference->add_option("--out", reference_options.out, "CSV file to write")
       ->required()
       ->type_name("FILE");
+
+  // An unknown first word is a mistyped command: say so, with the nearest
+  // one, rather than CLI11's "a subcommand is required".
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      const std::string near = modalbench::closest_match(argv[1], names);
+      std::string all;
+      for (const std::string& n : names) all += (all.empty() ? "" : ", ") + n;
+      std::fprintf(stderr, "modalbench: unknown command '%s'%s (commands: %s)\n", argv[1],
+                   near.empty() ? "" : fmt::format("; did you mean '{}'?", near).c_str(),
+                   all.c_str());
+      return 2;
+    }
+  }
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,199 @@
+// Tests the modalbench command-line tool end to end: its JSON, its CSV, its
+// exit codes and its one-line errors.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           fmt::format("modalbench-cli-test-{}-{}", ::getpid(),
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs `modalbench <args>` with stdout and stderr captured.
+  Result run(const std::string& args) {
+    const fs::path out = dir_ / "stdout";
+    const fs::path err = dir_ / "stderr";
+    const std::string command = fmt::format("'{}' {} >'{}' 2>'{}' </dev/null", MODALBENCH_CLI,
+                                            args, out.string(), err.string());
+    const int status = std::system(command.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  }
+
+  fs::path dir_;
+};
+
+// A failure: the expected exit code and exactly one line on stderr.
+void expect_one_line_error(const Result& r, int code, const std::string& fragment) {
+  EXPECT_EQ(r.exit_code, code) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+  EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, AnalyzeJsonHasTheModelReferenceNumbers) {
+  const Result r = run("analyze --scenario paper-point-mass --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"scenario", "parameters", "mass_matrix", "stiffness_matrix",
+                          "characteristic_polynomial", "eigenvalues", "omega_rad_s",
+                          "frequency_hz", "mode_shapes", "modal_amplitudes", "modal_phases"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["scenario"], "paper-point-mass");
+  for (const char* name : {"m1", "m2", "k", "L", "a", "g", "bob_radius", "theta0_deg", "x0",
+                           "thetadot0", "xdot0"}) {
+    EXPECT_TRUE(j["parameters"].contains(name)) << name;
+  }
+  EXPECT_EQ(j["parameters"]["bob_radius"], 0.0);
+  const auto& c = j["characteristic_polynomial"];
+  EXPECT_NEAR(c[0].get<double>(), 3.84, 1e-12);
+  EXPECT_NEAR(c[1].get<double>(), -182.176, 1e-10);
+  EXPECT_NEAR(c[2].get<double>(), 1569.6, 1e-9);
+  EXPECT_NEAR(j["eigenvalues"][0].get<double>(), 11.314064, 5e-7);
+  EXPECT_NEAR(j["eigenvalues"][1].get<double>(), 36.127603, 5e-7);
+  EXPECT_NEAR(j["omega_rad_s"][0].get<double>(), 3.363638, 5e-7);
+  EXPECT_NEAR(j["omega_rad_s"][1].get<double>(), 6.010624, 5e-7);
+  EXPECT_NEAR(j["frequency_hz"][0].get<double>(), 0.535340, 5e-7);
+  EXPECT_NEAR(j["frequency_hz"][1].get<double>(), 0.956621, 5e-7);
+  EXPECT_EQ(j["mode_shapes"][0][0], 1.0);
+  EXPECT_NEAR(j["mode_shapes"][0][1].get<double>(), 0.622750, 5e-7);
+  EXPECT_NEAR(j["mode_shapes"][1][1].get<double>(), -0.171283, 5e-7);
+  EXPECT_NEAR(j["modal_amplitudes"][0].get<double>(), 0.044012, 5e-7);
+  EXPECT_NEAR(j["modal_amplitudes"][1].get<double>(), 0.043254, 5e-7);
+  EXPECT_EQ(j["modal_phases"][0], 0.0);
+  EXPECT_EQ(j["modal_phases"][1], 0.0);
+  ASSERT_TRUE(j.contains("paper_comparison"));
+  for (const auto& row : j["paper_comparison"]) {
+    EXPECT_EQ(row["agrees"].get<bool>(), row["erratum"].is_null()) << row.dump();
+  }
+  EXPECT_EQ(j["errata"].size(), 5u);
+}
+
+TEST_F(CliTest, AnalyzeOtherScenariosHaveNoPaperComparison) {
+  const Result r = run("analyze --scenario paper --set k=200 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["parameters"]["k"], 200.0);
+  EXPECT_FALSE(j.contains("paper_comparison"));
+}
+
+TEST_F(CliTest, AnalyzeTextFlagsTheErrata) {
+  const Result r = run("analyze --scenario paper-point-mass");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* erratum : {"ERRATUM 1", "ERRATUM 2", "ERRATUM 3", "ERRATUM 5"}) {
+    EXPECT_NE(r.out.find(erratum), std::string::npos) << erratum;
+  }
+  EXPECT_EQ(r.out.find("DIFFERS"), std::string::npos);
+  EXPECT_NE(r.out.find("0.0440124 cos(3.36364 t) + 0.0432541 cos(6.01062 t)"), std::string::npos)
+      << r.out;
+}
+
+TEST_F(CliTest, ListShowsEveryBuiltinScenario) {
+  const Result r = run("list");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name :
+       {"paper", "paper-point-mass", "large-amplitude", "mode1", "mode2", "stiff"}) {
+    EXPECT_NE(r.out.find(name), std::string::npos) << name;
+  }
+}
+
+TEST_F(CliTest, ReferenceWritesTheCsv) {
+  const fs::path csv = dir_ / "ref.csv";
+  const Result r = run(fmt::format("reference --scenario paper --duration 2 --out '{}'",
+                                   csv.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "t,theta,x,thetadot,xdot,theta_lin,x_lin,thetadot_lin,xdot_lin,energy");
+  std::vector<std::string> rows;
+  while (std::getline(in, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 2001u);  // 0 to 2 s every 1e-3 s
+  // theta0 = 5 deg, x0 = 0.02, at rest; both references start there.
+  double v[10];
+  ASSERT_EQ(std::sscanf(rows[0].c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1],
+                        &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9]),
+            10);
+  EXPECT_EQ(v[0], 0.0);
+  EXPECT_DOUBLE_EQ(v[1], 5.0 * M_PI / 180.0);
+  EXPECT_EQ(v[2], 0.02);
+  EXPECT_NEAR(v[5], v[1], 1e-16);
+  EXPECT_NEAR(v[6], v[2], 1e-16);
+  EXPECT_GT(v[9], 0.0);
+  EXPECT_EQ(rows.back().rfind("2,", 0), 0u) << rows.back();
+  // Nothing but the CSV is left in the folder.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 3);
+}
+
+TEST_F(CliTest, BadInputExitsTwoWithOneLine) {
+  expect_one_line_error(run("analyze --set m1=-4"), 2, "m1 = -4: must be > 0");
+  expect_one_line_error(run("analyze --scenario papr"), 2, "did you mean 'paper'?");
+  expect_one_line_error(run("analyze --set m3=1"), 2, "did you mean 'm1'?");
+  expect_one_line_error(run("frobnicate"), 2, "frobnicate");
+  expect_one_line_error(run("reference --scenario paper"), 2, "--out");
+  expect_one_line_error(run("reference --dt -1 --out x.csv"), 2, "--dt = -1: must be > 0");
+  expect_one_line_error(run(""), 2, "subcommand");
+}
+
+TEST_F(CliTest, BadScenarioFileIsNamedInTheError) {
+  const fs::path file = dir_ / "bad.toml";
+  std::ofstream(file) << "[parameters]\nm1 = 0\n";
+  expect_one_line_error(run(fmt::format("analyze --scenario '{}'", file.string())), 2,
+                        file.string() + ": [parameters] m1 = 0: must be > 0");
+}
+
+TEST_F(CliTest, ReferenceIntoAMissingFolderWritesNothing) {
+  const fs::path csv = dir_ / "missing" / "ref.csv";
+  expect_one_line_error(run(fmt::format("reference --out '{}'", csv.string())), 2,
+                        "does not exist");
+  EXPECT_FALSE(fs::exists(csv.parent_path()));
+}
+
+TEST_F(CliTest, ReferenceWithBadInputLeavesAnOldFileAlone) {
+  const fs::path csv = dir_ / "ref.csv";
+  std::ofstream(csv) << "previous result\n";
+  expect_one_line_error(run(fmt::format("reference --set k=-1 --out '{}'", csv.string())), 2,
+                        "k = -1");
+  EXPECT_EQ(slurp(csv), "previous result\n");
+}
+
+TEST_F(CliTest, HelpExitsZero) {
+  const Result r = run("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("analyze"), std::string::npos);
+}
+
+}  // namespace
