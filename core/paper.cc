@@ -9,14 +9,16 @@ namespace modalbench {
 namespace {
 
 constexpr std::array<Erratum, 5> kErrata = {{
-    {1, "section 4.1 gives the natural frequencies 3.364 and 6.011 in Hz: they are rad/s "
-        "(0.535 Hz and 0.957 Hz)"},
+    {1,
+     "section 4.1 gives the natural frequencies 3.364 and 6.011 in Hz: they are rad/s "
+     "(0.535 Hz and 0.957 Hz)"},
     {2, "section 4.3 gives both modal amplitudes as 0.440: they are 0.0440 and 0.0433 rad"},
     {3, "lambda_1 is printed as 11.316; the root of the printed polynomial is 11.314"},
     {4, "eq. 15 writes phi_2 in the first term, where phi_1 belongs"},
-    {5, "eq. 16's velocity coefficients use the rounded amplitude 0.044 for both modes: the "
-        "thetadot mode-2 coefficient is 0.2600, not 0.2645, and the xdot mode-1 coefficient is "
-        "0.0922, not 0.091"},
+    {5,
+     "eq. 16's velocity coefficients use the rounded amplitude 0.044 for both modes: the "
+     "thetadot mode-2 coefficient is 0.2600, not 0.2645, and the xdot mode-1 coefficient is "
+     "0.0922, not 0.091"},
 }};
 
 }  // namespace
@@ -52,10 +54,8 @@ std::vector<PrintedValue> compare_with_paper(const ModalResponse& r) {
       {"lambda_1", "section 4.1", "rad^2/s^2", 11.316, 3, m.eigenvalues(0), 3,
        "not a root of the printed polynomial"},
       {"lambda_2", "section 4.1", "rad^2/s^2", 36.128, 3, m.eigenvalues(1), 0, ""},
-      {"f_1", "section 4.1", "Hz", 3.364, 3, m.frequency_hz(0), 1,
-       "3.364 is omega_1 in rad/s"},
-      {"f_2", "section 4.1", "Hz", 6.011, 3, m.frequency_hz(1), 1,
-       "6.011 is omega_2 in rad/s"},
+      {"f_1", "section 4.1", "Hz", 3.364, 3, m.frequency_hz(0), 1, "3.364 is omega_1 in rad/s"},
+      {"f_2", "section 4.1", "Hz", 6.011, 3, m.frequency_hz(1), 1, "6.011 is omega_2 in rad/s"},
       {"omega_1", "section 4.1 (read as rad/s)", "rad/s", 3.364, 3, m.omega(0), 0, ""},
       {"omega_2", "section 4.1 (read as rad/s)", "rad/s", 6.011, 3, m.omega(1), 0, ""},
       {"x/theta mode 1", "eq. 13", "m/rad", 0.623, 3, m.ratio(0), 0, ""},

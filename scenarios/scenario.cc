@@ -35,7 +35,7 @@ struct Field {
   double& (*ref)(Scenario&, double& scratch);
 };
 
-#define MODALBENCH_FIELD(expr) [](Scenario & s, double&) -> double& { return s.expr; }
+#define MODALBENCH_FIELD(expr) [](Scenario& s, double&) -> double& { return s.expr; }
 
 const std::array<Field, 14> kFields = {{
     {"parameters", "m1", Rule::kPositive, true, "bob mass, kg", MODALBENCH_FIELD(parameters.m1)},
@@ -144,9 +144,8 @@ State Scenario::initial_state() const {
 std::int64_t Scenario::steps(double step) const {
   const double ratio = duration / step;
   const double nearest = std::round(ratio);
-  const double whole = std::abs(ratio - nearest) <= 1e-9 * std::max(1.0, ratio)
-                           ? nearest
-                           : std::floor(ratio);
+  const double whole =
+      std::abs(ratio - nearest) <= 1e-9 * std::max(1.0, ratio) ? nearest : std::floor(ratio);
   return static_cast<std::int64_t>(whole);
 }
 
@@ -199,8 +198,8 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source,
         if (f == nullptr) {
           const auto allowed = keys_of(key);
           throw InputError(fmt::format("{}: unknown key '{}' in [{}]{} (allowed: {})", source,
-                                       field_key.str(), key,
-                                       suggestion(field_key.str(), allowed), join(allowed)));
+                                       field_key.str(), key, suggestion(field_key.str(), allowed),
+                                       join(allowed)));
         }
         std::string origin = fmt::format("{}: [{}] {}", source, key, f->key);
         std::optional<double> number;
@@ -242,8 +241,8 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source,
     errno = 0;
     const double number = std::strtod(text.c_str(), &end);
     if (end == text.c_str() || *end != '\0' || errno == ERANGE) {
-      throw InputError(fmt::format("{} with {} = {}: not a number ({})", source, given, text,
-                                   f->meaning));
+      throw InputError(
+          fmt::format("{} with {} = {}: not a number ({})", source, given, text, f->meaning));
     }
     values[f->key] = {number, fmt::format("{} with {}", source, given)};
   }
@@ -294,9 +293,10 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source,
     s.initial.xdot0 = modes.ratio(i) * s.initial.thetadot0;
   }
   if (values.find("x0") == values.end() && s.initial.excite_mode == 0) {
-    throw InputError(fmt::format("{}: missing [initial] x0 (initial cart displacement, m; or "
-                                 "excite_mode = 1 or 2 to derive it)",
-                                 source));
+    throw InputError(
+        fmt::format("{}: missing [initial] x0 (initial cart displacement, m; or "
+                    "excite_mode = 1 or 2 to derive it)",
+                    source));
   }
 
   if (s.name.empty()) {
@@ -313,8 +313,7 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source,
 Scenario load_scenario_file(const std::string& path, std::span<const Override> overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw InputError(
-        fmt::format("{}: cannot read scenario file ({})", path, std::strerror(errno)));
+    throw InputError(fmt::format("{}: cannot read scenario file ({})", path, std::strerror(errno)));
   }
   std::ostringstream text;
   text << in.rdbuf();
@@ -335,9 +334,10 @@ Scenario find_scenario(const std::string& name_or_path, std::span<const Override
                                name_or_path.ends_with(".toml") ||
                                std::filesystem::exists(name_or_path);
   if (looks_like_path) return load_scenario_file(name_or_path, overrides);
-  throw InputError(fmt::format("--scenario {}: unknown scenario{} (built-in: {}; or a path to a "
-                               ".toml file)",
-                               name_or_path, suggestion(name_or_path, names), join(names)));
+  throw InputError(
+      fmt::format("--scenario {}: unknown scenario{} (built-in: {}; or a path to a "
+                  ".toml file)",
+                  name_or_path, suggestion(name_or_path, names), join(names)));
 }
 
 std::vector<std::string> scenario_field_names() {

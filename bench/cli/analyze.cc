@@ -49,9 +49,8 @@ Json analysis_json(const Scenario& s, const ModalResponse& r) {
   const ModalResponse::Terms terms = r.terms();
   Json response = Json::object();
   for (int row = 0; row < 4; ++row) {
-    response[kCoordinates[row]] = {
-        {"cos", Json::array({terms.cos(row, 0), terms.cos(row, 1)})},
-        {"sin", Json::array({terms.sin(row, 0), terms.sin(row, 1)})}};
+    response[kCoordinates[row]] = {{"cos", Json::array({terms.cos(row, 0), terms.cos(row, 1)})},
+                                   {"sin", Json::array({terms.sin(row, 0), terms.sin(row, 1)})}};
   }
   Json out = {
       {"scenario", s.name},
@@ -103,8 +102,7 @@ std::string term(double coefficient, const char* function, double omega, bool fi
   if (coefficient == 0.0) return "";
   const char* sign = coefficient < 0 ? (first ? "-" : " - ") : (first ? "" : " + ");
   if (omega == 0.0) {  // a drifting mode: cos -> 1, sin -> t
-    return fmt::format("{}{:.6g}{}", sign, std::abs(coefficient),
-                       function[0] == 's' ? " t" : "");
+    return fmt::format("{}{:.6g}{}", sign, std::abs(coefficient), function[0] == 's' ? " t" : "");
   }
   return fmt::format("{}{:.6g} {}({:.6g} t)", sign, std::abs(coefficient), function, omega);
 }
@@ -116,18 +114,19 @@ void print_text(const Scenario& s, const ModalResponse& r) {
   fmt::print("Scenario '{}' ({}): {}\n\n", s.name, s.source, s.description);
 
   fmt::print("Parameters\n");
-  fmt::print("  m1 = {} kg, m2 = {} kg, k = {} N/m, L = {} m, a = {} m, g = {} m/s^2, "
-             "bob_radius = {} m\n",
-             p.m1, p.m2, p.k, p.L, p.a, p.g, p.bob_radius);
+  fmt::print(
+      "  m1 = {} kg, m2 = {} kg, k = {} N/m, L = {} m, a = {} m, g = {} m/s^2, "
+      "bob_radius = {} m\n",
+      p.m1, p.m2, p.k, p.L, p.a, p.g, p.bob_radius);
   fmt::print("  I = m1 L^2 + 2/5 m1 r^2 = {:.8g} kg m^2 (Icm = {:.6g} kg m^2)\n", pivot_inertia(p),
              bob_inertia_cm(p));
   fmt::print("Initial conditions\n");
-  fmt::print("  theta0 = {} deg ({:.8g} rad), x0 = {:.8g} m, thetadot0 = {} rad/s, xdot0 = {:.8g} "
-             "m/s{}\n\n",
-             s.initial.theta0_deg, s0.theta, s0.x, s0.thetadot, s0.xdot,
-             s.initial.excite_mode != 0
-                 ? fmt::format(" (on mode {}'s shape)", s.initial.excite_mode)
-                 : "");
+  fmt::print(
+      "  theta0 = {} deg ({:.8g} rad), x0 = {:.8g} m, thetadot0 = {} rad/s, xdot0 = {:.8g} "
+      "m/s{}\n\n",
+      s.initial.theta0_deg, s0.theta, s0.x, s0.thetadot, s0.xdot,
+      s.initial.excite_mode != 0 ? fmt::format(" (on mode {}'s shape)", s.initial.excite_mode)
+                                 : "");
 
   fmt::print("Linearised equations (paper eq. 7): M q'' + K q = 0, q = (theta, x)\n");
   fmt::print("  M = [ {:>10.6g} {:>10.6g} ]    K = [ {:>10.6g} {:>10.6g} ]\n", m.mass(0, 0),
@@ -154,8 +153,9 @@ void print_text(const Scenario& s, const ModalResponse& r) {
       fmt::print("  mode {}: x = {:.8g} theta (m/rad)\n", i + 1, m.ratio(i));
     }
   }
-  fmt::print("\nModal amplitudes and phases (section 4.3): q(t) = sum_i phi_i R_i cos(omega_i t "
-             "+ psi_i)\n");
+  fmt::print(
+      "\nModal amplitudes and phases (section 4.3): q(t) = sum_i phi_i R_i cos(omega_i t "
+      "+ psi_i)\n");
   for (int i = 0; i < 2; ++i) {
     if (std::isnan(r.amplitude(i))) {
       fmt::print("  mode {}: omega = 0, eta = {:.8g} + {:.8g} t (drifts)\n", i + 1,
@@ -184,8 +184,7 @@ void print_text(const Scenario& s, const ModalResponse& r) {
                  ? " (same configuration: a point-mass bob)"
                  : fmt::format(" (the paper's bob is a point mass; here bob_radius = {} m)",
                                p.bob_radius));
-  fmt::print("  {:<26} {:<28} {:>10} {:>12}  {}\n", "quantity", "where", "printed", "computed",
-             "");
+  fmt::print("  {:<26} {:<28} {:>10} {:>12}  {}\n", "quantity", "where", "printed", "computed", "");
   // With a finite bob, also compare the point mass, to tell a difference the
   // bob's inertia makes from one in the paper.
   Parameters point_mass = p;
@@ -197,7 +196,8 @@ void print_text(const Scenario& s, const ModalResponse& r) {
     const PrintedValue& v = values[i];
     std::string verdict;
     if (v.agrees()) {
-      verdict = v.erratum == 0 ? "ok" : fmt::format("ok (erratum {} expected a mismatch)", v.erratum);
+      verdict =
+          v.erratum == 0 ? "ok" : fmt::format("ok (erratum {} expected a mismatch)", v.erratum);
     } else if (v.erratum != 0) {
       verdict = fmt::format("ERRATUM {}: {}", v.erratum, v.note);
     } else if (point_values[i].agrees()) {

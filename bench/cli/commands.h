@@ -12,9 +12,9 @@ namespace modalbench::cli {
 
 /// The options every command that reads a scenario shares.
 struct ScenarioOptions {
-  std::string scenario = "paper";   ///< built-in name or .toml path
-  std::vector<std::string> sets;    ///< "name=value" overrides, in order
-  std::vector<Override> extra;      ///< overrides from dedicated flags (--dt)
+  std::string scenario = "paper";  ///< built-in name or .toml path
+  std::vector<std::string> sets;   ///< "name=value" overrides, in order
+  std::vector<Override> extra;     ///< overrides from dedicated flags (--dt)
 
   /// The scenario with every override applied and validated.
   Scenario resolve() const;

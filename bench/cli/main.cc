@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "bench/cli/commands.h"
 #include "core/error.h"
@@ -55,8 +55,8 @@ int main(int argc, char** argv) {
   CLI::App* list = app.add_subcommand("list", "List the built-in scenarios");
 
   modalbench::cli::AnalyzeOptions analyze_options;
-  CLI::App* analyze = app.add_subcommand(
-      "analyze", "The eigen-solution of a scenario, like the paper's section 4");
+  CLI::App* analyze =
+      app.add_subcommand("analyze", "The eigen-solution of a scenario, like the paper's section 4");
   add_scenario_options(analyze, analyze_options.scenario);
   analyze->add_flag("--json", analyze_options.json, "Print one JSON object instead of text");
 

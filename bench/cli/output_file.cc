@@ -26,9 +26,8 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   temp_ = fmt::format("{}.tmp-{}", path_, ::getpid());
   file_ = std::fopen(temp_.c_str(), "wb");
   if (file_ == nullptr) {
-    throw InputError(
-        fmt::format("--out {}: cannot write in '{}' ({})", path_, folder.string(),
-                    std::strerror(errno)));
+    throw InputError(fmt::format("--out {}: cannot write in '{}' ({})", path_, folder.string(),
+                                 std::strerror(errno)));
   }
 }
 

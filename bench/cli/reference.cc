@@ -39,8 +39,7 @@ int run_reference(const ReferenceOptions& options) {
     const State l = linear.state(t);
     // {} prints the shortest representation that reads back to the same double.
     fmt::format_to(std::back_inserter(buffer), "{},{},{},{},{},{},{},{},{},{}\n", t, q.theta, q.x,
-                   q.thetadot, q.xdot, l.theta, l.x, l.thetadot, l.xdot,
-                   energy(s.parameters, q));
+                   q.thetadot, q.xdot, l.theta, l.x, l.thetadot, l.xdot, energy(s.parameters, q));
     if (buffer.size() > (1 << 16)) flush();
   }
   flush();
@@ -48,8 +47,8 @@ int run_reference(const ReferenceOptions& options) {
   fmt::print(stderr,
              "modalbench: wrote {} ({} samples, dt {} s, 0 to {} s); reference: {} steps, "
              "max relative energy error {:.3g}\n",
-             out.path(), samples + 1, s.dt, static_cast<double>(samples) * s.dt,
-             reference.steps(), reference.max_relative_energy_error());
+             out.path(), samples + 1, s.dt, static_cast<double>(samples) * s.dt, reference.steps(),
+             reference.max_relative_energy_error());
   return 0;
 }
 

@@ -45,8 +45,8 @@ class CliTest : public ::testing::Test {
   Result run(const std::string& args) {
     const fs::path out = dir_ / "stdout";
     const fs::path err = dir_ / "stderr";
-    const std::string command = fmt::format("'{}' {} >'{}' 2>'{}' </dev/null", MODALBENCH_CLI,
-                                            args, out.string(), err.string());
+    const std::string command = fmt::format("'{}' {} >'{}' 2>'{}' </dev/null", MODALBENCH_CLI, args,
+                                            out.string(), err.string());
     const int status = std::system(command.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
   }
@@ -68,13 +68,13 @@ TEST_F(CliTest, AnalyzeJsonHasTheModelReferenceNumbers) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"scenario", "parameters", "mass_matrix", "stiffness_matrix",
-                          "characteristic_polynomial", "eigenvalues", "omega_rad_s",
-                          "frequency_hz", "mode_shapes", "modal_amplitudes", "modal_phases"}) {
+                          "characteristic_polynomial", "eigenvalues", "omega_rad_s", "frequency_hz",
+                          "mode_shapes", "modal_amplitudes", "modal_phases"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["scenario"], "paper-point-mass");
-  for (const char* name : {"m1", "m2", "k", "L", "a", "g", "bob_radius", "theta0_deg", "x0",
-                           "thetadot0", "xdot0"}) {
+  for (const char* name :
+       {"m1", "m2", "k", "L", "a", "g", "bob_radius", "theta0_deg", "x0", "thetadot0", "xdot0"}) {
     EXPECT_TRUE(j["parameters"].contains(name)) << name;
   }
   EXPECT_EQ(j["parameters"]["bob_radius"], 0.0);
@@ -132,8 +132,8 @@ TEST_F(CliTest, ListShowsEveryBuiltinScenario) {
 
 TEST_F(CliTest, ReferenceWritesTheCsv) {
   const fs::path csv = dir_ / "ref.csv";
-  const Result r = run(fmt::format("reference --scenario paper --duration 2 --out '{}'",
-                                   csv.string()));
+  const Result r =
+      run(fmt::format("reference --scenario paper --duration 2 --out '{}'", csv.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(csv);
   std::string line;

@@ -13,8 +13,8 @@ namespace modalbench {
 
 // Names a parameterised case by its state (found by GoogleTest through ADL).
 void PrintTo(const State& s, std::ostream* os) {
-  *os << "(theta " << s.theta << ", x " << s.x << ", thetadot " << s.thetadot << ", xdot "
-      << s.xdot << ")";
+  *os << "(theta " << s.theta << ", x " << s.x << ", thetadot " << s.thetadot << ", xdot " << s.xdot
+      << ")";
 }
 
 namespace {
@@ -76,8 +76,8 @@ TEST(ModalTest, EigenvaluesAreRootsOfTheCharacteristicPolynomial) {
     }
     // K phi = lambda M phi for each mode.
     for (int i = 0; i < 2; ++i) {
-      const Eigen::Vector2d residual = m.stiffness * m.shapes.col(i) -
-                                       m.eigenvalues(i) * m.mass * m.shapes.col(i);
+      const Eigen::Vector2d residual =
+          m.stiffness * m.shapes.col(i) - m.eigenvalues(i) * m.mass * m.shapes.col(i);
       EXPECT_LT(residual.norm(), 1e-13 * m.stiffness.norm());
     }
   }

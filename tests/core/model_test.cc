@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include <Eigen/LU>
 #include <gtest/gtest.h>
+#include <Eigen/LU>
 
 namespace modalbench {
 namespace {
@@ -58,7 +58,7 @@ TEST(ModelTest, SignConventionOfTheSpring) {
   const Parameters p = paper_with_bob();
   const Accelerations a = accelerations(p, 0.1, 0.0);
   EXPECT_GT(a.x, 0.0);
-  EXPECT_LT(a.theta, 0.0);  // gravity and spring both pull the bob back
+  EXPECT_LT(a.theta, 0.0);                            // gravity and spring both pull the bob back
   EXPECT_GT(accelerations(p, 0.0, 0.05).theta, 0.0);  // the cart at +x pulls the bob
 }
 
@@ -110,8 +110,8 @@ TEST(ModelTest, PotentialEnergyKeepsItsDigitsAtTinyAngles) {
   const double theta = 1e-6;
   const double exact = p.m1 * p.g * p.L * 2.0 * std::pow(std::sin(theta / 2), 2);
   EXPECT_NEAR(potential_energy(p, {theta, 0, 0, 0}) / exact, 1.0, 1e-14);
-  EXPECT_NEAR(potential_energy(p, {theta, 0, 0, 0}) / (0.5 * p.m1 * p.g * p.L * theta * theta),
-              1.0, 1e-12);
+  EXPECT_NEAR(potential_energy(p, {theta, 0, 0, 0}) / (0.5 * p.m1 * p.g * p.L * theta * theta), 1.0,
+              1e-12);
 }
 
 TEST(ModelTest, KineticEnergyUsesThePivotInertia) {

@@ -10,8 +10,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include <boost/numeric/odeint.hpp>
 #include <gtest/gtest.h>
+#include <boost/numeric/odeint.hpp>
 
 #include "core/modal.h"
 

@@ -122,18 +122,17 @@ TEST(ScenarioTest, OverrideNeedsNameEqualsValue) {
   EXPECT_EQ(parse_override("k=5").name, "k");
   EXPECT_EQ(parse_override("k=5").value, "5");
   for (const char* bad : {"k", "=5", "k="}) {
-    EXPECT_NE(error_of([&] { parse_override(bad); }).find("expected name=value"),
-              std::string::npos)
+    EXPECT_NE(error_of([&] { parse_override(bad); }).find("expected name=value"), std::string::npos)
         << bad;
   }
 }
 
 // One rule a row: the value that breaks it, in the file and with --set.
 struct Rule {
-  const char* field;       // as in the file
-  const char* file_line;   // the line of paper.toml to replace
-  const char* bad;         // a value the rule rejects
-  const char* expected;    // what the message says is allowed
+  const char* field;      // as in the file
+  const char* file_line;  // the line of paper.toml to replace
+  const char* bad;        // a value the rule rejects
+  const char* expected;   // what the message says is allowed
 };
 
 const Rule kRules[] = {
@@ -181,8 +180,7 @@ TEST_P(ScenarioRuleTest, OverrideIsRejectedTheSameWay) {
 
 INSTANTIATE_TEST_SUITE_P(Rules, ScenarioRuleTest, ::testing::ValuesIn(kRules),
                          [](const auto& test) {
-                           return std::string(test.param.field) + "_" +
-                                  std::to_string(test.index);
+                           return std::string(test.param.field) + "_" + std::to_string(test.index);
                          });
 
 TEST(ScenarioTest, ErrorNamesTheValue) {
@@ -224,8 +222,7 @@ TEST(ScenarioTest, ExciteModeDerivesX0SoX0CannotBeGiven) {
 TEST(ScenarioTest, UnknownKeySuggestsTheNearestName) {
   const std::string text = replace(builtin_text("paper"), "m1 = 4.0", "m3 = 4.0");
   const std::string message = error_of([&] { parse_scenario(text, "my.toml"); });
-  EXPECT_NE(message.find("unknown key 'm3' in [parameters]; did you mean 'm1'?"),
-            std::string::npos)
+  EXPECT_NE(message.find("unknown key 'm3' in [parameters]; did you mean 'm1'?"), std::string::npos)
       << message;
 
   const Override set[] = {{"thetta0_deg", "3"}};
@@ -239,8 +236,9 @@ TEST(ScenarioTest, UnknownKeySuggestsTheNearestName) {
 
 TEST(ScenarioTest, KeyInTheWrongPlaceIsPointedToItsTable) {
   const std::string text = "k = 5\n" + builtin_text("paper");
-  EXPECT_NE(error_of([&] { parse_scenario(text, "my.toml"); })
-                .find("'k' belongs in the [parameters] table"),
+  EXPECT_NE(error_of([&] {
+              parse_scenario(text, "my.toml");
+            }).find("'k' belongs in the [parameters] table"),
             std::string::npos);
 }
 
@@ -250,11 +248,13 @@ TEST(ScenarioTest, WrongTypeMissingKeyAndBadSyntax) {
               parse_scenario(replace(paper, "m1 = 4.0", "m1 = \"four\""), "my.toml");
             }).find("my.toml: [parameters] m1 = 'four': must be a number"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { parse_scenario(replace(paper, "k = 100.0", ""), "my.toml"); })
-                .find("my.toml: missing [parameters] k"),
+  EXPECT_NE(error_of([&] {
+              parse_scenario(replace(paper, "k = 100.0", ""), "my.toml");
+            }).find("my.toml: missing [parameters] k"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { parse_scenario(replace(paper, "m1 = 4.0", "m1 = = 4"), "my.toml"); })
-                .find("my.toml:9:"),
+  EXPECT_NE(error_of([&] {
+              parse_scenario(replace(paper, "m1 = 4.0", "m1 = = 4"), "my.toml");
+            }).find("my.toml:9:"),
             std::string::npos);
   EXPECT_NE(error_of([&] {
               parse_scenario(replace(paper, "name = \"paper\"", "name = \"a b\""), "my.toml");
