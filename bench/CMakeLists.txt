@@ -3,13 +3,15 @@
 add_executable(modalbench
   cli/main.cc
   cli/analyze.cc
+  cli/json.cc
   cli/list.cc
   cli/output_file.cc
   cli/reference.cc
+  cli/run.cc
   cli/scenario_options.cc
 )
 target_link_libraries(modalbench PRIVATE
-  modalbench::core modalbench::scenarios
+  modalbench::core modalbench::scenarios modalbench::engines
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json modalbench::warnings)
 
 if(MODALBENCH_BUILD_BENCHMARKS)

@@ -6,9 +6,8 @@
 #include <vector>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
-
 #include "bench/cli/commands.h"
+#include "bench/cli/json.h"
 #include "core/modal.h"
 #include "core/paper.h"
 
@@ -16,30 +15,10 @@ namespace modalbench::cli {
 
 namespace {
 
-using Json = nlohmann::ordered_json;
-
-constexpr const char* kCoordinates[4] = {"theta", "x", "thetadot", "xdot"};
 constexpr const char* kUnits[4] = {"rad", "m", "rad/s", "m/s"};
 
 Json matrix_json(const Eigen::Matrix2d& m) {
   return Json::array({Json::array({m(0, 0), m(0, 1)}), Json::array({m(1, 0), m(1, 1)})});
-}
-
-Json vector_json(const Eigen::Vector2d& v) { return Json::array({v(0), v(1)}); }
-
-Json parameters_json(const Scenario& s) {
-  const Parameters& p = s.parameters;
-  return {{"m1", p.m1},
-          {"m2", p.m2},
-          {"k", p.k},
-          {"L", p.L},
-          {"a", p.a},
-          {"g", p.g},
-          {"bob_radius", p.bob_radius},
-          {"theta0_deg", s.initial.theta0_deg},
-          {"x0", s.initial.x0},
-          {"thetadot0", s.initial.thetadot0},
-          {"xdot0", s.initial.xdot0}};
 }
 
 Json analysis_json(const Scenario& s, const ModalResponse& r) {
@@ -49,8 +28,9 @@ Json analysis_json(const Scenario& s, const ModalResponse& r) {
   const ModalResponse::Terms terms = r.terms();
   Json response = Json::object();
   for (int row = 0; row < 4; ++row) {
-    response[kCoordinates[row]] = {{"cos", Json::array({terms.cos(row, 0), terms.cos(row, 1)})},
-                                   {"sin", Json::array({terms.sin(row, 0), terms.sin(row, 1)})}};
+    response[kCoordinateNames[static_cast<std::size_t>(row)]] = {
+        {"cos", Json::array({terms.cos(row, 0), terms.cos(row, 1)})},
+        {"sin", Json::array({terms.sin(row, 0), terms.sin(row, 1)})}};
   }
   Json out = {
       {"scenario", s.name},
@@ -65,14 +45,14 @@ Json analysis_json(const Scenario& s, const ModalResponse& r) {
       {"mass_matrix", matrix_json(m.mass)},
       {"stiffness_matrix", matrix_json(m.stiffness)},
       {"characteristic_polynomial", m.characteristic_polynomial},
-      {"eigenvalues", vector_json(m.eigenvalues)},
-      {"omega_rad_s", vector_json(m.omega)},
-      {"frequency_hz", vector_json(m.frequency_hz)},
+      {"eigenvalues", pair_json(m.eigenvalues)},
+      {"omega_rad_s", pair_json(m.omega)},
+      {"frequency_hz", pair_json(m.frequency_hz)},
       {"mode_shapes", shapes},
-      {"modal_amplitudes", vector_json(r.amplitude)},  // NaN (a drifting mode) -> null
-      {"modal_phases", vector_json(r.phase)},
+      {"modal_amplitudes", pair_json(r.amplitude)},  // NaN (a drifting mode) -> null
+      {"modal_phases", pair_json(r.phase)},
       {"modal_coefficients",
-       {{"cos", vector_json(r.cos_coefficient)}, {"sin", vector_json(r.sin_coefficient)}}},
+       {{"cos", pair_json(r.cos_coefficient)}, {"sin", pair_json(r.sin_coefficient)}}},
       {"response", response},
   };
   if (is_paper_configuration(s.parameters, s.initial_state())) {
@@ -174,7 +154,8 @@ void print_text(const Scenario& s, const ModalResponse& r) {
       line += term(terms.cos(row, i), "cos", m.omega(i), line.empty());
       line += term(terms.sin(row, i), "sin", m.omega(i), line.empty());
     }
-    fmt::print("  {:<11} = {} {}\n", fmt::format("{}(t)", kCoordinates[row]),
+    fmt::print("  {:<11} = {} {}\n",
+               fmt::format("{}(t)", kCoordinateNames[static_cast<std::size_t>(row)]),
                line.empty() ? "0" : line, kUnits[row]);
   }
 

@@ -3,6 +3,7 @@
 // exception for a failure (exit 1).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,16 @@ struct ScenarioOptions {
 };
 
 int run_list();
+
+struct RunOptions {
+  std::string engine;  ///< "engine:variant"
+  ScenarioOptions scenario;
+  std::vector<std::string> engine_options;  ///< "name=value"
+  std::string out;                          ///< results folder, or empty
+  bool json = false;
+  std::int64_t output_every = 0;  ///< trajectory.csv keeps every Nth step; 0: automatic
+};
+int run_run(const RunOptions& options);
 
 struct AnalyzeOptions {
   ScenarioOptions scenario;

@@ -52,7 +52,31 @@ int main(int argc, char** argv) {
   app.require_subcommand(1, 1);
   app.set_help_all_flag("--help-all", "Show the help of every subcommand");
 
-  CLI::App* list = app.add_subcommand("list", "List the built-in scenarios");
+  CLI::App* list = app.add_subcommand(
+      "list", "List the engines with their variants, and the built-in scenarios");
+
+  modalbench::cli::RunOptions run_options;
+  CLI::App* run = app.add_subcommand(
+      "run", "Run one engine variant on one scenario and measure it against both references");
+  run->add_option("--engine", run_options.engine, "Engine variant, engine:variant (see 'list')")
+      ->required()
+      ->type_name("ENGINE:VARIANT");
+  add_scenario_options(run, run_options.scenario);
+  add_override_flag(run, run_options.scenario, "dt", "Time step (default: the scenario's dt)");
+  add_override_flag(run, run_options.scenario, "duration",
+                    "Simulated time (default: the scenario's duration)");
+  run->add_option("--engine-opt", run_options.engine_options,
+                  "An engine setting, e.g. --engine-opt erp=0.2 (repeatable)")
+      ->type_name("NAME=VALUE")
+      ->take_all()
+      ->allow_extra_args(false);
+  run->add_option("--out", run_options.out,
+                  "Folder to write metrics.json and trajectory.csv into (made if missing)")
+      ->type_name("DIR");
+  run->add_flag("--json", run_options.json, "Print metrics.json instead of a summary");
+  run->add_option("--output-every", run_options.output_every,
+                  "trajectory.csv keeps every Nth step (default: at most ~10000 rows)")
+      ->type_name("N");
 
   modalbench::cli::AnalyzeOptions analyze_options;
   CLI::App* analyze =
@@ -98,6 +122,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*list) return modalbench::cli::run_list();
+    if (*run) return modalbench::cli::run_run(run_options);
     if (*analyze) return modalbench::cli::run_analyze(analyze_options);
     if (*reference) return modalbench::cli::run_reference(reference_options);
     return 2;  // unreachable: require_subcommand(1, 1)

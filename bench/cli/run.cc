@@ -1,0 +1,163 @@
+// modalbench run: one engine variant on one scenario, measured against the
+// nonlinear reference and the eigen-solution.
+#include <cmath>
+#include <filesystem>
+#include <iterator>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "bench/cli/commands.h"
+#include "bench/cli/json.h"
+#include "bench/cli/output_file.h"
+#include "core/error.h"
+#include "engines/run.h"
+
+namespace modalbench::cli {
+
+namespace {
+
+Json errors_json(const ErrorStats& e) {
+  return {{"rms", per_coordinate_json(e.rms)},
+          {"max", per_coordinate_json(e.max)},
+          {"rms_normalized", per_coordinate_json(e.rms_normalized)},
+          {"max_normalized", per_coordinate_json(e.max_normalized)},
+          {"reference_peak", per_coordinate_json(e.peak)}};
+}
+
+Json metrics_json(const RunResult& r) {
+  Json info = Json::object();
+  for (const auto& [name, value] : r.engine_info) info[name] = value;
+  const double simulated = r.trajectory.t.back();
+  return {
+      {"engine", r.engine},
+      {"variant", r.variant},
+      {"scenario", r.scenario.name},
+      {"scenario_source", r.scenario.source},
+      {"parameters", parameters_json(r.scenario)},
+      {"dt", r.dt},
+      {"duration", r.scenario.duration},
+      {"simulated_seconds", simulated},
+      {"steps", r.steps},
+      {"planned_steps", r.planned_steps},
+      {"wall_seconds", r.wall_seconds},
+      {"ns_per_step", r.steps > 0 ? 1e9 * r.wall_seconds / static_cast<double>(r.steps) : 0.0},
+      {"diverged", r.diverged},
+      {"diverged_at", r.diverged ? Json(r.diverged_at) : Json(nullptr)},
+      {"errors",
+       {{"vs_nonlinear", errors_json(r.vs_nonlinear)}, {"vs_linear", errors_json(r.vs_linear)}}},
+      {"energy_drift", {{"final", r.energy.final_value}, {"max_abs", r.energy.max_abs}}},
+      {"omega_rad_s", pair_json(r.modes.omega)},
+      {"measured_omega_rad_s", pair_json(r.measured.omega)},
+      {"reference_omega_rad_s", pair_json(r.reference_fit.omega)},
+      {"measured_omega_relative_error",
+       pair_json((r.measured.omega - r.reference_fit.omega).cwiseQuotient(r.reference_fit.omega))},
+      {"modal_damping", pair_json(r.measured.growth_rate)},
+      {"reference_modal_damping", pair_json(r.reference_fit.growth_rate)},
+      {"modal_amplitudes", pair_json(r.measured.amplitude)},
+      {"reference",
+       {{"method",
+         "Boost.Odeint Runge-Kutta-Fehlberg 7(8), tolerance 1e-13, septic Hermite "
+         "dense output"},
+        {"max_relative_energy_error", r.reference_energy_error}}},
+      {"engine_info", info},
+  };
+}
+
+void write_trajectory(const RunResult& r, const std::string& path, std::int64_t every) {
+  OutputFile out(path);
+  fmt::memory_buffer b;
+  fmt::format_to(std::back_inserter(b),
+                 "t,theta,x,thetadot,xdot,theta_ref,x_ref,thetadot_ref,xdot_ref,theta_lin,x_lin,"
+                 "thetadot_lin,xdot_lin\n");
+  const std::size_t n = r.trajectory.t.size();
+  const auto stride = static_cast<std::size_t>(every);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k % stride != 0 && k + 1 != n) continue;  // always keep the last step
+    const State& q = r.trajectory.q[k];
+    const State& e = r.reference.q[k];
+    const State& l = r.linear.q[k];
+    fmt::format_to(std::back_inserter(b), "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                   r.trajectory.t[k], q.theta, q.x, q.thetadot, q.xdot, e.theta, e.x, e.thetadot,
+                   e.xdot, l.theta, l.x, l.thetadot, l.xdot);
+    if (b.size() > (1 << 16)) {
+      out.write({b.data(), b.size()});
+      b.clear();
+    }
+  }
+  out.write({b.data(), b.size()});
+  out.commit();
+}
+
+void print_summary(const RunResult& r) {
+  const ErrorStats& n = r.vs_nonlinear;
+  const ErrorStats& l = r.vs_linear;
+  fmt::print("{}:{} on '{}', dt {} s, {} steps ({} s simulated) in {:.3g} s ({:.4g} ns/step)\n",
+             r.engine, r.variant, r.scenario.name, r.dt, r.steps, r.trajectory.t.back(),
+             r.wall_seconds,
+             1e9 * r.wall_seconds / static_cast<double>(std::max<std::int64_t>(1, r.steps)));
+  if (r.diverged) fmt::print("  DIVERGED at t = {} s\n", r.diverged_at);
+  fmt::print(
+      "  theta error vs nonlinear reference: rms {:.3e} rad ({:.3e} of peak), max {:.3e} rad\n",
+      n.rms[0], n.rms_normalized[0], n.max[0]);
+  fmt::print(
+      "  theta error vs eigen-solution:      rms {:.3e} rad ({:.3e} of peak), max {:.3e} rad\n",
+      l.rms[0], l.rms_normalized[0], l.max[0]);
+  fmt::print("  x error vs nonlinear reference:     rms {:.3e} m ({:.3e} of peak), max {:.3e} m\n",
+             n.rms[1], n.rms_normalized[1], n.max[1]);
+  fmt::print("  energy drift: final {:.3e}, largest {:.3e} (relative)\n", r.energy.final_value,
+             r.energy.max_abs);
+  for (int i = 0; i < 2; ++i) {
+    fmt::print(
+        "  mode {}: omega measured {:.9g} rad/s, reference {:.9g}, eigen {:.9g}; "
+        "growth rate {:.3e} 1/s\n",
+        i + 1, r.measured.omega(i), r.reference_fit.omega(i), r.modes.omega(i),
+        r.measured.growth_rate(i));
+  }
+}
+
+}  // namespace
+
+int run_run(const RunOptions& options) {
+  const EngineVariant ev = find_variant(options.engine);
+  const Scenario s = options.scenario.resolve();
+  if (options.output_every < 0) {
+    throw InputError(
+        fmt::format("--output-every {}: must be >= 1 (or 0: automatic)", options.output_every));
+  }
+  std::string folder;
+  if (!options.out.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(options.out, ec);
+    if (ec || !std::filesystem::is_directory(options.out)) {
+      throw InputError(fmt::format("--out {}: cannot make this folder ({})", options.out,
+                                   ec ? ec.message() : "a file is in the way"));
+    }
+    folder = options.out;
+  }
+
+  RunSettings settings;
+  settings.options = parse_engine_options(options.engine_options);
+  const RunResult r = run(ev, s, settings);
+  const Json metrics = metrics_json(r);
+
+  if (!folder.empty()) {
+    const std::int64_t every = options.output_every > 0
+                                   ? options.output_every
+                                   : std::max<std::int64_t>(1, (r.steps + 9999) / 10000);
+    write_trajectory(r, folder + "/trajectory.csv", every);
+    OutputFile out(folder + "/metrics.json");
+    out.write(metrics.dump(2) + "\n");
+    out.commit();  // metrics last: its presence marks a complete result
+  }
+  if (options.json) {
+    fmt::print("{}\n", metrics.dump(2));
+  } else {
+    print_summary(r);
+    if (!folder.empty())
+      fmt::print("  wrote {}/metrics.json and {}/trajectory.csv\n", folder, folder);
+  }
+  return 0;
+}
+
+}  // namespace modalbench::cli

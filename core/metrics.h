@@ -1,0 +1,69 @@
+// Accuracy metrics of shared/MODEL.md ("How accuracy is measured"): errors
+// against a reference at the trajectory's own times, energy drift, and the
+// natural frequencies and numerical damping measured from a trajectory by
+// modal projection.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/modal.h"
+#include "core/model.h"
+
+namespace modalbench {
+
+/// A sampled trajectory: states at increasing times.
+struct Trajectory {
+  std::vector<double> t;
+  std::vector<State> q;
+};
+
+/// One value per coordinate: theta, x, thetadot, xdot.
+using PerCoordinate = std::array<double, 4>;
+
+/// The coordinates' names, in PerCoordinate order.
+inline constexpr std::array<const char*, 4> kCoordinateNames = {"theta", "x", "thetadot", "xdot"};
+
+struct ErrorStats {
+  PerCoordinate rms{};             ///< root mean square of (trajectory - reference)
+  PerCoordinate max{};             ///< largest |trajectory - reference|
+  PerCoordinate rms_normalized{};  ///< rms / peak |reference|
+  PerCoordinate max_normalized{};  ///< max / peak |reference|
+  PerCoordinate peak{};            ///< peak |reference| of each coordinate
+};
+
+/// Errors of `trajectory` against `reference`, sampled at the same times.
+ErrorStats trajectory_errors(const Trajectory& trajectory, const Trajectory& reference);
+
+struct EnergyDrift {
+  double final_value = 0.0;  ///< (E(t_end) - E(0)) / E(0)
+  double max_abs = 0.0;      ///< max |E(t) - E(0)| / E(0)
+};
+
+/// Relative energy drift of the trajectory, E = T + U on its own states
+/// (absolute, in J, when E(0) = 0).
+EnergyDrift energy_drift(const Parameters& p, const Trajectory& trajectory);
+
+/// Frequencies, amplitudes and growth rates of the modal coordinates.
+struct ModalFit {
+  Eigen::Vector2d omega;      ///< rad/s; NaN where a mode is absent or static
+  Eigen::Vector2d amplitude;  ///< of each modal coordinate's own frequency
+  /// Growth rate of each mode's amplitude, 1/s (negative: numerical
+  /// damping, positive: numerical excitation); NaN where not measurable.
+  Eigen::Vector2d growth_rate;
+};
+
+/// Projects the trajectory onto the modal coordinates (eta = Phi^-1 q) and
+/// fits each one with sinusoids at both modes' frequencies by separable
+/// least squares, the frequencies found by a scan and Brent's method
+/// around the eigen-solution's. Accurate to ~1e-9 relative on a clean
+/// signal of a few periods; a uniformly sampled trajectory is decimated to
+/// at most `max_samples`.
+ModalFit fit_modes(const ModalSolution& modes, const Trajectory& trajectory,
+                   std::size_t max_samples = 4096);
+
+}  // namespace modalbench

@@ -1,0 +1,108 @@
+// The engine adapter interface. An adapter builds the scenario's system in
+// its engine, sets its state, steps it by a fixed dt and reads the state back
+// in the generalised coordinates of shared/MODEL.md. Everything else (the
+// references, the metrics, the output) is the harness's and the same for
+// every engine.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "core/model.h"
+#include "scenarios/scenario.h"
+
+namespace modalbench {
+
+/// One built system in one engine: owns the engine's model and mutable
+/// state. Not thread-safe; distinct instances may run in parallel threads.
+class Simulation {
+ public:
+  virtual ~Simulation() = default;
+
+  /// Sets the state (theta in rad) and the time to 0.
+  virtual void set_state(const State& s) = 0;
+
+  /// Advances by exactly one step of the dt it was built with. Adds no heap
+  /// allocation of the adapter's own.
+  virtual void step() = 0;
+
+  /// The state in generalised coordinates (theta, x, thetadot, xdot).
+  virtual State state() const = 0;
+
+  /// Simulated time, s, as the engine keeps it.
+  virtual double time() const = 0;
+};
+
+/// Settings of a run that change the engine's result: name and value as
+/// text, in a stable order (for metrics.json).
+using EngineInfo = std::vector<std::pair<std::string, std::string>>;
+
+/// Options given on the command line (`--engine-opt name=value`).
+using EngineOptions = std::map<std::string, std::string>;
+
+/// What a factory returns: a simulation, or the reason it cannot build the
+/// scenario as specified (a refusal, never a different system).
+struct BuildResult {
+  std::unique_ptr<Simulation> simulation;  ///< null when refused
+  std::string refusal;                     ///< why, in one line; empty on success
+  EngineInfo info;                         ///< version, precision, integrator, settings
+};
+
+/// How a variant integrates: lets tests ask what to expect of it.
+enum class Scheme {
+  kSemiImplicitEuler,  ///< one symplectic Euler step of the equations of motion
+  kOther,
+};
+
+struct Variant {
+  std::string_view name;         ///< "rk4"; the full name is "engine:variant"
+  std::string_view description;  ///< one line
+  int order;                     ///< nominal order of accuracy in dt
+  Scheme scheme = Scheme::kOther;
+  /// For kSemiImplicitEuler: the largest |theta| difference (rad) from core's
+  /// semi-implicit Euler over the conformance run, as the engine's
+  /// formulation allows (its own constraint correction, round-off).
+  double scheme_tolerance = 0.0;
+};
+
+/// An engine adapter: what it is, its variants, and its factory.
+struct Engine {
+  std::string_view name;         ///< "mujoco"
+  std::string_view description;  ///< one line
+  std::span<const Variant> variants;
+  /// Builds `scenario` at its initial state, to step by `dt`, with the
+  /// variant's integrator. Throws InputError for an unknown option.
+  BuildResult (*build)(const Scenario& scenario, const Variant& variant, double dt,
+                       const EngineOptions& options);
+};
+
+/// Every engine compiled in, in registration order (engines/CMakeLists.txt).
+std::span<const Engine* const> registered_engines();
+
+/// An engine with one of its variants.
+struct EngineVariant {
+  const Engine* engine;
+  const Variant* variant;
+  std::string full_name() const;  ///< "engine:variant"
+};
+
+/// Every variant of every registered engine.
+std::vector<EngineVariant> all_variants();
+
+/// Looks up "engine:variant" (or "engine" when it has one variant). Throws
+/// InputError naming the nearest valid name for an unknown one.
+EngineVariant find_variant(std::string_view name);
+
+/// Parses "name=value" engine options. Throws InputError.
+EngineOptions parse_engine_options(std::span<const std::string> items);
+
+/// For adapters: throws InputError for any option not in `known`.
+void check_engine_options(std::string_view engine, const EngineOptions& options,
+                          std::span<const std::string_view> known);
+
+}  // namespace modalbench

@@ -1,0 +1,251 @@
+// The MuJoCo adapter: the scenario as MJCF, loaded from memory; the spring
+// as a passive force evaluated at every integrator stage.
+#include "engines/mujoco/mujoco_adapter.h"
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
+#include <mujoco/mujoco.h>
+
+namespace modalbench::engines::mujoco {
+
+namespace {
+
+// The spring's parameters travel inside each model, as the custom numeric
+// field below, so that one process-wide callback serves every model.
+constexpr const char* kSpringField = "modalbench_spring";
+
+// ENGINE-NOTES (MuJoCo): the spring must be evaluated at every stage of RK4.
+// mjcb_passive runs inside every mj_forward, so RK4's four stages each see
+// the spring of their own state (qfrc_applied would be held through them,
+// making RK4 first order). It is one pointer for the whole process: it is
+// set once and reads everything from the model it is called with, so it is
+// correct for any number of models in any number of threads. Models that do
+// not carry the field (not built here) get no force.
+void spring_passive_force(const mjModel* m, mjData* d) {
+  if (m->nnumeric < 1 || std::strcmp(m->names + m->name_numericadr[0], kSpringField) != 0) {
+    return;
+  }
+  const mjtNum* spring = m->numeric_data + m->numeric_adr[0];
+  const mjtNum k = spring[0];
+  const mjtNum a = spring[1];
+  // Joint 0 is the hinge (theta), joint 1 the slide (x): see make_mjcf.
+  const mjtNum theta = d->qpos[m->jnt_qposadr[0]];
+  const mjtNum x = d->qpos[m->jnt_qposadr[1]];
+  // shared/MODEL.md: the horizontal spring, exact (not linearised).
+  const mjtNum elongation = x - a * std::sin(theta);
+  d->qfrc_passive[m->jnt_dofadr[0]] += k * a * std::cos(theta) * elongation;
+  d->qfrc_passive[m->jnt_dofadr[1]] -= k * elongation;
+}
+
+void install_spring_callback() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (mjcb_passive != nullptr && mjcb_passive != &spring_passive_force) {
+      throw std::runtime_error("mjcb_passive is already set by other code in this process");
+    }
+    mjcb_passive = &spring_passive_force;
+  });
+}
+
+const char* integrator_name(std::string_view variant) {
+  if (variant == "euler") return "Euler";
+  if (variant == "rk4") return "RK4";
+  return "implicit";
+}
+
+// MJCF of the scenario. Every number with 17 significant digits, so the
+// model holds exactly the scenario's doubles.
+std::string make_mjcf(const Scenario& s, std::string_view variant, double dt) {
+  const Parameters& p = s.parameters;
+  const double icm = bob_inertia_cm(p);
+  return fmt::format(
+      R"(<mujoco model="modalbench {name}">
+  <compiler angle="radian" inertiafromgeom="false"/>
+  <option timestep="{dt:.17g}" gravity="0 0 {minus_g:.17g}" integrator="{integrator}">
+    <flag contact="disable"/>
+  </option>
+  <custom>
+    <numeric name="{field}" data="{k:.17g} {a:.17g}"/>
+  </custom>
+  <worldbody>
+    <body name="pendulum">
+      <!-- ENGINE-NOTES (sign): a hinge about +y swings the bob towards -x;
+           about -y, positive theta swings it towards +x. -->
+      <joint name="theta" type="hinge" axis="0 -1 0"/>
+      <!-- ENGINE-NOTES (inertia): the bob's inertia about its own centre,
+           which sits at L below the pivot; MuJoCo adds m1 L^2 itself. The
+           rod is massless. -->
+      <inertial pos="0 0 {minus_L:.17g}" mass="{m1:.17g}" diaginertia="{icm:.17g} {icm:.17g} {icm:.17g}"/>
+      <geom type="sphere" pos="0 0 {minus_L:.17g}" size="{r:.17g}" contype="0" conaffinity="0"/>
+    </body>
+    <!-- The cart on its rail at z = -a; its rotational inertia plays no part. -->
+    <body name="cart" pos="0 0 {minus_a:.17g}">
+      <joint name="x" type="slide" axis="1 0 0"/>
+      <inertial pos="0 0 0" mass="{m2:.17g}" diaginertia="1 1 1"/>
+      <geom type="box" size="0.05 0.05 0.05" contype="0" conaffinity="0"/>
+    </body>
+  </worldbody>
+</mujoco>
+)",
+      fmt::arg("name", s.name), fmt::arg("dt", dt), fmt::arg("minus_g", -p.g),
+      fmt::arg("integrator", integrator_name(variant)), fmt::arg("field", kSpringField),
+      fmt::arg("k", p.k), fmt::arg("a", p.a), fmt::arg("minus_L", -p.L), fmt::arg("m1", p.m1),
+      fmt::arg("icm", icm), fmt::arg("r", p.bob_radius), fmt::arg("minus_a", -p.a),
+      fmt::arg("m2", p.m2));
+}
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+
+mjModel* load_model(const std::string& xml) {
+  // The VFS struct is about 2 MB: on the heap, not the stack.
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  constexpr const char* kFile = "modalbench.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), kFile, static_cast<int>(xml.size())) != 0) {
+    throw std::runtime_error("MuJoCo: could not make the in-memory MJCF file");
+  }
+  const int index = mj_findFileVFS(vfs.get(), kFile);
+  std::memcpy(vfs->filedata[index], xml.data(), xml.size());
+  std::array<char, 1024> error{};
+  mjModel* m = nullptr;
+  {
+    // Model compilation is not documented as thread-safe in 2.2: one at a time.
+    static std::mutex mutex;
+    const std::lock_guard<std::mutex> lock(mutex);
+    m = mj_loadXML(kFile, vfs.get(), error.data(), static_cast<int>(error.size()));
+  }
+  mj_deleteVFS(vfs.get());
+  if (m == nullptr) throw std::runtime_error(fmt::format("MuJoCo: {}", error.data()));
+  return m;
+}
+
+class MujocoSimulation final : public Simulation {
+ public:
+  MujocoSimulation(mjModel* m, const Scenario& s) : model_(m), data_(mj_makeData(m)) {
+    if (!data_) throw std::runtime_error("MuJoCo: mj_makeData failed");
+    check_geometry(s.parameters);
+    set_state(s.initial_state());
+  }
+
+  void set_state(const State& s) override {
+    mjData* d = data_.get();
+    mj_resetData(model_.get(), d);
+    d->qpos[0] = s.theta;
+    d->qpos[1] = s.x;
+    d->qvel[0] = s.thetadot;
+    d->qvel[1] = s.xdot;
+    d->time = 0.0;
+    mj_forward(model_.get(), d);
+    diverged_ = false;
+  }
+
+  void step() override {
+    mjData* d = data_.get();
+    // mj_step, not mj_step1/mj_step2: the split form always integrates with
+    // Euler, whatever the model's integrator (RK4 silently lost).
+    mj_step(model_.get(), d);
+    // MuJoCo resets the whole state, with a warning, when it meets a bad
+    // number in qpos, qvel or qacc: that hides a divergence as a fresh start.
+    // Any such warning marks the run diverged instead.
+    diverged_ = diverged_ || d->warning[mjWARN_BADQPOS].number > 0 ||
+                d->warning[mjWARN_BADQVEL].number > 0 || d->warning[mjWARN_BADQACC].number > 0;
+  }
+
+  State state() const override {
+    if (diverged_) {
+      constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+      return {nan, nan, nan, nan};
+    }
+    const mjData* d = data_.get();
+    return {d->qpos[0], d->qpos[1], d->qvel[0], d->qvel[1]};
+  }
+
+  double time() const override { return data_->time; }
+
+ private:
+  // ENGINE-NOTES (sign): the bob's world position must be
+  // (L sin theta, ., -L cos theta) and the cart's x must move with x; checked
+  // on a test pose before anything runs.
+  void check_geometry(const Parameters& p) {
+    constexpr double kTheta = 0.3;
+    constexpr double kX = 0.05;
+    mjData* d = data_.get();
+    d->qpos[0] = kTheta;
+    d->qpos[1] = kX;
+    mj_kinematics(model_.get(), d);
+    const int bob = mj_name2id(model_.get(), mjOBJ_BODY, "pendulum");
+    const int cart = mj_name2id(model_.get(), mjOBJ_BODY, "cart");
+    const mjtNum* c = d->xipos + 3 * bob;  // the bob's centre of mass
+    const double tol = 1e-12 * (1.0 + p.L);
+    if (std::abs(c[0] - p.L * std::sin(kTheta)) > tol || std::abs(c[1]) > tol ||
+        std::abs(c[2] + p.L * std::cos(kTheta)) > tol || std::abs(d->xipos[3 * cart] - kX) > tol ||
+        std::abs(d->xipos[3 * cart + 2] + p.a) > tol) {
+      throw std::runtime_error(
+          fmt::format("MuJoCo adapter: at theta = {}, x = {} the bob is at ({}, {}, {}) and the "
+                      "cart at x = {}: the model's sign convention is not MODEL.md's",
+                      kTheta, kX, c[0], c[1], c[2], d->xipos[3 * cart]));
+    }
+  }
+
+  std::unique_ptr<mjModel, ModelDeleter> model_;
+  std::unique_ptr<mjData, DataDeleter> data_;
+  bool diverged_ = false;
+};
+
+BuildResult build(const Scenario& s, const Variant& variant, double dt,
+                  const EngineOptions& options) {
+  check_engine_options("mujoco", options, {});
+  // ENGINE-NOTES (zero inertia): MuJoCo refuses to compile a body without
+  // rotational inertia; say why before calling it.
+  if (!(bob_inertia_cm(s.parameters) > 0.0)) {
+    return {nullptr,
+            fmt::format("MuJoCo needs a bob with positive rotational inertia, and bob_radius = {} "
+                        "m gives none (use bob_radius > 0, e.g. the 'paper' scenario)",
+                        s.parameters.bob_radius),
+            {}};
+  }
+  install_spring_callback();
+  std::unique_ptr<mjModel, ModelDeleter> model(load_model(make_mjcf(s, variant.name, dt)));
+  auto sim = std::make_unique<MujocoSimulation>(model.release(), s);
+  EngineInfo info = {
+      {"engine_version", mj_versionString()},
+      {"precision", fmt::format("double (mjtNum, {} bytes)", sizeof(mjtNum))},
+      {"integrator", integrator_name(variant.name)},
+      {"timestep", fmt::format("{}", dt)},
+      {"spring", "mjcb_passive, every integrator stage"},
+      {"contacts", "disabled"},
+      {"joint_damping", "0"},
+      {"armature", "0"},
+  };
+  return {std::move(sim), "", std::move(info)};
+}
+
+constexpr Variant kVariants[] = {
+    {"euler", "MuJoCo's semi-implicit Euler (mjINT_EULER)", 1, Scheme::kSemiImplicitEuler, 1e-12},
+    {"rk4", "MuJoCo's classical fourth-order Runge-Kutta (mjINT_RK4)", 4},
+    {"implicit", "MuJoCo's implicit-in-velocity Euler (mjINT_IMPLICIT); no damping here", 1,
+     Scheme::kSemiImplicitEuler, 1e-12},
+};
+
+}  // namespace
+
+const Engine& engine() {
+  static const Engine kEngine{"mujoco", "MuJoCo 2.2: generalised coordinates, MJCF from memory",
+                              kVariants, &build};
+  return kEngine;
+}
+
+}  // namespace modalbench::engines::mujoco
