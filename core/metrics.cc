@@ -38,11 +38,12 @@ ModalSamples modal_samples(const ModalSolution& modes, const Trajectory& tr,
 }
 
 /// Least-squares fit of y over [begin, end) by c0 + sum_j a_j cos(w_j t) +
-/// b_j sin(w_j t) for the frequencies w (those > 0). Returns the residual
-/// sum of squares and, through `amplitudes`, hypot(a_j, b_j).
+/// b_j sin(w_j t) for the frequencies w (those > 0), on every `stride`-th
+/// sample. Returns the residual sum of squares and, through `amplitudes`,
+/// hypot(a_j, b_j).
 double sinusoid_fit(const std::vector<double>& t, const std::vector<double>& y, std::size_t begin,
                     std::size_t end, const Eigen::Vector2d& w,
-                    Eigen::Vector2d* amplitudes = nullptr) {
+                    Eigen::Vector2d* amplitudes = nullptr, std::size_t stride = 1) {
   constexpr int kMax = 5;
   int columns = 1;
   int column_of[2] = {-1, -1};
@@ -56,7 +57,7 @@ double sinusoid_fit(const std::vector<double>& t, const std::vector<double>& y, 
   Eigen::Matrix<double, kMax, 1> aty = Eigen::Matrix<double, kMax, 1>::Zero();
   double yty = 0.0;
   Eigen::Matrix<double, kMax, 1> basis = Eigen::Matrix<double, kMax, 1>::Zero();
-  for (std::size_t k = begin; k < end; ++k) {
+  for (std::size_t k = begin; k < end; k += stride) {
     basis(0) = 1.0;
     for (int j = 0; j < 2; ++j) {
       if (column_of[j] < 0) continue;
@@ -124,14 +125,43 @@ ModalFit fit_modes(const ModalSolution& modes, const Trajectory& tr, std::size_t
   const double span = s.t.back() - s.t.front();
   if (!(span > 0.0)) return fit;
 
-  // Search each mode's frequency between half its eigenvalue's and the
-  // midpoint to the other mode, so that the two never swap.
+  // Each mode's frequency is searched within 15 % of the eigen-solution's
+  // (a 60 degree swing lowers it by 7 %), and never past the midpoint to the
+  // other mode, so that the two cannot swap. The scan uses every
+  // `scan_stride`-th sample, still 8 per period of the fastest mode, then
+  // Brent's method refines on all of them.
   const Eigen::Vector2d guess = modes.omega;
   Eigen::Vector2d w = guess;
   const double mid = 0.5 * (guess(0) + guess(1));
-  const double lo[2] = {0.5 * guess(0), mid};
-  const double hi[2] = {mid, 1.5 * guess(1)};
+  const double lo[2] = {0.85 * guess(0), std::max(mid, 0.85 * guess(1))};
+  const double hi[2] = {std::min(mid, 1.15 * guess(0)), 1.15 * guess(1)};
   const double grid = std::numbers::pi / (4.0 * span);  // a quarter of the main lobe
+  const double sample_dt = span / static_cast<double>(n - 1);
+  const double fastest_period = 2 * std::numbers::pi / (1.15 * guess.maxCoeff());
+  const std::size_t scan_stride =
+      std::clamp<std::size_t>(static_cast<std::size_t>(fastest_period / (8 * sample_dt)), 1,
+                              std::max<std::size_t>(1, n / 256));
+  for (int i = 0; i < 2; ++i) {
+    if (!(guess(i) > 0.0)) continue;
+    // On the scan's subset of samples.
+    auto coarse = [&](double wi) {
+      Eigen::Vector2d trial = w;
+      trial(i) = wi;
+      return sinusoid_fit(s.t, s.eta[i], 0, n, trial, nullptr, scan_stride);
+    };
+    double best = w(i);
+    double best_residual = coarse(best);
+    for (double wi = lo[i]; wi <= hi[i]; wi += grid) {
+      const double r = coarse(wi);
+      if (r < best_residual) {
+        best = wi;
+        best_residual = r;
+      }
+    }
+    w(i) = best;
+  }
+  // Refine both on every sample, twice: each fit sees the other mode at its
+  // refined frequency.
   for (int pass = 0; pass < 2; ++pass) {
     for (int i = 0; i < 2; ++i) {
       if (!(guess(i) > 0.0)) continue;
@@ -140,16 +170,8 @@ ModalFit fit_modes(const ModalSolution& modes, const Trajectory& tr, std::size_t
         trial(i) = wi;
         return sinusoid_fit(s.t, s.eta[i], 0, n, trial);
       };
-      double best = w(i);
-      double best_residual = residual(best);
-      for (double wi = lo[i]; wi <= hi[i]; wi += grid) {
-        const double r = residual(wi);
-        if (r < best_residual) {
-          best = wi;
-          best_residual = r;
-        }
-      }
-      w(i) = boost::math::tools::brent_find_minima(residual, best - grid, best + grid,
+      const double step = pass == 0 ? grid : grid / 8;
+      w(i) = boost::math::tools::brent_find_minima(residual, w(i) - step, w(i) + step,
                                                    std::numeric_limits<double>::digits / 2)
                  .first;
     }

@@ -81,22 +81,12 @@ struct Engine {
                        const EngineOptions& options);
 };
 
-/// Every engine compiled in, in registration order (engines/CMakeLists.txt).
-std::span<const Engine* const> registered_engines();
-
 /// An engine with one of its variants.
 struct EngineVariant {
   const Engine* engine;
   const Variant* variant;
   std::string full_name() const;  ///< "engine:variant"
 };
-
-/// Every variant of every registered engine.
-std::vector<EngineVariant> all_variants();
-
-/// Looks up "engine:variant" (or "engine" when it has one variant). Throws
-/// InputError naming the nearest valid name for an unknown one.
-EngineVariant find_variant(std::string_view name);
 
 /// Parses "name=value" engine options. Throws InputError.
 EngineOptions parse_engine_options(std::span<const std::string> items);

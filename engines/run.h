@@ -9,7 +9,7 @@
 #include "core/error.h"
 #include "core/metrics.h"
 #include "core/modal.h"
-#include "engines/engine.h"
+#include "engines/registry.h"
 #include "scenarios/scenario.h"
 
 namespace modalbench {

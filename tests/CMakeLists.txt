@@ -11,6 +11,8 @@ function(modalbench_test name)
 endfunction()
 
 modalbench_test(core_test
+  core/integrators_test.cc
+  core/metrics_test.cc
   core/model_test.cc
   core/modal_test.cc
   core/paper_test.cc
@@ -26,3 +28,10 @@ target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(cli_test PRIVATE
   MODALBENCH_CLI="$<TARGET_FILE:modalbench>")
 add_dependencies(cli_test modalbench)
+
+set(engine_tests engines/conformance_test.cc)
+if(MODALBENCH_WITH_MUJOCO)
+  list(APPEND engine_tests engines/mujoco_test.cc)
+endif()
+modalbench_test(engines_test ${engine_tests})
+target_link_libraries(engines_test PRIVATE modalbench::engines fmt::fmt)

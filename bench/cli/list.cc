@@ -2,7 +2,7 @@
 #include <fmt/format.h>
 
 #include "bench/cli/commands.h"
-#include "engines/engine.h"
+#include "engines/registry.h"
 
 namespace modalbench::cli {
 

@@ -11,6 +11,7 @@
 #include "bench/cli/json.h"
 #include "bench/cli/output_file.h"
 #include "core/error.h"
+#include "engines/registry.h"
 #include "engines/run.h"
 
 namespace modalbench::cli {

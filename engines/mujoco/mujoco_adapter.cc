@@ -234,10 +234,12 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
 }
 
 constexpr Variant kVariants[] = {
-    {"euler", "MuJoCo's semi-implicit Euler (mjINT_EULER)", 1, Scheme::kSemiImplicitEuler, 1e-12},
+    // Against core's semi-implicit Euler over 10 s of `paper`: 4e-16 rad (euler) and
+    // 9e-17 rad (implicit, which equals Euler without damping): round-off.
+    {"euler", "MuJoCo's semi-implicit Euler (mjINT_EULER)", 1, Scheme::kSemiImplicitEuler, 1e-14},
     {"rk4", "MuJoCo's classical fourth-order Runge-Kutta (mjINT_RK4)", 4},
     {"implicit", "MuJoCo's implicit-in-velocity Euler (mjINT_IMPLICIT); no damping here", 1,
-     Scheme::kSemiImplicitEuler, 1e-12},
+     Scheme::kSemiImplicitEuler, 1e-14},
 };
 
 }  // namespace

@@ -1,0 +1,209 @@
+// The conformance suite: every registered engine variant, with no test
+// written for it, must build the scenario as MODEL.md specifies (or refuse
+// it), follow the sign convention, converge to the nonlinear reference at its
+// order, measure the right frequencies, and be deterministic. Tests ask a
+// variant what it is (its order, its scheme), never its name.
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "core/integrators.h"
+#include "core/reference.h"
+#include "engines/registry.h"
+#include "engines/run.h"
+
+namespace modalbench {
+
+// Names a case by its variant in GoogleTest's messages (found through ADL).
+void PrintTo(const EngineVariant& ev, std::ostream* os) { *os << ev.full_name(); }
+
+namespace {
+
+Scenario scenario(const std::string& name, std::initializer_list<Override> overrides = {}) {
+  return find_scenario(name, std::span<const Override>(overrides.begin(), overrides.size()));
+}
+
+std::unique_ptr<Simulation> build_or_fail(const EngineVariant& ev, const Scenario& s, double dt) {
+  BuildResult b = ev.engine->build(s, *ev.variant, dt, {});
+  EXPECT_TRUE(b.simulation) << ev.full_name() << " refused '" << s.name << "': " << b.refusal;
+  return std::move(b.simulation);
+}
+
+double rms_theta_error(const EngineVariant& ev, const Scenario& s, double dt) {
+  RunSettings settings;
+  settings.dt = dt;
+  const RunResult r = run(ev, s, settings);
+  EXPECT_FALSE(r.diverged) << ev.full_name() << " at dt " << dt;
+  return r.vs_nonlinear.rms[0];
+}
+
+class ConformanceTest : public ::testing::TestWithParam<EngineVariant> {};
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(ConformanceTest);
+
+TEST_P(ConformanceTest, InitialStateReadsBack) {
+  const EngineVariant& ev = GetParam();
+  const Scenario s = scenario("paper", {{"thetadot0", "0.3"}, {"xdot0", "-0.1"}});
+  const auto sim = build_or_fail(ev, s, s.dt);
+  ASSERT_TRUE(sim);
+  const State s0 = s.initial_state();
+  const State q = sim->state();
+  // Engines in maximal coordinates read theta back through trigonometry.
+  EXPECT_NEAR(q.theta, s0.theta, 1e-14);
+  EXPECT_NEAR(q.x, s0.x, 1e-14);
+  EXPECT_NEAR(q.thetadot, s0.thetadot, 1e-13);
+  EXPECT_NEAR(q.xdot, s0.xdot, 1e-13);
+  EXPECT_EQ(sim->time(), 0.0);
+  sim->step();
+  EXPECT_NEAR(sim->time(), s.dt, 1e-15);
+}
+
+// MODEL.md: positive theta swings the bob towards +x, so from theta0 = 5 deg
+// with the cart at x = 0 the spring pulls the cart towards +x.
+TEST_P(ConformanceTest, CartFirstMovesTowardsPlusX) {
+  const EngineVariant& ev = GetParam();
+  const Scenario s = scenario("paper", {{"x0", "0"}});
+  const auto sim = build_or_fail(ev, s, 1e-3);
+  ASSERT_TRUE(sim);
+  for (int i = 0; i < 50; ++i) sim->step();
+  const State q = sim->state();
+  EXPECT_GT(q.x, 0.0);
+  EXPECT_GT(q.xdot, 0.0);
+  EXPECT_LT(q.theta, 5 * std::numbers::pi / 180.0);  // the bob swings back
+}
+
+// The observed order, log2 of the error ratio when dt halves, over 2 s of
+// `paper` at dt 4e-3, 2e-3 and 1e-3.
+TEST_P(ConformanceTest, ErrorShrinksAtTheVariantsOrder) {
+  const EngineVariant& ev = GetParam();
+  const Scenario s = scenario("paper", {{"duration", "2"}});
+  const double e1 = rms_theta_error(ev, s, 4e-3);
+  const double e2 = rms_theta_error(ev, s, 2e-3);
+  const double e3 = rms_theta_error(ev, s, 1e-3);
+  const double order = 0.5 * (std::log2(e1 / e2) + std::log2(e2 / e3));
+  RecordProperty("observed_order", fmt::format("{:.4f}", order));
+  EXPECT_NEAR(order, ev.variant->order, 0.25)
+      << ev.full_name() << ": errors " << e1 << ", " << e2 << ", " << e3;
+}
+
+// At dt 1e-4 the trajectory follows the nonlinear reference closely: the
+// RMS error stays below (omega_2 dt)^order of the peak (6e-4 for a first
+// order variant; MuJoCo's Euler measures 1.1e-4 over these 2 s), or 1e-11
+// where that is below round-off over 2e4 steps (MuJoCo's RK4: 3.0e-13).
+TEST_P(ConformanceTest, FineStepFollowsTheNonlinearReference) {
+  const EngineVariant& ev = GetParam();
+  const Scenario s = scenario("paper", {{"duration", "2"}});
+  RunSettings settings;
+  settings.dt = 1e-4;
+  const RunResult r = run(ev, s, settings);
+  const double bound = std::max(1e-11, std::pow(r.modes.omega(1) * settings.dt, ev.variant->order));
+  EXPECT_LT(r.vs_nonlinear.rms_normalized[0], bound) << ev.full_name();
+  EXPECT_LT(r.vs_nonlinear.rms_normalized[1], bound) << ev.full_name();
+}
+
+// The measured frequencies equal the same estimator's on the nonlinear
+// reference. Even a first-order scheme's frequency error is second order,
+// (omega dt)^2 / 24 for semi-implicit Euler: 1.5e-6 at dt 1e-3.
+TEST_P(ConformanceTest, MeasuredFrequenciesMatchTheReference) {
+  const EngineVariant& ev = GetParam();
+  const RunResult r = run(ev, scenario("paper"), {});
+  const double w_dt = r.modes.omega(1) * r.dt;
+  const double bound = std::max(1e-8, 2 * std::pow(w_dt, std::max(2, ev.variant->order)));
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(r.measured.omega(i) / r.reference_fit.omega(i), 1.0, bound)
+        << ev.full_name() << " mode " << i + 1;
+  }
+}
+
+TEST_P(ConformanceTest, SameJobGivesBitIdenticalTrajectories) {
+  const EngineVariant& ev = GetParam();
+  const Scenario s = scenario("large-amplitude", {{"duration", "1"}});
+  const RunResult a = run(ev, s, {});
+  const RunResult b = run(ev, s, {});
+  ASSERT_EQ(a.trajectory.q.size(), b.trajectory.q.size());
+  for (std::size_t k = 0; k < a.trajectory.q.size(); ++k) {
+    ASSERT_EQ(a.trajectory.q[k], b.trajectory.q[k]) << "step " << k;
+    ASSERT_EQ(a.trajectory.t[k], b.trajectory.t[k]) << "step " << k;
+  }
+}
+
+// A point-mass bob has no rotational inertia: an engine either models it
+// correctly or refuses it with a reason, never builds something else.
+TEST_P(ConformanceTest, ZeroInertiaIsBuiltRightOrRefused) {
+  const EngineVariant& ev = GetParam();
+  const Scenario s = scenario("paper-point-mass", {{"duration", "2"}});
+  BuildResult b = ev.engine->build(s, *ev.variant, 1e-4, {});
+  if (!b.simulation) {
+    EXPECT_NE(b.refusal.find("bob_radius"), std::string::npos) << b.refusal;
+    EXPECT_THROW(run(ev, s, {}), RefusedError);
+    return;
+  }
+  RunSettings settings;
+  settings.dt = 1e-4;
+  const RunResult r = run(ev, s, settings);
+  EXPECT_LT(r.vs_nonlinear.rms_normalized[0],
+            std::max(1e-11, std::pow(r.modes.omega(1) * 1e-4, ev.variant->order)));
+}
+
+// ENGINE-NOTES: the first-order engine integrators are all one semi-implicit
+// Euler step of the equations of motion. Against core's, a variant of that
+// scheme disagrees by no more than its formulation allows; anything larger
+// is an adapter bug (sign, inertia, force, timing).
+TEST_P(ConformanceTest, SemiImplicitEulerVariantsMatchCoresStep) {
+  const EngineVariant& ev = GetParam();
+  if (ev.variant->scheme != Scheme::kSemiImplicitEuler) {
+    GTEST_SKIP() << ev.full_name() << " is not a semi-implicit Euler scheme";
+  }
+  const Scenario s = scenario("paper");
+  const auto sim = build_or_fail(ev, s, s.dt);
+  ASSERT_TRUE(sim);
+  State q = s.initial_state();
+  double worst = 0.0;
+  for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
+    sim->step();
+    q = semi_implicit_euler_step(s.parameters, q, s.dt);
+    worst = std::max(worst, std::abs(sim->state().theta - q.theta));
+  }
+  RecordProperty("max_theta_difference", fmt::format("{:.3e}", worst));
+  EXPECT_LE(worst, ev.variant->scheme_tolerance) << ev.full_name();
+}
+
+// A run that blows up is reported as diverged, with its time, not a crash:
+// the stiff spring (omega_2 = 48 rad/s) at dt 0.1 s is beyond every explicit
+// scheme's stability limit.
+TEST_P(ConformanceTest, BlowUpIsReportedAsDivergence) {
+  const EngineVariant& ev = GetParam();
+  RunSettings settings;
+  settings.dt = 0.1;
+  const RunResult r = run(ev, scenario("stiff"), settings);
+  if (r.diverged) {
+    EXPECT_GT(r.diverged_at, 0.0);
+    EXPECT_LT(r.steps, r.planned_steps + 1);
+    for (const State& q : r.trajectory.q) ASSERT_TRUE(std::isfinite(q.theta));
+  } else {
+    EXPECT_EQ(r.steps, r.planned_steps);
+  }
+}
+
+TEST_P(ConformanceTest, UnknownEngineOptionIsRejected) {
+  const EngineVariant& ev = GetParam();
+  RunSettings settings;
+  settings.options = {{"no_such_option", "1"}};
+  EXPECT_THROW(run(ev, scenario("paper", {{"duration", "0.01"}}), settings), InputError);
+}
+
+std::string test_name(const ::testing::TestParamInfo<EngineVariant>& info) {
+  std::string name = info.param.full_name();
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, ConformanceTest, ::testing::ValuesIn(all_variants()),
+                         test_name);
+
+}  // namespace
+}  // namespace modalbench

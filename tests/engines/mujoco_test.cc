@@ -1,0 +1,128 @@
+// Tests where MuJoCo differs from the other engines: its RK4 with the spring
+// at every stage, its implicit integrator, its process-wide passive-force
+// callback under threads, and its state reset on bad numbers.
+#include <cmath>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "core/integrators.h"
+#include "engines/registry.h"
+#include "engines/run.h"
+
+namespace modalbench {
+namespace {
+
+std::unique_ptr<Simulation> build(const std::string& variant, const Scenario& s) {
+  const EngineVariant ev = find_variant("mujoco:" + variant);
+  BuildResult b = ev.engine->build(s, *ev.variant, s.dt, {});
+  EXPECT_TRUE(b.simulation) << b.refusal;
+  return std::move(b.simulation);
+}
+
+// MuJoCo's RK4 is the classical scheme on (q, qdot): with the spring
+// evaluated at every stage it is core's rk4_step to round-off. (Held
+// through the stages, as qfrc_applied would be, it would be first order.)
+TEST(MujocoTest, Rk4IsTheClassicalSchemeWithTheSpringAtEveryStage) {
+  const Scenario s = find_scenario("large-amplitude");
+  const auto sim = build("rk4", s);
+  ASSERT_TRUE(sim);
+  State q = s.initial_state();
+  double worst = 0.0;
+  for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
+    sim->step();
+    q = rk4_step(s.parameters, q, s.dt);
+    worst = std::max(worst, std::abs(sim->state().theta - q.theta));
+  }
+  RecordProperty("max_theta_difference", std::to_string(worst * 1e15) + "e-15");
+  EXPECT_LT(worst, 1e-12);
+}
+
+// Without damping, MuJoCo's implicit integrator is its Euler.
+TEST(MujocoTest, ImplicitEqualsEulerWithoutDamping) {
+  const Scenario s = find_scenario("paper");
+  const auto euler = build("euler", s);
+  const auto implicit = build("implicit", s);
+  ASSERT_TRUE(euler && implicit);
+  for (int i = 0; i < 10000; ++i) {
+    euler->step();
+    implicit->step();
+  }
+  EXPECT_NEAR(euler->state().theta, implicit->state().theta, 1e-14);
+  EXPECT_NEAR(euler->state().x, implicit->state().x, 1e-14);
+}
+
+// mjcb_passive is one pointer for the process: models with different
+// springs, stepped at the same time in two threads, must each get their own.
+TEST(MujocoTest, SpringCallbackIsRightForModelsInParallelThreads) {
+  const Scenario soft = find_scenario("paper");
+  const Scenario stiff = find_scenario("stiff");
+  const EngineVariant rk4 = find_variant("mujoco:rk4");
+  const RunResult soft_alone = run(rk4, soft, {});
+  const RunResult stiff_alone = run(rk4, stiff, {});
+  RunResult soft_together, stiff_together;
+  std::thread a([&] { soft_together = run(rk4, soft, {}); });
+  std::thread b([&] { stiff_together = run(rk4, stiff, {}); });
+  a.join();
+  b.join();
+  EXPECT_EQ(soft_together.trajectory.q, soft_alone.trajectory.q);
+  EXPECT_EQ(stiff_together.trajectory.q, stiff_alone.trajectory.q);
+  EXPECT_LT(soft_alone.vs_nonlinear.rms_normalized[0], 1e-9);
+  EXPECT_LT(stiff_alone.vs_nonlinear.rms_normalized[0], 1e-6);
+}
+
+// MuJoCo answers a bad number in the state (non-finite, or beyond 1e10) by
+// resetting it to the initial pose with a warning: the adapter must report
+// that as divergence, not as a trajectory that starts again.
+TEST(MujocoTest, StateResetOnBadNumbersIsDivergence) {
+  const auto sim = build("euler", find_scenario("paper"));
+  ASSERT_TRUE(sim);
+  sim->set_state({0.1, 0.0, 2e10, 0.0});
+  sim->step();
+  EXPECT_TRUE(std::isnan(sim->state().theta));
+  sim->set_state({0.1, 0.0, 0.0, 0.0});  // a new start clears it
+  sim->step();
+  EXPECT_TRUE(std::isfinite(sim->state().theta));
+}
+
+TEST(MujocoTest, UnstableStepIsDivergence) {
+  for (const char* variant : {"euler", "rk4", "implicit"}) {
+    RunSettings settings;
+    settings.dt = 0.1;
+    const RunResult r =
+        run(find_variant(std::string("mujoco:") + variant), find_scenario("stiff"), settings);
+    EXPECT_TRUE(r.diverged) << variant;
+    EXPECT_LT(r.steps, r.planned_steps) << variant;
+  }
+}
+
+TEST(MujocoTest, RefusesTheZeroInertiaBobBeforeCallingMujoco) {
+  const EngineVariant ev = find_variant("mujoco:euler");
+  const Scenario s = find_scenario("paper-point-mass");
+  const BuildResult b = ev.engine->build(s, *ev.variant, s.dt, {});
+  EXPECT_FALSE(b.simulation);
+  EXPECT_NE(b.refusal.find("positive rotational inertia"), std::string::npos) << b.refusal;
+}
+
+TEST(MujocoTest, InfoNamesVersionPrecisionAndIntegrator) {
+  const EngineVariant ev = find_variant("mujoco:rk4");
+  const BuildResult b = ev.engine->build(find_scenario("paper"), *ev.variant, 1e-3, {});
+  ASSERT_TRUE(b.simulation);
+  EngineInfo expected_keys = {{"engine_version", ""}, {"precision", ""}, {"integrator", "RK4"}};
+  for (const auto& [key, value] : expected_keys) {
+    bool found = false;
+    for (const auto& [k, v] : b.info) {
+      if (k != key) continue;
+      found = true;
+      if (!value.empty()) {
+        EXPECT_EQ(v, value);
+      }
+    }
+    EXPECT_TRUE(found) << key;
+  }
+  EXPECT_EQ(b.info[0].second.rfind("2.", 0), 0u) << b.info[0].second;
+  EXPECT_EQ(b.info[1].second.rfind("double", 0), 0u) << b.info[1].second;
+}
+
+}  // namespace
+}  // namespace modalbench
