@@ -24,7 +24,7 @@ modalbench_test(scenarios_test
 modalbench_test(cli_test
   cli/cli_test.cc
 )
-target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(cli_test PRIVATE modalbench::engines nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(cli_test PRIVATE
   MODALBENCH_CLI="$<TARGET_FILE:modalbench>")
 add_dependencies(cli_test modalbench)

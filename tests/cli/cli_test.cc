@@ -14,6 +14,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "engines/registry.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -188,6 +190,96 @@ TEST_F(CliTest, ReferenceWithBadInputLeavesAnOldFileAlone) {
   expect_one_line_error(run(fmt::format("reference --set k=-1 --out '{}'", csv.string())), 2,
                         "k = -1");
   EXPECT_EQ(slurp(csv), "previous result\n");
+}
+
+// The first registered variant, for the engine-agnostic `run` tests.
+std::string first_variant() {
+  const auto all = modalbench::all_variants();
+  return all.empty() ? std::string() : all.front().full_name();
+}
+
+TEST_F(CliTest, RunJsonHasTheMetrics) {
+  const std::string engine = first_variant();
+  if (engine.empty()) GTEST_SKIP() << "no engine compiled in";
+  const fs::path out = dir_ / "job";
+  const Result r = run(fmt::format(
+      "run --engine {} --scenario paper --duration 1 --json --out '{}'", engine, out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key :
+       {"engine", "variant", "scenario", "parameters", "dt", "steps", "wall_seconds", "diverged",
+        "errors", "energy_drift", "omega_rad_s", "measured_omega_rad_s", "reference_omega_rad_s",
+        "modal_damping", "engine_info"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(fmt::format("{}:{}", j["engine"].get<std::string>(), j["variant"].get<std::string>()),
+            engine);
+  EXPECT_EQ(j["steps"], 1000);
+  EXPECT_EQ(j["diverged"], false);
+  for (const char* against : {"vs_nonlinear", "vs_linear"}) {
+    for (const char* stat : {"rms", "max", "rms_normalized"}) {
+      for (const char* c : {"theta", "x", "thetadot", "xdot"}) {
+        EXPECT_TRUE(j["errors"][against][stat][c].is_number()) << against << stat << c;
+      }
+    }
+  }
+  EXPECT_TRUE(j["energy_drift"]["final"].is_number());
+  EXPECT_TRUE(j["energy_drift"]["max_abs"].is_number());
+  EXPECT_TRUE(j["engine_info"].contains("engine_version"));
+  // The same metrics on disk, with the trajectory beside them.
+  EXPECT_EQ(nlohmann::json::parse(slurp(out / "metrics.json")), j);
+  std::ifstream csv(out / "trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header,
+            "t,theta,x,thetadot,xdot,theta_ref,x_ref,thetadot_ref,xdot_ref,theta_lin,x_lin,"
+            "thetadot_lin,xdot_lin");
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 1001);
+}
+
+TEST_F(CliTest, RunOutputEveryDecimatesTheTrajectoryOnly) {
+  const std::string engine = first_variant();
+  if (engine.empty()) GTEST_SKIP() << "no engine compiled in";
+  const fs::path out = dir_ / "job";
+  const Result r = run(fmt::format("run --engine {} --duration 1 --output-every 300 --out '{}'",
+                                   engine, out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream csv(out / "trajectory.csv");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(csv, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 6u);  // header, steps 0, 300, 600, 900 and the last, 1000
+  EXPECT_NEAR(std::stod(lines.back()), 1.0, 1e-12) << lines.back();  // the engine's own clock
+  EXPECT_EQ(nlohmann::json::parse(slurp(out / "metrics.json"))["steps"], 1000);
+}
+
+TEST_F(CliTest, RunRejectsBadEnginesAndRefusals) {
+  expect_one_line_error(run("run --engine nosuch:thing"), 2, "unknown engine");
+  const std::string engine = first_variant();
+  if (engine.empty()) GTEST_SKIP() << "no engine compiled in";
+  const std::string name = engine.substr(0, engine.find(':'));
+  expect_one_line_error(run(fmt::format("run --engine {}:nosuch", name)), 2, "unknown variant");
+  expect_one_line_error(run(fmt::format("run --engine {} --engine-opt bogus=1", engine)), 2,
+                        "bogus");
+  expect_one_line_error(run(fmt::format("run --engine {} --output-every -1", engine)), 2,
+                        "--output-every");
+}
+
+// An engine that cannot build a zero-inertia bob says so and exits 2.
+TEST_F(CliTest, RunOfARefusedScenarioExitsTwo) {
+  for (const auto& ev : modalbench::all_variants()) {
+    const modalbench::BuildResult b =
+        ev.engine->build(modalbench::find_scenario("paper-point-mass"), *ev.variant, 1e-3, {});
+    if (b.simulation) continue;
+    const fs::path out = dir_ / "refused";
+    expect_one_line_error(run(fmt::format("run --engine {} --scenario paper-point-mass --out '{}'",
+                                          ev.full_name(), out.string())),
+                          2, "cannot run scenario 'paper-point-mass'");
+    EXPECT_FALSE(fs::exists(out / "metrics.json"));
+    return;
+  }
+  GTEST_SKIP() << "every engine builds a zero-inertia bob";
 }
 
 TEST_F(CliTest, HelpExitsZero) {
