@@ -8,17 +8,13 @@
 #include <gtest/gtest.h>
 
 #include "core/reference.h"
+#include "tests/support.h"
 
 namespace modalbench {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-Parameters paper_with_bob() {
-  Parameters p;
-  p.bob_radius = 0.01;
-  return p;
-}
+using testing::kDeg;
+using testing::paper_with_bob;
 
 template <typename Step>
 double final_theta_error(Step step, double dt, double span, const NonlinearReference& ref) {

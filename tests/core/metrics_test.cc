@@ -8,17 +8,13 @@
 #include <gtest/gtest.h>
 
 #include "core/modal.h"
+#include "tests/support.h"
 
 namespace modalbench {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-Parameters paper_with_bob() {
-  Parameters p;
-  p.bob_radius = 0.01;
-  return p;
-}
+using testing::kDeg;
+using testing::paper_with_bob;
 
 Trajectory constant(const State& s, int n) {
   Trajectory t;

@@ -2,6 +2,7 @@
 // numbers and against closed forms, and the modal response against the
 // equations it solves.
 #include "core/modal.h"
+#include "tests/support.h"
 
 #include <cmath>
 #include <numbers>
@@ -19,13 +20,8 @@ void PrintTo(const State& s, std::ostream* os) {
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-Parameters paper_with_bob() {
-  Parameters p;
-  p.bob_radius = 0.01;
-  return p;
-}
+using testing::kDeg;
+using testing::paper_with_bob;
 
 // MODEL.md prints six decimals: agree to half a unit in the last place.
 constexpr double kPrinted = 5e-7;

@@ -1,6 +1,7 @@
 // Tests core/model: the equations of motion, their energy, and the
 // linearised matrices of shared/MODEL.md.
 #include "core/model.h"
+#include "tests/support.h"
 
 #include <cmath>
 
@@ -10,18 +11,15 @@
 namespace modalbench {
 namespace {
 
+using testing::kDeg;
+using testing::paper_with_bob;
+
 const State kStates[] = {
     {0.0873, 0.02, 0.0, 0.0},
     {-0.4, 0.13, 1.7, -0.6},
     {1.05, -0.08, -2.2, 0.9},
     {2.9, 0.3, 0.4, 0.05},
 };
-
-Parameters paper_with_bob() {
-  Parameters p;
-  p.bob_radius = 0.01;
-  return p;
-}
 
 TEST(ModelTest, PivotInertiaAddsTheSphereAboutItsCentre) {
   const Parameters p = paper_with_bob();

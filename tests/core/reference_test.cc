@@ -14,17 +14,13 @@
 #include <boost/numeric/odeint.hpp>
 
 #include "core/modal.h"
+#include "tests/support.h"
 
 namespace modalbench {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-Parameters paper_with_bob() {
-  Parameters p;
-  p.bob_radius = 0.01;
-  return p;
-}
+using testing::kDeg;
+using testing::paper_with_bob;
 
 double max_energy_error_at(const NonlinearReference& ref, const State& s0, int samples) {
   const Parameters& p = ref.parameters();

@@ -14,6 +14,7 @@
 #include "core/reference.h"
 #include "engines/registry.h"
 #include "engines/run.h"
+#include "tests/support.h"
 
 namespace modalbench {
 
@@ -159,13 +160,7 @@ TEST_P(ConformanceTest, SemiImplicitEulerVariantsMatchCoresStep) {
   const Scenario s = scenario("paper");
   const auto sim = build_or_fail(ev, s, s.dt);
   ASSERT_TRUE(sim);
-  State q = s.initial_state();
-  double worst = 0.0;
-  for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
-    sim->step();
-    q = semi_implicit_euler_step(s.parameters, q, s.dt);
-    worst = std::max(worst, std::abs(sim->state().theta - q.theta));
-  }
+  const double worst = testing::max_theta_difference(*sim, s, semi_implicit_euler_step);
   RecordProperty("max_theta_difference", fmt::format("{:.3e}", worst));
   EXPECT_LE(worst, ev.variant->scheme_tolerance) << ev.full_name();
 }

@@ -12,6 +12,7 @@
 #include "core/integrators.h"
 #include "engines/registry.h"
 #include "engines/run.h"
+#include "tests/support.h"
 
 // Counts the C++ heap allocations of this test binary (MuJoCo itself is C
 // and allocates nothing in mj_step, so what is counted is the adapter's).
@@ -48,15 +49,8 @@ TEST(MujocoTest, Rk4IsTheClassicalSchemeWithTheSpringAtEveryStage) {
   const Scenario s = find_scenario("large-amplitude");
   const auto sim = build("rk4", s);
   ASSERT_TRUE(sim);
-  State q = s.initial_state();
-  double worst = 0.0;
-  for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
-    sim->step();
-    q = rk4_step(s.parameters, q, s.dt);
-    worst = std::max(worst, std::abs(sim->state().theta - q.theta));
-  }
-  RecordProperty("max_theta_difference", std::to_string(worst * 1e15) + "e-15");
-  EXPECT_LT(worst, 1e-12);
+  // Measured: 2e-15 rad over 10 s of large-amplitude.
+  EXPECT_LT(testing::max_theta_difference(*sim, s, rk4_step), 1e-13);
 }
 
 // Without damping, MuJoCo's implicit integrator is its Euler.

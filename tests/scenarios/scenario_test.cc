@@ -12,11 +12,13 @@
 
 #include "core/error.h"
 #include "core/modal.h"
+#include "tests/support.h"
 
 namespace modalbench {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using testing::kDeg;
+using testing::paper_with_bob;
 
 // The message of the InputError that `f` throws ("" if it throws none).
 template <typename F>
@@ -243,22 +245,17 @@ TEST(ScenarioTest, KeyInTheWrongPlaceIsPointedToItsTable) {
 }
 
 TEST(ScenarioTest, WrongTypeMissingKeyAndBadSyntax) {
-  const std::string paper = builtin_text("paper");
-  EXPECT_NE(error_of([&] {
-              parse_scenario(replace(paper, "m1 = 4.0", "m1 = \"four\""), "my.toml");
-            }).find("my.toml: [parameters] m1 = 'four': must be a number"),
+  // The error of paper.toml with one piece of text replaced.
+  auto error_with = [](const std::string& from, const std::string& to) {
+    const std::string text = replace(builtin_text("paper"), from, to);
+    return error_of([&] { parse_scenario(text, "my.toml"); });
+  };
+  EXPECT_NE(error_with("m1 = 4.0", "m1 = \"four\"")
+                .find("my.toml: [parameters] m1 = 'four': must be a number"),
             std::string::npos);
-  EXPECT_NE(error_of([&] {
-              parse_scenario(replace(paper, "k = 100.0", ""), "my.toml");
-            }).find("my.toml: missing [parameters] k"),
-            std::string::npos);
-  EXPECT_NE(error_of([&] {
-              parse_scenario(replace(paper, "m1 = 4.0", "m1 = = 4"), "my.toml");
-            }).find("my.toml:9:"),
-            std::string::npos);
-  EXPECT_NE(error_of([&] {
-              parse_scenario(replace(paper, "name = \"paper\"", "name = \"a b\""), "my.toml");
-            }).find("must be letters, digits"),
+  EXPECT_NE(error_with("k = 100.0", "").find("my.toml: missing [parameters] k"), std::string::npos);
+  EXPECT_NE(error_with("m1 = 4.0", "m1 = = 4").find("my.toml:9:"), std::string::npos);
+  EXPECT_NE(error_with("name = \"paper\"", "name = \"a b\"").find("must be letters, digits"),
             std::string::npos);
 }
 
