@@ -1,5 +1,8 @@
 #include "engines/engine.h"
 
+#include <cmath>
+#include <cstdlib>
+
 #include <fmt/format.h>
 
 #include "core/error.h"
@@ -35,6 +38,20 @@ void check_engine_options(std::string_view engine, const EngineOptions& options,
                                     : fmt::format("options: {}", fmt::join(known, ", "))));
     }
   }
+}
+
+double number_option(std::string_view engine, const EngineOptions& options, std::string_view name,
+                     double fallback, double min, double max) {
+  const auto it = options.find(std::string(name));
+  if (it == options.end()) return fallback;
+  const std::string& text = it->second;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !std::isfinite(value) || value < min || value > max) {
+    throw InputError(fmt::format("--engine-opt {}={}: {} takes a number in [{}, {}] for {}", name,
+                                 text, engine, min, max, name));
+  }
+  return value;
 }
 
 }  // namespace modalbench

@@ -7,6 +7,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -17,6 +18,12 @@
 #include "scenarios/scenario.h"
 
 namespace modalbench {
+
+/// How far a maximal-coordinate engine's joints have drifted.
+struct ConstraintDrift {
+  double pivot = 0.0;  ///< bob centre's distance from the pivot minus L, m
+  double rail = 0.0;   ///< cart's distance from its rail (y and z), m
+};
 
 /// One built system in one engine: owns the engine's model and mutable
 /// state. Not thread-safe; distinct instances may run in parallel threads.
@@ -36,6 +43,14 @@ class Simulation {
 
   /// Simulated time, s, as the engine keeps it.
   virtual double time() const = 0;
+
+  /// For engines in maximal coordinates, how far the joints have drifted
+  /// from what they model; nullopt for engines whose joints hold exactly.
+  virtual std::optional<ConstraintDrift> constraint_drift() const { return std::nullopt; }
+
+  /// The engine's own counters over the run so far (an adaptive
+  /// integrator's steps, its realisations, ...), for metrics.json.
+  virtual std::vector<std::pair<std::string, double>> statistics() const { return {}; }
 };
 
 /// Settings of a run that change the engine's result: name and value as
@@ -94,5 +109,10 @@ EngineOptions parse_engine_options(std::span<const std::string> items);
 /// For adapters: throws InputError for any option not in `known`.
 void check_engine_options(std::string_view engine, const EngineOptions& options,
                           std::span<const std::string_view> known);
+
+/// For adapters: the number option `name`, or `fallback` when it is not
+/// given; throws InputError unless it is a number in [min, max].
+double number_option(std::string_view engine, const EngineOptions& options, std::string_view name,
+                     double fallback, double min, double max);
 
 }  // namespace modalbench

@@ -52,6 +52,15 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
   tr.t.push_back(sim.time());
   tr.q.push_back(sim.state());
 
+  // Constraint drift is read each step only from engines that have it.
+  std::optional<ConstraintDrift> drift = sim.constraint_drift();
+  auto track_drift = [&] {
+    const ConstraintDrift d = *sim.constraint_drift();
+    drift->pivot = std::max(drift->pivot, std::abs(d.pivot));
+    drift->rail = std::max(drift->rail, std::abs(d.rail));
+  };
+  if (drift) *drift = {};
+
   const auto start = std::chrono::steady_clock::now();
   for (std::int64_t i = 0; i < r.planned_steps; ++i) {
     sim.step();
@@ -63,8 +72,11 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
     }
     tr.t.push_back(sim.time());
     tr.q.push_back(s);
+    if (drift) track_drift();
   }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.constraint_drift = drift;
+  r.engine_statistics = sim.statistics();
   r.steps = static_cast<std::int64_t>(tr.t.size()) - 1 + (r.diverged ? 1 : 0);
 
   // The references at the engine's own step times (the engine's clock may

@@ -4,7 +4,10 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/error.h"
 #include "core/metrics.h"
@@ -50,6 +53,9 @@ struct RunResult {
   ModalFit measured;       ///< from the engine's trajectory
   ModalFit reference_fit;  ///< the same estimator on the nonlinear reference
   double reference_energy_error = 0.0;
+  /// Largest |drift| over the run, for maximal-coordinate engines.
+  std::optional<ConstraintDrift> constraint_drift;
+  std::vector<std::pair<std::string, double>> engine_statistics;
 };
 
 /// Runs `variant` on `scenario`. Throws RefusedError when the engine refuses

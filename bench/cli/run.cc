@@ -29,6 +29,8 @@ Json errors_json(const ErrorStats& e) {
 Json metrics_json(const RunResult& r) {
   Json info = Json::object();
   for (const auto& [name, value] : r.engine_info) info[name] = value;
+  Json statistics = Json::object();
+  for (const auto& [name, value] : r.engine_statistics) statistics[name] = value;
   const double simulated = r.trajectory.t.back();
   return {
       {"engine", r.engine},
@@ -62,6 +64,10 @@ Json metrics_json(const RunResult& r) {
          "dense output"},
         {"max_relative_energy_error", r.reference_energy_error}}},
       {"engine_info", info},
+      {"constraint_drift", r.constraint_drift ? Json{{"pivot_max_abs", r.constraint_drift->pivot},
+                                                     {"rail_max_abs", r.constraint_drift->rail}}
+                                              : Json(nullptr)},
+      {"engine_statistics", statistics},
   };
 }
 
@@ -108,6 +114,10 @@ void print_summary(const RunResult& r) {
              n.rms[1], n.rms_normalized[1], n.max[1]);
   fmt::print("  energy drift: final {:.3e}, largest {:.3e} (relative)\n", r.energy.final_value,
              r.energy.max_abs);
+  if (r.constraint_drift) {
+    fmt::print("  constraint drift: pivot {:.3e} m, rail {:.3e} m (largest)\n",
+               r.constraint_drift->pivot, r.constraint_drift->rail);
+  }
   for (int i = 0; i < 2; ++i) {
     fmt::print(
         "  mode {}: omega measured {:.9g} rad/s, reference {:.9g}, eigen {:.9g}; "
