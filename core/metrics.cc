@@ -78,6 +78,109 @@ double sinusoid_fit(const std::vector<double>& t, const std::vector<double>& y, 
   return std::max(0.0, yty - c.dot(aty.head(columns)));
 }
 
+struct DampedFit {
+  double omega = 0.0;
+  double sigma = 0.0;
+  double amplitude = 0.0;  ///< at t_mid
+  bool converged = false;
+};
+
+/// Fits y(t) = c + sum_j e^(sigma_j tau) (a_j cos w_j tau + b_j sin w_j tau),
+/// tau = t - t_mid, by Gauss-Newton: mode i's c, a, b, sigma and w are free;
+/// the other mode's a and b are free with its sigma and w held.
+DampedFit damped_sinusoid_fit(const std::vector<double>& t, const std::vector<double>& y, int i,
+                              const Eigen::Vector2d& w0, const Eigen::Vector2d& sigma0,
+                              double t_mid) {
+  const int j = 1 - i;
+  const bool other = w0(j) > 0.0;
+  const int np = other ? 7 : 5;  // c, a_i, b_i, sigma_i, w_i [, a_j, b_j]
+  using Vec = Eigen::Matrix<double, 7, 1>;
+  using Mat = Eigen::Matrix<double, 7, 7>;
+  // Start from the constant-amplitude linear fit at w0.
+  Vec p = Vec::Zero();
+  p(3) = sigma0(i);
+  p(4) = w0(i);
+  auto residual_and_normal = [&](const Vec& q, Mat* jtj, Vec* jtr) {
+    double rss = 0.0;
+    if (jtj != nullptr) {
+      jtj->setZero();
+      jtr->setZero();
+    }
+    Vec g = Vec::Zero();
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      const double tau = t[k] - t_mid;
+      const double ei = std::exp(q(3) * tau);
+      const double ci = std::cos(q(4) * tau), si = std::sin(q(4) * tau);
+      const double osc = q(1) * ci + q(2) * si;
+      double model = q(0) + ei * osc;
+      g(0) = 1.0;
+      g(1) = ei * ci;
+      g(2) = ei * si;
+      g(3) = tau * ei * osc;
+      g(4) = tau * ei * (q(2) * ci - q(1) * si);
+      if (other) {
+        const double ej = std::exp(sigma0(j) * tau);
+        g(5) = ej * std::cos(w0(j) * tau);
+        g(6) = ej * std::sin(w0(j) * tau);
+        model += q(5) * g(5) + q(6) * g(6);
+      }
+      const double r = y[k] - model;
+      rss += r * r;
+      if (jtj != nullptr) {
+        jtj->topLeftCorner(np, np).noalias() += g.head(np) * g.head(np).transpose();
+        jtr->head(np) += g.head(np) * r;
+      }
+    }
+    return rss;
+  };
+  // The linear coefficients first (sigma and w held): one Gauss-Newton step
+  // restricted to them is exact.
+  {
+    Mat jtj;
+    Vec jtr;
+    residual_and_normal(p, &jtj, &jtr);
+    const int lin[5] = {0, 1, 2, 5, 6};
+    const int nl = other ? 5 : 3;
+    Eigen::Matrix<double, 5, 5> a;
+    Eigen::Matrix<double, 5, 1> b;
+    for (int r = 0; r < nl; ++r) {
+      b(r) = jtr(lin[r]);
+      for (int c2 = 0; c2 < nl; ++c2) a(r, c2) = jtj(lin[r], lin[c2]);
+    }
+    const Eigen::VectorXd dx = a.topLeftCorner(nl, nl).ldlt().solve(b.head(nl));
+    for (int r = 0; r < nl; ++r) p(lin[r]) += dx(r);
+  }
+  DampedFit out;
+  double rss = residual_and_normal(p, nullptr, nullptr);
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    Mat jtj;
+    Vec jtr;
+    residual_and_normal(p, &jtj, &jtr);
+    const Eigen::VectorXd step = jtj.topLeftCorner(np, np).ldlt().solve(jtr.head(np));
+    // Halve the step until the residual does not grow.
+    double scale = 1.0;
+    Vec trial = p;
+    double trial_rss = rss;
+    for (int halving = 0; halving < 20; ++halving, scale *= 0.5) {
+      trial = p;
+      trial.head(np) += scale * step;
+      trial_rss = residual_and_normal(trial, nullptr, nullptr);
+      if (trial_rss <= rss) break;
+    }
+    if (!(trial_rss <= rss)) break;
+    const bool small = std::abs(trial(4) - p(4)) <= 1e-13 * std::abs(p(4)) &&
+                       std::abs(trial(3) - p(3)) <= 1e-13 * (std::abs(p(3)) + 1e-6);
+    p = trial;
+    rss = trial_rss;
+    if (small) break;
+  }
+  out.omega = p(4);
+  out.sigma = p(3);
+  out.amplitude = std::hypot(p(1), p(2));
+  out.converged = std::isfinite(out.omega) && std::isfinite(out.sigma) && out.omega > 0.0;
+  return out;
+}
+
 }  // namespace
 
 ErrorStats trajectory_errors(const Trajectory& tr, const Trajectory& reference) {
@@ -184,19 +287,31 @@ ModalFit fit_modes(const ModalSolution& modes, const Trajectory& tr, std::size_t
     own(i) = a(i);
   }
   const double largest = own.maxCoeff();
+  bool present[2];
+  for (int i = 0; i < 2; ++i) present[i] = guess(i) > 0.0 && own(i) > 1e-6 * largest;
+
+  // Last, each mode as a damped sinusoid, e^(sigma t) (a cos wt + b sin wt),
+  // by Gauss-Newton from the frequencies above: a linear one-step integrator
+  // turns each mode of a linear system into exactly that, so neither the
+  // frequency nor the growth rate is biased by a changing amplitude (a
+  // constant-amplitude fit is off by ~(sigma T)^2 in frequency).
+  Eigen::Vector2d sigma = Eigen::Vector2d::Zero();
+  const double t_mid = 0.5 * (tr.t.front() + tr.t.back());  // the amplitudes' time
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int i = 0; i < 2; ++i) {
+      if (!present[i]) continue;
+      const DampedFit d = damped_sinusoid_fit(s.t, s.eta[i], i, w, sigma, t_mid);
+      if (!d.converged) continue;
+      w(i) = d.omega;
+      sigma(i) = d.sigma;
+      own(i) = d.amplitude;
+    }
+  }
   for (int i = 0; i < 2; ++i) {
-    if (!(guess(i) > 0.0) || !(own(i) > 1e-6 * largest)) continue;  // absent or static
+    if (!present[i]) continue;  // absent or static
     fit.omega(i) = w(i);
     fit.amplitude(i) = own(i);
-    // Growth rate from the amplitudes of the two halves, each at least two
-    // periods long.
-    if (span / 2 >= 2 * 2 * std::numbers::pi / w.minCoeff()) {
-      Eigen::Vector2d first, second;
-      sinusoid_fit(s.t, s.eta[i], 0, n / 2, w, &first);
-      sinusoid_fit(s.t, s.eta[i], n / 2, n, w, &second);
-      const double dt_halves = s.t[(n / 2 + n) / 2] - s.t[n / 4];
-      fit.growth_rate(i) = std::log(second(i) / first(i)) / dt_halves;
-    }
+    fit.growth_rate(i) = sigma(i);
   }
   return fit;
 }

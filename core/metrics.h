@@ -51,18 +51,19 @@ EnergyDrift energy_drift(const Parameters& p, const Trajectory& trajectory);
 /// Frequencies, amplitudes and growth rates of the modal coordinates.
 struct ModalFit {
   Eigen::Vector2d omega;      ///< rad/s; NaN where a mode is absent or static
-  Eigen::Vector2d amplitude;  ///< of each modal coordinate's own frequency
+  Eigen::Vector2d amplitude;  ///< of each modal coordinate's own mode, mid-horizon
   /// Growth rate of each mode's amplitude, 1/s (negative: numerical
   /// damping, positive: numerical excitation); NaN where not measurable.
   Eigen::Vector2d growth_rate;
 };
 
 /// Projects the trajectory onto the modal coordinates (eta = Phi^-1 q) and
-/// fits each one with sinusoids at both modes' frequencies by separable
-/// least squares, the frequencies found by a scan and Brent's method
-/// around the eigen-solution's. Accurate to ~1e-9 relative on a clean
-/// signal of a few periods; a uniformly sampled trajectory is decimated to
-/// at most `max_samples`.
+/// fits each with sinusoids at both modes' frequencies: least squares at a
+/// scan of frequencies around the eigen-solution's, Brent's method, then
+/// Gauss-Newton on a damped sinusoid e^(sigma t) (a cos wt + b sin wt) for
+/// the growth rate. Accurate to ~1e-9 relative on a clean signal of a few
+/// periods, growing or decaying; a trajectory is decimated to at most
+/// `max_samples` samples.
 ModalFit fit_modes(const ModalSolution& modes, const Trajectory& trajectory,
                    std::size_t max_samples = 4096);
 

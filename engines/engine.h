@@ -83,6 +83,10 @@ struct Variant {
   /// semi-implicit Euler over the conformance run, as the engine's
   /// formulation allows (its own constraint correction, round-off).
   double scheme_tolerance = 0.0;
+  /// > 0 for a variant that chooses its own steps to this accuracy (dt is
+  /// then only the interval at which it reports); its error does not
+  /// follow dt^order.
+  double accuracy = 0.0;
 };
 
 /// An engine adapter: what it is, its variants, and its factory.

@@ -121,11 +121,11 @@ TEST(MetricsTest, FitMeasuresGrowthAndDecay) {
   const double sigma[2] = {-0.01, 0.03};
   const ModalFit fit = fit_modes(modes, synthetic(modes, w, sigma));
   for (int i = 0; i < 2; ++i) {
-    // A sinusoid of changing amplitude is fitted as one of constant
-    // amplitude: the frequency is then off by a few 1e-4 (measured 3e-4 at
-    // these rates) and the rate, from the two halves' amplitudes, by ~1 %.
-    EXPECT_NEAR(fit.omega(i) / w[i], 1.0, 1e-3) << "mode " << i + 1;
-    EXPECT_NEAR(fit.growth_rate(i) / sigma[i], 1.0, 0.05) << "mode " << i + 1;
+    // Fitted as a damped sinusoid: a fit of constant amplitude would be off
+    // by 3e-4 in frequency at these rates.
+    EXPECT_NEAR(fit.omega(i) / w[i], 1.0, 1e-9) << "mode " << i + 1;
+    EXPECT_NEAR(fit.growth_rate(i) / sigma[i], 1.0, 1e-6) << "mode " << i + 1;
+    EXPECT_NEAR(fit.amplitude(i) / (0.04 * std::exp(5.0 * sigma[i])), 1.0, 1e-6);  // at 5 s
   }
 }
 

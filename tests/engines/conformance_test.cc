@@ -41,6 +41,19 @@ double rms_theta_error(const EngineVariant& ev, const Scenario& s, double dt) {
   return r.vs_nonlinear.rms[0];
 }
 
+// The RMS error, relative to the reference's peak, that a correct adapter
+// stays under at step dt. Fixed step: 2 (omega_2 dt)^order, with a floor of
+// 1e-11 for round-off over 2e4 steps. The factor 2 is measured: at dt 1e-4
+// over 2 s of `paper`, MuJoCo's and Simbody's semi-implicit Euler reach
+// 1.1e-4 of the peak, Simbody's explicit Euler 6.6e-4 (its amplitude grows),
+// against (omega_2 dt) = 6.0e-4; MuJoCo's RK4 3.0e-13. Under accuracy
+// control: 1e3 times the accuracy (Simbody's RKM at 1e-8: 1.3e-6 over 2 s,
+// its accuracy being a local, per-step one).
+double error_bound(const Variant& v, double omega_dt) {
+  if (v.accuracy > 0.0) return 1e3 * v.accuracy;
+  return std::max(1e-11, 2 * std::pow(omega_dt, v.order));
+}
+
 class ConformanceTest : public ::testing::TestWithParam<EngineVariant> {};
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(ConformanceTest);
 
@@ -76,42 +89,50 @@ TEST_P(ConformanceTest, CartFirstMovesTowardsPlusX) {
 }
 
 // The observed order, log2 of the error ratio when dt halves, over 2 s of
-// `paper` at dt 4e-3, 2e-3 and 1e-3.
+// `paper` at dt 4e-3, 2e-3 and 1e-3. A variant under accuracy control
+// instead keeps its error whatever the interval at which it reports.
 TEST_P(ConformanceTest, ErrorShrinksAtTheVariantsOrder) {
   const EngineVariant& ev = GetParam();
   const Scenario s = scenario("paper", {{"duration", "2"}});
   const double e1 = rms_theta_error(ev, s, 4e-3);
   const double e2 = rms_theta_error(ev, s, 2e-3);
   const double e3 = rms_theta_error(ev, s, 1e-3);
+  if (ev.variant->accuracy > 0.0) {
+    EXPECT_NEAR(e1 / e3, 1.0, 0.1) << ev.full_name() << ": errors " << e1 << ", " << e3;
+    return;
+  }
   const double order = 0.5 * (std::log2(e1 / e2) + std::log2(e2 / e3));
   RecordProperty("observed_order", fmt::format("{:.4f}", order));
   EXPECT_NEAR(order, ev.variant->order, 0.25)
       << ev.full_name() << ": errors " << e1 << ", " << e2 << ", " << e3;
 }
 
-// At dt 1e-4 the trajectory follows the nonlinear reference closely: the
-// RMS error stays below (omega_2 dt)^order of the peak (6e-4 for a first
-// order variant; MuJoCo's Euler measures 1.1e-4 over these 2 s), or 1e-11
-// where that is below round-off over 2e4 steps (MuJoCo's RK4: 3.0e-13).
+// At dt 1e-4 the trajectory follows the nonlinear reference closely.
 TEST_P(ConformanceTest, FineStepFollowsTheNonlinearReference) {
   const EngineVariant& ev = GetParam();
   const Scenario s = scenario("paper", {{"duration", "2"}});
   RunSettings settings;
   settings.dt = 1e-4;
   const RunResult r = run(ev, s, settings);
-  const double bound = std::max(1e-11, std::pow(r.modes.omega(1) * settings.dt, ev.variant->order));
+  const double bound = error_bound(*ev.variant, r.modes.omega(1) * settings.dt);
   EXPECT_LT(r.vs_nonlinear.rms_normalized[0], bound) << ev.full_name();
   EXPECT_LT(r.vs_nonlinear.rms_normalized[1], bound) << ev.full_name();
 }
 
 // The measured frequencies equal the same estimator's on the nonlinear
-// reference. Even a first-order scheme's frequency error is second order,
-// (omega dt)^2 / 24 for semi-implicit Euler: 1.5e-6 at dt 1e-3.
+// reference. Even a first-order scheme's frequency error is second order in
+// dt: at dt 1e-3, (omega dt)^2 / 24 = 1.5e-6 for semi-implicit Euler (as
+// measured), and 5.6e-5 measured for explicit Euler, whose growing
+// amplitude also shifts the pendulum's amplitude-dependent frequency; the
+// bound is 2 (omega_2 dt)^2 = 7.2e-5. Under accuracy control, 1e2 times the
+// accuracy.
 TEST_P(ConformanceTest, MeasuredFrequenciesMatchTheReference) {
   const EngineVariant& ev = GetParam();
   const RunResult r = run(ev, scenario("paper"), {});
   const double w_dt = r.modes.omega(1) * r.dt;
-  const double bound = std::max(1e-8, 2 * std::pow(w_dt, std::max(2, ev.variant->order)));
+  const double bound = ev.variant->accuracy > 0.0
+                           ? 1e2 * ev.variant->accuracy
+                           : std::max(1e-8, 2 * std::pow(w_dt, std::max(2, ev.variant->order)));
   for (int i = 0; i < 2; ++i) {
     EXPECT_NEAR(r.measured.omega(i) / r.reference_fit.omega(i), 1.0, bound)
         << ev.full_name() << " mode " << i + 1;
@@ -145,7 +166,7 @@ TEST_P(ConformanceTest, ZeroInertiaIsBuiltRightOrRefused) {
   settings.dt = 1e-4;
   const RunResult r = run(ev, s, settings);
   EXPECT_LT(r.vs_nonlinear.rms_normalized[0],
-            std::max(1e-11, std::pow(r.modes.omega(1) * 1e-4, ev.variant->order)));
+            error_bound(*ev.variant, r.modes.omega(1) * settings.dt));
 }
 
 // ENGINE-NOTES: the first-order engine integrators are all one semi-implicit

@@ -1,0 +1,123 @@
+// The Simbody adapter: a Pin and a Slider mobiliser from Ground, Simbody's
+// uniform gravity, and the spring as a Force::Custom, which every integrator
+// stage evaluates. The Simbody calls themselves are in simbody_model.cc.
+#include "engines/simbody/simbody_adapter.h"
+
+#include <array>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "engines/simbody/simbody_model.h"
+
+namespace modalbench::engines::simbody {
+
+namespace {
+
+struct VariantSpec {
+  Variant variant;
+  Method method;
+};
+
+constexpr VariantSpec kSpecs[] = {
+    {{"rkm", "Runge-Kutta-Merson at a fixed step (Simbody's default integrator)", 4},
+     Method::kMerson},
+    {{"rkf", "Runge-Kutta-Feldberg at a fixed step", 4}, Method::kFeldberg},
+    {{"rk3", "third-order Runge-Kutta at a fixed step", 3}, Method::kRk3},
+    {{"rk2", "second-order Runge-Kutta at a fixed step", 2}, Method::kRk2},
+    // ENGINE-NOTES: one semi-implicit Euler step of the equations of motion.
+    // Against core's over 10 s of `paper` at dt 1e-3: 2.9e-13 rad, the
+    // round-off of Simbody's own arithmetic (an adapter bug in a sign, an
+    // inertia or a force shows as 1e-4 rad or more).
+    {{"semi-explicit-euler", "semi-explicit (symplectic) Euler at a fixed step", 1,
+      Scheme::kSemiImplicitEuler, 1e-12},
+     Method::kSemiExplicitEuler},
+    {{"semi-explicit-euler2", "semi-explicit Euler with step doubling at a fixed step", 1},
+     Method::kSemiExplicitEuler2},
+    {{"verlet", "velocity Verlet at a fixed step", 2}, Method::kVerlet},
+    {{"explicit-euler", "explicit (forward) Euler at a fixed step", 1}, Method::kExplicitEuler},
+    {{"rkm-adaptive", "Runge-Kutta-Merson under accuracy control (1e-8), reporting every dt", 4,
+      Scheme::kOther, 0.0, kAdaptiveAccuracy},
+     Method::kMersonAdaptive},
+};
+
+constexpr auto make_variants() {
+  std::array<Variant, std::size(kSpecs)> out{};
+  for (std::size_t i = 0; i < std::size(kSpecs); ++i) out[i] = kSpecs[i].variant;
+  return out;
+}
+constexpr auto kVariants = make_variants();
+
+Method method_of(const Variant& v) {
+  for (const VariantSpec& spec : kSpecs) {
+    if (spec.variant.name == v.name) return spec.method;
+  }
+  throw std::logic_error(fmt::format("simbody: no variant '{}'", v.name));
+}
+
+class SimbodySimulation final : public Simulation {
+ public:
+  SimbodySimulation(const Scenario& s, Method method, double dt)
+      : model_(parameters(s.parameters), method, dt) {
+    set_state(s.initial_state());
+  }
+
+  void set_state(const State& s) override { model_.set_state({s.theta, s.x, s.thetadot, s.xdot}); }
+  void step() override { model_.step(); }
+
+  State state() const override {
+    if (model_.diverged()) {
+      constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+      return {nan, nan, nan, nan};
+    }
+    const ModelState q = model_.state();
+    return {q.theta, q.x, q.thetadot, q.xdot};
+  }
+
+  double time() const override { return model_.time(); }
+
+  std::vector<std::pair<std::string, double>> statistics() const override {
+    return model_.statistics();
+  }
+
+ private:
+  static ModelParameters parameters(const Parameters& p) {
+    return {p.m1, p.m2, p.k, p.L, p.a, p.g, bob_inertia_cm(p)};
+  }
+
+  Model model_;
+};
+
+BuildResult build(const Scenario& s, const Variant& variant, double dt,
+                  const EngineOptions& options) {
+  check_engine_options("simbody", options, {});
+  const Method method = method_of(variant);
+  EngineInfo info = {
+      {"engine_version", Model::version()},
+      {"precision", fmt::format("double (SimTK::Real, {} bytes)", Model::real_bytes())},
+      {"integrator", std::string(variant.description)},
+      {"step", method == Method::kMersonAdaptive
+                   ? fmt::format("adaptive, accuracy {}, reported every {} s (interpolated)",
+                                 kAdaptiveAccuracy, dt)
+                   : fmt::format("fixed, {} s", dt)},
+      {"spring", "Force::Custom, every integrator stage"},
+      {"gravity", "Force::UniformGravity"},
+      {"contacts", "none (no contact geometry)"},
+  };
+  // A bob without rotational inertia is modelled correctly (the Pin's
+  // inertia about the pivot is still m1 L^2): nothing to refuse.
+  return {std::make_unique<SimbodySimulation>(s, method, dt), "", std::move(info)};
+}
+
+}  // namespace
+
+const Engine& engine() {
+  static const Engine kEngine{"simbody", "Simbody 3.7: Pin and Slider mobilisers, Force::Custom",
+                              kVariants, &build};
+  return kEngine;
+}
+
+}  // namespace modalbench::engines::simbody

@@ -1,0 +1,243 @@
+// Built as C++17: see simbody_model.h.
+#include "engines/simbody/simbody_model.h"
+
+#include <cmath>
+#include <exception>
+#include <stdexcept>
+
+#include <Simbody.h>
+#include <fmt/format.h>
+
+namespace modalbench::engines::simbody {
+
+namespace {
+
+// The horizontal spring of MODEL.md as generalised forces on the two
+// mobilisers. ENGINE-NOTES (Simbody): calcForce runs at every stage of every
+// integrator, so the spring is exact at any order; it adds into the arrays.
+class Spring : public SimTK::Force::Custom::Implementation {
+ public:
+  Spring(const SimTK::MobilizedBody::Pin& pin, const SimTK::MobilizedBody::Slider& cart, double k,
+         double a)
+      : pin_(pin), cart_(cart), k_(k), a_(a) {}
+
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& /*body_forces*/,
+                 SimTK::Vector_<SimTK::Vec3>& /*particle_forces*/,
+                 SimTK::Vector& mobility_forces) const override {
+    const double theta = pin_.getOneQ(s, 0);
+    const double e = elongation(s);
+    pin_.applyOneMobilityForce(s, 0, k_ * a_ * std::cos(theta) * e, mobility_forces);
+    cart_.applyOneMobilityForce(s, 0, -k_ * e, mobility_forces);
+  }
+
+  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
+    const double e = elongation(s);
+    return 0.5 * k_ * e * e;
+  }
+
+ private:
+  double elongation(const SimTK::State& s) const {
+    return cart_.getOneQ(s, 0) - a_ * std::sin(pin_.getOneQ(s, 0));
+  }
+
+  const SimTK::MobilizedBody::Pin& pin_;
+  const SimTK::MobilizedBody::Slider& cart_;
+  double k_;
+  double a_;
+};
+
+// A Pin turns about the common z axis of its frames. Turned by +90 deg about
+// x, that axis is world -y, about which positive theta swings the bob
+// towards +x (ENGINE-NOTES, sign).
+SimTK::Transform pin_frame() {
+  return SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::XAxis));
+}
+
+// The pendulum body's origin is the pivot and its mass centre the bob's, L
+// below. ENGINE-NOTES (Simbody): MassProperties takes the inertia about the
+// body's origin, so the sphere's inertia about its centre is shifted there.
+SimTK::Body::Rigid bob_body(const ModelParameters& p) {
+  const SimTK::Vec3 centre(0, 0, -p.L);
+  const SimTK::Inertia about_centre(p.bob_inertia_cm);
+  return SimTK::Body::Rigid(
+      SimTK::MassProperties(p.m1, centre, about_centre.shiftFromMassCenter(centre, p.m1)));
+}
+
+// The cart slides along the Slider's common x axis; its rotational inertia
+// plays no part.
+SimTK::Body::Rigid cart_body(const ModelParameters& p) {
+  return SimTK::Body::Rigid(SimTK::MassProperties(p.m2, SimTK::Vec3(0), SimTK::Inertia(1.0)));
+}
+
+std::unique_ptr<SimTK::Integrator> make_integrator(Method m, const SimTK::MultibodySystem& sys,
+                                                   double dt) {
+  std::unique_ptr<SimTK::Integrator> integ;
+  switch (m) {
+    case Method::kMerson:
+    case Method::kMersonAdaptive:
+      integ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(sys);
+      break;
+    case Method::kFeldberg:
+      integ = std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(sys);
+      break;
+    case Method::kRk3:
+      integ = std::make_unique<SimTK::RungeKutta3Integrator>(sys);
+      break;
+    case Method::kRk2:
+      integ = std::make_unique<SimTK::RungeKutta2Integrator>(sys);
+      break;
+    case Method::kSemiExplicitEuler:
+      integ = std::make_unique<SimTK::SemiExplicitEulerIntegrator>(sys, dt);
+      break;
+    case Method::kSemiExplicitEuler2:
+      integ = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(sys);
+      break;
+    case Method::kVerlet:
+      integ = std::make_unique<SimTK::VerletIntegrator>(sys);
+      break;
+    case Method::kExplicitEuler:
+      integ = std::make_unique<SimTK::ExplicitEulerIntegrator>(sys);
+      break;
+  }
+  if (m == Method::kMersonAdaptive) {
+    // How Simbody is meant to be run: its own step size under accuracy
+    // control, the state at each report time interpolated when a step
+    // passes it (Simbody's default).
+    integ->setAccuracy(kAdaptiveAccuracy);
+  } else {
+    integ->setFixedStepSize(dt);
+    // ENGINE-NOTES (Simbody): a stepTo(t_i) per step costs as much report
+    // bookkeeping as the step itself; returning after every internal step
+    // at a fixed size is the fast way to take exactly one step per call.
+    integ->setReturnEveryInternalStep(true);
+  }
+  return integ;
+}
+
+}  // namespace
+
+struct Model::Impl {
+  Impl(const ModelParameters& p, Method m, double step)
+      : method(m),
+        dt(step),
+        matter(system),
+        forces(system),
+        gravity(forces, matter, SimTK::Vec3(0, 0, -p.g)),
+        pin(matter.Ground(), pin_frame(), bob_body(p), pin_frame()),
+        cart(matter.Ground(), SimTK::Transform(SimTK::Vec3(0, 0, -p.a)), cart_body(p),
+             SimTK::Transform()),
+        spring(forces, new Spring(pin, cart, p.k, p.a)) {
+    default_state = system.realizeTopology();
+    integrator = make_integrator(m, system, step);
+  }
+
+  bool adaptive() const { return method == Method::kMersonAdaptive; }
+
+  Method method;
+  double dt;
+  long long steps = 0;
+  bool diverged = false;
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter;
+  SimTK::GeneralForceSubsystem forces;
+  SimTK::Force::UniformGravity gravity;
+  SimTK::MobilizedBody::Pin pin;
+  SimTK::MobilizedBody::Slider cart;
+  SimTK::Force::Custom spring;
+  SimTK::State default_state;
+  std::unique_ptr<SimTK::Integrator> integrator;
+};
+
+Model::Model(const ModelParameters& p, Method method, double dt)
+    : impl_(std::make_unique<Impl>(p, method, dt)) {
+  // ENGINE-NOTES (sign): on a test pose the bob's centre must be at
+  // (L sin theta, 0, -L cos theta) and the cart at (x, 0, -a).
+  constexpr double kTheta = 0.3;
+  constexpr double kX = 0.05;
+  Impl& m = *impl_;
+  SimTK::State state = m.default_state;
+  m.pin.setOneQ(state, 0, kTheta);
+  m.cart.setOneQ(state, 0, kX);
+  m.system.realize(state, SimTK::Stage::Position);
+  const SimTK::Vec3 bob = m.pin.findStationLocationInGround(state, SimTK::Vec3(0, 0, -p.L));
+  const SimTK::Vec3 cart = m.cart.getBodyOriginLocation(state);
+  const double tol = 1e-12 * (1.0 + p.L);
+  if (std::abs(bob[0] - p.L * std::sin(kTheta)) > tol || std::abs(bob[1]) > tol ||
+      std::abs(bob[2] + p.L * std::cos(kTheta)) > tol || std::abs(cart[0] - kX) > tol ||
+      std::abs(cart[2] + p.a) > tol) {
+    throw std::runtime_error(fmt::format(
+        "Simbody adapter: at theta = {}, x = {} the bob is at ({}, {}, {}) and the cart at x = "
+        "{}: the model's sign convention is not MODEL.md's",
+        kTheta, kX, bob[0], bob[1], bob[2], cart[0]));
+  }
+}
+
+Model::~Model() = default;
+
+void Model::set_state(const ModelState& s) {
+  Impl& m = *impl_;
+  SimTK::State state = m.default_state;
+  m.pin.setOneQ(state, 0, s.theta);
+  m.pin.setOneU(state, 0, s.thetadot);
+  m.cart.setOneQ(state, 0, s.x);
+  m.cart.setOneU(state, 0, s.xdot);
+  state.setTime(0.0);
+  m.integrator->initialize(state);
+  m.steps = 0;
+  m.diverged = false;
+  // ENGINE-NOTES (Simbody): the first stepTo() after initialize() returns
+  // StartOfContinuousInterval without taking a step; take that return here,
+  // so that every step() advances by exactly one step.
+  const auto status = m.integrator->stepTo(m.adaptive() ? m.dt : SimTK::Infinity);
+  if (status != SimTK::Integrator::StartOfContinuousInterval || m.integrator->getTime() != 0.0) {
+    throw std::runtime_error(fmt::format(
+        "Simbody: the first stepTo() returned '{}' at t = {} s, not the start of the interval",
+        SimTK::Integrator::getSuccessfulStepStatusString(status).c_str(), m.integrator->getTime()));
+  }
+}
+
+void Model::step() {
+  Impl& m = *impl_;
+  if (m.diverged) return;
+  ++m.steps;
+  try {
+    // Fixed step: one internal step, returned at once. Adaptive: as many
+    // internal steps as its accuracy needs to reach the next report time.
+    m.integrator->stepTo(m.adaptive() ? static_cast<double>(m.steps) * m.dt : SimTK::Infinity);
+  } catch (const std::exception&) {
+    // Simbody throws when a step fails (a non-finite state, a step size
+    // underflow): that is divergence, and is reported as such.
+    m.diverged = true;
+  }
+}
+
+ModelState Model::state() const {
+  const Impl& m = *impl_;
+  const SimTK::State& s = m.integrator->getState();
+  return {m.pin.getOneQ(s, 0), m.cart.getOneQ(s, 0), m.pin.getOneU(s, 0), m.cart.getOneU(s, 0)};
+}
+
+// ENGINE-NOTES (Simbody): at a fixed step Simbody accumulates its time by
+// addition (~1e-11 s short after 1e5 steps); this is Simbody's own clock, at
+// which the harness evaluates the references.
+double Model::time() const { return impl_->integrator->getTime(); }
+
+bool Model::diverged() const { return impl_->diverged; }
+
+std::vector<std::pair<std::string, double>> Model::statistics() const {
+  const SimTK::Integrator& i = *impl_->integrator;
+  return {{"integrator_steps", i.getNumStepsTaken()},
+          {"integrator_steps_attempted", i.getNumStepsAttempted()},
+          {"error_test_failures", i.getNumErrorTestFailures()},
+          {"realizations", i.getNumRealizations()}};
+}
+
+std::string Model::version() {
+  int major = 0, minor = 0, build = 0;
+  SimTK_version_simbody(&major, &minor, &build);
+  return fmt::format("{}.{}.{}", major, minor, build);
+}
+
+int Model::real_bytes() { return static_cast<int>(sizeof(SimTK::Real)); }
+
+}  // namespace modalbench::engines::simbody

@@ -1,0 +1,69 @@
+// The Simbody side of the adapter, behind a C++17 interface: Simbody 3.7's
+// headers do not compile as C++20 (their comparison operators become
+// ambiguous under C++20's rewritten candidates), so simbody_model.cc is
+// built as C++17 and only this header is shared with the C++20 adapter.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace modalbench::engines::simbody {
+
+enum class Method {
+  kMerson,
+  kFeldberg,
+  kRk3,
+  kRk2,
+  kSemiExplicitEuler,
+  kSemiExplicitEuler2,
+  kVerlet,
+  kExplicitEuler,
+  kMersonAdaptive,
+};
+
+/// Accuracy of Method::kMersonAdaptive.
+inline constexpr double kAdaptiveAccuracy = 1e-8;
+
+/// The system in MODEL.md's names and units.
+struct ModelParameters {
+  double m1, m2, k, L, a, g;
+  double bob_inertia_cm;  ///< 2/5 m1 r^2
+};
+
+struct ModelState {
+  double theta, x, thetadot, xdot;
+};
+
+/// The pendulum-spring-cart built in Simbody, with its integrator.
+class Model {
+ public:
+  /// Builds the system and checks its sign convention on a test pose
+  /// (throws std::runtime_error if it is not MODEL.md's).
+  Model(const ModelParameters& p, Method method, double dt);
+  ~Model();
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
+
+  /// Sets the state at t = 0 and (re)initialises the integrator.
+  void set_state(const ModelState& s);
+  /// One step (fixed) or on to the next report time (adaptive). A step that
+  /// Simbody fails marks the model diverged.
+  void step();
+  ModelState state() const;
+  double time() const;
+  bool diverged() const;
+  std::vector<std::pair<std::string, double>> statistics() const;
+
+  /// "major.minor.build" of the Simbody library.
+  static std::string version();
+  /// sizeof(SimTK::Real).
+  static int real_bytes();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace modalbench::engines::simbody
