@@ -34,6 +34,13 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
   r.scenario = scenario;
   r.dt = settings.dt > 0.0 ? settings.dt : scenario.dt;
   r.planned_steps = scenario.steps(r.dt);
+  if (r.planned_steps > kMaxSteps) {
+    throw InputError(fmt::format(
+        "scenario '{}': {} s at dt {} s is {} steps, more than the {} a run keeps in memory "
+        "(the trajectory and both references at every step); use a larger dt or a shorter "
+        "duration",
+        scenario.name, scenario.duration, r.dt, r.planned_steps, kMaxSteps));
+  }
 
   BuildResult built = ev.engine->build(scenario, *ev.variant, r.dt, settings.options);
   if (!built.simulation) {
@@ -81,8 +88,7 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
 
   // The references at the engine's own step times (the engine's clock may
   // differ from i * dt by round-off; the reference covers it).
-  const double t_end = std::max(tr.t.back(), 1e-300);
-  const NonlinearReference reference(scenario.parameters, s0, std::max(t_end, r.dt));
+  const NonlinearReference reference(scenario.parameters, s0, std::max(tr.t.back(), r.dt));
   r.reference_energy_error = reference.max_relative_energy_error();
   const ModalResponse linear = linear_response(scenario.parameters, s0);
   r.modes = linear.modes;

@@ -29,6 +29,10 @@ struct RunSettings {
   EngineOptions options;
 };
 
+/// The most steps one run takes: it keeps three trajectories of that many
+/// states and times (about 3 GB at this limit).
+inline constexpr std::int64_t kMaxSteps = 25'000'000;
+
 /// |theta| or |x| beyond this (rad, m), or a non-finite state, is divergence.
 inline constexpr double kDivergenceLimit = 1e3;
 

@@ -264,6 +264,8 @@ TEST_F(CliTest, RunRejectsBadEnginesAndRefusals) {
                         "bogus");
   expect_one_line_error(run(fmt::format("run --engine {} --output-every -1", engine)), 2,
                         "--output-every");
+  expect_one_line_error(run(fmt::format("run --engine {} --duration 1000 --dt 1e-6", engine)), 2,
+                        "more than the 25000000 a run keeps in memory");
 }
 
 // An engine that cannot build a zero-inertia bob says so and exits 2.
