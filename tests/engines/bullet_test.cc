@@ -1,0 +1,252 @@
+// Tests of the Bullet adapter's handling of Bullet's traps (ENGINE-NOTES.md):
+// double precision, one step of exactly dt, damping off, no sleeping, the
+// zero-inertia bob, the uncapped joint speeds, the rigid bodies' constraint
+// drift, and its options.
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/integrators.h"
+#include "core/metrics.h"
+#include "engines/registry.h"
+#include "engines/run.h"
+#include "tests/support.h"
+
+namespace modalbench {
+namespace {
+
+constexpr const char* kVariants[] = {"multibody", "rigidbody"};
+
+Scenario scenario(const std::string& name, std::initializer_list<Override> overrides = {}) {
+  return find_scenario(name, std::span<const Override>(overrides.begin(), overrides.size()));
+}
+
+BuildResult build(const std::string& variant, const Scenario& s, double dt,
+                  const EngineOptions& options = {}) {
+  const EngineVariant ev = find_variant("bullet:" + variant);
+  return ev.engine->build(s, *ev.variant, dt, options);
+}
+
+std::unique_ptr<Simulation> build_or_fail(const std::string& variant, const Scenario& s,
+                                          double dt) {
+  BuildResult b = build(variant, s, dt);
+  EXPECT_TRUE(b.simulation) << variant << ": " << b.refusal;
+  return std::move(b.simulation);
+}
+
+std::string info_value(const EngineInfo& info, const std::string& key) {
+  for (const auto& [k, v] : info) {
+    if (k == key) return v;
+  }
+  return "<missing>";
+}
+
+double statistic(const Simulation& sim, const std::string& key) {
+  for (const auto& [k, v] : sim.statistics()) {
+    if (k == key) return v;
+  }
+  return std::nan("");
+}
+
+// Core's semi-implicit Euler over `steps` steps of dt from `s0`.
+State semi_implicit_euler(const Parameters& p, State s0, double dt, std::int64_t steps) {
+  for (std::int64_t i = 0; i < steps; ++i) s0 = semi_implicit_euler_step(p, s0, dt);
+  return s0;
+}
+
+// The headers and the linked library are Bullet's double build; a float
+// build is invisible at dt 1e-3 but shows at 1e-4.
+TEST(BulletTest, InfoSaysBullet324InDoublePrecision) {
+  for (const char* variant : kVariants) {
+    const BuildResult b = build(variant, scenario("paper"), 1e-3);
+    ASSERT_TRUE(b.simulation) << b.refusal;
+    EXPECT_EQ(info_value(b.info, "engine_version"), "3.24") << variant;
+    EXPECT_EQ(info_value(b.info, "precision").rfind("double (btScalar, 8 bytes", 0), 0u)
+        << variant << ": " << info_value(b.info, "precision");
+    EXPECT_EQ(info_value(b.info, "timestep"), "0.001") << variant;
+  }
+}
+
+// stepSimulation with its defaults would take a 1/60 s step every 17 calls
+// and interpolate in between: one step() must take exactly one Bullet step
+// of dt, which moves the state like one semi-implicit Euler step of dt and
+// nothing like two steps of dt/2 or none.
+TEST(BulletTest, OneStepIsOneStepOfDt) {
+  const Scenario s = scenario("paper", {{"thetadot0", "0.3"}, {"xdot0", "-0.1"}});
+  const double dt = 1e-3;
+  const State s0 = s.initial_state();
+  const State one = semi_implicit_euler_step(s.parameters, s0, dt);
+  const State halves = semi_implicit_euler(s.parameters, s0, dt / 2, 2);
+  for (const char* variant : kVariants) {
+    const auto sim = build_or_fail(variant, s, dt);
+    ASSERT_TRUE(sim);
+    sim->step();
+    EXPECT_EQ(sim->time(), dt) << variant;
+    EXPECT_EQ(statistic(*sim, "bullet_steps"), 1.0) << variant;
+    const State q = sim->state();
+    // Measured: the multibody equals core's step exactly. The rigid bob's
+    // centre steps along the tangent of its circle, so its angle advances by
+    // atan(thetadot dt), not thetadot dt: -8.8e-12 rad here
+    // (-(thetadot dt)^3 / 3); its velocities and the cart are exact.
+    const double theta_tol = std::string(variant) == "rigidbody" ? 1e-10 : 1e-15;
+    EXPECT_NEAR(q.theta, one.theta, theta_tol) << variant;
+    EXPECT_NEAR(q.x, one.x, 1e-15) << variant;
+    EXPECT_NEAR(q.thetadot, one.thetadot, 1e-15) << variant;
+    EXPECT_NEAR(q.xdot, one.xdot, 1e-15) << variant;
+    // Two half steps differ from one step by 5.1e-7 rad: far above the bound.
+    EXPECT_GT(std::abs(halves.theta - one.theta), 1e3 * theta_tol) << variant;
+  }
+}
+
+// time() is steps * dt, not a sum of dt (which drifts by round-off), and
+// Bullet takes exactly one step per step().
+TEST(BulletTest, TimeIsStepsTimesDt) {
+  const double dt = 1e-4;
+  for (const char* variant : kVariants) {
+    const auto sim = build_or_fail(variant, scenario("paper"), dt);
+    ASSERT_TRUE(sim);
+    for (int i = 0; i < 30000; ++i) sim->step();
+    EXPECT_EQ(sim->time(), 30000 * dt) << variant;
+    EXPECT_EQ(statistic(*sim, "bullet_steps"), 30000.0) << variant;
+    sim->set_state(scenario("paper").initial_state());
+    EXPECT_EQ(sim->time(), 0.0) << variant;
+  }
+}
+
+// Damping really off: btMultiBody's default 0.04 loses 36 % of the energy
+// in 10 s. The energy error stays within semi-implicit Euler's own bounded
+// oscillation (2.3e-3 here at dt 1e-3) and ends where that scheme's does.
+TEST(BulletTest, NoEnergyLostBeyondTheSchemesOwnOscillation) {
+  const Scenario s = scenario("paper");
+  Trajectory sie;
+  State q = s.initial_state();
+  for (std::int64_t i = 0; i <= s.steps(s.dt); ++i) {
+    sie.t.push_back(static_cast<double>(i) * s.dt);
+    sie.q.push_back(q);
+    q = semi_implicit_euler_step(s.parameters, q, s.dt);
+  }
+  const EnergyDrift expected = energy_drift(s.parameters, sie);
+  for (const char* variant : kVariants) {
+    const RunResult r = run(find_variant(std::string("bullet:") + variant), s, {});
+    // Measured: final -9.286e-5 (multibody, equal to core's), -9.321e-5
+    // (rigidbody); max_abs 2.28174e-3 for all three.
+    EXPECT_NEAR(r.energy.final_value, expected.final_value, 1e-6) << variant;
+    EXPECT_LT(r.energy.max_abs, 1.001 * expected.max_abs) << variant;
+  }
+}
+
+// Rigid bodies fall asleep after 2 s below 0.8 m/s and 1 rad/s (this bob
+// moves at 0.16 m/s) and then freeze whatever force is applied: after 5 s
+// they must still move, and as semi-implicit Euler does.
+TEST(BulletTest, RigidBodiesStillMoveAfterFiveSeconds) {
+  const Scenario s = scenario("paper");
+  const auto sim = build_or_fail("rigidbody", s, 1e-3);
+  ASSERT_TRUE(sim);
+  for (int i = 0; i < 5000; ++i) sim->step();
+  const State at5 = sim->state();
+  for (int i = 0; i < 1000; ++i) sim->step();
+  const State at6 = sim->state();
+  EXPECT_GT(std::abs(at6.theta - at5.theta), 1e-2);
+  EXPECT_GT(std::abs(at6.x - at5.x), 1e-3);
+  const State expected = semi_implicit_euler(s.parameters, s.initial_state(), 1e-3, 6000);
+  EXPECT_NEAR(at6.theta, expected.theta, 1e-6);
+  EXPECT_NEAR(at6.x, expected.x, 1e-6);
+}
+
+// btRigidBody would take the point-mass bob's zero inertia as infinite: the
+// rigidbody variant refuses it, naming bob_radius, and `run` reports the
+// refusal; btMultiBody handles it and builds it.
+TEST(BulletTest, RigidbodyRefusesZeroInertiaMultibodyBuildsIt) {
+  const Scenario s = scenario("paper-point-mass");
+  const BuildResult rigid = build("rigidbody", s, s.dt);
+  EXPECT_FALSE(rigid.simulation);
+  EXPECT_NE(rigid.refusal.find("bob_radius"), std::string::npos) << rigid.refusal;
+  EXPECT_THROW(run(find_variant("bullet:rigidbody"), s, {}), RefusedError);
+
+  const auto multi = build_or_fail("multibody", s, s.dt);
+  ASSERT_TRUE(multi);
+  // Measured: 4e-16 rad over 10 s against core's point-mass step.
+  EXPECT_LT(testing::max_theta_difference(*multi, s, semi_implicit_euler_step), 1e-13);
+}
+
+// btMultiBody clamps joint speeds to maxCoordinateVelocity (100 by default):
+// the adapter removes the cap, so a speed above it is integrated, not cut.
+TEST(BulletTest, MultibodyJointSpeedsAreNotCapped) {
+  const Scenario s = scenario("paper", {{"thetadot0", "150"}, {"xdot0", "120"}});
+  const auto sim = build_or_fail("multibody", s, 1e-4);
+  ASSERT_TRUE(sim);
+  sim->step();
+  const State expected = semi_implicit_euler_step(s.parameters, s.initial_state(), 1e-4);
+  EXPECT_NEAR(sim->state().thetadot, expected.thetadot, 1e-10);
+  EXPECT_NEAR(sim->state().xdot, expected.xdot, 1e-10);
+  EXPECT_NEAR(sim->state().theta, expected.theta, 1e-12);
+}
+
+// The rigid bodies' joints are constraints, kept by the ERP: their drift is
+// reported and small; the multibody's joints hold exactly and report none.
+TEST(BulletTest, RigidbodyReportsSmallConstraintDrift) {
+  const Scenario s = scenario("paper");
+  const RunResult rigid = run(find_variant("bullet:rigidbody"), s, {});
+  ASSERT_TRUE(rigid.constraint_drift);
+  // Measured: pivot 1.66e-7 m at dt 1e-3 (L (thetadot dt)^2 / (2 ERP));
+  // rail 0 (the cart's weight is held in the same step it is applied).
+  EXPECT_GT(rigid.constraint_drift->pivot, 1e-8);
+  EXPECT_LT(rigid.constraint_drift->pivot, 3e-7);
+  EXPECT_LT(rigid.constraint_drift->rail, 1e-12);
+  RunSettings fine;
+  fine.dt = 1e-4;
+  const RunResult rigid_fine = run(find_variant("bullet:rigidbody"), s, fine);
+  ASSERT_TRUE(rigid_fine.constraint_drift);
+  // Measured: 1.66e-9 m at dt 1e-4: it falls as dt^2.
+  EXPECT_LT(rigid_fine.constraint_drift->pivot, 3e-9);
+
+  const RunResult multi = run(find_variant("bullet:multibody"), s, {});
+  EXPECT_FALSE(multi.constraint_drift);
+}
+
+// bullet:rigidbody takes the solver's iterations and ERP, and records them;
+// 10 iterations (the default) already give the result of 100.
+TEST(BulletTest, RigidbodyOptionsAreRecordedAndTakeEffect) {
+  const Scenario s = scenario("paper", {{"duration", "2"}});
+  RunSettings defaults;
+  RunSettings many;
+  many.options = {{"iterations", "100"}};
+  RunSettings stiff_erp;
+  stiff_erp.options = {{"erp", "0.8"}};
+  const EngineVariant ev = find_variant("bullet:rigidbody");
+  const RunResult a = run(ev, s, defaults);
+  const RunResult b = run(ev, s, many);
+  const RunResult c = run(ev, s, stiff_erp);
+  EXPECT_EQ(info_value(a.engine_info, "solver_iterations"), "10");
+  EXPECT_EQ(info_value(a.engine_info, "erp"), "0.2");
+  EXPECT_EQ(info_value(b.engine_info, "solver_iterations"), "100");
+  EXPECT_EQ(info_value(c.engine_info, "erp"), "0.8");
+  EXPECT_NEAR(a.trajectory.q.back().theta, b.trajectory.q.back().theta, 1e-12);
+  // A stiffer ERP pulls the bob back onto its circle faster.
+  ASSERT_TRUE(a.constraint_drift && c.constraint_drift);
+  EXPECT_LT(c.constraint_drift->pivot, 0.5 * a.constraint_drift->pivot);
+}
+
+TEST(BulletTest, BadOptionsAreRejected) {
+  const Scenario s = scenario("paper", {{"duration", "0.01"}});
+  const EngineVariant rigid = find_variant("bullet:rigidbody");
+  const EngineVariant multi = find_variant("bullet:multibody");
+  for (const EngineOptions& options :
+       {EngineOptions{{"iterations", "2.5"}}, EngineOptions{{"iterations", "0"}},
+        EngineOptions{{"erp", "1.5"}}, EngineOptions{{"erp", "x"}}}) {
+    RunSettings settings;
+    settings.options = options;
+    EXPECT_THROW(run(rigid, s, settings), InputError) << options.begin()->first;
+  }
+  // The multibody has no constraint solver at work: it takes no options.
+  RunSettings settings;
+  settings.options = {{"iterations", "10"}};
+  EXPECT_THROW(run(multi, s, settings), InputError);
+}
+
+}  // namespace
+}  // namespace modalbench
