@@ -5,6 +5,7 @@
 
 option(MODALBENCH_WITH_MUJOCO "Build the MuJoCo adapter (Debian: libmujoco-dev libqhull-dev)" ON)
 option(MODALBENCH_WITH_SIMBODY "Build the Simbody adapter (Debian: libsimbody-dev)" ON)
+option(MODALBENCH_WITH_BULLET "Build the Bullet adapter (Debian: libbullet-dev)" ON)
 
 # The interface every adapter implements, and its helpers.
 add_library(modalbench_engine_api engine.cc)
@@ -26,6 +27,7 @@ endmacro()
 
 modalbench_engine(mujoco MODALBENCH_WITH_MUJOCO)
 modalbench_engine(simbody MODALBENCH_WITH_SIMBODY)
+modalbench_engine(bullet MODALBENCH_WITH_BULLET)
 
 # The registry: one entry per engine above, in that order.
 set(declarations "")
