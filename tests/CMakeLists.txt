@@ -29,7 +29,7 @@ target_compile_definitions(cli_test PRIVATE
   MODALBENCH_CLI="$<TARGET_FILE:modalbench>")
 add_dependencies(cli_test modalbench)
 
-set(engine_tests engines/conformance_test.cc)
+set(engine_tests engines/conformance_test.cc engines/allocation_counter.cc)
 if(MODALBENCH_WITH_MUJOCO)
   list(APPEND engine_tests engines/mujoco_test.cc)
 endif()

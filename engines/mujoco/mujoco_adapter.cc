@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -45,13 +46,21 @@ void spring_passive_force(const mjModel* m, mjData* d) {
   d->qfrc_passive[m->jnt_dofadr[1]] -= k * elongation;
 }
 
-void install_spring_callback() {
+// MuJoCo's default warning handler prints to stdout, where `run --json`
+// writes its JSON, and appends to MUJOCO_LOG.TXT in the working directory:
+// warnings go to stderr instead, as one line each.
+void warning_to_stderr(const char* message) {
+  std::fprintf(stderr, "modalbench: MuJoCo warning: %s\n", message);
+}
+
+void install_callbacks() {
   static std::once_flag once;
   std::call_once(once, [] {
     if (mjcb_passive != nullptr && mjcb_passive != &spring_passive_force) {
       throw std::runtime_error("mjcb_passive is already set by other code in this process");
     }
     mjcb_passive = &spring_passive_force;
+    mju_user_warning = &warning_to_stderr;
   });
 }
 
@@ -217,7 +226,7 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
                         s.parameters.bob_radius),
             {}};
   }
-  install_spring_callback();
+  install_callbacks();
   std::unique_ptr<mjModel, ModelDeleter> model(load_model(make_mjcf(s, variant.name, dt)));
   auto sim = std::make_unique<MujocoSimulation>(model.release(), s);
   EngineInfo info = {

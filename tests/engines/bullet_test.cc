@@ -14,6 +14,7 @@
 #include "core/metrics.h"
 #include "engines/registry.h"
 #include "engines/run.h"
+#include "tests/engines/allocation_counter.h"
 #include "tests/support.h"
 
 namespace modalbench {
@@ -229,6 +230,26 @@ TEST(BulletTest, RigidbodyOptionsAreRecordedAndTakeEffect) {
   // A stiffer ERP pulls the bob back onto its circle faster.
   ASSERT_TRUE(a.constraint_drift && c.constraint_drift);
   EXPECT_LT(c.constraint_drift->pivot, 0.5 * a.constraint_drift->pivot);
+}
+
+// Bullet allocates nothing in a fixed step of these worlds (no contacts, no
+// pairs): any C++ allocation while stepping is the adapter's. The
+// statistics() reading is not part of the step and is left out.
+TEST(BulletTest, StepAndReadBackAllocateNothing) {
+  for (const char* variant : kVariants) {
+    const auto sim = build_or_fail(variant, scenario("paper"), 1e-3);
+    ASSERT_TRUE(sim);
+    sim->step();  // anything Bullet sets up lazily, on the first step
+    const long before = testing::allocations();
+    double sum = 0.0;
+    for (int i = 0; i < 1000; ++i) {
+      sim->step();
+      sum += sim->state().theta + sim->time();
+      if (const auto drift = sim->constraint_drift()) sum += drift->pivot;
+    }
+    EXPECT_EQ(testing::allocations() - before, 0) << variant;
+    EXPECT_TRUE(std::isfinite(sum));
+  }
 }
 
 TEST(BulletTest, BadOptionsAreRejected) {

@@ -1,10 +1,7 @@
 // Tests where MuJoCo differs from the other engines: its RK4 with the spring
 // at every stage, its implicit integrator, its process-wide passive-force
 // callback under threads, and its state reset on bad numbers.
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -12,25 +9,8 @@
 #include "core/integrators.h"
 #include "engines/registry.h"
 #include "engines/run.h"
+#include "tests/engines/allocation_counter.h"
 #include "tests/support.h"
-
-// Counts the C++ heap allocations of this test binary (MuJoCo itself is C
-// and allocates nothing in mj_step, so what is counted is the adapter's).
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-// Not inlined: GCC 12 otherwise takes free() inside a replaced operator
-// delete for a mismatched deallocation (-Wmismatched-new-delete).
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete[](void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace modalbench {
 namespace {
@@ -111,17 +91,19 @@ TEST(MujocoTest, UnstableStepIsDivergence) {
   }
 }
 
+// MuJoCo is C and allocates nothing in mj_step: any C++ allocation while
+// stepping is the adapter's.
 TEST(MujocoTest, StepAndReadBackAllocateNothing) {
   for (const char* variant : {"euler", "rk4", "implicit"}) {
     const auto sim = build(variant, find_scenario("paper"));
     ASSERT_TRUE(sim);
-    const long before = g_allocations.load();
+    const long before = testing::allocations();
     double sum = 0.0;
     for (int i = 0; i < 1000; ++i) {
       sim->step();
       sum += sim->state().theta + sim->time();
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << variant;
+    EXPECT_EQ(testing::allocations() - before, 0) << variant;
     EXPECT_TRUE(std::isfinite(sum));
   }
 }
