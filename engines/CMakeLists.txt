@@ -4,6 +4,7 @@
 # (registered_engines()) is generated from those lines.
 
 option(MODALBENCH_WITH_MUJOCO "Build the MuJoCo adapter (Debian: libmujoco-dev libqhull-dev)" ON)
+option(MODALBENCH_WITH_ODE "Build the ODE adapter (Debian: libode-dev)" ON)
 
 # The interface every adapter implements, and its helpers.
 add_library(modalbench_engine_api engine.cc)
@@ -24,6 +25,7 @@ macro(modalbench_engine name option)
 endmacro()
 
 modalbench_engine(mujoco MODALBENCH_WITH_MUJOCO)
+modalbench_engine(ode MODALBENCH_WITH_ODE)
 
 # The registry: one entry per engine above, in that order.
 set(declarations "")

@@ -1,0 +1,444 @@
+// The ODE adapter: the pendulum and the cart as two rigid bodies in maximal
+// coordinates, held by a hinge and a slider to the static environment; the
+// spring as forces at its attachment points, added before every step.
+#include "engines/ode/ode_adapter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <numbers>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+#include <ode/ode.h>
+
+#include "core/error.h"
+
+namespace modalbench::engines::ode {
+
+namespace {
+
+// The headers this adapter is compiled against must be double precision; the
+// library it is linked with is checked at build() (dCheckConfiguration).
+static_assert(sizeof(dReal) == 8, "modalbench needs ODE's double-precision headers (dDOUBLE)");
+
+// The cart's body sits at x + kCartOffset on the rail. Zero: the cart's x is
+// its body's x. Kept named so that reading x back is explicit.
+constexpr double kCartOffset = 0.0;
+
+// The cart's box, for its inertia only: the slider removes every rotation,
+// so any positive inertia gives the same motion.
+constexpr double kCartSide = 0.1;  // m
+
+// ODE's process-wide and per-thread set-up. dInitODE2 may be called once per
+// process (again only after dCloseODE, which is never called here);
+// dAllocateODEDataForThread is required in every thread that calls ODE, and
+// runs may build and step in parallel threads. Called by build(), set_state()
+// and step(): after a thread's first call it is one thread-local test. With
+// dInitODE2(0), ODE frees a thread's data itself when the thread exits.
+void prepare_thread() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (dInitODE2(0) == 0) throw std::runtime_error("ODE: dInitODE2 failed");
+  });
+  thread_local bool allocated = false;
+  if (!allocated) {
+    if (dAllocateODEDataForThread(dAllocateFlagBasicData) == 0) {
+      throw std::runtime_error("ODE: dAllocateODEDataForThread failed");
+    }
+    allocated = true;
+  }
+}
+
+// ENGINE-NOTES (ODE): dWorldQuickStep shuffles its constraint rows with ODE's
+// one global random generator (dRand), a plain variable shared by every world
+// in the process. Each quickstep simulation keeps its own generator state:
+// under this mutex it loads it (dRandSetSeed), steps, and saves it back
+// (dRandGetSeed). A run is then bit-identical for its seed whatever else runs
+// in parallel threads, at the price of QuickStep steps of different runs
+// never overlapping in time.
+std::mutex& random_generator_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+bool is_quickstep(const Variant& v) { return v.name == "quickstep"; }
+
+// Settings of a run that change its result.
+struct Settings {
+  double erp = 0.0;
+  double cfm = 0.0;
+  int iterations = 0;      // QuickStep only
+  unsigned long seed = 0;  // QuickStep only
+};
+
+// An integer option in [min, max]; `fallback` when not given.
+double integer_option(std::string_view engine, const EngineOptions& options, std::string_view name,
+                      double fallback, double min, double max) {
+  const double value = number_option(engine, options, name, fallback, min, max);
+  if (value != std::floor(value)) {
+    throw InputError(fmt::format("--engine-opt {}={}: {} takes an integer in [{}, {}] for {}", name,
+                                 options.at(std::string(name)), engine, min, max, name));
+  }
+  return value;
+}
+
+struct ThreadingDeleter {
+  void operator()(dxThreadingImplementation* t) const { dThreadingFreeImplementation(t); }
+};
+
+struct WorldDeleter {
+  // Destroys the world with its bodies and joints.
+  void operator()(dxWorld* w) const { dWorldDestroy(w); }
+};
+
+class OdeSimulation final : public Simulation {
+ public:
+  OdeSimulation(const Scenario& s, const Variant& variant, double dt, const EngineOptions& options)
+      : p_(s.parameters),
+        dt_(dt),
+        quickstep_(is_quickstep(variant)),
+        threading_(dThreadingAllocateSelfThreadedImplementation()),
+        world_(dWorldCreate()) {
+    if (!threading_ || !world_) throw std::runtime_error("ODE: could not create a world");
+    dWorldID w = world_.get();
+    // A world without a threading implementation of its own steps through
+    // ODE's one built-in default, shared by every world in the process:
+    // worlds stepped in parallel threads then corrupt its job list and ODE
+    // aborts ("assertion current_job->m_prev_job_next_ptr == NULL failed in
+    // ReleaseAJob()", seen here in two parallel runs). Each world gets its own
+    // single-threaded implementation, freed after the world (member order).
+    dWorldSetStepThreadingImplementation(w, dThreadingImplementationGetFunctions(threading_.get()),
+                                         threading_.get());
+    read_settings(variant, options);
+
+    dWorldSetGravity(w, 0.0, 0.0, -p_.g);
+    // ODE's defaults, said explicitly: no damping (ODE's linear and angular
+    // damping default to 0), no auto-disable (a resting body would freeze).
+    dWorldSetLinearDamping(w, 0.0);
+    dWorldSetAngularDamping(w, 0.0);
+    dWorldSetAutoDisableFlag(w, 0);
+    dWorldSetERP(w, settings_.erp);
+    dWorldSetCFM(w, settings_.cfm);
+    if (quickstep_) dWorldSetQuickStepNumIterations(w, settings_.iterations);
+    // No collision geometry and no space: nothing here collides.
+
+    // The pendulum: one body whose position is its centre of mass, the bob's
+    // centre (ODE bodies carry the centre of mass at the body's position);
+    // the rod is massless. ENGINE-NOTES (inertia): dMassSetSphereTotal gives
+    // the inertia about the bob's own centre, 2/5 m1 r^2; ODE's hinge adds
+    // m1 L^2 through the joint. Built hanging straight down (theta = 0), the
+    // pose the hinge's own angle is measured from.
+    pendulum_ = dBodyCreate(w);
+    dMass bob;
+    dMassSetSphereTotal(&bob, p_.m1, p_.bob_radius);
+    dBodySetMass(pendulum_, &bob);
+    dBodySetPosition(pendulum_, 0.0, 0.0, -p_.L);
+    configure_body(pendulum_);
+    hinge_ = dJointCreateHinge(w, nullptr);
+    dJointAttach(hinge_, pendulum_, nullptr);  // to the static environment
+    dJointSetHingeAnchor(hinge_, 0.0, 0.0, 0.0);
+    // ENGINE-NOTES (sign): a hinge about +y swings the bob towards -x; about
+    // -y, positive theta swings it towards +x. check_geometry() verifies it.
+    dJointSetHingeAxis(hinge_, 0.0, -1.0, 0.0);
+
+    // The cart on its rail at z = -a, along x; built at x = 0, where the
+    // slider's position is 0.
+    cart_ = dBodyCreate(w);
+    dMass cart;
+    dMassSetBoxTotal(&cart, p_.m2, kCartSide, kCartSide, kCartSide);
+    dBodySetMass(cart_, &cart);
+    dBodySetPosition(cart_, kCartOffset, 0.0, -p_.a);
+    configure_body(cart_);
+    slider_ = dJointCreateSlider(w, nullptr);
+    dJointAttach(slider_, cart_, nullptr);
+    dJointSetSliderAxis(slider_, 1.0, 0.0, 0.0);
+
+    check_geometry();
+    set_state(s.initial_state());
+  }
+
+  void set_state(const State& s) override {
+    prepare_thread();
+    // The pendulum turned by theta about the hinge axis (0, -1, 0) about the
+    // pivot: its centre at (L sin theta, 0, -L cos theta), its angular
+    // velocity thetadot about (0, -1, 0), i.e. omega_y = -thetadot, and its
+    // centre's velocity omega x r = thetadot L (cos theta, 0, sin theta).
+    const double st = std::sin(s.theta);
+    const double ct = std::cos(s.theta);
+    dBodySetPosition(pendulum_, p_.L * st, 0.0, -p_.L * ct);
+    dMatrix3 r;
+    dRFromAxisAndAngle(r, 0.0, -1.0, 0.0, s.theta);
+    dBodySetRotation(pendulum_, r);
+    dBodySetLinearVel(pendulum_, s.thetadot * p_.L * ct, 0.0, s.thetadot * p_.L * st);
+    dBodySetAngularVel(pendulum_, 0.0, -s.thetadot, 0.0);
+    dBodySetPosition(cart_, s.x + kCartOffset, 0.0, -p_.a);
+    dRSetIdentity(r);
+    dBodySetRotation(cart_, r);
+    dBodySetLinearVel(cart_, s.xdot, 0.0, 0.0);
+    dBodySetAngularVel(cart_, 0.0, 0.0, 0.0);
+    // No force left over from before (ODE zeroes them at each step anyway).
+    for (dBodyID b : {pendulum_, cart_}) {
+      dBodySetForce(b, 0.0, 0.0, 0.0);
+      dBodySetTorque(b, 0.0, 0.0, 0.0);
+    }
+    // ENGINE-NOTES (ODE): without a fixed seed QuickStep differs from run to
+    // run. The seed restarts with the state; see random_generator_mutex().
+    if (quickstep_) {
+      const std::lock_guard<std::mutex> lock(random_generator_mutex());
+      dRandSetSeed(settings_.seed);
+      random_state_ = dRandGetSeed();
+    }
+    // ODE keeps no time of its own: steps are counted and time is steps * dt.
+    steps_ = 0;
+    max_spin_mismatch_ = 0.0;
+    state_.theta = s.theta;  // the branch read_state() unwraps theta onto
+    read_state();
+  }
+
+  void step() override {
+    prepare_thread();
+    add_spring_forces();
+    int ok = 0;
+    if (quickstep_) {
+      const std::lock_guard<std::mutex> lock(random_generator_mutex());
+      dRandSetSeed(random_state_);
+      ok = dWorldQuickStep(world_.get(), dt_);
+      random_state_ = dRandGetSeed();
+    } else {
+      ok = dWorldStep(world_.get(), dt_);
+    }
+    // ODE returns 0 only when it cannot allocate its working memory.
+    if (ok == 0) throw std::runtime_error("ODE: the step could not allocate its working memory");
+    ++steps_;
+    read_state();
+    max_spin_mismatch_ = std::max(max_spin_mismatch_, std::abs(spin_mismatch()));
+  }
+
+  State state() const override { return state_; }
+
+  // Multiplied, not accumulated: no round-off grows with the step count.
+  double time() const override { return static_cast<double>(steps_) * dt_; }
+
+  // The hinge and the slider hold only as well as ODE's solver and its ERP
+  // correction make them: the bob's distance from the pivot (the anchor, at
+  // the origin) minus L, and the cart's distance from its rail.
+  std::optional<ConstraintDrift> constraint_drift() const override {
+    const dReal* b = dBodyGetPosition(pendulum_);
+    const dReal* c = dBodyGetPosition(cart_);
+    return ConstraintDrift{std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) - p_.L,
+                           std::hypot(c[1], c[2] + p_.a)};
+  }
+
+  std::vector<std::pair<std::string, double>> statistics() const override {
+    return {{"thetadot_spin_mismatch_max_abs", max_spin_mismatch_}};
+  }
+
+  const Settings& settings() const { return settings_; }
+  dWorldID world() const { return world_.get(); }
+
+ private:
+  // Every body: no damping (ODE's default, inherited from the world at
+  // creation, set again here) and never disabled.
+  static void configure_body(dBodyID b) {
+    dBodySetLinearDamping(b, 0.0);
+    dBodySetAngularDamping(b, 0.0);
+    dBodySetAutoDisableFlag(b, 0);
+  }
+
+  // ERP and CFM default to the world's own (ODE's defaults: 0.2 and 1e-10 in
+  // double precision), read from it rather than written here; QuickStep's
+  // iteration count likewise (20). Each can be set per run.
+  void read_settings(const Variant& variant, const EngineOptions& options) {
+    const std::string name = fmt::format("ode:{}", variant.name);
+    dWorldID w = world_.get();
+    settings_.erp = number_option(name, options, "erp", dWorldGetERP(w), 0.0, 1.0);
+    settings_.cfm = number_option(name, options, "cfm", dWorldGetCFM(w), 0.0, 1.0);
+    if (quickstep_) {
+      settings_.iterations = static_cast<int>(integer_option(
+          name, options, "iterations", dWorldGetQuickStepNumIterations(w), 1.0, 1e6));
+      settings_.seed =
+          static_cast<unsigned long>(integer_option(name, options, "seed", 0.0, 0.0, 4294967295.0));
+    }
+  }
+
+  // The spring (MODEL.md): horizontal, elongation e = x - a sin(theta); -k e
+  // along x on the cart, +k e along x on the pendulum at P, the rod's point
+  // at a from the pivot (taken on the body as it is, at L - a above its
+  // centre in its own frame). ODE has no spring element, and its steppers
+  // are first order: the force is computed from the state at the start of
+  // the step and held through it, the way ODE users apply springs. ODE
+  // consumes and zeroes the forces added with dBodyAddForce* at each step,
+  // so they are added afresh before every step, never accumulated.
+  void add_spring_forces() {
+    dVector3 attachment;
+    dBodyGetRelPointPos(pendulum_, 0.0, 0.0, p_.L - p_.a, attachment);
+    const double x = dBodyGetPosition(cart_)[0] - kCartOffset;
+    const double force = p_.k * (x - attachment[0]);
+    dBodyAddForce(cart_, -force, 0.0, 0.0);
+    dBodyAddForceAtPos(pendulum_, force, 0.0, 0.0, attachment[0], attachment[1], attachment[2]);
+  }
+
+  // The generalised coordinates from the bodies. ENGINE-NOTES (ODE): a
+  // hinge's own angle is measured from its attach pose, so theta is read
+  // from the bob's position, atan2(x, -z), and unwrapped onto the branch of
+  // the previous state (theta is not confined to one turn); thetadot is the
+  // angular velocity about the hinge axis (0, -1, 0), -omega_y.
+  void read_state() {
+    const dReal* b = dBodyGetPosition(pendulum_);
+    const double wrapped = std::atan2(b[0], -b[2]);
+    constexpr double kTurn = 2.0 * std::numbers::pi;
+    state_.theta = wrapped + kTurn * std::round((state_.theta - wrapped) / kTurn);
+    state_.thetadot = -dBodyGetAngularVel(pendulum_)[1];
+    state_.x = dBodyGetPosition(cart_)[0] - kCartOffset;
+    state_.xdot = dBodyGetLinearVel(cart_)[0];
+  }
+
+  // How far the pendulum's spin disagrees with the motion of its centre
+  // about the pivot: thetadot as read (-omega_y) minus the rate of the
+  // reported theta, (r x v) . (0, -1, 0) / |r|^2 with r the bob's centre.
+  // A hinge that holds makes them equal; an unconverged one (QuickStep at
+  // its default iterations) lets the light bob spin about its own centre.
+  double spin_mismatch() const {
+    const dReal* b = dBodyGetPosition(pendulum_);
+    const dReal* v = dBodyGetLinearVel(pendulum_);
+    const double orbit_rate = (v[0] * -b[2] + v[2] * b[0]) / (b[0] * b[0] + b[2] * b[2]);
+    return state_.thetadot - orbit_rate;
+  }
+
+  // ENGINE-NOTES (sign): on a test pose, the bob must be at
+  // (L sin theta, 0, -L cos theta) and the joints must measure what the
+  // state says: the hinge's angle and rate (measured from the attach pose,
+  // theta = 0, about its axis) equal theta and thetadot, its anchor on the
+  // pendulum sits at the pivot, and the slider's position and rate equal x
+  // and xdot. A wrong axis sign or rotation fails here, before any run.
+  void check_geometry() {
+    const State test{0.3, 0.05, 0.7, -0.2};
+    set_state(test);
+    const dReal* b = dBodyGetPosition(pendulum_);
+    dVector3 anchor;
+    dJointGetHingeAnchor(hinge_, anchor);
+    const State q = state();
+    const double tol = 1e-12 * (1.0 + p_.L);
+    const bool ok = std::abs(b[0] - p_.L * std::sin(test.theta)) < tol && std::abs(b[1]) < tol &&
+                    std::abs(b[2] + p_.L * std::cos(test.theta)) < tol &&
+                    std::abs(dJointGetHingeAngle(hinge_) - test.theta) < 1e-12 &&
+                    std::abs(dJointGetHingeAngleRate(hinge_) - test.thetadot) < 1e-12 &&
+                    std::hypot(anchor[0], anchor[1], anchor[2]) < tol &&
+                    std::abs(dJointGetSliderPosition(slider_) - test.x) < 1e-12 &&
+                    std::abs(dJointGetSliderPositionRate(slider_) - test.xdot) < 1e-12 &&
+                    std::abs(q.theta - test.theta) < 1e-12 && std::abs(q.x - test.x) < 1e-12 &&
+                    std::abs(q.thetadot - test.thetadot) < 1e-12 &&
+                    std::abs(q.xdot - test.xdot) < 1e-12;
+    if (!ok) {
+      throw std::runtime_error(fmt::format(
+          "ODE adapter: at theta = {}, x = {} the bob is at ({}, {}, {}), the hinge reads {} rad "
+          "and {} rad/s, the slider {} m: the model's sign convention is not MODEL.md's",
+          test.theta, test.x, b[0], b[1], b[2], dJointGetHingeAngle(hinge_),
+          dJointGetHingeAngleRate(hinge_), dJointGetSliderPosition(slider_)));
+    }
+  }
+
+  Parameters p_;
+  double dt_;
+  bool quickstep_;
+  Settings settings_;
+  // Declared before the world, so destroyed after it.
+  std::unique_ptr<dxThreadingImplementation, ThreadingDeleter> threading_;
+  std::unique_ptr<dxWorld, WorldDeleter> world_;
+  dBodyID pendulum_ = nullptr;  // bodies and joints belong to the world
+  dBodyID cart_ = nullptr;
+  dJointID hinge_ = nullptr;
+  dJointID slider_ = nullptr;
+  unsigned long random_state_ = 0;  // QuickStep's generator, between steps
+  std::int64_t steps_ = 0;
+  double max_spin_mismatch_ = 0.0;  // rad/s, over the steps since set_state
+  State state_;
+};
+
+BuildResult build(const Scenario& s, const Variant& variant, double dt,
+                  const EngineOptions& options) {
+  static constexpr std::string_view kStepOptions[] = {"erp", "cfm"};
+  static constexpr std::string_view kQuickStepOptions[] = {"erp", "cfm", "iterations", "seed"};
+  check_engine_options(fmt::format("ode:{}", variant.name), options,
+                       is_quickstep(variant) ? std::span<const std::string_view>(kQuickStepOptions)
+                                             : std::span<const std::string_view>(kStepOptions));
+  // ENGINE-NOTES (zero inertia): given a body without rotational inertia,
+  // dBodySetMass prints "inertia must be positive definite" and aborts the
+  // whole process. Refuse first, saying why.
+  if (!(bob_inertia_cm(s.parameters) > 0.0)) {
+    return {nullptr,
+            fmt::format("ODE needs a bob with positive rotational inertia (on none it aborts the "
+                        "process: 'inertia must be positive definite'), and bob_radius = {} m "
+                        "gives none (use bob_radius > 0, e.g. the 'paper' scenario)",
+                        s.parameters.bob_radius),
+            {}};
+  }
+  prepare_thread();
+  // The library linked in must be the double-precision build the headers
+  // promise (static_assert above); a mismatch would break the ABI silently.
+  if (dCheckConfiguration("ODE_double_precision") == 0) {
+    throw std::runtime_error(
+        fmt::format("ODE adapter: the ODE library is not double precision (its configuration: {})",
+                    dGetConfiguration()));
+  }
+  auto sim = std::make_unique<OdeSimulation>(s, variant, dt, options);
+  const Settings& set = sim->settings();
+  dWorldID w = sim->world();
+  EngineInfo info = {
+      {"engine_version", dODE_VERSION},
+      {"precision", fmt::format("double (dReal, {} bytes)", sizeof(dReal))},
+      {"configuration", dGetConfiguration()},
+      {"integrator", is_quickstep(variant) ? "dWorldQuickStep" : "dWorldStep"},
+      {"timestep", fmt::format("{}", dt)},
+      {"erp", fmt::format("{}", dWorldGetERP(w))},
+      {"cfm", fmt::format("{}", dWorldGetCFM(w))},
+  };
+  if (is_quickstep(variant)) {
+    info.emplace_back("iterations", fmt::format("{}", dWorldGetQuickStepNumIterations(w)));
+    info.emplace_back("sor_w", fmt::format("{}", dWorldGetQuickStepW(w)));
+    info.emplace_back("seed", fmt::format("{}", set.seed));
+  }
+  info.emplace_back("spring", "dBodyAddForceAtPos before each step, from its starting state");
+  info.emplace_back("damping", "0 (linear and angular)");
+  info.emplace_back("auto_disable", "off");
+  info.emplace_back("collision", "none (no geometry, no space)");
+  return {std::move(sim), "", std::move(info)};
+}
+
+constexpr Variant kVariants[] = {
+    // Against core's semi-implicit Euler over 10 s of `paper` at dt 1e-3:
+    // 3.9e-7 rad (3.9e-9 at dt 1e-4: it scales with dt^2). Not round-off:
+    // each step's position update moves the bob along its velocity, off the
+    // circle by (v dt)^2 / 2L, and ERP takes back only 0.2 of that per step,
+    // so the bob runs at up to 1.7e-7 m beyond L (erp=1 gives 6.5e-8 rad, erp=0
+    // 2.7e-5 rad). An adapter bug (sign, inertia, force timing, accumulated
+    // forces) shows as 1e-4 rad or more.
+    {"step", "ODE's dWorldStep: the joints solved exactly (Dantzig LCP)", 1,
+     Scheme::kSemiImplicitEuler, 1e-6},
+    // QuickStep is that scheme only with its iterations converged: at ODE's
+    // default 20 it is 1.7e-3 rad from core's semi-implicit Euler over 10 s of
+    // `paper` at dt 1e-3 (1.3e-4 at 50 iterations, 4.7e-6 at 100, dWorldStep's
+    // 3.9e-7 from 200 on). At its defaults it is not one semi-implicit Euler
+    // step, so it does not claim the scheme.
+    {"quickstep", "ODE's dWorldQuickStep: the joints solved iteratively (SOR; 20 iterations)", 1},
+};
+
+}  // namespace
+
+const Engine& engine() {
+  static const Engine kEngine{
+      "ode", "ODE 0.16 (double): two bodies in maximal coordinates, a hinge and a slider",
+      kVariants, &build};
+  return kEngine;
+}
+
+}  // namespace modalbench::engines::ode
