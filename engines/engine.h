@@ -87,6 +87,11 @@ struct Variant {
   /// then only the interval at which it reports); its error does not
   /// follow dt^order.
   double accuracy = 0.0;
+  /// True for a variant whose joints are held by an iterative solver
+  /// stopped short of convergence (ODE's QuickStep at its default 20
+  /// iterations): part of its error is the solver's and does not follow
+  /// dt^order.
+  bool unconverged_solver = false;
 };
 
 /// An engine adapter: what it is, its variants, and its factory.

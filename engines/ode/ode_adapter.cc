@@ -290,29 +290,27 @@ class OdeSimulation final : public Simulation {
   // The generalised coordinates from the bodies. ENGINE-NOTES (ODE): a
   // hinge's own angle is measured from its attach pose, so theta is read
   // from the bob's position, atan2(x, -z), and unwrapped onto the branch of
-  // the previous state (theta is not confined to one turn); thetadot is the
-  // angular velocity about the hinge axis (0, -1, 0), -omega_y.
+  // the previous state (theta is not confined to one turn). thetadot is the
+  // rate of that same theta, the motion of the bob's centre about the pivot,
+  // (r x v) . (0, -1, 0) / |r|^2, so that theta and thetadot describe one
+  // motion; the body's own spin, which only an exactly held hinge keeps
+  // equal to it, is compared in spin_mismatch().
   void read_state() {
     const dReal* b = dBodyGetPosition(pendulum_);
+    const dReal* v = dBodyGetLinearVel(pendulum_);
     const double wrapped = std::atan2(b[0], -b[2]);
     constexpr double kTurn = 2.0 * std::numbers::pi;
     state_.theta = wrapped + kTurn * std::round((state_.theta - wrapped) / kTurn);
-    state_.thetadot = -dBodyGetAngularVel(pendulum_)[1];
+    state_.thetadot = (v[0] * -b[2] + v[2] * b[0]) / (b[0] * b[0] + b[2] * b[2]);
     state_.x = dBodyGetPosition(cart_)[0] - kCartOffset;
     state_.xdot = dBodyGetLinearVel(cart_)[0];
   }
 
-  // How far the pendulum's spin disagrees with the motion of its centre
-  // about the pivot: thetadot as read (-omega_y) minus the rate of the
-  // reported theta, (r x v) . (0, -1, 0) / |r|^2 with r the bob's centre.
-  // A hinge that holds makes them equal; an unconverged one (QuickStep at
-  // its default iterations) lets the light bob spin about its own centre.
-  double spin_mismatch() const {
-    const dReal* b = dBodyGetPosition(pendulum_);
-    const dReal* v = dBodyGetLinearVel(pendulum_);
-    const double orbit_rate = (v[0] * -b[2] + v[2] * b[0]) / (b[0] * b[0] + b[2] * b[2]);
-    return state_.thetadot - orbit_rate;
-  }
+  // How far the pendulum's spin, -omega_y about the hinge axis (0, -1, 0),
+  // disagrees with the rate of theta. A hinge that holds makes them equal;
+  // an unconverged one (QuickStep at its default iterations) lets the light
+  // bob spin about its own centre out of step with its swing.
+  double spin_mismatch() const { return -dBodyGetAngularVel(pendulum_)[1] - state_.thetadot; }
 
   // ENGINE-NOTES (sign): on a test pose, the bob must be at
   // (L sin theta, 0, -L cos theta) and the joints must measure what the
@@ -429,7 +427,8 @@ constexpr Variant kVariants[] = {
     // `paper` at dt 1e-3 (1.3e-4 at 50 iterations, 4.7e-6 at 100, dWorldStep's
     // 3.9e-7 from 200 on). At its defaults it is not one semi-implicit Euler
     // step, so it does not claim the scheme.
-    {"quickstep", "ODE's dWorldQuickStep: the joints solved iteratively (SOR; 20 iterations)", 1},
+    {"quickstep", "ODE's dWorldQuickStep: the joints solved iteratively (SOR; 20 iterations)", 1,
+     Scheme::kOther, 0.0, 0.0, /*unconverged_solver=*/true},
 };
 
 }  // namespace

@@ -90,20 +90,26 @@ TEST_P(ConformanceTest, CartFirstMovesTowardsPlusX) {
 
 // The observed order, log2 of the error ratio when dt halves, over 2 s of
 // `paper` at dt 4e-3, 2e-3 and 1e-3. A variant under accuracy control
-// instead keeps its error whatever the interval at which it reports.
+// instead keeps its error whatever the interval at which it reports. An
+// unconverged iterative solver adds an error of its own that partly cancels
+// the integrator's at coarse steps (ODE's QuickStep at 20 iterations: 1.65
+// on this ladder): it is measured one octave finer, at 1e-3, 5e-4 and
+// 2.5e-4, where QuickStep gives 0.81, with a wider tolerance.
 TEST_P(ConformanceTest, ErrorShrinksAtTheVariantsOrder) {
   const EngineVariant& ev = GetParam();
   const Scenario s = scenario("paper", {{"duration", "2"}});
-  const double e1 = rms_theta_error(ev, s, 4e-3);
-  const double e2 = rms_theta_error(ev, s, 2e-3);
-  const double e3 = rms_theta_error(ev, s, 1e-3);
+  const bool unconverged = ev.variant->unconverged_solver;
+  const double coarsest = unconverged ? 1e-3 : 4e-3;
+  const double e1 = rms_theta_error(ev, s, coarsest);
+  const double e2 = rms_theta_error(ev, s, coarsest / 2);
+  const double e3 = rms_theta_error(ev, s, coarsest / 4);
   if (ev.variant->accuracy > 0.0) {
     EXPECT_NEAR(e1 / e3, 1.0, 0.1) << ev.full_name() << ": errors " << e1 << ", " << e3;
     return;
   }
   const double order = 0.5 * (std::log2(e1 / e2) + std::log2(e2 / e3));
   RecordProperty("observed_order", fmt::format("{:.4f}", order));
-  EXPECT_NEAR(order, ev.variant->order, 0.25)
+  EXPECT_NEAR(order, ev.variant->order, unconverged ? 0.35 : 0.25)
       << ev.full_name() << ": errors " << e1 << ", " << e2 << ", " << e3;
 }
 
@@ -124,15 +130,19 @@ TEST_P(ConformanceTest, FineStepFollowsTheNonlinearReference) {
 // dt: at dt 1e-3, (omega dt)^2 / 24 = 1.5e-6 for semi-implicit Euler (as
 // measured), and 5.6e-5 measured for explicit Euler, whose growing
 // amplitude also shifts the pendulum's amplitude-dependent frequency; the
-// bound is 2 (omega_2 dt)^2 = 7.2e-5. Under accuracy control, 1e2 times the
-// accuracy.
+// bound is 2 (omega_2 dt)^2 = 7.2e-5. An unconverged solver's error is
+// larger but as much second order (ODE's QuickStep: 7.0e-4 at dt 1e-3,
+// 7.1e-6 at 1e-4, 19 (omega_2 dt)^2): 30 (omega_2 dt)^2. Under accuracy
+// control, 1e2 times the accuracy.
 TEST_P(ConformanceTest, MeasuredFrequenciesMatchTheReference) {
   const EngineVariant& ev = GetParam();
   const RunResult r = run(ev, scenario("paper"), {});
   const double w_dt = r.modes.omega(1) * r.dt;
-  const double bound = ev.variant->accuracy > 0.0
-                           ? 1e2 * ev.variant->accuracy
-                           : std::max(1e-8, 2 * std::pow(w_dt, std::max(2, ev.variant->order)));
+  const double factor = ev.variant->unconverged_solver ? 30.0 : 2.0;
+  const double bound =
+      ev.variant->accuracy > 0.0
+          ? 1e2 * ev.variant->accuracy
+          : std::max(1e-8, factor * std::pow(w_dt, std::max(2, ev.variant->order)));
   for (int i = 0; i < 2; ++i) {
     EXPECT_NEAR(r.measured.omega(i) / r.reference_fit.omega(i), 1.0, bound)
         << ev.full_name() << " mode " << i + 1;

@@ -15,6 +15,7 @@
 #include "core/integrators.h"
 #include "engines/registry.h"
 #include "engines/run.h"
+#include "tests/engines/allocation_counter.h"
 #include "tests/support.h"
 
 namespace modalbench {
@@ -234,10 +235,9 @@ TEST(OdeTest, RefusesTheZeroInertiaBobBeforeCallingOde) {
   }
 }
 
-// ODE's own allocations, counted through its allocation hooks: after the
-// first step has sized the world's step memory, stepping allocates nothing.
-// (The adapter's own C++ allocations are not counted here; its step() holds
-// no container.)
+// ODE's own allocations, counted through its allocation hooks, and the C++
+// ones (operator new, the adapter's): after the first step has sized the
+// world's step memory, stepping allocates nothing.
 std::int64_t g_ode_allocations = 0;
 void* counting_alloc(dsizeint size) {
   ++g_ode_allocations;
@@ -264,6 +264,7 @@ TEST(OdeTest, StepsAllocateNothingInOde) {
     dSetAllocHandler(&counting_alloc);
     dSetReallocHandler(&counting_realloc);
     g_ode_allocations = 0;
+    const long before = testing::allocations();
     double sum = 0.0;
     for (int i = 0; i < 1000; ++i) {
       b.simulation->step();
@@ -272,6 +273,7 @@ TEST(OdeTest, StepsAllocateNothingInOde) {
     dSetAllocHandler(nullptr);
     dSetReallocHandler(nullptr);
     EXPECT_EQ(g_ode_allocations, 0) << variant;
+    EXPECT_EQ(testing::allocations() - before, 0) << variant;
     EXPECT_TRUE(std::isfinite(sum));
   }
 }
