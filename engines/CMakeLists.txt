@@ -30,6 +30,8 @@ modalbench_engine(mujoco MODALBENCH_WITH_MUJOCO)
 modalbench_engine(simbody MODALBENCH_WITH_SIMBODY)
 modalbench_engine(bullet MODALBENCH_WITH_BULLET)
 modalbench_engine(ode MODALBENCH_WITH_ODE)
+# For tests/: each engine's own tests/engines/<name>_test.cc joins the suite.
+set(MODALBENCH_ENGINES ${MODALBENCH_ENGINES} PARENT_SCOPE)
 
 # The registry: one entry per engine above, in that order.
 set(declarations "")

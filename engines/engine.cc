@@ -40,6 +40,14 @@ void check_engine_options(std::string_view engine, const EngineOptions& options,
   }
 }
 
+std::string zero_inertia_refusal(const Scenario& s, std::string_view why) {
+  if (bob_inertia_cm(s.parameters) > 0.0) return "";
+  return fmt::format(
+      "bob_radius = {} m gives the bob no rotational inertia, and {} (use bob_radius > 0, e.g. "
+      "the 'paper' scenario)",
+      s.parameters.bob_radius, why);
+}
+
 double number_option(std::string_view engine, const EngineOptions& options, std::string_view name,
                      double fallback, double min, double max) {
   const auto it = options.find(std::string(name));

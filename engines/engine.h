@@ -119,6 +119,11 @@ EngineOptions parse_engine_options(std::span<const std::string> items);
 void check_engine_options(std::string_view engine, const EngineOptions& options,
                           std::span<const std::string_view> known);
 
+/// For adapters whose engine cannot model a bob without rotational inertia:
+/// the refusal of a scenario whose bob has none (bob_radius = 0), saying
+/// `why` the engine cannot; empty when the bob has inertia.
+std::string zero_inertia_refusal(const Scenario& s, std::string_view why);
+
 /// For adapters: the number option `name`, or `fallback` when it is not
 /// given; throws InputError unless it is a number in [min, max].
 double number_option(std::string_view engine, const EngineOptions& options, std::string_view name,

@@ -518,13 +518,11 @@ BuildResult build_rigidbody(const Scenario& s, double dt, const EngineOptions& o
   // ENGINE-NOTES (zero inertia): btRigidBody takes a zero principal inertia
   // as infinite (the bob could not turn): a different system, silently.
   // Refused here, before Bullet is called.
-  if (!(bob_inertia_cm(s.parameters) > 0.0)) {
-    return {nullptr,
-            fmt::format("btRigidBody treats a zero rotational inertia as infinite, and "
-                        "bob_radius = {} m gives none (use bob_radius > 0, e.g. the 'paper' "
-                        "scenario, or bullet:multibody)",
-                        s.parameters.bob_radius),
-            {}};
+  if (std::string why = zero_inertia_refusal(
+          s,
+          "btRigidBody treats a zero rotational inertia as infinite (bullet:multibody does not)");
+      !why.empty()) {
+    return {nullptr, std::move(why), {}};
   }
   auto sim = std::make_unique<RigidbodySimulation>(s, dt, settings);
   EngineInfo info = common_info(dt);

@@ -219,12 +219,9 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
   check_engine_options("mujoco", options, {});
   // ENGINE-NOTES (zero inertia): MuJoCo refuses to compile a body without
   // rotational inertia; say why before calling it.
-  if (!(bob_inertia_cm(s.parameters) > 0.0)) {
-    return {nullptr,
-            fmt::format("MuJoCo needs a bob with positive rotational inertia, and bob_radius = {} "
-                        "m gives none (use bob_radius > 0, e.g. the 'paper' scenario)",
-                        s.parameters.bob_radius),
-            {}};
+  if (std::string why = zero_inertia_refusal(s, "MuJoCo needs positive rotational inertia");
+      !why.empty()) {
+    return {nullptr, std::move(why), {}};
   }
   install_callbacks();
   std::unique_ptr<mjModel, ModelDeleter> model(load_model(make_mjcf(s, variant.name, dt)));

@@ -372,13 +372,10 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
   // ENGINE-NOTES (zero inertia): given a body without rotational inertia,
   // dBodySetMass prints "inertia must be positive definite" and aborts the
   // whole process. Refuse first, saying why.
-  if (!(bob_inertia_cm(s.parameters) > 0.0)) {
-    return {nullptr,
-            fmt::format("ODE needs a bob with positive rotational inertia (on none it aborts the "
-                        "process: 'inertia must be positive definite'), and bob_radius = {} m "
-                        "gives none (use bob_radius > 0, e.g. the 'paper' scenario)",
-                        s.parameters.bob_radius),
-            {}};
+  if (std::string why = zero_inertia_refusal(
+          s, "ODE aborts the process on a body without it ('inertia must be positive definite')");
+      !why.empty()) {
+    return {nullptr, std::move(why), {}};
   }
   prepare_thread();
   // The library linked in must be the double-precision build the headers
