@@ -37,13 +37,12 @@ ModalSamples modal_samples(const ModalSolution& modes, const Trajectory& tr,
   return out;
 }
 
-/// Least-squares fit of y over [begin, end) by c0 + sum_j a_j cos(w_j t) +
-/// b_j sin(w_j t) for the frequencies w (those > 0), on every `stride`-th
-/// sample. Returns the residual sum of squares and, through `amplitudes`,
-/// hypot(a_j, b_j).
-double sinusoid_fit(const std::vector<double>& t, const std::vector<double>& y, std::size_t begin,
-                    std::size_t end, const Eigen::Vector2d& w,
-                    Eigen::Vector2d* amplitudes = nullptr, std::size_t stride = 1) {
+/// Least-squares fit of y by c0 + sum_j a_j cos(w_j t) + b_j sin(w_j t) for
+/// the frequencies w (those > 0), on every `stride`-th sample. Returns the residual sum of squares
+/// and, through `amplitudes`, hypot(a_j, b_j).
+double sinusoid_fit(const std::vector<double>& t, const std::vector<double>& y,
+                    const Eigen::Vector2d& w, Eigen::Vector2d* amplitudes = nullptr,
+                    std::size_t stride = 1) {
   constexpr int kMax = 5;
   int columns = 1;
   int column_of[2] = {-1, -1};
@@ -57,7 +56,7 @@ double sinusoid_fit(const std::vector<double>& t, const std::vector<double>& y, 
   Eigen::Matrix<double, kMax, 1> aty = Eigen::Matrix<double, kMax, 1>::Zero();
   double yty = 0.0;
   Eigen::Matrix<double, kMax, 1> basis = Eigen::Matrix<double, kMax, 1>::Zero();
-  for (std::size_t k = begin; k < end; k += stride) {
+  for (std::size_t k = 0; k < t.size(); k += stride) {
     basis(0) = 1.0;
     for (int j = 0; j < 2; ++j) {
       if (column_of[j] < 0) continue;
@@ -250,7 +249,7 @@ ModalFit fit_modes(const ModalSolution& modes, const Trajectory& tr, std::size_t
     auto coarse = [&](double wi) {
       Eigen::Vector2d trial = w;
       trial(i) = wi;
-      return sinusoid_fit(s.t, s.eta[i], 0, n, trial, nullptr, scan_stride);
+      return sinusoid_fit(s.t, s.eta[i], trial, nullptr, scan_stride);
     };
     double best = w(i);
     double best_residual = coarse(best);
@@ -271,7 +270,7 @@ ModalFit fit_modes(const ModalSolution& modes, const Trajectory& tr, std::size_t
       auto residual = [&](double wi) {
         Eigen::Vector2d trial = w;
         trial(i) = wi;
-        return sinusoid_fit(s.t, s.eta[i], 0, n, trial);
+        return sinusoid_fit(s.t, s.eta[i], trial);
       };
       const double step = pass == 0 ? grid : grid / 8;
       w(i) = boost::math::tools::brent_find_minima(residual, w(i) - step, w(i) + step,
@@ -283,7 +282,7 @@ ModalFit fit_modes(const ModalSolution& modes, const Trajectory& tr, std::size_t
   Eigen::Vector2d own = Eigen::Vector2d::Zero();
   for (int i = 0; i < 2; ++i) {
     Eigen::Vector2d a;
-    sinusoid_fit(s.t, s.eta[i], 0, n, w, &a);
+    sinusoid_fit(s.t, s.eta[i], w, &a);
     own(i) = a(i);
   }
   const double largest = own.maxCoeff();

@@ -15,7 +15,7 @@ packages=(
   libtomlplusplus-dev  # scenario files
   libfmt-dev
   # tests and timing
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libbenchmark-dev
   # physics engines (adapters under engines/)
   libmujoco-dev libqhull-dev   # mujocoConfig.cmake needs libqhull-dev's headers
   libsimbody-dev
