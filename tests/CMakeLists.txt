@@ -23,6 +23,7 @@ modalbench_test(scenarios_test
 )
 modalbench_test(cli_test
   cli/cli_test.cc
+  cli/sweep_test.cc
 )
 target_link_libraries(cli_test PRIVATE modalbench::engines nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(cli_test PRIVATE

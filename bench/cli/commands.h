@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "scenarios/scenario.h"
@@ -32,6 +33,28 @@ struct RunOptions {
   std::int64_t output_every = 0;  ///< trajectory.csv keeps every Nth step; 0: automatic
 };
 int run_run(const RunOptions& options);
+
+struct SweepOptions {
+  std::string config;     ///< sweep file; empty: the built-in default sweep
+  std::string engines;    ///< comma-separated globs, overriding the file's
+  std::string scenarios;  ///< comma-separated names or paths
+  std::string dts;        ///< comma-separated time steps
+  std::string duration;   ///< overrides every scenario's
+  int jobs = 0;           ///< concurrent jobs; 0: the number of cores
+  std::string out;
+  bool resume = false;
+  std::string shard;  ///< "I/N"
+};
+int run_sweep(const SweepOptions& options);
+
+struct MergeOptions {
+  std::vector<std::string> inputs;
+  std::string out;
+};
+int run_merge(const MergeOptions& options);
+
+/// scenarios/default-sweep.toml, compiled in.
+std::string_view default_sweep_toml();
 
 struct AnalyzeOptions {
   ScenarioOptions scenario;

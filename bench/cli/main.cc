@@ -78,6 +78,45 @@ int main(int argc, char** argv) {
                   "trajectory.csv keeps every Nth step (default: at most ~10000 rows)")
       ->type_name("N");
 
+  modalbench::cli::SweepOptions sweep_options;
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "Run the matrix of engine variants x scenarios x time steps, each job isolated");
+  sweep
+      ->add_option("--config", sweep_options.config,
+                   "Sweep file (default: the built-in scenarios/default-sweep.toml)")
+      ->type_name("FILE");
+  sweep
+      ->add_option("--engines", sweep_options.engines,
+                   "engine:variant names or globs, comma-separated ('simbody:*,mujoco:rk4')")
+      ->type_name("LIST");
+  sweep
+      ->add_option("--scenarios", sweep_options.scenarios,
+                   "Scenario names or files, comma-separated")
+      ->type_name("LIST");
+  sweep->add_option("--dt", sweep_options.dts, "Time steps, comma-separated ('1e-3,1e-4')")
+      ->type_name("LIST");
+  sweep->add_option("--duration", sweep_options.duration, "Simulated time of every job, s")
+      ->type_name("SECONDS");
+  sweep->add_option("--jobs", sweep_options.jobs, "Jobs at a time (default: the number of cores)")
+      ->type_name("N");
+  sweep->add_option("--out", sweep_options.out, "Results folder")->required()->type_name("DIR");
+  sweep->add_flag("--resume", sweep_options.resume,
+                  "Run only the jobs the results folder does not hold yet");
+  sweep
+      ->add_option("--shard", sweep_options.shard,
+                   "Run the I-th of N deterministic parts of the matrix (I from 1)")
+      ->type_name("I/N");
+
+  modalbench::cli::MergeOptions merge_options;
+  CLI::App* merge =
+      app.add_subcommand("merge", "Merge the results folders of a sweep's shards into one");
+  merge->add_option("dirs", merge_options.inputs, "The shards' results folders")
+      ->required()
+      ->type_name("DIR...");
+  merge->add_option("--out", merge_options.out, "Merged results folder")
+      ->required()
+      ->type_name("DIR");
+
   modalbench::cli::AnalyzeOptions analyze_options;
   CLI::App* analyze =
       app.add_subcommand("analyze", "The eigen-solution of a scenario, like the paper's section 4");
@@ -123,6 +162,8 @@ int main(int argc, char** argv) {
   try {
     if (*list) return modalbench::cli::run_list();
     if (*run) return modalbench::cli::run_run(run_options);
+    if (*sweep) return modalbench::cli::run_sweep(sweep_options);
+    if (*merge) return modalbench::cli::run_merge(merge_options);
     if (*analyze) return modalbench::cli::run_analyze(analyze_options);
     if (*reference) return modalbench::cli::run_reference(reference_options);
     return 2;  // unreachable: require_subcommand(1, 1)

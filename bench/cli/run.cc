@@ -1,9 +1,13 @@
 // modalbench run: one engine variant on one scenario, measured against the
 // nonlinear reference and the eigen-solution.
+#include <chrono>
 #include <cmath>
+#include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <iterator>
 #include <string>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -129,8 +133,26 @@ void print_summary(const RunResult& r) {
 
 }  // namespace
 
+// For the sweep's tests: MODALBENCH_TEST_FAULT=engine:variant=abort|segv|hang
+// makes a run of that variant abort, crash or hang before it starts, as a
+// misbehaving engine would.
+void inject_test_fault(const EngineVariant& ev) {
+  const char* fault = std::getenv("MODALBENCH_TEST_FAULT");
+  if (fault == nullptr) return;
+  const std::string text = fault;
+  const auto eq = text.rfind('=');
+  if (eq == std::string::npos || text.substr(0, eq) != ev.full_name()) return;
+  const std::string kind = text.substr(eq + 1);
+  if (kind == "abort") std::abort();
+  if (kind == "segv") std::raise(SIGSEGV);
+  if (kind == "hang") {
+    for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
+}
+
 int run_run(const RunOptions& options) {
   const EngineVariant ev = find_variant(options.engine);
+  inject_test_fault(ev);
   const Scenario s = options.scenario.resolve();
   if (options.output_every < 0) {
     throw InputError(

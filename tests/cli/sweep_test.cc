@@ -1,0 +1,299 @@
+// Tests modalbench sweep and merge end to end, on small matrices: the summary
+// lists every job; parallel equals serial; divergence, crashes and time-outs
+// are recorded and the sweep goes on; an interrupted sweep resumes to the
+// same results; shards merge into the unsharded sweep; bad input stops it
+// before any job starts.
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "engines/registry.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Two variants for the matrix: the first registered, and a semi-implicit
+// Euler one (it diverges on `stiff` at dt 0.05: omega_2 dt = 2.4 > 2).
+struct Variants {
+  std::string first;
+  std::string euler;
+};
+Variants pick_variants() {
+  Variants v;
+  for (const auto& ev : modalbench::all_variants()) {
+    if (v.first.empty()) v.first = ev.full_name();
+    if (v.euler.empty() && ev.variant->scheme == modalbench::Scheme::kSemiImplicitEuler &&
+        ev.full_name() != v.first) {
+      v.euler = ev.full_name();
+    }
+  }
+  return v;
+}
+
+class SweepTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    variants_ = pick_variants();
+    if (variants_.first.empty() || variants_.euler.empty()) {
+      GTEST_SKIP() << "needs two engine variants, one of them semi-implicit Euler";
+    }
+    dir_ = fs::temp_directory_path() /
+           fmt::format("modalbench-sweep-test-{}-{}", ::getpid(),
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string matrix() const {
+    return fmt::format("--engines '{},{}' --scenarios paper,stiff --dt 1e-2,5e-3 --duration 0.5",
+                       variants_.first, variants_.euler);
+  }
+
+  // Runs `modalbench <args>`; returns the exit code (stderr to a file).
+  int run(const std::string& args, const std::string& env = "") {
+    const std::string command = fmt::format("{} '{}' {} >/dev/null 2>'{}' </dev/null", env,
+                                            MODALBENCH_CLI, args, (dir_ / "stderr").string());
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  std::string err() const { return slurp(dir_ / "stderr"); }
+
+  static Json summary(const fs::path& out) { return Json::parse(slurp(out / "summary.json")); }
+
+  // Each job's metrics without the wall-clock fields, which differ run to run.
+  static std::map<std::string, Json> results(const fs::path& out) {
+    std::map<std::string, Json> r;
+    for (const Json& row : summary(out)) {
+      const std::string folder = row["folder"];
+      Json m = Json::parse(slurp(out / folder / "metrics.json"));
+      m.erase("wall_seconds");
+      m.erase("ns_per_step");
+      r[folder] = {{"metrics", m},
+                   {"trajectory", slurp(out / folder / "trajectory.csv")},
+                   {"status", row["status"]}};
+    }
+    return r;
+  }
+
+  Variants variants_;
+  fs::path dir_;
+};
+
+TEST_F(SweepTest, SummaryListsEveryJobAndTheManifestTracesIt) {
+  const fs::path out = dir_ / "r";
+  ASSERT_EQ(run(fmt::format("sweep {} --out '{}'", matrix(), out.string())), 0) << err();
+  const Json s = summary(out);
+  ASSERT_EQ(s.size(), 8u);  // 2 variants x 2 scenarios x 2 dt
+  for (const Json& row : s) {
+    EXPECT_EQ(row["status"], "ok") << row.dump();
+    EXPECT_TRUE(fs::exists(out / row["folder"].get<std::string>() / "metrics.json"));
+  }
+  const Json m = Json::parse(slurp(out / "manifest.json"));
+  for (const char* key : {"modalbench_version", "git_commit", "compiler", "cxx_flags", "cpu",
+                          "date", "inputs", "engines"}) {
+    EXPECT_TRUE(m.contains(key)) << key;
+  }
+  EXPECT_EQ(m["inputs"]["dt"], Json::array({1e-2, 5e-3}));
+  const std::string csv = slurp(out / "summary.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 9);
+  EXPECT_EQ(csv.rfind("engine,variant,scenario,dt,status", 0), 0u);
+  EXPECT_NE(slurp(out / "convergence.csv").find("observed_order"), std::string::npos);
+}
+
+TEST_F(SweepTest, ParallelJobsGiveTheSerialResultsBitForBit) {
+  ASSERT_EQ(run(fmt::format("sweep {} --jobs 1 --out '{}'", matrix(), (dir_ / "a").string())), 0)
+      << err();
+  ASSERT_EQ(run(fmt::format("sweep {} --jobs 2 --out '{}'", matrix(), (dir_ / "b").string())), 0)
+      << err();
+  EXPECT_EQ(results(dir_ / "a"), results(dir_ / "b"));
+}
+
+TEST_F(SweepTest, DivergenceCrashAndTimeOutAreRecordedAndTheSweepGoesOn) {
+  const fs::path out = dir_ / "r";
+  const std::string config = (dir_ / "sweep.toml").string();
+  std::ofstream(config) << fmt::format(
+      "engines = [\"{}\", \"{}\"]\nscenarios = [\"stiff\"]\ndt = [0.05, 0.01]\nduration = 2.0\n"
+      "timeout = 2\n",
+      variants_.first, variants_.euler);
+  // The first variant aborts (as a C library calling abort() would).
+  ASSERT_EQ(run(fmt::format("sweep --config '{}' --out '{}'", config, out.string()),
+                fmt::format("MODALBENCH_TEST_FAULT='{}=abort'", variants_.first)),
+            0)
+      << err();
+  std::map<std::string, Json> by_folder;
+  for (const Json& row : summary(out)) by_folder[row["folder"]] = row;
+  ASSERT_EQ(by_folder.size(), 4u);
+  for (const auto& [folder, row] : by_folder) {
+    const std::string engine =
+        fmt::format("{}:{}", row["engine"].get<std::string>(), row["variant"].get<std::string>());
+    if (engine == variants_.first) {
+      EXPECT_EQ(row["status"], "crashed") << row.dump();
+      EXPECT_EQ(row["signal"], "Aborted") << row.dump();
+    } else if (row["dt"] == 0.05) {
+      EXPECT_EQ(row["status"], "diverged") << row.dump();
+      EXPECT_GT(row["diverged_at"].get<double>(), 0.0);
+    } else {
+      EXPECT_EQ(row["status"], "ok") << row.dump();
+    }
+  }
+  // A hang is stopped at the time limit.
+  const fs::path hung = dir_ / "hung";
+  ASSERT_EQ(run(fmt::format("sweep --config '{}' --out '{}'", config, hung.string()),
+                fmt::format("MODALBENCH_TEST_FAULT='{}=hang'", variants_.first)),
+            0)
+      << err();
+  for (const Json& row : summary(hung)) {
+    if (fmt::format("{}:{}", row["engine"].get<std::string>(), row["variant"].get<std::string>()) ==
+        variants_.first) {
+      EXPECT_EQ(row["status"], "timed_out") << row.dump();
+    }
+  }
+}
+
+TEST_F(SweepTest, InterruptedSweepResumesToTheSameResults) {
+  const fs::path whole = dir_ / "whole";
+  ASSERT_EQ(run(fmt::format("sweep {} --jobs 1 --out '{}'", matrix(), whole.string())), 0) << err();
+
+  // Start the same sweep, one job at a time, and interrupt it once a job is
+  // done.
+  const fs::path part = dir_ / "part";
+  std::vector<std::string> args = {
+      "modalbench",  "sweep",       "--engines", variants_.first + "," + variants_.euler,
+      "--scenarios", "paper,stiff", "--dt",      "1e-2,5e-3",
+      "--duration",  "0.5",         "--jobs",    "1",
+      "--out",       part.string()};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  setenv("MODALBENCH_TEST_FAULT", (variants_.euler + "=hang").c_str(), 1);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, MODALBENCH_CLI, nullptr, nullptr, argv.data(), environ), 0);
+  unsetenv("MODALBENCH_TEST_FAULT");
+  // The hanging variant keeps the sweep busy until it is interrupted.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  auto done_jobs = [&] {
+    int n = 0;
+    if (!fs::exists(part)) return 0;
+    for (const auto& e : fs::directory_iterator(part)) n += fs::exists(e.path() / "status.json");
+    return n;
+  };
+  while (done_jobs() < 4 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // inside the hang
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  // Every finished job's files are whole; no temporary is left behind.
+  for (const auto& e : fs::recursive_directory_iterator(part)) {
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+  }
+  for (const Json& row : summary(part)) {
+    if (row["status"] == "not_run") continue;
+    EXPECT_NO_THROW(Json::parse(slurp(part / row["folder"].get<std::string>() / "metrics.json")));
+  }
+  // Resumed without the fault, it ends where the uninterrupted sweep did.
+  ASSERT_EQ(run(fmt::format("sweep {} --jobs 1 --resume --out '{}'", matrix(), part.string())), 0)
+      << err();
+  EXPECT_EQ(results(part), results(whole));
+}
+
+TEST_F(SweepTest, ShardsMergeIntoTheUnshardedSweep) {
+  ASSERT_EQ(run(fmt::format("sweep {} --out '{}'", matrix(), (dir_ / "all").string())), 0) << err();
+  for (int i = 1; i <= 3; ++i) {
+    ASSERT_EQ(run(fmt::format("sweep {} --shard {}/3 --out '{}'", matrix(), i,
+                              (dir_ / fmt::format("s{}", i)).string())),
+              0)
+        << err();
+  }
+  ASSERT_EQ(
+      run(fmt::format("merge '{}' '{}' '{}' --out '{}'", (dir_ / "s1").string(),
+                      (dir_ / "s2").string(), (dir_ / "s3").string(), (dir_ / "merged").string())),
+      0)
+      << err();
+  EXPECT_EQ(results(dir_ / "merged"), results(dir_ / "all"));
+}
+
+TEST_F(SweepTest, ConvergenceOrdersOfFirstAndHigherOrderVariants) {
+  const fs::path out = dir_ / "r";
+  ASSERT_EQ(run(fmt::format("sweep --engines '{}' --scenarios paper --dt 4e-3,2e-3,1e-3 "
+                            "--duration 2 --out '{}'",
+                            variants_.euler, out.string())),
+            0)
+      << err();
+  const std::string csv = slurp(out / "convergence.csv");
+  std::istringstream lines(csv);
+  std::string header, row;
+  std::getline(lines, header);
+  std::getline(lines, row);
+  // engine,variant,scenario,nominal_order,observed_order,points
+  std::vector<std::string> f;
+  std::stringstream cells(row);
+  for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+  ASSERT_EQ(f.size(), 6u) << row;
+  EXPECT_EQ(f[3], "1");
+  // Semi-implicit Euler on `paper`: 1.005 measured over this ladder.
+  EXPECT_NEAR(std::stod(f[4]), 1.0, 0.05) << row;
+  EXPECT_EQ(f[5], "3");
+}
+
+TEST_F(SweepTest, BadInputStopsBeforeAnyJob) {
+  const fs::path out = dir_ / "r";
+  EXPECT_EQ(run(fmt::format("sweep --engines 'nosuch:*' --out '{}'", out.string())), 2);
+  EXPECT_NE(err().find("matches no engine variant"), std::string::npos) << err();
+  EXPECT_EQ(run(fmt::format("sweep --engines '{}' --dt 1e-3,-1 --out '{}'", variants_.first,
+                            out.string())),
+            2);
+  EXPECT_NE(err().find("must be a positive number"), std::string::npos) << err();
+  EXPECT_EQ(run(fmt::format("sweep --engines '{}' --scenarios paper,, --out '{}'", variants_.first,
+                            out.string())),
+            2);
+  EXPECT_EQ(run(fmt::format("sweep --engines '{}' --scenarios papr --out '{}'", variants_.first,
+                            out.string())),
+            2);
+  EXPECT_NE(err().find("did you mean 'paper'"), std::string::npos) << err();
+  EXPECT_FALSE(fs::exists(out));
+  // A folder that holds a sweep: this one needs --resume, another is refused.
+  ASSERT_EQ(run(fmt::format("sweep {} --out '{}'", matrix(), out.string())), 0) << err();
+  EXPECT_EQ(run(fmt::format("sweep {} --out '{}'", matrix(), out.string())), 2);
+  EXPECT_NE(err().find("--resume"), std::string::npos) << err();
+  EXPECT_EQ(run(fmt::format("sweep --engines '{}' --scenarios paper --dt 1e-3 --out '{}'",
+                            variants_.first, out.string())),
+            2);
+  EXPECT_NE(err().find("another sweep"), std::string::npos) << err();
+  EXPECT_EQ(run(fmt::format("sweep {} --shard 4/3 --out '{}'", matrix(), (dir_ / "x").string())),
+            2);
+}
+
+}  // namespace
