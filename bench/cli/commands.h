@@ -31,6 +31,7 @@ struct RunOptions {
   std::string out;                          ///< results folder, or empty
   bool json = false;
   std::int64_t output_every = 0;  ///< trajectory.csv keeps every Nth step; 0: automatic
+  int trajectory_digits = 0;      ///< significant digits in trajectory.csv; 0: exact
 };
 int run_run(const RunOptions& options);
 
@@ -43,7 +44,8 @@ struct SweepOptions {
   int jobs = 0;           ///< concurrent jobs; 0: the number of cores
   std::string out;
   bool resume = false;
-  std::string shard;  ///< "I/N"
+  std::string shard;              ///< "I/N"
+  std::int64_t output_every = 0;  ///< trajectory.csv stride; 0: from trajectory_rows
 };
 int run_sweep(const SweepOptions& options);
 

@@ -77,6 +77,9 @@ int main(int argc, char** argv) {
   run->add_option("--output-every", run_options.output_every,
                   "trajectory.csv keeps every Nth step (default: at most ~10000 rows)")
       ->type_name("N");
+  run->add_option("--trajectory-digits", run_options.trajectory_digits,
+                  "Significant digits in trajectory.csv (default 0: every digit, exact)")
+      ->type_name("N");
 
   modalbench::cli::SweepOptions sweep_options;
   CLI::App* sweep = app.add_subcommand(
@@ -106,6 +109,10 @@ int main(int argc, char** argv) {
       ->add_option("--shard", sweep_options.shard,
                    "Run the I-th of N deterministic parts of the matrix (I from 1)")
       ->type_name("I/N");
+  sweep
+      ->add_option("--output-every", sweep_options.output_every,
+                   "Each trajectory.csv keeps every Nth step (default: about trajectory_rows rows)")
+      ->type_name("N");
 
   modalbench::cli::MergeOptions merge_options;
   CLI::App* merge =

@@ -75,7 +75,7 @@ Json metrics_json(const RunResult& r) {
   };
 }
 
-void write_trajectory(const RunResult& r, const std::string& path, std::int64_t every) {
+void write_trajectory(const RunResult& r, const std::string& path, std::int64_t every, int digits) {
   OutputFile out(path);
   fmt::memory_buffer b;
   fmt::format_to(std::back_inserter(b),
@@ -88,9 +88,18 @@ void write_trajectory(const RunResult& r, const std::string& path, std::int64_t 
     const State& q = r.trajectory.q[k];
     const State& e = r.reference.q[k];
     const State& l = r.linear.q[k];
-    fmt::format_to(std::back_inserter(b), "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                   r.trajectory.t[k], q.theta, q.x, q.thetadot, q.xdot, e.theta, e.x, e.thetadot,
-                   e.xdot, l.theta, l.x, l.thetadot, l.xdot);
+    const double row[13] = {
+        r.trajectory.t[k], q.theta, q.x,     q.thetadot, q.xdot,     e.theta, e.x,
+        e.thetadot,        e.xdot,  l.theta, l.x,        l.thetadot, l.xdot};
+    for (std::size_t c = 0; c < 13; ++c) {
+      // 0 digits: the shortest text that reads back as the same double.
+      if (digits > 0) {
+        fmt::format_to(std::back_inserter(b), "{:.{}g}", row[c], digits);
+      } else {
+        fmt::format_to(std::back_inserter(b), "{}", row[c]);
+      }
+      b.push_back(c + 1 < 13 ? ',' : '\n');
+    }
     if (b.size() > (1 << 16)) {
       out.write({b.data(), b.size()});
       b.clear();
@@ -154,6 +163,10 @@ int run_run(const RunOptions& options) {
   const EngineVariant ev = find_variant(options.engine);
   inject_test_fault(ev);
   const Scenario s = options.scenario.resolve();
+  if (options.trajectory_digits < 0 || options.trajectory_digits > 17) {
+    throw InputError(fmt::format("--trajectory-digits {}: must be 1 to 17 (or 0: exact)",
+                                 options.trajectory_digits));
+  }
   if (options.output_every < 0) {
     throw InputError(
         fmt::format("--output-every {}: must be >= 1 (or 0: automatic)", options.output_every));
@@ -178,7 +191,7 @@ int run_run(const RunOptions& options) {
     const std::int64_t every = options.output_every > 0
                                    ? options.output_every
                                    : std::max<std::int64_t>(1, (r.steps + 9999) / 10000);
-    write_trajectory(r, folder + "/trajectory.csv", every);
+    write_trajectory(r, folder + "/trajectory.csv", every, options.trajectory_digits);
     OutputFile out(folder + "/metrics.json");
     out.write(metrics.dump(2) + "\n");
     out.commit();  // metrics last: its presence marks a complete result

@@ -50,7 +50,9 @@ struct SweepSpec {
   std::vector<std::string> scenarios;  // as given: names or paths
   std::vector<double> dts;
   std::optional<double> duration;
-  std::int64_t trajectory_rows = 2000;
+  std::int64_t trajectory_rows = 1000;
+  int trajectory_digits = 10;
+  std::int64_t output_every = 0;  // 0: from trajectory_rows
   double timeout = 300.0;
 };
 
@@ -118,15 +120,14 @@ void read_config(std::string_view text, const std::string& source, SweepSpec& sp
     }
     return out;
   };
-  const std::vector<std::string> known = {"engines",  "scenarios",       "dt",
-                                          "duration", "trajectory_rows", "timeout"};
+  const std::vector<std::string> known = {
+      "engines", "scenarios", "dt", "duration", "trajectory_rows", "trajectory_digits", "timeout"};
   for (const auto& [key, value] : t) {
     if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
       const std::string near = closest_match(key.str(), known);
-      throw InputError(fmt::format(
-          "{}: unknown key '{}'{} (allowed: engines, scenarios, dt, "
-          "duration, trajectory_rows, timeout)",
-          source, key.str(), near.empty() ? "" : fmt::format("; did you mean '{}'?", near)));
+      throw InputError(fmt::format("{}: unknown key '{}'{} (allowed: {})", source, key.str(),
+                                   near.empty() ? "" : fmt::format("; did you mean '{}'?", near),
+                                   fmt::join(known, ", ")));
     }
   }
   engine_patterns = strings("engines");
@@ -148,8 +149,12 @@ void read_config(std::string_view text, const std::string& source, SweepSpec& sp
   if (auto d = t["duration"].value<double>()) spec.duration = *d;
   if (auto r = t["trajectory_rows"].value<std::int64_t>()) spec.trajectory_rows = *r;
   if (auto s = t["timeout"].value<double>()) spec.timeout = *s;
-  if (spec.trajectory_rows < 2 || !(spec.timeout > 0.0)) {
-    throw InputError(fmt::format("{}: trajectory_rows must be >= 2 and timeout > 0 s", source));
+  if (auto d = t["trajectory_digits"].value<int>()) spec.trajectory_digits = *d;
+  if (spec.trajectory_rows < 2 || !(spec.timeout > 0.0) || spec.trajectory_digits < 0 ||
+      spec.trajectory_digits > 17) {
+    throw InputError(fmt::format(
+        "{}: trajectory_rows must be >= 2, trajectory_digits 0 (exact) to 17 and timeout > 0 s",
+        source));
   }
 }
 
@@ -181,6 +186,8 @@ Json spec_json(const SweepSpec& spec) {
           {"dt", spec.dts},
           {"duration", spec.duration ? Json(*spec.duration) : Json(nullptr)},
           {"trajectory_rows", spec.trajectory_rows},
+          {"trajectory_digits", spec.trajectory_digits},
+          {"output_every", spec.output_every},
           {"timeout", spec.timeout}};
 }
 
@@ -191,6 +198,8 @@ SweepSpec spec_from_json(const Json& j) {
   s.dts = j.at("dt").get<std::vector<double>>();
   if (!j.at("duration").is_null()) s.duration = j.at("duration").get<double>();
   s.trajectory_rows = j.at("trajectory_rows").get<std::int64_t>();
+  s.trajectory_digits = j.at("trajectory_digits").get<int>();
+  s.output_every = j.at("output_every").get<std::int64_t>();
   s.timeout = j.at("timeout").get<double>();
   return s;
 }
@@ -273,13 +282,17 @@ struct Running {
 pid_t spawn_job(const Job& job, const SweepSpec& spec, const fs::path& out) {
   const fs::path dir = out / job.folder;
   fs::create_directories(dir);
-  const std::int64_t every = std::max<std::int64_t>(1, job.steps / (spec.trajectory_rows - 1));
+  const std::int64_t every =
+      spec.output_every > 0 ? spec.output_every
+                            : std::max<std::int64_t>(1, job.steps / (spec.trajectory_rows - 1));
   std::vector<std::string> args = {"modalbench",     "run",
                                    "--engine",       job.engine,
                                    "--scenario",     job.scenario,
                                    "--dt",           fmt::format("{:.17g}", job.dt),
                                    "--output-every", std::to_string(every),
                                    "--out",          dir.string()};
+  args.push_back("--trajectory-digits");
+  args.push_back(std::to_string(spec.trajectory_digits));
   if (spec.duration) {
     args.push_back("--duration");
     args.push_back(fmt::format("{:.17g}", *spec.duration));
@@ -409,10 +422,15 @@ void write_csv(const fs::path& path, const std::vector<std::string>& columns, co
 
 // The observed order of each variant on each scenario: the least-squares
 // slope of log(RMS theta error vs the nonlinear reference) on log(dt), over
-// the jobs that ran to the end with an error above round-off (1e-11 of the
-// peak).
+// the steps in the asymptotic range: the jobs that ran to the end with an
+// error below a tenth of the peak, from the coarsest such step to the finest
+// at which the error still falls (by at least the square root of the step
+// ratio; below that it has met its round-off floor).
 Json convergence_rows(const Json& summary) {
-  std::map<std::pair<std::string, std::string>, std::vector<std::pair<double, double>>> points;
+  struct Point {
+    double dt, error;
+  };
+  std::map<std::pair<std::string, std::string>, std::vector<Point>> points;
   std::vector<std::pair<std::string, std::string>> order;
   for (const Json& row : summary) {
     const auto key = std::make_pair(
@@ -423,31 +441,55 @@ Json convergence_rows(const Json& summary) {
     if (row["status"] != "ok") continue;
     const Json& e = row["rms_theta_vs_nonlinear"];
     const Json& en = row["rms_theta_vs_nonlinear_normalized"];
-    if (!e.is_number() || !en.is_number() || !(en.get<double>() > 1e-11)) continue;
-    p.emplace_back(std::log(row["dt"].get<double>()), std::log(e.get<double>()));
+    if (!e.is_number() || !en.is_number() || !(en.get<double>() < 0.1) ||
+        !(e.get<double>() > 0.0)) {
+      continue;
+    }
+    p.push_back({row["dt"].get<double>(), e.get<double>()});
   }
   Json rows = Json::array();
   for (const auto& key : order) {
-    const auto& p = points[key];
     Json row = {{"engine", key.first.substr(0, key.first.find(':'))},
                 {"variant", key.first.substr(key.first.find(':') + 1)},
                 {"scenario", key.second},
-                {"points", p.size()},
+                {"nominal_order", nullptr},
+                {"step_control", nullptr},
                 {"observed_order", nullptr}};
+    int nominal = 1;
     try {
-      row["nominal_order"] = find_variant(key.first).variant->order;
+      const Variant& v = *find_variant(key.first).variant;
+      nominal = v.order;
+      row["nominal_order"] = v.order;
+      // Under accuracy control the error does not follow dt: no order.
+      row["step_control"] = v.accuracy > 0.0 ? "accuracy" : "fixed";
+      if (v.accuracy > 0.0) points[key].clear();
     } catch (const InputError&) {
-      row["nominal_order"] = nullptr;  // merged on a machine without that engine
+      // merged on a machine without that engine
     }
-    if (p.size() >= 2) {
+    std::vector<Point> p = points[key];
+    std::sort(p.begin(), p.end(), [](const Point& a, const Point& b) { return a.dt > b.dt; });
+    // Round-off shows as an error that falls by less than the step ratio to
+    // the power (nominal order - 1), or its square root for first order.
+    std::size_t used = p.empty() ? 0 : 1;
+    while (used < p.size()) {
+      const double step_ratio = p[used - 1].dt / p[used].dt;
+      const double least = std::max(std::sqrt(step_ratio), std::pow(step_ratio, nominal - 1));
+      if (!(p[used - 1].error / p[used].error > least)) break;
+      ++used;
+    }
+    row["points"] = used;
+    row["dt_max"] = used > 0 ? Json(p[0].dt) : Json(nullptr);
+    row["dt_min"] = used > 0 ? Json(p[used - 1].dt) : Json(nullptr);
+    if (used >= 2) {
       double sx = 0, sy = 0, sxx = 0, sxy = 0;
-      for (const auto& [x, y] : p) {
+      for (std::size_t i = 0; i < used; ++i) {
+        const double x = std::log(p[i].dt), y = std::log(p[i].error);
         sx += x;
         sy += y;
         sxx += x * x;
         sxy += x * y;
       }
-      const double n = static_cast<double>(p.size());
+      const double n = static_cast<double>(used);
       row["observed_order"] = (n * sxy - sx * sy) / (n * sxx - sx * sx);
     }
     rows.push_back(row);
@@ -484,7 +526,8 @@ void write_summary(const std::vector<Job>& jobs, const fs::path& out) {
   write_json(out / "summary.json", rows);
   write_csv(out / "summary.csv", kSummaryColumns, rows);
   write_csv(out / "convergence.csv",
-            {"engine", "variant", "scenario", "nominal_order", "observed_order", "points"},
+            {"engine", "variant", "scenario", "nominal_order", "step_control", "observed_order",
+             "points", "dt_max", "dt_min"},
             convergence_rows(rows));
 }
 
@@ -606,6 +649,10 @@ int run_sweep(const SweepOptions& o) {
     }
   }
   if (!o.duration.empty()) spec.duration = positive_number(o.duration, "--duration");
+  if (o.output_every < 0) {
+    throw InputError(fmt::format("--output-every {}: must be >= 1", o.output_every));
+  }
+  if (o.output_every > 0) spec.output_every = o.output_every;
   spec.engines = expand_engines(engine_patterns);
   if (o.jobs < 0) throw InputError(fmt::format("--jobs {}: must be >= 1", o.jobs));
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());

@@ -257,15 +257,16 @@ TEST_F(SweepTest, ConvergenceOrdersOfFirstAndHigherOrderVariants) {
   std::string header, row;
   std::getline(lines, header);
   std::getline(lines, row);
-  // engine,variant,scenario,nominal_order,observed_order,points
+  // engine,variant,scenario,nominal_order,step_control,observed_order,points,dt_max,dt_min
   std::vector<std::string> f;
   std::stringstream cells(row);
   for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
-  ASSERT_EQ(f.size(), 6u) << row;
+  ASSERT_EQ(f.size(), 9u) << row;
   EXPECT_EQ(f[3], "1");
+  EXPECT_EQ(f[4], "fixed");
   // Semi-implicit Euler on `paper`: 1.005 measured over this ladder.
-  EXPECT_NEAR(std::stod(f[4]), 1.0, 0.05) << row;
-  EXPECT_EQ(f[5], "3");
+  EXPECT_NEAR(std::stod(f[5]), 1.0, 0.05) << row;
+  EXPECT_EQ(f[6], "3");
 }
 
 TEST_F(SweepTest, BadInputStopsBeforeAnyJob) {
