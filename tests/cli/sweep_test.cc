@@ -245,28 +245,43 @@ TEST_F(SweepTest, ShardsMergeIntoTheUnshardedSweep) {
   EXPECT_EQ(results(dir_ / "merged"), results(dir_ / "all"));
 }
 
-TEST_F(SweepTest, ConvergenceOrdersOfFirstAndHigherOrderVariants) {
+// The first fixed-step variant of fourth order, if any.
+std::string fourth_order_variant() {
+  for (const auto& ev : modalbench::all_variants()) {
+    if (ev.variant->order == 4 && ev.variant->accuracy == 0.0) return ev.full_name();
+  }
+  return "";
+}
+
+TEST_F(SweepTest, ConvergenceOrdersOfFirstAndFourthOrderVariants) {
+  const std::string rk4 = fourth_order_variant();
+  if (rk4.empty()) GTEST_SKIP() << "no fourth-order variant";
   const fs::path out = dir_ / "r";
-  ASSERT_EQ(run(fmt::format("sweep --engines '{}' --scenarios paper --dt 4e-3,2e-3,1e-3 "
+  ASSERT_EQ(run(fmt::format("sweep --engines '{},{}' --scenarios paper --dt 4e-3,2e-3,1e-3 "
                             "--duration 2 --out '{}'",
-                            variants_.euler, out.string())),
+                            variants_.euler, rk4, out.string())),
             0)
       << err();
-  const std::string csv = slurp(out / "convergence.csv");
-  std::istringstream lines(csv);
-  std::string header, row;
+  std::istringstream lines(slurp(out / "convergence.csv"));
+  std::string header;
   std::getline(lines, header);
-  std::getline(lines, row);
-  // engine,variant,scenario,nominal_order,step_control,observed_order,points,dt_max,dt_min
-  std::vector<std::string> f;
-  std::stringstream cells(row);
-  for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
-  ASSERT_EQ(f.size(), 9u) << row;
-  EXPECT_EQ(f[3], "1");
-  EXPECT_EQ(f[4], "fixed");
-  // Semi-implicit Euler on `paper`: 1.005 measured over this ladder.
-  EXPECT_NEAR(std::stod(f[5]), 1.0, 0.05) << row;
-  EXPECT_EQ(f[6], "3");
+  EXPECT_EQ(header,
+            "engine,variant,scenario,nominal_order,step_control,observed_order,points,dt_max,"
+            "dt_min");
+  int rows = 0;
+  for (std::string row; std::getline(lines, row); ++rows) {
+    std::vector<std::string> f;
+    std::stringstream cells(row);
+    for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+    ASSERT_EQ(f.size(), 9u) << row;
+    EXPECT_EQ(f[4], "fixed");
+    EXPECT_EQ(f[6], "3") << row;  // every step above round-off here
+    // Measured over this ladder: semi-implicit Euler 1.005, RK4 (MuJoCo)
+    // 4.005 and RKM (Simbody) 4.01; 0.1 leaves room for any adapter of the
+    // scheme, and none for a wrong order.
+    EXPECT_NEAR(std::stod(f[5]), std::stod(f[3]), 0.1) << row;
+  }
+  EXPECT_EQ(rows, 2);
 }
 
 TEST_F(SweepTest, BadInputStopsBeforeAnyJob) {
