@@ -4,7 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <sstream>
+#include <string>
 
 #include "core/model.h"
 #include "engines/engine.h"
@@ -33,6 +37,14 @@ double max_theta_difference(Simulation& sim, const Scenario& s, Step step) {
     worst = std::max(worst, std::abs(sim.state().theta - q.theta));
   }
   return worst;
+}
+
+/// The whole text of a file ("" if it cannot be read).
+inline std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 }  // namespace modalbench::testing

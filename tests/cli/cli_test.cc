@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engines/registry.h"
+#include "tests/support.h"
 
 namespace {
 
@@ -26,12 +27,7 @@ struct Result {
   std::string err;
 };
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using modalbench::testing::read_text;
 
 class CliTest : public ::testing::Test {
  protected:
@@ -50,7 +46,7 @@ class CliTest : public ::testing::Test {
     const std::string command = fmt::format("'{}' {} >'{}' 2>'{}' </dev/null", MODALBENCH_CLI, args,
                                             out.string(), err.string());
     const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(out), read_text(err)};
   }
 
   fs::path dir_;
@@ -189,7 +185,7 @@ TEST_F(CliTest, ReferenceWithBadInputLeavesAnOldFileAlone) {
   std::ofstream(csv) << "previous result\n";
   expect_one_line_error(run(fmt::format("reference --set k=-1 --out '{}'", csv.string())), 2,
                         "k = -1");
-  EXPECT_EQ(slurp(csv), "previous result\n");
+  EXPECT_EQ(read_text(csv), "previous result\n");
 }
 
 // The first registered variant, for the engine-agnostic `run` tests.
@@ -227,7 +223,7 @@ TEST_F(CliTest, RunJsonHasTheMetrics) {
   EXPECT_TRUE(j["energy_drift"]["max_abs"].is_number());
   EXPECT_TRUE(j["engine_info"].contains("engine_version"));
   // The same metrics on disk, with the trajectory beside them.
-  EXPECT_EQ(nlohmann::json::parse(slurp(out / "metrics.json")), j);
+  EXPECT_EQ(nlohmann::json::parse(read_text(out / "metrics.json")), j);
   std::ifstream csv(out / "trajectory.csv");
   std::string header;
   std::getline(csv, header);
@@ -251,7 +247,7 @@ TEST_F(CliTest, RunOutputEveryDecimatesTheTrajectoryOnly) {
   for (std::string line; std::getline(csv, line);) lines.push_back(line);
   ASSERT_EQ(lines.size(), 6u);  // header, steps 0, 300, 600, 900 and the last, 1000
   EXPECT_NEAR(std::stod(lines.back()), 1.0, 1e-12) << lines.back();  // the engine's own clock
-  EXPECT_EQ(nlohmann::json::parse(slurp(out / "metrics.json"))["steps"], 1000);
+  EXPECT_EQ(nlohmann::json::parse(read_text(out / "metrics.json"))["steps"], 1000);
 }
 
 TEST_F(CliTest, RunRejectsBadEnginesAndRefusals) {

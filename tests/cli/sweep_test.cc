@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engines/registry.h"
+#include "tests/support.h"
 
 extern char** environ;
 
@@ -32,12 +33,7 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using modalbench::testing::read_text;
 
 // Two variants for the matrix: the first registered, and a semi-implicit
 // Euler one (it diverges on `stiff` at dt 0.05: omega_2 dt = 2.4 > 2).
@@ -85,20 +81,20 @@ class SweepTest : public ::testing::Test {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
 
-  std::string err() const { return slurp(dir_ / "stderr"); }
+  std::string err() const { return read_text(dir_ / "stderr"); }
 
-  static Json summary(const fs::path& out) { return Json::parse(slurp(out / "summary.json")); }
+  static Json summary(const fs::path& out) { return Json::parse(read_text(out / "summary.json")); }
 
   // Each job's metrics without the wall-clock fields, which differ run to run.
   static std::map<std::string, Json> results(const fs::path& out) {
     std::map<std::string, Json> r;
     for (const Json& row : summary(out)) {
       const std::string folder = row["folder"];
-      Json m = Json::parse(slurp(out / folder / "metrics.json"));
+      Json m = Json::parse(read_text(out / folder / "metrics.json"));
       m.erase("wall_seconds");
       m.erase("ns_per_step");
       r[folder] = {{"metrics", m},
-                   {"trajectory", slurp(out / folder / "trajectory.csv")},
+                   {"trajectory", read_text(out / folder / "trajectory.csv")},
                    {"status", row["status"]}};
     }
     return r;
@@ -117,16 +113,16 @@ TEST_F(SweepTest, SummaryListsEveryJobAndTheManifestTracesIt) {
     EXPECT_EQ(row["status"], "ok") << row.dump();
     EXPECT_TRUE(fs::exists(out / row["folder"].get<std::string>() / "metrics.json"));
   }
-  const Json m = Json::parse(slurp(out / "manifest.json"));
+  const Json m = Json::parse(read_text(out / "manifest.json"));
   for (const char* key : {"modalbench_version", "git_commit", "compiler", "cxx_flags", "cpu",
                           "date", "inputs", "engines"}) {
     EXPECT_TRUE(m.contains(key)) << key;
   }
   EXPECT_EQ(m["inputs"]["dt"], Json::array({1e-2, 5e-3}));
-  const std::string csv = slurp(out / "summary.csv");
+  const std::string csv = read_text(out / "summary.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 9);
   EXPECT_EQ(csv.rfind("engine,variant,scenario,dt,status", 0), 0u);
-  EXPECT_NE(slurp(out / "convergence.csv").find("observed_order"), std::string::npos);
+  EXPECT_NE(read_text(out / "convergence.csv").find("observed_order"), std::string::npos);
 }
 
 TEST_F(SweepTest, ParallelJobsGiveTheSerialResultsBitForBit) {
@@ -221,7 +217,8 @@ TEST_F(SweepTest, InterruptedSweepResumesToTheSameResults) {
   }
   for (const Json& row : summary(part)) {
     if (row["status"] == "not_run") continue;
-    EXPECT_NO_THROW(Json::parse(slurp(part / row["folder"].get<std::string>() / "metrics.json")));
+    EXPECT_NO_THROW(
+        Json::parse(read_text(part / row["folder"].get<std::string>() / "metrics.json")));
   }
   // Resumed without the fault, it ends where the uninterrupted sweep did.
   ASSERT_EQ(run(fmt::format("sweep {} --jobs 1 --resume --out '{}'", matrix(), part.string())), 0)
@@ -262,7 +259,7 @@ TEST_F(SweepTest, ConvergenceOrdersOfFirstAndFourthOrderVariants) {
                             variants_.euler, rk4, out.string())),
             0)
       << err();
-  std::istringstream lines(slurp(out / "convergence.csv"));
+  std::istringstream lines(read_text(out / "convergence.csv"));
   std::string header;
   std::getline(lines, header);
   EXPECT_EQ(header,

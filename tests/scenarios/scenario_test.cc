@@ -3,7 +3,7 @@
 #include "scenarios/scenario.h"
 
 #include <cmath>
-#include <fstream>
+#include <filesystem>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -48,12 +48,10 @@ std::string replace(std::string text, const std::string& from, const std::string
 TEST(ScenarioTest, BuiltinsAreTheFilesOfTheScenariosFolder) {
   ASSERT_EQ(builtin_scenarios().size(), 6u);
   for (const BuiltinScenario& b : builtin_scenarios()) {
-    std::ifstream in(std::string(MODALBENCH_SOURCE_DIR) + "/scenarios/" + std::string(b.name) +
-                     ".toml");
-    ASSERT_TRUE(in) << b.name;
-    std::ostringstream text;
-    text << in.rdbuf();
-    EXPECT_EQ(text.str(), b.toml) << b.name;
+    const std::string path =
+        std::string(MODALBENCH_SOURCE_DIR) + "/scenarios/" + std::string(b.name) + ".toml";
+    ASSERT_TRUE(std::filesystem::exists(path)) << path;
+    EXPECT_EQ(testing::read_text(path), b.toml) << b.name;
     const Scenario s = find_scenario(std::string(b.name));
     EXPECT_EQ(s.name, b.name);
     EXPECT_FALSE(s.description.empty());
