@@ -62,4 +62,15 @@ double number_option(std::string_view engine, const EngineOptions& options, std:
   return value;
 }
 
+long long integer_option(std::string_view engine, const EngineOptions& options,
+                         std::string_view name, long long fallback, long long min, long long max) {
+  const double value = number_option(engine, options, name, static_cast<double>(fallback),
+                                     static_cast<double>(min), static_cast<double>(max));
+  if (value != std::floor(value)) {
+    throw InputError(fmt::format("--engine-opt {}={}: {} takes a whole number in [{}, {}] for {}",
+                                 name, options.at(std::string(name)), engine, min, max, name));
+  }
+  return static_cast<long long>(value);
+}
+
 }  // namespace modalbench

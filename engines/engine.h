@@ -129,4 +129,8 @@ std::string zero_inertia_refusal(const Scenario& s, std::string_view why);
 double number_option(std::string_view engine, const EngineOptions& options, std::string_view name,
                      double fallback, double min, double max);
 
+/// For adapters: number_option, for a whole number in [min, max].
+long long integer_option(std::string_view engine, const EngineOptions& options,
+                         std::string_view name, long long fallback, long long min, long long max);
+
 }  // namespace modalbench

@@ -505,14 +505,8 @@ BuildResult build_rigidbody(const Scenario& s, double dt, const EngineOptions& o
   static constexpr std::string_view kOptions[] = {"iterations", "erp"};
   check_engine_options(kEngineName, options, kOptions);
   RigidbodySettings settings;
-  const double iterations =
-      number_option(kEngineName, options, "iterations", settings.iterations, 1, 100000);
-  if (iterations != std::floor(iterations)) {
-    throw InputError(
-        fmt::format("--engine-opt iterations={}: bullet takes a whole number of solver iterations",
-                    options.at("iterations")));
-  }
-  settings.iterations = static_cast<int>(iterations);
+  settings.iterations = static_cast<int>(
+      integer_option(kEngineName, options, "iterations", settings.iterations, 1, 100000));
   settings.erp = number_option(kEngineName, options, "erp", settings.erp, 0.0, 1.0);
   if (std::string refusal = check_dt(dt); !refusal.empty()) return {nullptr, refusal, {}};
   // ENGINE-NOTES (zero inertia): btRigidBody takes a zero principal inertia

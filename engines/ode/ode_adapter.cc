@@ -80,17 +80,6 @@ struct Settings {
   unsigned long seed = 0;  // QuickStep only
 };
 
-// An integer option in [min, max]; `fallback` when not given.
-double integer_option(std::string_view engine, const EngineOptions& options, std::string_view name,
-                      double fallback, double min, double max) {
-  const double value = number_option(engine, options, name, fallback, min, max);
-  if (value != std::floor(value)) {
-    throw InputError(fmt::format("--engine-opt {}={}: {} takes an integer in [{}, {}] for {}", name,
-                                 options.at(std::string(name)), engine, min, max, name));
-  }
-  return value;
-}
-
 struct ThreadingDeleter {
   void operator()(dxThreadingImplementation* t) const { dThreadingFreeImplementation(t); }
 };
@@ -264,9 +253,9 @@ class OdeSimulation final : public Simulation {
     settings_.cfm = number_option(name, options, "cfm", dWorldGetCFM(w), 0.0, 1.0);
     if (quickstep_) {
       settings_.iterations = static_cast<int>(integer_option(
-          name, options, "iterations", dWorldGetQuickStepNumIterations(w), 1.0, 1e6));
+          name, options, "iterations", dWorldGetQuickStepNumIterations(w), 1, 1'000'000));
       settings_.seed =
-          static_cast<unsigned long>(integer_option(name, options, "seed", 0.0, 0.0, 4294967295.0));
+          static_cast<unsigned long>(integer_option(name, options, "seed", 0, 0, 4'294'967'295));
     }
   }
 
