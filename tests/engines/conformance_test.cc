@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <thread>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -159,6 +160,26 @@ TEST_P(ConformanceTest, SameJobGivesBitIdenticalTrajectories) {
     ASSERT_EQ(a.trajectory.q[k], b.trajectory.q[k]) << "step " << k;
     ASSERT_EQ(a.trajectory.t[k], b.trajectory.t[k]) << "step " << k;
   }
+}
+
+// Simulations of different springs, stepped at the same time in two
+// threads, each give what they give alone: nothing of one leaks into the
+// other through an engine's process-wide state (MuJoCo's passive-force
+// callback, ODE's threading and random generator, Bullet's shared fixed
+// body).
+TEST_P(ConformanceTest, ParallelThreadsGiveTheResultsOfRunsAlone) {
+  const EngineVariant& ev = GetParam();
+  const Scenario soft = scenario("paper", {{"duration", "1"}});
+  const Scenario stiff = scenario("stiff", {{"duration", "1"}});
+  const RunResult soft_alone = run(ev, soft, {});
+  const RunResult stiff_alone = run(ev, stiff, {});
+  RunResult soft_together, stiff_together;
+  std::thread a([&] { soft_together = run(ev, soft, {}); });
+  std::thread b([&] { stiff_together = run(ev, stiff, {}); });
+  a.join();
+  b.join();
+  EXPECT_EQ(soft_together.trajectory.q, soft_alone.trajectory.q) << ev.full_name();
+  EXPECT_EQ(stiff_together.trajectory.q, stiff_alone.trajectory.q) << ev.full_name();
 }
 
 // A point-mass bob has no rotational inertia: an engine either models it

@@ -1,8 +1,7 @@
 // Tests where MuJoCo differs from the other engines: its RK4 with the spring
 // at every stage, its implicit integrator, its process-wide passive-force
-// callback under threads, and its state reset on bad numbers.
+// callback, and its state reset on bad numbers.
 #include <cmath>
-#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -47,23 +46,14 @@ TEST(MujocoTest, ImplicitEqualsEulerWithoutDamping) {
   EXPECT_NEAR(euler->state().x, implicit->state().x, 1e-14);
 }
 
-// mjcb_passive is one pointer for the process: models with different
-// springs, stepped at the same time in two threads, must each get their own.
-TEST(MujocoTest, SpringCallbackIsRightForModelsInParallelThreads) {
-  const Scenario soft = find_scenario("paper");
-  const Scenario stiff = find_scenario("stiff");
+// mjcb_passive is one pointer for the process: each model must still get
+// its own spring, read from the model, soft and stiff alike. (That models in
+// parallel threads keep their own is the conformance suite's, for every
+// engine.)
+TEST(MujocoTest, EachModelGetsItsOwnSpring) {
   const EngineVariant rk4 = find_variant("mujoco:rk4");
-  const RunResult soft_alone = run(rk4, soft, {});
-  const RunResult stiff_alone = run(rk4, stiff, {});
-  RunResult soft_together, stiff_together;
-  std::thread a([&] { soft_together = run(rk4, soft, {}); });
-  std::thread b([&] { stiff_together = run(rk4, stiff, {}); });
-  a.join();
-  b.join();
-  EXPECT_EQ(soft_together.trajectory.q, soft_alone.trajectory.q);
-  EXPECT_EQ(stiff_together.trajectory.q, stiff_alone.trajectory.q);
-  EXPECT_LT(soft_alone.vs_nonlinear.rms_normalized[0], 1e-9);
-  EXPECT_LT(stiff_alone.vs_nonlinear.rms_normalized[0], 1e-6);
+  EXPECT_LT(run(rk4, find_scenario("paper"), {}).vs_nonlinear.rms_normalized[0], 1e-9);
+  EXPECT_LT(run(rk4, find_scenario("stiff"), {}).vs_nonlinear.rms_normalized[0], 1e-6);
 }
 
 // MuJoCo answers a bad number in the state (non-finite, or beyond 1e10) by

@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <cstdlib>
 #include <string>
-#include <thread>
 
 #include <gtest/gtest.h>
 #include <ode/ode.h>
@@ -75,26 +74,6 @@ TEST(OdeTest, QuickStepSetStateRestartsItsGenerator) {
   sim.set_state(s.initial_state());
   for (int i = 0; i < 500; ++i) sim.step();
   EXPECT_EQ(sim.state(), first);
-}
-
-// Runs in parallel threads (each built and stepped in its own thread, which
-// needs ODE's per-thread data) give what they give alone: QuickStep's
-// generator is per simulation, not shared through ODE's global one.
-TEST(OdeTest, RunsInParallelThreadsEqualRunsAlone) {
-  const Scenario paper = short_paper("2");
-  const Override o[] = {{"duration", "2"}};
-  const Scenario large = find_scenario("large-amplitude", o);
-  for (const char* variant : {"step", "quickstep"}) {
-    const RunResult paper_alone = run_with(variant, paper, {});
-    const RunResult large_alone = run_with(variant, large, {});
-    RunResult paper_together, large_together;
-    std::thread a([&] { paper_together = run_with(variant, paper, {}); });
-    std::thread b([&] { large_together = run_with(variant, large, {}); });
-    a.join();
-    b.join();
-    EXPECT_EQ(paper_together.trajectory.q, paper_alone.trajectory.q) << variant;
-    EXPECT_EQ(large_together.trajectory.q, large_alone.trajectory.q) << variant;
-  }
 }
 
 // dWorldStep holds the joints to what its ERP correction allows. Measured
