@@ -1,5 +1,7 @@
 #include "bench/cli/json.h"
 
+#include "bench/cli/output_file.h"
+
 namespace modalbench::cli {
 
 Json parameters_json(const Scenario& s) {
@@ -24,5 +26,11 @@ Json per_coordinate_json(const PerCoordinate& v) {
 }
 
 Json pair_json(const Eigen::Vector2d& v) { return Json::array({v(0), v(1)}); }
+
+void write_json(const std::string& path, const Json& j) {
+  OutputFile out(path);
+  out.write(j.dump(2) + "\n");
+  out.commit();
+}
 
 }  // namespace modalbench::cli

@@ -1,6 +1,8 @@
 // JSON pieces the commands share.
 #pragma once
 
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "core/metrics.h"
@@ -18,5 +20,8 @@ Json per_coordinate_json(const PerCoordinate& v);
 
 /// [v(0), v(1)]; NaN becomes null.
 Json pair_json(const Eigen::Vector2d& v);
+
+/// Writes `j`, indented, to `path` whole or not at all (OutputFile).
+void write_json(const std::string& path, const Json& j);
 
 }  // namespace modalbench::cli

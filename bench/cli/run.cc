@@ -192,9 +192,7 @@ int run_run(const RunOptions& options) {
                                    ? options.output_every
                                    : std::max<std::int64_t>(1, (r.steps + 9999) / 10000);
     write_trajectory(r, folder + "/trajectory.csv", every, options.trajectory_digits);
-    OutputFile out(folder + "/metrics.json");
-    out.write(metrics.dump(2) + "\n");
-    out.commit();  // metrics last: its presence marks a complete result
+    write_json(folder + "/metrics.json", metrics);  // last: its presence marks a complete result
   }
   if (options.json) {
     fmt::print("{}\n", metrics.dump(2));

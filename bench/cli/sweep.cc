@@ -253,12 +253,6 @@ std::optional<Json> read_json(const fs::path& path) {
   }
 }
 
-void write_json(const fs::path& path, const Json& j) {
-  OutputFile out(path.string());
-  out.write(j.dump(2) + "\n");
-  out.commit();
-}
-
 std::string last_line(const fs::path& path) {
   std::ifstream in(path);
   std::string line, last;
@@ -353,7 +347,7 @@ Json finish_job(const Running& r, int status, const fs::path& out) {
       s["message"] = last_line(dir / "log.txt");
     }
   }
-  write_json(dir / "status.json", s);
+  write_json((dir / "status.json").string(), s);
   return s;
 }
 
@@ -523,7 +517,7 @@ const std::vector<std::string> kSummaryColumns = {"engine",
 // summary.csv, summary.json and convergence.csv of the jobs.
 void write_summary(const std::vector<Job>& jobs, const fs::path& out) {
   const Json rows = summary_rows(jobs, out);
-  write_json(out / "summary.json", rows);
+  write_json((out / "summary.json").string(), rows);
   write_csv(out / "summary.csv", kSummaryColumns, rows);
   write_csv(out / "convergence.csv",
             {"engine", "variant", "scenario", "nominal_order", "step_control", "observed_order",
@@ -678,7 +672,7 @@ int run_sweep(const SweepOptions& o) {
   const fs::path out(o.out);
   check_results_folder(out, spec, o.shard, o.resume);
   fs::create_directories(out);
-  write_json(out / "manifest.json", manifest(spec, o.shard, engine_list()));
+  write_json((out / "manifest.json").string(), manifest(spec, o.shard, engine_list()));
 
   std::vector<Job> pending;
   for (const Job& job : jobs) {
@@ -773,7 +767,7 @@ int run_merge(const MergeOptions& o) {
   }
   Json m = manifest(spec, "", (*first)["engines"]);
   m["merged_from"] = o.inputs;
-  write_json(out / "manifest.json", m);
+  write_json((out / "manifest.json").string(), m);
   write_summary(jobs, out);
   fmt::print(stderr, "merge: {} folders into {}\n", o.inputs.size(), o.out);
   return 0;
