@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/parse.h"
 
 namespace modalbench {
 
@@ -53,9 +54,9 @@ double number_option(std::string_view engine, const EngineOptions& options, std:
   const auto it = options.find(std::string(name));
   if (it == options.end()) return fallback;
   const std::string& text = it->second;
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (end == text.c_str() || *end != '\0' || !std::isfinite(value) || value < min || value > max) {
+  const std::optional<double> number = parse_number(text);
+  const double value = number.value_or(std::nan(""));
+  if (!std::isfinite(value) || value < min || value > max) {
     throw InputError(fmt::format("--engine-opt {}={}: {} takes a number in [{}, {}] for {}", name,
                                  text, engine, min, max, name));
   }

@@ -18,6 +18,7 @@
 
 #include "core/error.h"
 #include "core/modal.h"
+#include "core/parse.h"
 
 namespace modalbench {
 
@@ -237,14 +238,12 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source,
     }
     const std::string given = o.option == "--set" ? fmt::format("--set {}", f->key) : o.option;
     const std::string text = o.value;
-    char* end = nullptr;
-    errno = 0;
-    const double number = std::strtod(text.c_str(), &end);
-    if (end == text.c_str() || *end != '\0' || errno == ERANGE) {
+    const std::optional<double> number = parse_number(text);
+    if (!number) {
       throw InputError(
           fmt::format("{} with {} = {}: not a number ({})", source, given, text, f->meaning));
     }
-    values[f->key] = {number, fmt::format("{} with {}", source, given)};
+    values[f->key] = {*number, fmt::format("{} with {}", source, given)};
   }
 
   // Every field: present if required, and within its range.

@@ -34,6 +34,7 @@
 #include "bench/cli/json.h"
 #include "bench/cli/output_file.h"
 #include "core/error.h"
+#include "core/parse.h"
 #include "engines/registry.h"
 
 extern char** environ;
@@ -87,9 +88,8 @@ std::vector<std::string> split_list(const std::string& text, const char* option)
 }
 
 double positive_number(const std::string& text, const std::string& where) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || !(v > 0.0)) {
+  const double v = parse_number(text).value_or(std::nan(""));
+  if (!std::isfinite(v) || !(v > 0.0)) {
     throw InputError(fmt::format("{} = {}: must be a positive number", where, text));
   }
   return v;
