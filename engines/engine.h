@@ -5,6 +5,7 @@
 // every engine.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -40,6 +41,15 @@ class Simulation {
 
   /// The state in generalised coordinates (theta, x, thetadot, xdot).
   virtual State state() const = 0;
+
+  /// For timing what the adapter adds (modalbench-bench's engine_step/
+  /// benchmarks): `n` calls of the engine's own step function in a plain
+  /// loop, with only what the engine needs between calls to model this
+  /// system (a spring force applied by hand where it has no spring) and none
+  /// of the adapter's work around them: no read-back, divergence check,
+  /// counters or statistics. state() still reads the engine's state after
+  /// it; time() and statistics() are unspecified until the next set_state().
+  virtual void engine_steps(std::int64_t n) = 0;
 
   /// Simulated time, s, as the engine keeps it.
   virtual double time() const = 0;

@@ -190,18 +190,12 @@ class MultibodySimulation final : public Simulation {
   }
 
   void step() override {
-    // The spring: a joint torque on theta and a joint force on x, from the
-    // state at the start of the step. Bullet holds them through its one
-    // Euler step and clears them after it (clearForcesAndTorques in
-    // solveExternalForces); they are cleared here too, so nothing can carry
-    // over from one step into the next.
-    const double theta = body_->getJointPos(kPendulum);
-    const double elongation = spring_elongation(p_, theta, body_->getJointPos(kCart));
-    body_->clearForcesAndTorques();
-    body_->addJointTorque(kPendulum, p_.k * p_.a * std::cos(theta) * elongation);
-    body_->addJointTorque(kCart, -p_.k * elongation);
-    bullet_steps_ += step_once(*world_, dt_);
+    bullet_steps_ += spring_and_step();
     ++steps_;
+  }
+
+  void engine_steps(std::int64_t n) override {
+    for (std::int64_t i = 0; i < n; ++i) spring_and_step();
   }
 
   State state() const override {
@@ -219,6 +213,21 @@ class MultibodySimulation final : public Simulation {
  private:
   static constexpr int kPendulum = 0;
   static constexpr int kCart = 1;
+
+  // One step of the world, returning Bullet's count of the steps it took.
+  int spring_and_step() {
+    // The spring: a joint torque on theta and a joint force on x, from the
+    // state at the start of the step. Bullet holds them through its one
+    // Euler step and clears them after it (clearForcesAndTorques in
+    // solveExternalForces); they are cleared here too, so nothing can carry
+    // over from one step into the next.
+    const double theta = body_->getJointPos(kPendulum);
+    const double elongation = spring_elongation(p_, theta, body_->getJointPos(kCart));
+    body_->clearForcesAndTorques();
+    body_->addJointTorque(kPendulum, p_.k * p_.a * std::cos(theta) * elongation);
+    body_->addJointTorque(kCart, -p_.k * elongation);
+    return step_once(*world_, dt_);
+  }
 
   // ENGINE-NOTES (sign): on a test pose, the bob's centre must be at
   // (L sin theta, 0, -L cos theta) and the cart at (x, 0, -a).
@@ -349,25 +358,12 @@ class RigidbodySimulation final : public Simulation {
   }
 
   void step() override {
-    // The spring, between its attachment points: P on the bob, a from the
-    // pivot along the rod (L - a above the bob's centre, in the bob's own
-    // frame), and the cart's centre; horizontal, so its elongation is the
-    // difference of their x. The forces are those of the step's starting
-    // state, applied fresh before every step: the world clears them after
-    // each step, and they are cleared here too, so nothing accumulates.
-    const btTransform& bob = bob_->getCenterOfMassTransform();
-    // ENGINE-NOTES (Bullet): applyForce takes the world-frame offset of the
-    // point from the centre of mass.
-    const btVector3 bob_to_p = bob.getBasis() * btVector3(0, 0, p_.L - p_.a);
-    const double elongation =
-        cart_->getCenterOfMassPosition().x() - (bob.getOrigin().x() + bob_to_p.x());
-    const double force = p_.k * elongation;
-    bob_->clearForces();
-    cart_->clearForces();
-    bob_->applyForce(btVector3(force, 0, 0), bob_to_p);
-    cart_->applyCentralForce(btVector3(-force, 0, 0));
-    bullet_steps_ += step_once(*world_, dt_);
+    bullet_steps_ += spring_and_step();
     ++steps_;
+  }
+
+  void engine_steps(std::int64_t n) override {
+    for (std::int64_t i = 0; i < n; ++i) spring_and_step();
   }
 
   State state() const override {
@@ -393,6 +389,28 @@ class RigidbodySimulation final : public Simulation {
   }
 
  private:
+  // One step of the world, returning Bullet's count of the steps it took.
+  int spring_and_step() {
+    // The spring, between its attachment points: P on the bob, a from the
+    // pivot along the rod (L - a above the bob's centre, in the bob's own
+    // frame), and the cart's centre; horizontal, so its elongation is the
+    // difference of their x. The forces are those of the step's starting
+    // state, applied fresh before every step: the world clears them after
+    // each step, and they are cleared here too, so nothing accumulates.
+    const btTransform& bob = bob_->getCenterOfMassTransform();
+    // ENGINE-NOTES (Bullet): applyForce takes the world-frame offset of the
+    // point from the centre of mass.
+    const btVector3 bob_to_p = bob.getBasis() * btVector3(0, 0, p_.L - p_.a);
+    const double elongation =
+        cart_->getCenterOfMassPosition().x() - (bob.getOrigin().x() + bob_to_p.x());
+    const double force = p_.k * elongation;
+    bob_->clearForces();
+    cart_->clearForces();
+    bob_->applyForce(btVector3(force, 0, 0), bob_to_p);
+    cart_->applyCentralForce(btVector3(-force, 0, 0));
+    return step_once(*world_, dt_);
+  }
+
   std::unique_ptr<btRigidBody> make_body(double mass, const btVector3& inertia,
                                          const btVector3& centre) {
     btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape_.get(), inertia);

@@ -184,6 +184,11 @@ class MujocoSimulation final : public Simulation {
 
   double time() const override { return data_->time; }
 
+  void engine_steps(std::int64_t n) override {
+    // The spring is MuJoCo's own passive force (mjcb_passive), inside mj_step.
+    for (std::int64_t i = 0; i < n; ++i) mj_step(model_.get(), data_.get());
+  }
+
  private:
   // ENGINE-NOTES (sign): the bob's world position must be
   // (L sin theta, ., -L cos theta) and the cart's x must move with x; checked

@@ -195,24 +195,28 @@ class OdeSimulation final : public Simulation {
 
   void step() override {
     prepare_thread();
-    add_spring_forces();
-    int ok = 0;
     if (quickstep_) {
       const std::lock_guard<std::mutex> lock(random_generator_mutex());
       dRandSetSeed(random_state_);
-      ok = dWorldQuickStep(world_.get(), dt_);
+      spring_and_step();
       random_state_ = dRandGetSeed();
     } else {
-      ok = dWorldStep(world_.get(), dt_);
+      spring_and_step();
     }
-    // ODE returns 0 only when it cannot allocate its working memory.
-    if (ok == 0) throw std::runtime_error("ODE: the step could not allocate its working memory");
     ++steps_;
     read_state();
     max_spin_mismatch_ = std::max(max_spin_mismatch_, std::abs(spin_mismatch()));
   }
 
   State state() const override { return state_; }
+
+  // ODE's stepper with the spring forces alone; QuickStep draws from the
+  // global generator unseeded, as a direct user of ODE would leave it.
+  void engine_steps(std::int64_t n) override {
+    prepare_thread();
+    for (std::int64_t i = 0; i < n; ++i) spring_and_step();
+    read_state();
+  }
 
   // Multiplied, not accumulated: no round-off grows with the step count.
   double time() const override { return static_cast<double>(steps_) * dt_; }
@@ -274,6 +278,14 @@ class OdeSimulation final : public Simulation {
     const double force = p_.k * (x - attachment[0]);
     dBodyAddForce(cart_, -force, 0.0, 0.0);
     dBodyAddForceAtPos(pendulum_, force, 0.0, 0.0, attachment[0], attachment[1], attachment[2]);
+  }
+
+  // One step of the world with the spring.
+  void spring_and_step() {
+    add_spring_forces();
+    const int ok = quickstep_ ? dWorldQuickStep(world_.get(), dt_) : dWorldStep(world_.get(), dt_);
+    // ODE returns 0 only when it cannot allocate its working memory.
+    if (ok == 0) throw std::runtime_error("ODE: the step could not allocate its working memory");
   }
 
   // The generalised coordinates from the bodies. ENGINE-NOTES (ODE): a

@@ -67,6 +67,7 @@ class SimbodySimulation final : public Simulation {
 
   void set_state(const State& s) override { model_.set_state({s.theta, s.x, s.thetadot, s.xdot}); }
   void step() override { model_.step(); }
+  void engine_steps(std::int64_t n) override { model_.engine_steps(n); }
 
   State state() const override {
     if (model_.diverged()) {

@@ -211,6 +211,16 @@ void Model::step() {
   }
 }
 
+void Model::engine_steps(std::int64_t n) {
+  Impl& m = *impl_;
+  SimTK::Integrator& integrator = *m.integrator;
+  if (m.adaptive()) {
+    for (std::int64_t i = 0; i < n; ++i) integrator.stepTo(static_cast<double>(++m.steps) * m.dt);
+  } else {
+    for (std::int64_t i = 0; i < n; ++i) integrator.stepTo(SimTK::Infinity);
+  }
+}
+
 ModelState Model::state() const {
   const Impl& m = *impl_;
   const SimTK::State& s = m.integrator->getState();

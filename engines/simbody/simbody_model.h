@@ -4,6 +4,7 @@
 // built as C++17 and only this header is shared with the C++20 adapter.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
@@ -51,6 +52,9 @@ class Model {
   /// One step (fixed) or on to the next report time (adaptive). A step that
   /// Simbody fails marks the model diverged.
   void step();
+  /// `n` calls of the integrator's stepTo() alone (see
+  /// Simulation::engine_steps); a failed step throws.
+  void engine_steps(std::int64_t n);
   ModelState state() const;
   double time() const;
   bool diverged() const;

@@ -162,6 +162,32 @@ TEST_P(ConformanceTest, SameJobGivesBitIdenticalTrajectories) {
   }
 }
 
+// engine_steps (the timing binary's engine_step/ benchmarks) takes the steps
+// that step() takes: the same engine calls without the adapter's work around
+// them, so what it times is this system. Bit for bit, except for a variant
+// whose solver is seeded by the adapter and left unseeded here (QuickStep's
+// random constraint order), which must still agree to its solver's error.
+TEST_P(ConformanceTest, EngineStepsTakeTheAdaptersSteps) {
+  const EngineVariant& ev = GetParam();
+  const Scenario s = scenario("large-amplitude");
+  constexpr int kSteps = 500;
+  auto adapter = build_or_fail(ev, s, 1e-3);
+  auto engine = build_or_fail(ev, s, 1e-3);
+  ASSERT_TRUE(adapter && engine);
+  adapter->set_state(s.initial_state());
+  engine->set_state(s.initial_state());
+  for (int i = 0; i < kSteps; ++i) adapter->step();
+  engine->engine_steps(kSteps);
+  const State a = adapter->state();
+  const State e = engine->state();
+  const double tol = ev.variant->unconverged_solver ? 1e-3 : 0.0;
+  EXPECT_NEAR(e.theta, a.theta, tol);
+  EXPECT_NEAR(e.x, a.x, tol);
+  EXPECT_NEAR(e.thetadot, a.thetadot, 10 * tol);
+  EXPECT_NEAR(e.xdot, a.xdot, 10 * tol);
+  EXPECT_GT(std::abs(e.theta - s.initial_state().theta), 1e-3) << "engine_steps did not step";
+}
+
 // Simulations of different springs, stepped at the same time in two
 // threads, each give what they give alone: nothing of one leaks into the
 // other through an engine's process-wide state (MuJoCo's passive-force
