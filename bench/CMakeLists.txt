@@ -41,6 +41,7 @@ add_executable(modalbench
   ${default_sweep_cc}
   cli/main.cc
   cli/analyze.cc
+  cli/benchmark_results.cc
   cli/json.cc
   cli/list.cc
   cli/output_file.cc
@@ -48,6 +49,7 @@ add_executable(modalbench
   cli/run.cc
   cli/scenario_options.cc
   cli/sweep.cc
+  cli/timing.cc
 )
 target_include_directories(modalbench PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(modalbench PRIVATE
@@ -57,8 +59,13 @@ target_link_libraries(modalbench PRIVATE
 
 if(MODALBENCH_BUILD_BENCHMARKS)
   add_executable(modalbench-bench
+    ${default_sweep_cc}
+    timing/main.cc
     timing/reference_bench.cc
+    timing/step_bench.cc
   )
+  target_include_directories(modalbench-bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
   target_link_libraries(modalbench-bench PRIVATE
-    modalbench::core modalbench::scenarios benchmark::benchmark_main modalbench::warnings)
+    modalbench::core modalbench::scenarios modalbench::engines benchmark::benchmark
+    fmt::fmt tomlplusplus::tomlplusplus modalbench::warnings)
 endif()

@@ -16,6 +16,7 @@ packages=(
   libfmt-dev
   # tests and timing
   libgtest-dev libbenchmark-dev
+  libbenchmark-tools python3-scipy  # Google Benchmark's compare.py, and what it imports
   # physics engines (adapters under engines/)
   libmujoco-dev libqhull-dev   # mujocoConfig.cmake needs libqhull-dev's headers
   libsimbody-dev

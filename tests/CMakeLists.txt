@@ -30,6 +30,30 @@ target_compile_definitions(cli_test PRIVATE
   MODALBENCH_CLI="$<TARGET_FILE:modalbench>")
 add_dependencies(cli_test modalbench)
 
+# The timing binary's tests, with Google Benchmark's compare.py (Debian's
+# libbenchmark-tools; it imports scipy).
+if(MODALBENCH_BUILD_BENCHMARKS)
+  find_file(MODALBENCH_COMPARE_PY compare.py PATHS /usr/share/benchmark NO_DEFAULT_PATH)
+  # Debian's own python3, which has Debian's scipy (not one earlier in PATH).
+  find_program(MODALBENCH_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT MODALBENCH_COMPARE_PY OR NOT MODALBENCH_DEBIAN_PYTHON3)
+    message(FATAL_ERROR "Google Benchmark's compare.py (/usr/share/benchmark) or python3 not "
+      "found in /usr/bin: apt-get install libbenchmark-tools python3-scipy (scripts/install-deps.sh does)")
+  endif()
+  execute_process(COMMAND ${MODALBENCH_DEBIAN_PYTHON3} -c "import scipy"
+    RESULT_VARIABLE scipy_missing OUTPUT_QUIET ERROR_QUIET)
+  if(scipy_missing)
+    message(FATAL_ERROR "compare.py needs scipy: apt-get install python3-scipy "
+      "(scripts/install-deps.sh does)")
+  endif()
+  target_sources(cli_test PRIVATE cli/bench_test.cc)
+  target_compile_definitions(cli_test PRIVATE
+    MODALBENCH_BENCH="$<TARGET_FILE:modalbench-bench>"
+    MODALBENCH_COMPARE_PY="${MODALBENCH_COMPARE_PY}"
+    MODALBENCH_PYTHON3="${MODALBENCH_DEBIAN_PYTHON3}")
+  add_dependencies(cli_test modalbench-bench)
+endif()
+
 # The conformance suite runs on every registered variant; an engine's own
 # tests, if it has any, are tests/engines/<name>_test.cc.
 set(engine_tests engines/conformance_test.cc engines/allocation_counter.cc)

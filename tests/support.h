@@ -1,14 +1,19 @@
 // Helpers the test suites share.
 #pragma once
 
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "core/model.h"
 #include "engines/engine.h"
@@ -45,6 +50,25 @@ inline std::string read_text(const std::filesystem::path& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+/// What a command printed, and its exit code (-1 if it did not exit).
+struct CommandResult {
+  int exit_code;
+  std::string out;
+  std::string err;
+};
+
+/// Runs `program args` through the shell with stdout and stderr captured in
+/// files in `dir`, and stdin empty.
+inline CommandResult run_command(const std::string& program, const std::string& args,
+                                 const std::filesystem::path& dir) {
+  const std::filesystem::path out = dir / "stdout";
+  const std::filesystem::path err = dir / "stderr";
+  const std::string command =
+      fmt::format("'{}' {} >'{}' 2>'{}' </dev/null", program, args, out.string(), err.string());
+  const int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(out), read_text(err)};
 }
 
 }  // namespace modalbench::testing

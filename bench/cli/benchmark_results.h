@@ -28,9 +28,9 @@ struct BenchmarkTiming {
   std::string subject;   ///< "mujoco:euler"; for "floor", "rk4" or "semi-implicit-euler"
   std::string scenario;  ///< "paper"; empty for "reference"
   double dt = 0.0;       ///< s, from the benchmark's "dt" counter; 0 where it has none
-  /// Wall time per iteration (one step), ns: the median over the
-  /// repetitions, or the one run's time without repetitions. NaN when the
-  /// benchmark reported an error.
+  /// CPU time per iteration (one step), ns, Google Benchmark's "cpu_time":
+  /// the median over the repetitions, or the one run's time without
+  /// repetitions. NaN when the benchmark reported an error.
   double ns_per_step = 0.0;
   double ns_min = 0.0, ns_max = 0.0;  ///< over the repetitions
   int repetitions = 0;                ///< runs the median is over
@@ -60,8 +60,9 @@ BenchmarkResults read_benchmark_results(const std::string& path);
 
 /// The work-precision table: each row of a sweep's summary (summary.json's
 /// rows) that has a step/ timing at its variant, scenario and dt, with
-/// ns_per_step (median), wall_seconds_per_simulated_second (ns_per_step
-/// 1e-9 / dt) and its status and rms_theta_vs_nonlinear. Rows of the sweep
+/// its status and rms_theta_vs_nonlinear, ns_per_step (median),
+/// cpu_seconds_per_simulated_second (ns_per_step 1e-9 / dt) and
+/// real_time_factor (its inverse). Rows of the sweep
 /// without a timing are left out (and counted in `unmatched`).
 struct WorkPrecision {
   Json rows;  ///< array of objects

@@ -70,4 +70,17 @@ struct ReferenceOptions {
 };
 int run_reference(const ReferenceOptions& options);
 
+struct TimingOptions {
+  std::string bench;  ///< modalbench-bench's JSON
+  std::string csv;    ///< also write the table here, or empty
+};
+int run_timing(const TimingOptions& options);
+
+struct WorkPrecisionOptions {
+  std::string results;  ///< a sweep's results folder
+  std::string bench;    ///< modalbench-bench's JSON
+  std::string out;      ///< the CSV to write
+};
+int run_workprecision(const WorkPrecisionOptions& options);
+
 }  // namespace modalbench::cli

@@ -1,7 +1,9 @@
 // JSON pieces the commands share.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -23,5 +25,12 @@ Json pair_json(const Eigen::Vector2d& v);
 
 /// Writes `j`, indented, to `path` whole or not at all (OutputFile).
 void write_json(const std::string& path, const Json& j);
+
+/// The JSON in `path`, or nullopt if it cannot be read or parsed.
+std::optional<Json> read_json(const std::string& path);
+
+/// Writes `rows` (objects) as CSV with `columns`, whole or not at all: a
+/// missing field or null is an empty cell, text is quoted where it must be.
+void write_csv(const std::string& path, const std::vector<std::string>& columns, const Json& rows);
 
 }  // namespace modalbench::cli

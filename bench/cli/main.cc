@@ -142,6 +142,30 @@ int main(int argc, char** argv) {
       ->required()
       ->type_name("FILE");
 
+  modalbench::cli::TimingOptions timing_options;
+  CLI::App* timing = app.add_subcommand(
+      "timing",
+      "Tabulate a modalbench-bench JSON: time per step, the harness's overhead, the floor");
+  timing
+      ->add_option("bench", timing_options.bench, "modalbench-bench --benchmark_format=json output")
+      ->required()
+      ->type_name("BENCH.json");
+  timing->add_option("--csv", timing_options.csv, "Also write the table as CSV")->type_name("FILE");
+
+  modalbench::cli::WorkPrecisionOptions wp_options;
+  CLI::App* workprecision = app.add_subcommand(
+      "workprecision",
+      "Join a sweep's errors with modalbench-bench's times per step: error against cost");
+  workprecision->add_option("results", wp_options.results, "A sweep's results folder")
+      ->required()
+      ->type_name("RESULTS_DIR");
+  workprecision->add_option("--bench", wp_options.bench, "modalbench-bench JSON output")
+      ->required()
+      ->type_name("BENCH.json");
+  workprecision->add_option("--out", wp_options.out, "CSV file to write")
+      ->required()
+      ->type_name("FILE");
+
   // An unknown first word is a mistyped command: say so, with the nearest
   // one, rather than CLI11's "a subcommand is required".
   if (argc > 1 && argv[1][0] != '-') {
@@ -173,6 +197,8 @@ int main(int argc, char** argv) {
     if (*merge) return modalbench::cli::run_merge(merge_options);
     if (*analyze) return modalbench::cli::run_analyze(analyze_options);
     if (*reference) return modalbench::cli::run_reference(reference_options);
+    if (*timing) return modalbench::cli::run_timing(timing_options);
+    if (*workprecision) return modalbench::cli::run_workprecision(wp_options);
     return 2;  // unreachable: require_subcommand(1, 1)
   } catch (const modalbench::InputError& e) {
     std::fprintf(stderr, "modalbench: %s\n", e.what());

@@ -243,16 +243,6 @@ std::string utc_now() {
   return text;
 }
 
-std::optional<Json> read_json(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  try {
-    return Json::parse(in);
-  } catch (const Json::exception&) {
-    return std::nullopt;
-  }
-}
-
 std::string last_line(const fs::path& path) {
   std::ifstream in(path);
   std::string line, last;
@@ -339,7 +329,7 @@ Json finish_job(const Running& r, int status, const fs::path& out) {
     const int code = WEXITSTATUS(status);
     s["exit_code"] = code;
     if (code == 0) {
-      const auto metrics = read_json(dir / "metrics.json");
+      const auto metrics = read_json((dir / "metrics.json").string());
       s["status"] = metrics && metrics->value("diverged", false) ? "diverged" : "ok";
       if (!metrics) s["status"] = "failed";
     } else {
@@ -361,11 +351,11 @@ Json summary_rows(const std::vector<Job>& jobs, const fs::path& out) {
                 {"scenario", job.scenario_name},
                 {"dt", job.dt},
                 {"folder", job.folder}};
-    const auto status = read_json(out / job.folder / "status.json");
+    const auto status = read_json((out / job.folder / "status.json").string());
     row["status"] = status ? (*status)["status"] : Json("not_run");
     row["message"] = status ? (*status)["message"] : Json("");
     row["signal"] = status ? (*status)["signal"] : Json(nullptr);
-    const auto m = read_json(out / job.folder / "metrics.json");
+    const auto m = read_json((out / job.folder / "metrics.json").string());
     if (status && m) {
       const Json& n = (*m)["errors"]["vs_nonlinear"];
       row["steps"] = (*m)["steps"];
@@ -387,31 +377,6 @@ Json summary_rows(const std::vector<Job>& jobs, const fs::path& out) {
     rows.push_back(row);
   }
   return rows;
-}
-
-std::string csv_field(const Json& v) {
-  if (v.is_null()) return "";
-  if (v.is_string()) {
-    std::string s = v.get<std::string>();
-    if (s.find_first_of(",\"\n") == std::string::npos) return s;
-    std::string quoted = "\"";
-    for (char c : s) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return quoted + "\"";
-  }
-  if (v.is_number_float()) return fmt::format("{}", v.get<double>());
-  return v.dump();
-}
-
-void write_csv(const fs::path& path, const std::vector<std::string>& columns, const Json& rows) {
-  std::string text = fmt::format("{}\n", fmt::join(columns, ","));
-  for (const Json& row : rows) {
-    std::vector<std::string> fields;
-    for (const std::string& c : columns) fields.push_back(csv_field(row.value(c, Json(nullptr))));
-    text += fmt::format("{}\n", fmt::join(fields, ","));
-  }
-  OutputFile out(path.string());
-  out.write(text);
-  out.commit();
 }
 
 // The observed order of each variant on each scenario: the least-squares
@@ -518,8 +483,8 @@ const std::vector<std::string> kSummaryColumns = {"engine",
 void write_summary(const std::vector<Job>& jobs, const fs::path& out) {
   const Json rows = summary_rows(jobs, out);
   write_json((out / "summary.json").string(), rows);
-  write_csv(out / "summary.csv", kSummaryColumns, rows);
-  write_csv(out / "convergence.csv",
+  write_csv((out / "summary.csv").string(), kSummaryColumns, rows);
+  write_csv((out / "convergence.csv").string(),
             {"engine", "variant", "scenario", "nominal_order", "step_control", "observed_order",
              "points", "dt_max", "dt_min"},
             convergence_rows(rows));
@@ -554,7 +519,7 @@ void check_results_folder(const fs::path& out, const SweepSpec& spec, const std:
   if (!fs::is_directory(out, ec)) {
     throw InputError(fmt::format("--out {}: is not a folder", out.string()));
   }
-  const auto m = read_json(out / "manifest.json");
+  const auto m = read_json((out / "manifest.json").string());
   if (!m) {
     if (fs::directory_iterator(out, ec) != fs::directory_iterator()) {
       throw InputError(fmt::format(
@@ -741,7 +706,7 @@ int run_merge(const MergeOptions& o) {
   if (o.inputs.empty()) throw InputError("merge: name the results folders to merge");
   std::optional<Json> first;
   for (const std::string& in : o.inputs) {
-    const auto m = read_json(fs::path(in) / "manifest.json");
+    const auto m = read_json((fs::path(in) / "manifest.json").string());
     if (!m) throw InputError(fmt::format("{}: no sweep manifest.json here", in));
     if (first && (*m)["inputs"] != (*first)["inputs"]) {
       throw InputError(

@@ -21,12 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
-
+using Result = modalbench::testing::CommandResult;
 using modalbench::testing::read_text;
 
 class CliTest : public ::testing::Test {
@@ -41,12 +36,7 @@ class CliTest : public ::testing::Test {
 
   // Runs `modalbench <args>` with stdout and stderr captured.
   Result run(const std::string& args) {
-    const fs::path out = dir_ / "stdout";
-    const fs::path err = dir_ / "stderr";
-    const std::string command = fmt::format("'{}' {} >'{}' 2>'{}' </dev/null", MODALBENCH_CLI, args,
-                                            out.string(), err.string());
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(out), read_text(err)};
+    return modalbench::testing::run_command(MODALBENCH_CLI, args, dir_);
   }
 
   fs::path dir_;

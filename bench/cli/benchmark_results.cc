@@ -1,0 +1,199 @@
+#include "bench/cli/benchmark_results.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace modalbench::cli {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Google Benchmark's time units, in ns.
+double ns_per_unit(const std::string& path, const std::string& name, const std::string& unit) {
+  if (unit == "ns") return 1.0;
+  if (unit == "us") return 1e3;
+  if (unit == "ms") return 1e6;
+  if (unit == "s") return 1e9;
+  throw InputError(fmt::format("{}: benchmark '{}': time_unit '{}' is not one of ns, us, ms, s",
+                               path, name, unit));
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// "step/mujoco:euler/paper/dt=0.01" -> kind, subject, scenario.
+void split_name(BenchmarkTiming& t) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t slash = t.name.find('/', start);
+    parts.push_back(t.name.substr(start, slash - start));
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+  t.kind = parts[0];
+  if (t.kind == "reference") {  // "reference/build/paper/100s": all of it after the kind
+    if (parts.size() > 1) t.subject = t.name.substr(t.kind.size() + 1);
+    return;
+  }
+  if (parts.size() > 1) t.subject = parts[1];
+  if (parts.size() > 2) t.scenario = parts[2];
+}
+
+// The runs of one benchmark as the JSON lists them.
+struct Runs {
+  std::vector<double> ns;  // each iteration run's cpu time per iteration
+  double median_ns = kNaN;
+  double dt = 0.0;
+  int repetitions = 0;
+  std::string error;
+};
+
+const Json& field(const Json& j, const char* name, const std::string& path,
+                  const std::string& where) {
+  if (!j.contains(name)) {
+    throw InputError(
+        fmt::format("{}: {}: no field '{}' (not Google Benchmark's JSON?)", path, where, name));
+  }
+  return j[name];
+}
+
+}  // namespace
+
+const BenchmarkTiming* BenchmarkResults::find(std::string_view kind, std::string_view subject,
+                                              std::string_view scenario, double dt) const {
+  for (const BenchmarkTiming& t : timings) {
+    if (t.kind != kind || t.subject != subject || t.scenario != scenario) continue;
+    if (dt > 0.0 && !(std::abs(t.dt - dt) <= 1e-9 * dt)) continue;
+    return &t;
+  }
+  return nullptr;
+}
+
+BenchmarkResults read_benchmark_results(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open the benchmark results", path));
+  Json j;
+  try {
+    j = Json::parse(in);
+  } catch (const Json::exception& e) {
+    throw InputError(
+        fmt::format("{}: not JSON ({}); write it with modalbench-bench "
+                    "--benchmark_format=json or --benchmark_out=FILE",
+                    path, e.what()));
+  }
+  if (!j.is_object()) throw InputError(fmt::format("{}: not Google Benchmark's JSON", path));
+  BenchmarkResults r;
+  r.path = path;
+  const Json& context = field(j, "context", path, "the top level");
+  for (const auto& [key, value] : context.items()) {
+    if (value.is_string()) {
+      r.context[key] = value.get<std::string>();
+    } else if (value.is_primitive()) {
+      r.context[key] = value.dump();
+    }
+  }
+  const Json& benchmarks = field(j, "benchmarks", path, "the top level");
+  if (!benchmarks.is_array()) {
+    throw InputError(fmt::format("{}: 'benchmarks' is not an array", path));
+  }
+
+  std::vector<std::string> order;  // first appearance
+  std::map<std::string, Runs> runs;
+  for (std::size_t i = 0; i < benchmarks.size(); ++i) {
+    const Json& b = benchmarks[i];
+    const std::string where = fmt::format("benchmarks[{}]", i);
+    const std::string name = b.contains("run_name")
+                                 ? b["run_name"].get<std::string>()
+                                 : field(b, "name", path, where).get<std::string>();
+    if (!runs.contains(name)) order.push_back(name);
+    Runs& run = runs[name];
+    if (b.value("error_occurred", false)) {
+      run.error = b.value("error_message", "error");
+      continue;
+    }
+    const std::string unit = b.value("time_unit", "ns");
+    const double ns =
+        field(b, "cpu_time", path, where).get<double>() * ns_per_unit(path, name, unit);
+    if (b.contains("dt")) run.dt = b["dt"].get<double>();
+    if (b.value("run_type", "iteration") == "aggregate") {
+      if (b.value("aggregate_name", "") == "median") run.median_ns = ns;
+      run.repetitions = std::max(run.repetitions, b.value("repetitions", 0));
+    } else {
+      run.ns.push_back(ns);
+    }
+  }
+  for (const std::string& name : order) {
+    const Runs& run = runs[name];
+    BenchmarkTiming t;
+    t.name = name;
+    split_name(t);
+    t.dt = run.dt;
+    t.error = run.error;
+    if (!run.error.empty()) {
+      t.ns_per_step = t.ns_min = t.ns_max = kNaN;
+    } else {
+      t.ns_per_step = !std::isnan(run.median_ns) ? run.median_ns
+                      : run.ns.empty()           ? kNaN
+                                                 : median(run.ns);
+      if (run.ns.empty()) {
+        t.ns_min = t.ns_max = t.ns_per_step;
+      } else {
+        t.ns_min = *std::min_element(run.ns.begin(), run.ns.end());
+        t.ns_max = *std::max_element(run.ns.begin(), run.ns.end());
+      }
+      t.repetitions = std::max(run.repetitions, static_cast<int>(run.ns.size()));
+    }
+    r.timings.push_back(std::move(t));
+  }
+  return r;
+}
+
+WorkPrecision work_precision(const Json& summary, const BenchmarkResults& bench) {
+  WorkPrecision wp;
+  wp.rows = Json::array();
+  for (const Json& row : summary) {
+    const std::string variant =
+        fmt::format("{}:{}", row.value("engine", ""), row.value("variant", ""));
+    const std::string scenario = row.value("scenario", "");
+    const double dt = row.value("dt", 0.0);
+    const BenchmarkTiming* t = bench.find("step", variant, scenario, dt);
+    if (t == nullptr) {
+      ++wp.unmatched;
+      continue;
+    }
+    Json out = {{"engine", row.value("engine", "")},
+                {"variant", row.value("variant", "")},
+                {"scenario", scenario},
+                {"dt", dt},
+                {"status", row.value("status", "")},
+                {"rms_theta_vs_nonlinear", row.value("rms_theta_vs_nonlinear", Json(nullptr))}};
+    if (t->error.empty()) {
+      out["ns_per_step"] = t->ns_per_step;
+      // CPU seconds per simulated second: the cost of a second of motion.
+      out["cpu_seconds_per_simulated_second"] = t->ns_per_step * 1e-9 / dt;
+      out["real_time_factor"] = dt / (t->ns_per_step * 1e-9);
+    } else {
+      out["ns_per_step"] = nullptr;
+      out["cpu_seconds_per_simulated_second"] = nullptr;
+      out["real_time_factor"] = nullptr;
+    }
+    out["benchmark"] = t->name;
+    out["benchmark_error"] = t->error;
+    wp.rows.push_back(std::move(out));
+  }
+  return wp;
+}
+
+}  // namespace modalbench::cli

@@ -1,0 +1,139 @@
+// `modalbench timing` and `modalbench workprecision`: what modalbench-bench
+// measured, as a table of the time per step with the harness's overhead and
+// the cost floor, and joined with a sweep's errors into the work-precision
+// table.
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "bench/cli/benchmark_results.h"
+#include "bench/cli/commands.h"
+#include "bench/cli/json.h"
+#include "core/error.h"
+
+namespace modalbench::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The adapter's step may cost this much more than the engine's own.
+constexpr double kOverheadLimit = 1.03;
+
+std::string ns_text(const BenchmarkTiming* t) {
+  if (t == nullptr) return "-";
+  if (!t->error.empty()) return "error";
+  return fmt::format("{:.1f}", t->ns_per_step);
+}
+
+Json number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+double ratio(const BenchmarkTiming* a, const BenchmarkTiming* b) {
+  if (a == nullptr || b == nullptr || !a->error.empty() || !b->error.empty()) return NAN;
+  return a->ns_per_step / b->ns_per_step;
+}
+
+std::string context_value(const BenchmarkResults& r, const std::string& key) {
+  const auto it = r.context.find(key);
+  return it == r.context.end() ? "unknown" : it->second;
+}
+
+}  // namespace
+
+int run_timing(const TimingOptions& options) {
+  const BenchmarkResults r = read_benchmark_results(options.bench);
+  Json rows = Json::array();
+  for (const BenchmarkTiming& t : r.timings) {
+    if (t.kind != "step" || t.scenario != "paper" || t.name.find("/dt=") != std::string::npos) {
+      continue;
+    }
+    const BenchmarkTiming* readback = r.find("step_readback", t.subject, "paper");
+    const BenchmarkTiming* engine = r.find("engine_step", t.subject, "paper");
+    rows.push_back({{"variant", t.subject},
+                    {"step_ns", number_or_null(t.ns_per_step)},
+                    {"step_readback_ns", number_or_null(readback ? readback->ns_per_step : NAN)},
+                    {"engine_step_ns", number_or_null(engine ? engine->ns_per_step : NAN)},
+                    {"step_over_engine", number_or_null(ratio(&t, engine))},
+                    {"readback_over_engine", number_or_null(ratio(readback, engine))},
+                    {"repetitions", t.repetitions},
+                    {"error", t.error}});
+  }
+  if (!options.csv.empty()) {
+    write_csv(options.csv,
+              {"variant", "step_ns", "step_readback_ns", "engine_step_ns", "step_over_engine",
+               "readback_over_engine", "repetitions", "error"},
+              rows);
+  }
+
+  fmt::print("{}: {} on {} ({} cores at {} MHz), modalbench {} ({} build, reset: {})\n\n", r.path,
+             context_value(r, "date"), context_value(r, "cpu_model"), context_value(r, "num_cpus"),
+             context_value(r, "mhz_per_cpu"), context_value(r, "modalbench_commit").substr(0, 12),
+             context_value(r, "build_type"), context_value(r, "reset"));
+  fmt::print("Time per step on `paper` at its dt, CPU ns, median of the repetitions:\n\n");
+  fmt::print("| variant | step | step + read-back | engine's own step | step / engine | |\n");
+  fmt::print("|---|---:|---:|---:|---:|---|\n");
+  int over = 0;
+  for (const Json& row : rows) {
+    const std::string v = row["variant"].get<std::string>();
+    const BenchmarkTiming* step = r.find("step", v, "paper");
+    const double q = ratio(step, r.find("engine_step", v, "paper"));
+    const bool too_much = std::isfinite(q) && q > kOverheadLimit;
+    over += too_much ? 1 : 0;
+    fmt::print("| {} | {} | {} | {} | {} | {} |\n", v, ns_text(step),
+               ns_text(r.find("step_readback", v, "paper")),
+               ns_text(r.find("engine_step", v, "paper")),
+               std::isfinite(q) ? fmt::format("{:.3f}", q) : "-",
+               too_much ? fmt::format("over {:.0f} %", 100 * (kOverheadLimit - 1)) : "");
+  }
+  fmt::print("\nThe cost floor (core's integrators on the same equations), CPU ns per step:\n\n");
+  fmt::print("| scenario | rk4 | semi-implicit-euler |\n|---|---:|---:|\n");
+  for (const BenchmarkTiming& t : r.timings) {
+    if (t.kind != "floor" || t.subject != "rk4") continue;
+    fmt::print("| {} | {} | {} |\n", t.scenario, ns_text(&t),
+               ns_text(r.find("floor", "semi-implicit-euler", t.scenario)));
+  }
+  if (over > 0) {
+    fmt::print(stderr,
+               "timing: {} variant(s) whose step costs more than {:.0f} % over the "
+               "engine's own\n",
+               over, 100 * (kOverheadLimit - 1));
+  }
+  return 0;
+}
+
+int run_workprecision(const WorkPrecisionOptions& options) {
+  const fs::path summary_path = fs::path(options.results) / "summary.json";
+  if (!fs::is_directory(options.results)) {
+    throw InputError(fmt::format("{}: no such results folder (write one with modalbench sweep)",
+                                 options.results));
+  }
+  const auto summary = read_json(summary_path.string());
+  if (!summary || !summary->is_array()) {
+    throw InputError(fmt::format("{}: missing or not a sweep's summary (an array of jobs)",
+                                 summary_path.string()));
+  }
+  const BenchmarkResults bench = read_benchmark_results(options.bench);
+  const WorkPrecision wp = work_precision(*summary, bench);
+  const std::vector<std::string> columns = {"engine",           "variant",
+                                            "scenario",         "dt",
+                                            "status",           "rms_theta_vs_nonlinear",
+                                            "ns_per_step",      "cpu_seconds_per_simulated_second",
+                                            "real_time_factor", "benchmark",
+                                            "benchmark_error"};
+  if (wp.rows.empty()) {
+    throw InputError(
+        fmt::format("{} and {}: no sweep job has a step/ benchmark at its variant, "
+                    "scenario and dt",
+                    summary_path.string(), options.bench));
+  }
+  write_csv(options.out, columns, wp.rows);
+  fmt::print(stderr,
+             "workprecision: wrote {} ({} jobs with a timing; {} of the sweep's jobs have no "
+             "step/ benchmark at their scenario and dt)\n",
+             options.out, wp.rows.size(), wp.unmatched);
+  return 0;
+}
+
+}  // namespace modalbench::cli

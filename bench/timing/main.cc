@@ -1,0 +1,129 @@
+// modalbench-bench: the Google Benchmark timing binary. Takes every standard
+// --benchmark_* flag, with one default changed: repetitions are randomly
+// interleaved (--benchmark_enable_random_interleaving=true) unless the flag is
+// given, so that the benchmarks whose times are compared (a variant's step
+// and its engine's own step) are measured side by side, not minutes apart.
+// One flag of its own:
+//   --modalbench_reset=duration|never  whether a timed run goes back to the
+//       scenario's initial state after each scenario duration (default) or
+//       runs on (step_bench.h).
+// Its context (--benchmark_format=json's "context") records what a result
+// depends on: the commit, the build, the CPU, each engine's version and
+// precision.
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "bench/cli/build_info.h"
+#include "bench/cli/commands.h"
+#include "bench/timing/step_bench.h"
+#include "engines/registry.h"
+
+namespace {
+
+using modalbench::timing::Reset;
+
+// The CPU's name, which Google Benchmark's context leaves out.
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.starts_with("model name")) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  }
+  return "unknown";
+}
+
+// An engine's version and precision, as its adapter reports them when it
+// builds `paper` with its first variant.
+void add_engine_context(const modalbench::Engine& e) {
+  std::string version = "unknown";
+  std::string precision = "unknown";
+  try {
+    const modalbench::Scenario s = modalbench::find_scenario("paper");
+    const modalbench::BuildResult b = e.build(s, e.variants.front(), s.dt, {});
+    for (const auto& [key, value] : b.info) {
+      if (key == "engine_version") version = value;
+      if (key == "precision") precision = value;
+    }
+  } catch (const std::exception& ex) {
+    version = fmt::format("unknown (building paper failed: {})", ex.what());
+  }
+  benchmark::AddCustomContext(fmt::format("engine.{}.version", e.name), version);
+  benchmark::AddCustomContext(fmt::format("engine.{}.precision", e.name), precision);
+}
+
+// The time steps of the default sweep (scenarios/default-sweep.toml).
+std::vector<double> default_sweep_dts() {
+  const toml::table sweep = toml::parse(modalbench::cli::default_sweep_toml());
+  std::vector<double> dts;
+  if (const toml::array* a = sweep["dt"].as_array()) {
+    for (const toml::node& n : *a) dts.push_back(n.value<double>().value_or(0.0));
+  }
+  return dts;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Our own flag, taken out of argv before Google Benchmark sees it.
+  Reset reset = Reset::kEveryDuration;
+  std::string reset_name = "duration";
+  constexpr std::string_view kResetFlag = "--modalbench_reset=";
+  constexpr std::string_view kInterleaveFlag = "--benchmark_enable_random_interleaving";
+  bool interleave_given = false;
+  std::vector<char*> args(argv, argv + argc);
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    interleave_given = interleave_given || arg.starts_with(kInterleaveFlag);
+    if (arg.starts_with(kResetFlag)) {
+      reset_name = std::string(arg.substr(kResetFlag.size()));
+      if (reset_name == "never") {
+        reset = Reset::kNever;
+      } else if (reset_name != "duration") {
+        std::fprintf(stderr,
+                     "modalbench-bench: --modalbench_reset: '%s' is not a reset policy; allowed: "
+                     "duration, never\n",
+                     reset_name.c_str());
+        return 2;
+      }
+    } else {
+      args[static_cast<std::size_t>(kept++)] = argv[i];
+    }
+  }
+  args.resize(static_cast<std::size_t>(kept));
+  std::string interleave = fmt::format("{}=true", kInterleaveFlag);
+  if (!interleave_given) args.push_back(interleave.data());
+  argc = static_cast<int>(args.size());
+  args.push_back(nullptr);
+
+  benchmark::Initialize(&argc, args.data());
+  if (benchmark::ReportUnrecognizedArguments(argc, args.data())) return 2;
+
+  namespace info = modalbench::cli;
+  benchmark::AddCustomContext("modalbench_version", info::kModalbenchVersion);
+  benchmark::AddCustomContext("modalbench_commit", info::kGitCommit);
+  benchmark::AddCustomContext("compiler", info::kCompiler);
+  benchmark::AddCustomContext("build_type", info::kBuildType);
+  benchmark::AddCustomContext("cxx_flags", info::kCxxFlags);
+  benchmark::AddCustomContext("cpu_model", cpu_model());
+  benchmark::AddCustomContext("reset", reset_name);
+  benchmark::AddCustomContext("random_interleaving", interleave_given
+                                                         ? "as given on the command line"
+                                                         : "true (modalbench-bench's default)");
+  for (const modalbench::Engine* e : modalbench::registered_engines()) add_engine_context(*e);
+
+  modalbench::timing::register_step_benchmarks(default_sweep_dts(), reset);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

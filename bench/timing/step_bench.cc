@@ -1,0 +1,232 @@
+// Timing per step: every registered engine variant on every built-in
+// scenario, the harness's own cost beside the engine's, and the cost floor of
+// the problem (core's integrators on the same equations).
+#include "bench/timing/step_bench.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
+
+#include "core/integrators.h"
+#include "engines/registry.h"
+
+namespace modalbench::timing {
+namespace {
+
+// A timed run goes on for millions of steps, far past the scenario's
+// duration. So that it times the scenario's motion and not wherever a long
+// run drifts to (a growing explicit-Euler amplitude, a NaN after a blow-up),
+// the state goes back to the scenario's initial state, with the timer
+// stopped, after each `duration / dt` steps: every timed step is a step of
+// the scenario as `modalbench run` takes it. Before each reset, a state that
+// is not finite or has left the scenario (|theta| or |x| above 1e3, run's
+// divergence test) ends the benchmark with an error: a diverged engine's
+// steps cost what its NaN arithmetic costs, not what the engine does.
+//
+// Reset::kNever (--modalbench_reset=never) lets the run go on, to measure
+// that the reset does not change the timing: on this machine the medians of
+// the two differ by less than the run-to-run noise for every variant that
+// stays bounded (the closing note of issue 6 gives the figures).
+bool has_left_scenario(const State& s) {
+  return !std::isfinite(s.theta) || !std::isfinite(s.x) || !std::isfinite(s.thetadot) ||
+         !std::isfinite(s.xdot) || std::abs(s.theta) > 1e3 || std::abs(s.x) > 1e3;
+}
+
+std::string divergence_message(const State& s, std::int64_t steps, double dt) {
+  return fmt::format(
+      "diverged within the scenario's duration: after {} steps of dt {} s, theta = {}, x = {}",
+      steps, dt, s.theta, s.x);
+}
+
+std::int64_t steps_per_reset(const Scenario& s, double dt, Reset reset) {
+  if (reset == Reset::kNever) return INT64_MAX;
+  return std::max<std::int64_t>(1, std::llround(s.duration / dt));
+}
+
+void set_counters(benchmark::State& state, double dt, std::int64_t resets) {
+  const auto steps = static_cast<double>(state.iterations());
+  state.SetItemsProcessed(state.iterations());
+  state.counters["dt"] = dt;
+  // Times the run went back to the initial state (the last run's count).
+  state.counters["resets"] = static_cast<double>(resets);
+  // Simulated seconds per wall second.
+  state.counters["real_time_factor"] = benchmark::Counter(steps * dt, benchmark::Counter::kIsRate);
+}
+
+// What a benchmark times each iteration.
+enum class Timed {
+  kStep,          // the adapter's step()
+  kStepReadback,  // step() then state(), as run() does each step
+  kEngineStep,    // engine_steps(): the engine's own step function alone
+};
+
+struct StepCase {
+  EngineVariant ev;
+  std::string scenario;
+  double dt;  // 0: the scenario's
+  Timed timed;
+  Reset reset;
+};
+
+void run_step_case(benchmark::State& state, const StepCase& c) {
+  const Scenario s = find_scenario(c.scenario);
+  const double dt = c.dt > 0.0 ? c.dt : s.dt;
+  BuildResult built;
+  try {
+    built = c.ev.engine->build(s, *c.ev.variant, dt, {});
+  } catch (const std::exception& e) {
+    state.SkipWithError(fmt::format("build failed: {}", e.what()).c_str());
+    return;
+  }
+  if (!built.simulation) {
+    state.SkipWithError(fmt::format("refused: {}", built.refusal).c_str());
+    return;
+  }
+  Simulation& sim = *built.simulation;
+  const State initial = s.initial_state();
+  sim.set_state(initial);
+  const std::int64_t interval = steps_per_reset(s, dt, c.reset);
+  std::int64_t since_reset = 0;
+  std::int64_t resets = 0;
+  // Checks the state before a reset (and at the end); false ends the run.
+  auto bounded = [&] {
+    const State q = sim.state();
+    if (!has_left_scenario(q)) return true;
+    state.SkipWithError(divergence_message(q, since_reset, dt).c_str());
+    return false;
+  };
+  auto reset = [&] {
+    state.PauseTiming();
+    const bool ok = bounded();
+    if (ok) sim.set_state(initial);
+    since_reset = 0;
+    ++resets;
+    state.ResumeTiming();
+    return ok;
+  };
+  try {
+    switch (c.timed) {
+      case Timed::kStep:
+        for (auto _ : state) {
+          if (since_reset == interval && !reset()) break;
+          sim.step();
+          ++since_reset;
+        }
+        break;
+      case Timed::kStepReadback:
+        for (auto _ : state) {
+          if (since_reset == interval && !reset()) break;
+          sim.step();
+          benchmark::DoNotOptimize(sim.state());
+          ++since_reset;
+        }
+        break;
+      case Timed::kEngineStep: {
+        // Batches of steps, one virtual call each: the engine's step
+        // function in the adapter's own loop. A reset comes at the first
+        // batch boundary at or past the interval.
+        const std::int64_t batch = std::min<std::int64_t>(100, interval);
+        while (state.KeepRunningBatch(batch)) {
+          if (since_reset >= interval && !reset()) break;
+          sim.engine_steps(batch);
+          since_reset += batch;
+        }
+        break;
+      }
+    }
+  } catch (const std::exception& e) {
+    state.SkipWithError(fmt::format("the engine threw: {}", e.what()).c_str());
+    return;
+  }
+  if (!state.error_occurred() && bounded()) set_counters(state, dt, resets);
+}
+
+// The cost floor: the same equations, stepped by core's integrators with no
+// engine at all; reset as the engines are.
+template <State (*kStep)(const Parameters&, const State&, double)>
+void run_floor_case(benchmark::State& state, const std::string& scenario, Reset reset_policy) {
+  const Scenario sc = find_scenario(scenario);
+  const Parameters& p = sc.parameters;
+  const double dt = sc.dt;
+  const State initial = sc.initial_state();
+  const std::int64_t interval = steps_per_reset(sc, dt, reset_policy);
+  State s = initial;
+  std::int64_t since_reset = 0;
+  std::int64_t resets = 0;
+  for (auto _ : state) {
+    if (since_reset == interval) {
+      state.PauseTiming();
+      const bool left = has_left_scenario(s);
+      if (left) state.SkipWithError(divergence_message(s, since_reset, dt).c_str());
+      s = initial;
+      since_reset = 0;
+      ++resets;
+      state.ResumeTiming();
+      if (left) break;
+    }
+    s = kStep(p, s, dt);
+    benchmark::DoNotOptimize(s);
+    ++since_reset;
+  }
+  if (!state.error_occurred()) set_counters(state, dt, resets);
+}
+
+// Timed in CPU time, Google Benchmark's default (UseRealTime would append
+// "/real_time" to every name): every engine here steps in the calling
+// thread, and CPU time leaves out the time a shared machine takes away. The
+// JSON has the wall time beside it.
+void add(const std::string& name, auto&& fn) {
+  benchmark::RegisterBenchmark(name.c_str(), std::forward<decltype(fn)>(fn));
+}
+
+}  // namespace
+
+void register_step_benchmarks(std::span<const double> sweep_dts, Reset reset) {
+  const std::vector<EngineVariant> variants = all_variants();
+  // The adapter's step, every variant on every scenario at its default dt,
+  // then on `paper` at each dt of the default sweep (for the work-precision
+  // table).
+  for (const BuiltinScenario& b : builtin_scenarios()) {
+    for (const EngineVariant& ev : variants) {
+      const StepCase c{ev, std::string(b.name), 0.0, Timed::kStep, reset};
+      add(fmt::format("step/{}/{}", ev.full_name(), b.name),
+          [c](benchmark::State& st) { run_step_case(st, c); });
+    }
+  }
+  const Scenario paper = find_scenario("paper");
+  for (double dt : sweep_dts) {
+    if (dt == paper.dt) continue;  // that is step/<variant>/paper
+    for (const EngineVariant& ev : variants) {
+      const StepCase c{ev, "paper", dt, Timed::kStep, reset};
+      add(fmt::format("step/{}/paper/dt={}", ev.full_name(), dt),
+          [c](benchmark::State& st) { run_step_case(st, c); });
+    }
+  }
+  // The harness's cost: step and read-back, and the engine's step alone.
+  for (const EngineVariant& ev : variants) {
+    const StepCase readback{ev, "paper", 0.0, Timed::kStepReadback, reset};
+    add(fmt::format("step_readback/{}/paper", ev.full_name()),
+        [readback](benchmark::State& st) { run_step_case(st, readback); });
+    const StepCase engine{ev, "paper", 0.0, Timed::kEngineStep, reset};
+    add(fmt::format("engine_step/{}/paper", ev.full_name()),
+        [engine](benchmark::State& st) { run_step_case(st, engine); });
+  }
+  // The cost floor, on every scenario.
+  for (const BuiltinScenario& b : builtin_scenarios()) {
+    const std::string name(b.name);
+    add(fmt::format("floor/rk4/{}", name),
+        [name, reset](benchmark::State& st) { run_floor_case<rk4_step>(st, name, reset); });
+    add(fmt::format("floor/semi-implicit-euler/{}", name), [name, reset](benchmark::State& st) {
+      run_floor_case<semi_implicit_euler_step>(st, name, reset);
+    });
+  }
+}
+
+}  // namespace modalbench::timing
