@@ -5,6 +5,8 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <regex>
+#include <sstream>
 #include <utility>
 
 #include <fmt/format.h>
@@ -84,9 +86,16 @@ const BenchmarkTiming* BenchmarkResults::find(std::string_view kind, std::string
 BenchmarkResults read_benchmark_results(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open the benchmark results", path));
+  // Google Benchmark writes a NaN or infinite value (a counter's
+  // coefficient of variation when its mean is 0) as a bare NaN, inf or
+  // -inf, which JSON does not have: read those values as null.
+  std::stringstream text;
+  text << in.rdbuf();
+  static const std::regex kNonFinite(R"re(("\s*:\s*)-?(NaN|nan|inf|Infinity)\b)re");
+  const std::string cleaned = std::regex_replace(text.str(), kNonFinite, "$1null");
   Json j;
   try {
-    j = Json::parse(in);
+    j = Json::parse(cleaned);
   } catch (const Json::exception& e) {
     throw InputError(
         fmt::format("{}: not JSON ({}); write it with modalbench-bench "

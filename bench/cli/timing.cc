@@ -2,6 +2,7 @@
 // measured, as a table of the time per step with the harness's overhead and
 // the cost floor, and joined with a sweep's errors into the work-precision
 // table.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -40,12 +41,20 @@ std::string context_value(const BenchmarkResults& r, const std::string& key) {
   return it == r.context.end() ? "unknown" : it->second;
 }
 
+// The timings sorted by name: randomly interleaved repetitions finish, and
+// are written, in no useful order.
+std::vector<BenchmarkTiming> sorted(std::vector<BenchmarkTiming> v) {
+  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  return v;
+}
+
 }  // namespace
 
 int run_timing(const TimingOptions& options) {
   const BenchmarkResults r = read_benchmark_results(options.bench);
+  const std::vector<BenchmarkTiming> timings = sorted(r.timings);
   Json rows = Json::array();
-  for (const BenchmarkTiming& t : r.timings) {
+  for (const BenchmarkTiming& t : timings) {
     if (t.kind != "step" || t.scenario != "paper" || t.name.find("/dt=") != std::string::npos) {
       continue;
     }
@@ -89,7 +98,7 @@ int run_timing(const TimingOptions& options) {
   }
   fmt::print("\nThe cost floor (core's integrators on the same equations), CPU ns per step:\n\n");
   fmt::print("| scenario | rk4 | semi-implicit-euler |\n|---|---:|---:|\n");
-  for (const BenchmarkTiming& t : r.timings) {
+  for (const BenchmarkTiming& t : timings) {
     if (t.kind != "floor" || t.subject != "rk4") continue;
     fmt::print("| {} | {} | {} |\n", t.scenario, ns_text(&t),
                ns_text(r.find("floor", "semi-implicit-euler", t.scenario)));

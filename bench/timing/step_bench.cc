@@ -54,8 +54,10 @@ void set_counters(benchmark::State& state, double dt, std::int64_t resets) {
   const auto steps = static_cast<double>(state.iterations());
   state.SetItemsProcessed(state.iterations());
   state.counters["dt"] = dt;
-  // Times the run went back to the initial state (the last run's count).
-  state.counters["resets"] = static_cast<double>(resets);
+  // Times the run went back to the initial state. Left out when none: with
+  // repetitions, Google Benchmark's coefficient of variation of a counter
+  // that is 0 in every run is 0/0, written as NaN, which is not JSON.
+  if (resets > 0) state.counters["resets"] = static_cast<double>(resets);
   // Simulated seconds per wall second.
   state.counters["real_time_factor"] = benchmark::Counter(steps * dt, benchmark::Counter::kIsRate);
 }

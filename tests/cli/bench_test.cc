@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
 #include <vector>
@@ -30,12 +31,7 @@ using modalbench::testing::read_text;
 // reported one.
 class BenchTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("modalbench-bench-test-{}-{}", ::getpid(),
-                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = modalbench::testing::fresh_test_dir("modalbench-bench-test"); }
   void TearDown() override { fs::remove_all(dir_); }
 
   CommandResult bench(const std::string& args) {
@@ -193,6 +189,33 @@ TEST_F(BenchTest, TimingAndWorkPrecisionReadTheJson) {
       << text;
   EXPECT_NE(text.find(fmt::format("step/{}/paper/dt=0.01", v)), std::string::npos) << text;
   EXPECT_NE(text.find(fmt::format("step/{}/paper,", v)), std::string::npos) << text;
+}
+
+// Google Benchmark writes a counter's NaN (the coefficient of variation of a
+// counter whose mean is 0) as a bare NaN; the median comes from the
+// repetitions when the file has no aggregates.
+TEST_F(BenchTest, TimingReadsNaNAndMedianOfRepetitions) {
+  const fs::path json = dir_ / "b.json";
+  std::ofstream(json) << R"({"context": {"date": "today", "cpu_model": "test cpu"},
+    "benchmarks": [
+      {"name": "step/e:v/paper", "run_name": "step/e:v/paper", "run_type": "iteration",
+       "cpu_time": 3.0, "time_unit": "us", "dt": 0.001, "odd": NaN},
+      {"name": "step/e:v/paper", "run_name": "step/e:v/paper", "run_type": "iteration",
+       "cpu_time": 1.0, "time_unit": "us", "dt": 0.001, "odd": -inf},
+      {"name": "step/e:v/paper", "run_name": "step/e:v/paper", "run_type": "iteration",
+       "cpu_time": 2.0, "time_unit": "us", "dt": 0.001},
+      {"name": "engine_step/e:v/paper", "run_name": "engine_step/e:v/paper",
+       "run_type": "iteration", "cpu_time": 1000.0, "time_unit": "ns", "dt": 0.001},
+      {"name": "step_readback/e:v/paper", "run_name": "step_readback/e:v/paper",
+       "error_occurred": true, "error_message": "refused: no"}]})";
+  const CommandResult r = cli(fmt::format("timing '{}'", json.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("on test cpu"), std::string::npos) << r.out;
+  // Median of 3, 1 and 2 us; the engine's 1000 ns; the read-back's error.
+  EXPECT_NE(r.out.find("| e:v | 2000.0 | error | 1000.0 | 2.000 | over 3 % |"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.err.find("1 variant(s) whose step costs more than 3 % over"), std::string::npos)
+      << r.err;
 }
 
 TEST_F(BenchTest, WorkPrecisionBadInputNamesTheFile) {

@@ -26,12 +26,7 @@ using modalbench::testing::read_text;
 
 class CliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("modalbench-cli-test-{}-{}", ::getpid(),
-                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = modalbench::testing::fresh_test_dir("modalbench-cli-test"); }
   void TearDown() override { fs::remove_all(dir_); }
 
   // Runs `modalbench <args>` with stdout and stderr captured.

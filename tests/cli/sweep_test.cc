@@ -60,11 +60,7 @@ class SweepTest : public ::testing::Test {
     if (variants_.first.empty() || variants_.euler.empty()) {
       GTEST_SKIP() << "needs two engine variants, one of them semi-implicit Euler";
     }
-    dir_ = fs::temp_directory_path() /
-           fmt::format("modalbench-sweep-test-{}-{}", ::getpid(),
-                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = modalbench::testing::fresh_test_dir("modalbench-sweep-test");
   }
   void TearDown() override { fs::remove_all(dir_); }
 
