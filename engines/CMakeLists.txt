@@ -7,6 +7,7 @@ option(MODALBENCH_WITH_MUJOCO "Build the MuJoCo adapter (Debian: libmujoco-dev l
 option(MODALBENCH_WITH_SIMBODY "Build the Simbody adapter (Debian: libsimbody-dev)" ON)
 option(MODALBENCH_WITH_BULLET "Build the Bullet adapter (Debian: libbullet-dev)" ON)
 option(MODALBENCH_WITH_ODE "Build the ODE adapter (Debian: libode-dev)" ON)
+option(MODALBENCH_WITH_DART "Build the DART adapter (Debian: libdart-dev)" ON)
 
 # The interface every adapter implements, and its helpers.
 add_library(modalbench_engine_api engine.cc)
@@ -30,6 +31,7 @@ modalbench_engine(mujoco MODALBENCH_WITH_MUJOCO)
 modalbench_engine(simbody MODALBENCH_WITH_SIMBODY)
 modalbench_engine(bullet MODALBENCH_WITH_BULLET)
 modalbench_engine(ode MODALBENCH_WITH_ODE)
+modalbench_engine(dart MODALBENCH_WITH_DART)
 # For tests/: each engine's own tests/engines/<name>_test.cc joins the suite.
 set(MODALBENCH_ENGINES ${MODALBENCH_ENGINES} PARENT_SCOPE)
 

@@ -21,6 +21,7 @@ packages=(
   libsimbody-dev
   libode-dev
   libbullet-dev
+  libdart-dev
 )
 
 if [ "$(id -u)" -ne 0 ]; then

@@ -1,0 +1,303 @@
+// The DART adapter: one skeleton of two trees hanging from the world, the
+// pendulum on a revolute joint and the cart on a prismatic joint, in reduced
+// (joint) coordinates; the spring as generalised forces on the two joints.
+// It steps with World::step, DART's own (and only) stepping: semi-implicit
+// Euler. Each trap of DART's is handled where a comment says "DART trap"
+// (engines/dart/README.md lists them).
+#include "engines/dart/dart_adapter.h"
+
+#include <dart/config.hpp>
+#include <dart/constraint/ConstraintSolver.hpp>
+#include <dart/dynamics/BodyNode.hpp>
+#include <dart/dynamics/Inertia.hpp>
+#include <dart/dynamics/PrismaticJoint.hpp>
+#include <dart/dynamics/RevoluteJoint.hpp>
+#include <dart/dynamics/Skeleton.hpp>
+#include <dart/simulation/World.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace modalbench::engines::dart {
+
+namespace {
+
+namespace dd = ::dart::dynamics;
+namespace ds = ::dart::simulation;
+
+constexpr std::string_view kEngineName = "dart";
+
+// The test pose of the build-time geometry checks (rad, m, rad/s, m/s).
+constexpr State kTestPose{0.3, 0.05, 0.7, -0.2};
+
+std::string vector_text(const Eigen::Vector3d& v) {
+  return fmt::format("({:.17g}, {:.17g}, {:.17g})", v.x(), v.y(), v.z());
+}
+
+/// The pendulum-spring-cart as one DART skeleton.
+class Model {
+ public:
+  explicit Model(const Parameters& p) : p_(p), skeleton_(dd::Skeleton::create("modalbench")) {
+    // The pendulum: a revolute joint from the world at the pivot (the world
+    // origin). Its body's frame is the pivot; the bob's centre of mass is L
+    // below it in that frame. ENGINE-NOTES (sign): a hinge about +y swings
+    // the bob towards -x; about (0, -1, 0) positive theta swings it towards
+    // +x (checked below).
+    dd::RevoluteJoint::Properties pendulum_joint;
+    pendulum_joint.mAxis = Eigen::Vector3d(0.0, -1.0, 0.0);
+    dd::BodyNode::Properties pendulum_body;
+    pendulum_body.mIsCollidable = false;
+    // ENGINE-NOTES (inertia): DART's Inertia takes the moment about the
+    // centre of mass, here the bob's own 2/5 m1 r^2; DART adds m1 L^2
+    // through the offset of the centre. DART trap: a BodyNode's default
+    // inertia is 1 kg with a moment of identity (1 kg m^2, 6000 times this
+    // bob's), so every field is set. DART trap: bob_radius = 0 gives a zero
+    // moment, for which DART prints warnings to stderr ("Results might not
+    // by physically accurate") and then models it right: its articulated-
+    // body algorithm needs only the joint's inertia, m1 L^2 > 0 (measured:
+    // 1.1e-16 rad from core's point-mass step over 10 s). Built, not
+    // refused.
+    const double icm = bob_inertia_cm(p_);
+    pendulum_body.mInertia =
+        dd::Inertia(p_.m1, Eigen::Vector3d(0.0, 0.0, -p_.L), icm * Eigen::Matrix3d::Identity());
+    auto pendulum = skeleton_->createJointAndBodyNodePair<dd::RevoluteJoint>(
+        nullptr, pendulum_joint, pendulum_body);
+    pendulum_joint_ = pendulum.first;
+    pendulum_ = pendulum.second;
+    // Named here, not in the properties: GCC 12 reports a false -Wrestrict
+    // on assigning a short literal to their std::string members.
+    pendulum_joint_->setName(std::string("theta"));
+    pendulum_->setName(std::string("pendulum"));
+
+    // The cart: a prismatic joint from the world along x, its frame on the
+    // rail at z = -a. Its rotational inertia plays no part (the joint allows
+    // no rotation); gravity on it is normal to the joint and does no work.
+    dd::PrismaticJoint::Properties cart_joint;
+    cart_joint.mAxis = Eigen::Vector3d(1.0, 0.0, 0.0);
+    cart_joint.mT_ParentBodyToJoint = Eigen::Isometry3d::Identity();
+    cart_joint.mT_ParentBodyToJoint.translation() = Eigen::Vector3d(0.0, 0.0, -p_.a);
+    dd::BodyNode::Properties cart_body;
+    cart_body.mIsCollidable = false;
+    cart_body.mInertia = dd::Inertia(p_.m2, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+    auto cart =
+        skeleton_->createJointAndBodyNodePair<dd::PrismaticJoint>(nullptr, cart_joint, cart_body);
+    cart_joint_ = cart.first;
+    cart_ = cart.second;
+    cart_joint_->setName(std::string("x"));
+    cart_->setName(std::string("cart"));
+
+    // DART's joint defaults, set explicitly so that they are said: no joint
+    // spring, damping or Coulomb friction, no position limit
+    // enforced, the force actuator (the spring's generalised forces are
+    // applied as they are).
+    for (dd::Joint* j :
+         {static_cast<dd::Joint*>(pendulum_joint_), static_cast<dd::Joint*>(cart_joint_)}) {
+      j->setSpringStiffness(0, 0.0);
+      j->setDampingCoefficient(0, 0.0);
+      j->setCoulombFriction(0, 0.0);
+      j->setLimitEnforcement(false);
+      j->setActuatorType(dd::Joint::FORCE);
+    }
+    // No collision shapes at all: nothing here can collide, with anything
+    // or itself (self-collision checking is off, DART's default, too).
+    skeleton_->setSelfCollisionCheck(false);
+    // DART trap: a skeleton's gravity, and a world's, default to
+    // (0, 0, -9.81), the paper's g, whatever the scenario says: a forgotten
+    // setGravity passes every scenario but those with another g. Set on
+    // both (World::addSkeleton gives the skeleton the world's).
+    skeleton_->setGravity(Eigen::Vector3d(0.0, 0.0, -p_.g));
+    skeleton_->setMobile(true);
+  }
+
+  const Parameters& parameters() const { return p_; }
+  const std::shared_ptr<dd::Skeleton>& skeleton() const { return skeleton_; }
+
+  void set_state(const State& s) {
+    pendulum_joint_->setPosition(0, s.theta);
+    cart_joint_->setPosition(0, s.x);
+    pendulum_joint_->setVelocity(0, s.thetadot);
+    cart_joint_->setVelocity(0, s.xdot);
+    skeleton_->clearInternalForces();
+    skeleton_->clearExternalForces();
+    skeleton_->resetCommands();
+  }
+
+  State state() const {
+    return {pendulum_joint_->getPosition(0), cart_joint_->getPosition(0),
+            pendulum_joint_->getVelocity(0), cart_joint_->getVelocity(0)};
+  }
+
+  // The spring (MODEL.md): horizontal, elongation e = x - a sin(theta); its
+  // generalised forces k a cos(theta) e on theta and -k e on x, set (not
+  // added) from the skeleton's current positions.
+  void set_spring_forces() {
+    const double theta = pendulum_joint_->getPosition(0);
+    const double elongation = spring_elongation(p_, theta, cart_joint_->getPosition(0));
+    pendulum_joint_->setForce(0, p_.k * p_.a * std::cos(theta) * elongation);
+    cart_joint_->setForce(0, -p_.k * elongation);
+  }
+
+  // ENGINE-NOTES (sign): on a test pose, the bob's centre must be at
+  // (L sin theta, 0, -L cos theta) moving at L thetadot (cos theta, 0,
+  // sin theta), the spring's point P (a from the pivot along the rod) at
+  // (a sin theta, 0, -a cos theta), and the cart at (x, 0, -a) moving at
+  // (xdot, 0, 0); the state must read back.
+  void check_geometry() {
+    set_state(kTestPose);
+    const double th = kTestPose.theta;
+    const Eigen::Vector3d bob = pendulum_->getCOM();
+    const Eigen::Vector3d bob_velocity = pendulum_->getCOMLinearVelocity();
+    const Eigen::Vector3d p = pendulum_->getWorldTransform() * Eigen::Vector3d(0.0, 0.0, -p_.a);
+    const Eigen::Vector3d cart = cart_->getWorldTransform().translation();
+    const Eigen::Vector3d cart_velocity = cart_->getCOMLinearVelocity();
+    const double tol = 1e-12 * (1.0 + p_.L);
+    const State q = state();
+    const bool ok =
+        (bob - Eigen::Vector3d(p_.L * std::sin(th), 0.0, -p_.L * std::cos(th))).norm() <= tol &&
+        (bob_velocity -
+         kTestPose.thetadot * p_.L * Eigen::Vector3d(std::cos(th), 0.0, std::sin(th)))
+                .norm() <= tol &&
+        (p - Eigen::Vector3d(p_.a * std::sin(th), 0.0, -p_.a * std::cos(th))).norm() <= tol &&
+        (cart - Eigen::Vector3d(kTestPose.x, 0.0, -p_.a)).norm() <= tol &&
+        (cart_velocity - Eigen::Vector3d(kTestPose.xdot, 0.0, 0.0)).norm() <= tol && q == kTestPose;
+    if (!ok) {
+      throw std::runtime_error(fmt::format(
+          "DART adapter: at theta = {}, x = {} the bob is at {} moving at {}, P at {}, the cart "
+          "at {} moving at {}: the model's sign convention is not MODEL.md's",
+          kTestPose.theta, kTestPose.x, vector_text(bob), vector_text(bob_velocity), vector_text(p),
+          vector_text(cart), vector_text(cart_velocity)));
+    }
+  }
+
+ private:
+  Parameters p_;
+  std::shared_ptr<dd::Skeleton> skeleton_;
+  // Owned by the skeleton.
+  dd::RevoluteJoint* pendulum_joint_ = nullptr;
+  dd::BodyNode* pendulum_ = nullptr;
+  dd::PrismaticJoint* cart_joint_ = nullptr;
+  dd::BodyNode* cart_ = nullptr;
+};
+
+class WorldSimulation final : public Simulation {
+ public:
+  WorldSimulation(const Scenario& s, double dt)
+      : model_(s.parameters), dt_(dt), world_(ds::World::create("modalbench")) {
+    world_->setGravity(Eigen::Vector3d(0.0, 0.0, -model_.parameters().g));
+    // setTimeStep also gives the skeletons the step (DART uses it for its
+    // implicit joint springs and damping, both 0 here).
+    world_->setTimeStep(dt_);
+    world_->addSkeleton(model_.skeleton());
+    // Contacts off: the skeleton has no collision shapes, so the constraint
+    // solver's collision group is empty and the (default FCL) detector
+    // never reports a contact; no joint limit is enforced, so the solver
+    // has no constraint to solve. statistics() reports the contacts of the
+    // last step (dart_test: 0 after 3 s of large-amplitude).
+    model_.check_geometry();
+    set_state(s.initial_state());
+  }
+
+  void set_state(const State& s) override {
+    model_.set_state(s);
+    world_->reset();  // its time and frame count to 0
+    steps_ = 0;
+  }
+
+  void step() override {
+    spring_and_step();
+    ++steps_;
+  }
+
+  void engine_steps(std::int64_t n) override {
+    for (std::int64_t i = 0; i < n; ++i) spring_and_step();
+  }
+
+  State state() const override { return model_.state(); }
+
+  // Counted, not accumulated. DART trap: its own clock (World::getTime)
+  // adds dt at every step and drifts by round-off (1e-11 s short after 1e5
+  // steps of 1e-4, measured).
+  double time() const override { return static_cast<double>(steps_) * dt_; }
+
+  std::vector<std::pair<std::string, double>> statistics() const override {
+    return {{"dart_frames", static_cast<double>(world_->getSimFrames())},
+            {"dart_contacts", static_cast<double>(contacts())}};
+  }
+
+  /// Contacts the constraint solver found in the last step.
+  std::size_t contacts() const {
+    return world_->getConstraintSolver()->getLastCollisionResult().getNumContacts();
+  }
+
+ private:
+  // One World::step. It integrates semi-implicit Euler: the forward
+  // dynamics at the step's starting state (with the spring forces set
+  // here), the velocities from them, the constraint solver (nothing to
+  // solve), then the positions from the new velocities. DART trap: with
+  // its default resetCommand = true, step() clears the joint forces after
+  // each step; step(false) would keep them, and a force set once would be
+  // held stale through every later step. They are set fresh before every
+  // step, from its starting state.
+  void spring_and_step() {
+    model_.set_spring_forces();
+    world_->step();
+  }
+
+  Model model_;
+  double dt_;
+  std::shared_ptr<ds::World> world_;
+  std::int64_t steps_ = 0;
+};
+
+// ---------------------------------------------------------------------------
+// The factory
+// ---------------------------------------------------------------------------
+
+BuildResult build(const Scenario& s, const Variant& /*variant*/, double dt,
+                  const EngineOptions& options) {
+  check_engine_options(kEngineName, options, {});
+  auto sim = std::make_unique<WorldSimulation>(s, dt);
+  EngineInfo info = {
+      {"engine_version", DART_VERSION},
+      {"precision", fmt::format("double ({} bytes)", sizeof(double))},
+      {"timestep", fmt::format("{}", dt)},
+      {"coordinates", "reduced: a RevoluteJoint and a PrismaticJoint from the world"},
+      {"integrator", "World::step: semi-implicit Euler"},
+      {"stepping", "World::step(): one step of dt; it resets the joint forces after it"},
+      {"constraint_solver", "BoxedLcpConstraintSolver, Dantzig (DART's default; nothing to solve)"},
+      {"spring", "joint forces (Joint::setForce) of the step's starting state"},
+      {"contacts", "none (no collision shapes)"},
+      {"joint_damping", "0 (joint spring stiffness, damping and friction: 0)"},
+  };
+  return {std::move(sim), "", std::move(info)};
+}
+
+constexpr Variant kVariants[] = {
+    // Against core's semi-implicit Euler over 10 s at dt 1e-3: 1.8e-16 rad
+    // on `paper`, 4.2e-15 on `large-amplitude`, 1.1e-16 on
+    // `paper-point-mass`: round-off (reduced coordinates, the same scheme).
+    // An adapter bug (sign, inertia, gravity, force timing) gives 1e-4 rad
+    // or more.
+    {"step", "World::step: DART's own stepping, semi-implicit Euler", 1, Scheme::kSemiImplicitEuler,
+     1e-13},
+};
+
+}  // namespace
+
+const Engine& engine() {
+  static const Engine kEngine{
+      "dart", "DART 6.12: a skeleton in joint coordinates (revolute and prismatic), World::step",
+      kVariants, &build};
+  return kEngine;
+}
+
+}  // namespace modalbench::engines::dart

@@ -1,0 +1,147 @@
+// Tests of the DART adapter's handling of DART's traps (engines/dart/README.md):
+// the scenario's gravity (DART's default is 9.81 whatever the scenario says),
+// joint forces set fresh before every World::step (which clears them), the
+// zero-inertia bob, no contacts, one DART step per step() and time as
+// steps * dt, and no allocation while stepping.
+#include <cmath>
+#include <initializer_list>
+#include <memory>
+#include <span>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/integrators.h"
+#include "engines/registry.h"
+#include "engines/run.h"
+#include "tests/engines/allocation_counter.h"
+#include "tests/support.h"
+
+namespace modalbench {
+namespace {
+
+Scenario scenario(const std::string& name, std::initializer_list<Override> overrides = {}) {
+  return find_scenario(name, std::span<const Override>(overrides.begin(), overrides.size()));
+}
+
+BuildResult build(const Scenario& s, double dt) {
+  const EngineVariant ev = find_variant("dart:step");
+  return ev.engine->build(s, *ev.variant, dt, {});
+}
+
+std::unique_ptr<Simulation> build_or_fail(const Scenario& s, double dt) {
+  BuildResult b = build(s, dt);
+  EXPECT_TRUE(b.simulation) << b.refusal;
+  return std::move(b.simulation);
+}
+
+std::string info_value(const EngineInfo& info, const std::string& key) {
+  for (const auto& [k, v] : info) {
+    if (k == key) return v;
+  }
+  return "<missing>";
+}
+
+double statistic(const Simulation& sim, const std::string& key) {
+  for (const auto& [k, v] : sim.statistics()) {
+    if (k == key) return v;
+  }
+  return std::nan("");
+}
+
+TEST(DartTest, InfoSaysDart612) {
+  const BuildResult b = build(scenario("paper"), 1e-3);
+  ASSERT_TRUE(b.simulation) << b.refusal;
+  EXPECT_EQ(info_value(b.info, "engine_version").rfind("6.12", 0), 0u)
+      << info_value(b.info, "engine_version");
+  EXPECT_EQ(info_value(b.info, "timestep"), "0.001");
+}
+
+// DART's worlds and skeletons default to gravity (0, 0, -9.81), the paper's
+// g: only a scenario with another g shows whether the scenario's is used.
+// On the Moon's g and on no gravity at all, DART follows core's
+// semi-implicit Euler to round-off; with 9.81 in place of 1.62 it would be
+// off by far more than the bound after 10 s.
+TEST(DartTest, GravityIsTheScenarios) {
+  for (const char* g : {"1.62", "0"}) {
+    const Scenario s = scenario("paper", {{"g", g}});
+    const auto sim = build_or_fail(s, s.dt);
+    ASSERT_TRUE(sim);
+    EXPECT_LT(testing::max_theta_difference(*sim, s, semi_implicit_euler_step), 1e-13) << g;
+  }
+}
+
+// World::step clears the joint forces after each step (resetCommand =
+// true): the spring is set fresh before every step, from its starting
+// state, and nothing of it carries into the next. One step equals core's
+// step, and so do the steps after a set_state to another state.
+TEST(DartTest, SpringForcesAreThoseOfEachStepsStart) {
+  const Scenario s = scenario("paper", {{"thetadot0", "0.3"}, {"xdot0", "-0.1"}});
+  const double dt = 1e-3;
+  const auto sim = build_or_fail(s, dt);
+  ASSERT_TRUE(sim);
+  State expected = s.initial_state();
+  for (int i = 0; i < 3; ++i) {
+    sim->step();
+    expected = semi_implicit_euler_step(s.parameters, expected, dt);
+    const State q = sim->state();
+    EXPECT_NEAR(q.theta, expected.theta, 1e-15) << "step " << i;
+    EXPECT_NEAR(q.x, expected.x, 1e-15) << "step " << i;
+    EXPECT_NEAR(q.thetadot, expected.thetadot, 1e-14) << "step " << i;
+    EXPECT_NEAR(q.xdot, expected.xdot, 1e-14) << "step " << i;
+  }
+  const State other{-0.2, 0.04, 0.0, 0.0};
+  sim->set_state(other);
+  sim->step();
+  const State q = sim->state();
+  const State one = semi_implicit_euler_step(s.parameters, other, dt);
+  EXPECT_NEAR(q.theta, one.theta, 1e-15);
+  EXPECT_NEAR(q.x, one.x, 1e-15);
+  EXPECT_NEAR(q.xdot, one.xdot, 1e-14);
+}
+
+// The point-mass bob (zero rotational inertia) is modelled right: DART's
+// articulated-body algorithm needs only the joint's inertia, m1 L^2 > 0.
+TEST(DartTest, ZeroInertiaIsBuiltAndMatchesCoresStep) {
+  const Scenario s = scenario("paper-point-mass");
+  const auto sim = build_or_fail(s, s.dt);
+  ASSERT_TRUE(sim);
+  EXPECT_LT(testing::max_theta_difference(*sim, s, semi_implicit_euler_step), 1e-13);
+}
+
+// Nothing collides (no collision shapes), and DART takes one step per
+// step(): its frame count is the step count, the time is steps * dt.
+TEST(DartTest, NoContactsAndOneDartStepPerStep) {
+  const double dt = 1e-4;
+  const auto sim = build_or_fail(scenario("large-amplitude"), dt);
+  ASSERT_TRUE(sim);
+  for (int i = 0; i < 30000; ++i) sim->step();
+  EXPECT_EQ(statistic(*sim, "dart_contacts"), 0.0);
+  EXPECT_EQ(statistic(*sim, "dart_frames"), 30000.0);
+  EXPECT_EQ(sim->time(), 30000 * dt);
+  sim->set_state(scenario("paper").initial_state());
+  EXPECT_EQ(sim->time(), 0.0);
+  EXPECT_EQ(statistic(*sim, "dart_frames"), 0.0);
+}
+
+// With no contacts, World::step allocates nothing (measured: 0 operator new
+// in 1000 steps, and none in engine_steps): any allocation while stepping
+// would be the adapter's. The first step is left out (anything set up
+// lazily).
+TEST(DartTest, StepAndReadBackAllocateNothing) {
+  const auto sim = build_or_fail(scenario("paper"), 1e-3);
+  ASSERT_TRUE(sim);
+  sim->step();
+  const long before = testing::allocations();
+  double sum = 0.0;
+  for (int i = 0; i < 1000; ++i) {
+    sim->step();
+    sum += sim->state().theta + sim->time();
+  }
+  sim->engine_steps(1000);
+  EXPECT_EQ(testing::allocations() - before, 0);
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
+}  // namespace
+}  // namespace modalbench
