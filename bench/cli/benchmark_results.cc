@@ -5,7 +5,6 @@
 #include <fstream>
 #include <limits>
 #include <map>
-#include <regex>
 #include <sstream>
 #include <utility>
 
@@ -71,6 +70,40 @@ const Json& field(const Json& j, const char* name, const std::string& path,
   return j[name];
 }
 
+// `text` with each bare NaN, nan, inf, -inf, Infinity or -Infinity outside
+// the strings replaced by null.
+std::string non_finite_as_null(const std::string& text) {
+  static constexpr std::string_view kTokens[] = {"-Infinity", "Infinity", "-inf", "inf",
+                                                 "-nan",      "nan",      "NaN",  "-NaN"};
+  std::string out;
+  out.reserve(text.size());
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      out += c;
+      if (c == '\\' && i + 1 < text.size()) {
+        out += text[++i];
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    if (c == '"') in_string = true;
+    bool replaced = false;
+    for (std::string_view token : kTokens) {
+      if (text.compare(i, token.size(), token) == 0) {
+        out += "null";
+        i += token.size() - 1;
+        replaced = true;
+        break;
+      }
+    }
+    if (!replaced) out += c;
+  }
+  return out;
+}
+
 }  // namespace
 
 const BenchmarkTiming* BenchmarkResults::find(std::string_view kind, std::string_view subject,
@@ -91,11 +124,9 @@ BenchmarkResults read_benchmark_results(const std::string& path) {
   // -inf, which JSON does not have: read those values as null.
   std::stringstream text;
   text << in.rdbuf();
-  static const std::regex kNonFinite(R"re(("\s*:\s*)-?(NaN|nan|inf|Infinity)\b)re");
-  const std::string cleaned = std::regex_replace(text.str(), kNonFinite, "$1null");
   Json j;
   try {
-    j = Json::parse(cleaned);
+    j = Json::parse(non_finite_as_null(text.str()));
   } catch (const Json::exception& e) {
     throw InputError(
         fmt::format("{}: not JSON ({}); write it with modalbench-bench "
