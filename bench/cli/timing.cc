@@ -81,8 +81,10 @@ int run_timing(const TimingOptions& options) {
              context_value(r, "mhz_per_cpu"), context_value(r, "modalbench_commit").substr(0, 12),
              context_value(r, "build_type"), context_value(r, "reset"));
   fmt::print("Time per step on `paper` at its dt, CPU ns, median of the repetitions:\n\n");
-  fmt::print("| variant | step | step + read-back | engine's own step | step / engine | |\n");
-  fmt::print("|---|---:|---:|---:|---:|---|\n");
+  fmt::print(
+      "| variant | step | step + read-back | engine's own step | step / engine | step's spread | "
+      "|\n");
+  fmt::print("|---|---:|---:|---:|---:|---:|---|\n");
   int over = 0;
   for (const Json& row : rows) {
     const std::string v = row["variant"].get<std::string>();
@@ -90,10 +92,16 @@ int run_timing(const TimingOptions& options) {
     const double q = ratio(step, r.find("engine_step", v, "paper"));
     const bool too_much = std::isfinite(q) && q > kOverheadLimit;
     over += too_much ? 1 : 0;
-    fmt::print("| {} | {} | {} | {} | {} | {} |\n", v, ns_text(step),
+    // (max - min) / median over the repetitions: the noise a ratio is read
+    // against.
+    const double spread = step != nullptr && step->repetitions > 1 && step->error.empty()
+                              ? (step->ns_max - step->ns_min) / step->ns_per_step
+                              : NAN;
+    fmt::print("| {} | {} | {} | {} | {} | {} | {} |\n", v, ns_text(step),
                ns_text(r.find("step_readback", v, "paper")),
                ns_text(r.find("engine_step", v, "paper")),
                std::isfinite(q) ? fmt::format("{:.3f}", q) : "-",
+               std::isfinite(spread) ? fmt::format("{:.1f} %", 100 * spread) : "-",
                too_much ? fmt::format("over {:.0f} %", 100 * (kOverheadLimit - 1)) : "");
   }
   fmt::print("\nThe cost floor (core's integrators on the same equations), CPU ns per step:\n\n");

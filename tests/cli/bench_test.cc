@@ -211,8 +211,10 @@ TEST_F(BenchTest, TimingReadsNaNAndMedianOfRepetitions) {
   const CommandResult r = cli(fmt::format("timing '{}'", json.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("on test cpu"), std::string::npos) << r.out;
-  // Median of 3, 1 and 2 us; the engine's 1000 ns; the read-back's error.
-  EXPECT_NE(r.out.find("| e:v | 2000.0 | error | 1000.0 | 2.000 | over 3 % |"), std::string::npos)
+  // Median of 3, 1 and 2 us; the engine's 1000 ns; the read-back's error;
+  // a spread of (3 - 1) / 2.
+  EXPECT_NE(r.out.find("| e:v | 2000.0 | error | 1000.0 | 2.000 | 100.0 % | over 3 % |"),
+            std::string::npos)
       << r.out;
   EXPECT_NE(r.err.find("1 variant(s) whose step costs more than 3 % over"), std::string::npos)
       << r.err;
