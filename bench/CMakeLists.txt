@@ -21,6 +21,7 @@ inline constexpr const char* kModalbenchVersion = \"${PROJECT_VERSION}\";
 inline constexpr const char* kGitCommit = \"${MODALBENCH_GIT_COMMIT}\";
 inline constexpr const char* kCompiler = \"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";
 inline constexpr const char* kBuildType = \"${CMAKE_BUILD_TYPE}\";
+inline constexpr const char* kGnuplot = \"${GNUPLOT_EXECUTABLE}\";
 inline constexpr const char* kCxxFlags = \"${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}}\";
 }  // namespace modalbench::cli
 " @ONLY)
@@ -45,6 +46,11 @@ add_executable(modalbench
   cli/list.cc
   cli/output_file.cc
   cli/reference.cc
+  cli/report.cc
+  cli/report_data.cc
+  cli/report_document.cc
+  cli/report_plot.cc
+  cli/benchmark_results_standin.cc  # until main's benchmark_results.cc lands
   cli/run.cc
   cli/scenario_options.cc
   cli/sweep.cc

@@ -31,6 +31,11 @@ modalbench_require(tomlplusplus_FOUND "toml++" libtomlplusplus-dev)
 find_package(CLI11 2 QUIET)
 modalbench_require(CLI11_FOUND "CLI11" libcli11-dev)
 
+# modalbench report draws its figures with gnuplot, run as a program.
+find_program(GNUPLOT_EXECUTABLE gnuplot)
+modalbench_require(GNUPLOT_EXECUTABLE "gnuplot (modalbench report draws its figures with it)"
+  gnuplot-nox)
+
 if(MODALBENCH_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)
   modalbench_require(benchmark_FOUND "Google Benchmark" libbenchmark-dev)
@@ -39,4 +44,7 @@ endif()
 if(MODALBENCH_BUILD_TESTS)
   find_package(GTest QUIET)
   modalbench_require(GTest_FOUND "GoogleTest" libgtest-dev)
+  # The report's test renders the page in headless Chromium.
+  find_program(CHROMIUM_EXECUTABLE NAMES chromium chromium-browser)
+  modalbench_require(CHROMIUM_EXECUTABLE "Chromium (the report's test renders its page)" chromium)
 endif()

@@ -70,4 +70,12 @@ struct ReferenceOptions {
 };
 int run_reference(const ReferenceOptions& options);
 
+struct ReportOptions {
+  std::string results;  ///< a sweep's results folder
+  std::string bench;    ///< modalbench-bench's JSON, or empty
+  std::string out;      ///< the report folder (replaced whole)
+  std::string gnuplot;  ///< gnuplot's path; empty: the one found at configuration
+};
+int run_report(const ReportOptions& options);
+
 }  // namespace modalbench::cli

@@ -142,6 +142,23 @@ int main(int argc, char** argv) {
       ->required()
       ->type_name("FILE");
 
+  modalbench::cli::ReportOptions report_options;
+  CLI::App* report = app.add_subcommand(
+      "report",
+      "Write a sweep's comparison report: index.html and README.md with figures and tables");
+  report->add_option("results", report_options.results, "The sweep's results folder")
+      ->required()
+      ->type_name("RESULTS_DIR");
+  report
+      ->add_option("--bench", report_options.bench,
+                   "modalbench-bench's JSON (--benchmark_out), for the cost figures and ranking")
+      ->type_name("BENCH.json");
+  report->add_option("--out", report_options.out, "Report folder (replaced whole if it is one)")
+      ->required()
+      ->type_name("REPORT_DIR");
+  report->add_option("--gnuplot", report_options.gnuplot, "gnuplot to draw the figures with")
+      ->type_name("PATH");
+
   // An unknown first word is a mistyped command: say so, with the nearest
   // one, rather than CLI11's "a subcommand is required".
   if (argc > 1 && argv[1][0] != '-') {
@@ -173,6 +190,7 @@ int main(int argc, char** argv) {
     if (*merge) return modalbench::cli::run_merge(merge_options);
     if (*analyze) return modalbench::cli::run_analyze(analyze_options);
     if (*reference) return modalbench::cli::run_reference(reference_options);
+    if (*report) return modalbench::cli::run_report(report_options);
     return 2;  // unreachable: require_subcommand(1, 1)
   } catch (const modalbench::InputError& e) {
     std::fprintf(stderr, "modalbench: %s\n", e.what());

@@ -33,6 +33,7 @@
 #include "bench/cli/commands.h"
 #include "bench/cli/json.h"
 #include "bench/cli/output_file.h"
+#include "bench/cli/sweep_results.h"
 #include "core/error.h"
 #include "core/parse.h"
 #include "engines/registry.h"
@@ -414,6 +415,8 @@ void write_csv(const fs::path& path, const std::vector<std::string>& columns, co
   out.commit();
 }
 
+}  // namespace
+
 // The observed order of each variant on each scenario: the least-squares
 // slope of log(RMS theta error vs the nonlinear reference) on log(dt), over
 // the steps in the asymptotic range: the jobs that ran to the end with an
@@ -490,6 +493,8 @@ Json convergence_rows(const Json& summary) {
   }
   return rows;
 }
+
+namespace {
 
 const std::vector<std::string> kSummaryColumns = {"engine",
                                                   "variant",
@@ -735,6 +740,11 @@ int run_sweep(const SweepOptions& o) {
   fmt::print(stderr, "sweep: wrote {}/summary.csv, summary.json, convergence.csv, manifest.json\n",
              out.string());
   return 0;
+}
+
+Json rebuild_summary(const std::string& results_dir, const Json& manifest) {
+  const std::vector<Job> jobs = job_matrix(spec_from_json(manifest.at("inputs")));
+  return summary_rows(jobs, fs::path(results_dir));
 }
 
 int run_merge(const MergeOptions& o) {

@@ -1,0 +1,216 @@
+#include "bench/cli/report_data.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "bench/cli/sweep_results.h"
+#include "core/error.h"
+#include "core/parse.h"
+
+namespace modalbench::cli {
+
+namespace fs = std::filesystem;
+
+const char* const kTrajectoryHeader =
+    "t,theta,x,thetadot,xdot,theta_ref,x_ref,thetadot_ref,xdot_ref,theta_lin,x_lin,thetadot_lin,"
+    "xdot_lin";
+
+namespace {
+
+// The JSON in a file, or the reason it cannot be had.
+struct JsonFile {
+  std::optional<Json> json;
+  std::string error;  // "missing", "not valid JSON: ..."
+};
+
+JsonFile read_json_file(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) return {std::nullopt, "missing"};
+  try {
+    return {Json::parse(in), ""};
+  } catch (const Json::exception& e) {
+    std::string what = e.what();
+    // nlohmann's "[json.exception.parse_error.101] parse error at line 1,
+    // column 5: ..." without its tag.
+    if (const auto bracket = what.find("] "); bracket != std::string::npos) {
+      what = what.substr(bracket + 2);
+    }
+    return {std::nullopt, "not valid JSON (" + what + ")"};
+  }
+}
+
+// Checks summary.json's rows for the fields the report reads; returns the
+// first problem ("row 3: 'dt' must be a number"), or "".
+std::string check_summary(const Json& rows) {
+  if (!rows.is_array()) return "must be an array of job rows";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Json& row = rows[i];
+    if (!row.is_object()) return fmt::format("row {}: must be an object", i + 1);
+    for (const char* key : {"engine", "variant", "scenario", "status", "folder"}) {
+      if (!row.contains(key) || !row[key].is_string()) {
+        return fmt::format("row {}: '{}' must be a string", i + 1, key);
+      }
+    }
+    if (!row.contains("dt") || !row["dt"].is_number() || !(row["dt"].get<double>() > 0.0)) {
+      return fmt::format("row {}: 'dt' must be a positive number", i + 1);
+    }
+    const std::string folder = row["folder"].get<std::string>();
+    if (folder.empty() || folder.find('/') != std::string::npos || folder == "..") {
+      return fmt::format("row {}: 'folder' {} must name a folder inside the results folder", i + 1,
+                         folder);
+    }
+  }
+  return "";
+}
+
+bool is_number(const Json& j, const char* key) { return j.contains(key) && j[key].is_number(); }
+
+}  // namespace
+
+TrajectoryTable read_trajectory(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: missing", path));
+  std::string line;
+  if (!std::getline(in, line) || line != kTrajectoryHeader) {
+    throw InputError(fmt::format("{}: line 1: the header must be {}", path, kTrajectoryHeader));
+  }
+  TrajectoryTable t;
+  std::size_t number = 1;
+  double v[13];
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty()) continue;
+    std::stringstream fields(line);
+    std::string field;
+    std::size_t c = 0;
+    for (; std::getline(fields, field, ','); ++c) {
+      const std::optional<double> x = c < 13 ? parse_number(field) : std::nullopt;
+      if (!x) {
+        throw InputError(
+            fmt::format("{}: line {}: {}", path, number,
+                        c < 13 ? fmt::format("column {} holds '{}', not a number", c + 1, field)
+                               : std::string("more than 13 columns")));
+      }
+      v[c] = *x;
+    }
+    if (c != 13) {
+      throw InputError(fmt::format("{}: line {}: {} columns, not 13", path, number, c));
+    }
+    if (!t.t.empty() && !(v[0] > t.t.back())) {
+      throw InputError(fmt::format("{}: line {}: t = {} does not increase", path, number, v[0]));
+    }
+    t.t.push_back(v[0]);
+    t.engine.push_back({v[1], v[2], v[3], v[4]});
+    t.reference.push_back({v[5], v[6], v[7], v[8]});
+    t.linear.push_back({v[9], v[10], v[11], v[12]});
+  }
+  if (t.t.size() < 2) throw InputError(fmt::format("{}: fewer than two rows of data", path));
+  return t;
+}
+
+Results read_results(const std::string& dir) {
+  Results r;
+  r.dir = dir;
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) throw InputError(fmt::format("{}: no such folder", dir));
+  if (!fs::is_directory(dir, ec)) {
+    throw InputError(fmt::format("{}: is not a folder (give a sweep's results folder)", dir));
+  }
+  if (fs::directory_iterator(dir, ec) == fs::directory_iterator()) {
+    throw InputError(fmt::format(
+        "{}: is empty: not a sweep's results folder (make one with 'modalbench sweep --out {}')",
+        dir, dir));
+  }
+  const fs::path manifest_path = fs::path(dir) / "manifest.json";
+  const fs::path summary_path = fs::path(dir) / "summary.json";
+  JsonFile manifest = read_json_file(manifest_path);
+  if (manifest.json && !(manifest.json->is_object() && manifest.json->contains("inputs"))) {
+    manifest = {std::nullopt, "not a sweep's manifest (no 'inputs')"};
+  }
+  r.manifest = manifest.json;
+  if (!manifest.json) {
+    r.problems.push_back(fmt::format("{}: {}", manifest_path.string(), manifest.error));
+  }
+
+  JsonFile summary = read_json_file(summary_path);
+  std::string summary_problem = summary.error;
+  if (summary.json) summary_problem = check_summary(*summary.json);
+  if (summary_problem.empty()) {
+    r.summary = *summary.json;
+    return r;
+  }
+  if (!manifest.json) {
+    throw InputError(fmt::format(
+        "{}: {}, and {}: {}: not a sweep's results folder, or one too damaged to report on",
+        summary_path.string(), summary_problem, manifest_path.string(), manifest.error));
+  }
+  // An interrupted or damaged sweep: the manifest says which jobs there
+  // were, and their folders say how each ended.
+  try {
+    r.summary = rebuild_summary(dir, *manifest.json);
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: {}, and it cannot be rebuilt from {}: {}",
+                                 summary_path.string(), summary_problem, manifest_path.string(),
+                                 e.what()));
+  }
+  r.problems.push_back(fmt::format(
+      "{}: {}: the summary was rebuilt from manifest.json and the job folders (run 'modalbench "
+      "sweep --resume' with the same inputs to finish the sweep)",
+      summary_path.string(), summary_problem));
+  return r;
+}
+
+std::optional<Json> read_job_metrics(const Results& r, const Json& row,
+                                     std::vector<std::string>& problems) {
+  const fs::path path = fs::path(r.dir) / row["folder"].get<std::string>() / "metrics.json";
+  JsonFile f = read_json_file(path);
+  if (!f.json) {
+    problems.push_back(fmt::format("{}: {}", path.string(), f.error));
+    return std::nullopt;
+  }
+  const Json& m = *f.json;
+  std::string missing;
+  if (!m.is_object()) {
+    missing = "the file is not an object";
+  } else if (!m.contains("parameters") || !m["parameters"].is_object()) {
+    missing = "'parameters'";
+  } else {
+    for (const char* key :
+         {"m1", "m2", "k", "L", "a", "g", "bob_radius", "theta0_deg", "x0", "thetadot0", "xdot0"}) {
+      if (!is_number(m["parameters"], key)) missing = fmt::format("'parameters.{}'", key);
+    }
+    if (missing.empty() && !(m.contains("errors") && m["errors"].is_object())) missing = "'errors'";
+    if (missing.empty() && !is_number(m, "dt")) missing = "'dt'";
+  }
+  if (!missing.empty()) {
+    problems.push_back(fmt::format("{}: {} is missing or not a number", path.string(), missing));
+    return std::nullopt;
+  }
+  return m;
+}
+
+Parameters metrics_parameters(const Json& m) {
+  const Json& p = m["parameters"];
+  Parameters out;
+  out.m1 = p["m1"];
+  out.m2 = p["m2"];
+  out.k = p["k"];
+  out.L = p["L"];
+  out.a = p["a"];
+  out.g = p["g"];
+  out.bob_radius = p["bob_radius"];
+  return out;
+}
+
+State metrics_initial_state(const Json& m) {
+  const Json& p = m["parameters"];
+  return {p["theta0_deg"].get<double>() * std::numbers::pi / 180.0, p["x0"].get<double>(),
+          p["thetadot0"].get<double>(), p["xdot0"].get<double>()};
+}
+
+}  // namespace modalbench::cli

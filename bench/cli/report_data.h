@@ -1,0 +1,54 @@
+// What `modalbench report` reads: a sweep's results folder (manifest.json,
+// summary.json, each job's metrics.json and trajectory.csv), checked as it
+// is read, so that a missing or corrupt file is named and the report says
+// what it lacks instead of stopping or drawing nothing.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bench/cli/json.h"
+#include "core/model.h"
+
+namespace modalbench::cli {
+
+/// A job's trajectory.csv: t, the engine's state, the nonlinear reference's
+/// and the eigen-solution's at the same times.
+struct TrajectoryTable {
+  std::vector<double> t;
+  std::vector<State> engine, reference, linear;
+};
+
+/// The columns trajectory.csv has, in order.
+extern const char* const kTrajectoryHeader;
+
+/// Reads a trajectory.csv. Throws InputError naming the file, the line and
+/// what is wrong with it.
+TrajectoryTable read_trajectory(const std::string& path);
+
+/// A results folder, read.
+struct Results {
+  std::string dir;
+  std::optional<Json> manifest;  ///< absent when unreadable (the summary then stands alone)
+  Json summary;                  ///< summary.json's rows, checked
+  /// What the report lacks, one sentence each, naming the file: a missing
+  /// or corrupt file, a job that did not run.
+  std::vector<std::string> problems;
+};
+
+/// Reads a results folder. Throws InputError when there is nothing to
+/// report: the folder does not exist, is empty, or holds neither a readable
+/// summary.json nor a manifest.json to rebuild one from.
+Results read_results(const std::string& dir);
+
+/// A job's metrics.json, checked for the fields the report reads; nullopt
+/// (and a sentence in `problems`) when it is missing or corrupt.
+std::optional<Json> read_job_metrics(const Results& r, const Json& row,
+                                     std::vector<std::string>& problems);
+
+/// The parameters and initial state a job's metrics.json records.
+Parameters metrics_parameters(const Json& metrics);
+State metrics_initial_state(const Json& metrics);
+
+}  // namespace modalbench::cli

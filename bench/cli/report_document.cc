@@ -1,0 +1,288 @@
+#include "bench/cli/report_document.h"
+
+#include <fmt/format.h>
+
+namespace modalbench::cli {
+
+namespace {
+
+// The page's style: readable tables and figures that fit the window.
+constexpr const char* kStyle = R"(
+body { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; max-width: 1250px;
+       margin: 1.5em auto; padding: 0 1em; color: #222; line-height: 1.45; }
+h1 { border-bottom: 2px solid #444; padding-bottom: .2em; }
+h2 { border-bottom: 1px solid #bbb; margin-top: 2em; padding-bottom: .15em; }
+h3 { margin-top: 1.6em; }
+.table { overflow-x: auto; margin: .6em 0 1.4em; }
+table { border-collapse: collapse; font-size: 0.86em; }
+caption { caption-side: top; text-align: left; font-weight: bold; padding: .3em 0; }
+th, td { border: 1px solid #ccc; padding: .22em .5em; vertical-align: top; }
+th { background: #eef1f5; text-align: left; }
+tr:nth-child(even) td { background: #fafafa; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+td.good { background: #e5f5e0 !important; }
+td.bad { background: #fde0dd !important; color: #8b0000; font-weight: bold; }
+td.note { color: #555; font-size: .95em; }
+figure { margin: 1em 0 2em; }
+figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
+figcaption { font-size: .9em; color: #333; margin-top: .3em; }
+figcaption .files { color: #666; font-size: .92em; }
+nav ul { columns: 2; }
+code { background: #f3f3f3; padding: 0 .2em; }
+)";
+
+std::string html_cell_class(Cell::Tone tone) {
+  switch (tone) {
+    case Cell::Tone::kNumber:
+      return " class=\"num\"";
+    case Cell::Tone::kGood:
+      return " class=\"good\"";
+    case Cell::Tone::kBad:
+      return " class=\"bad\"";
+    case Cell::Tone::kNote:
+      return " class=\"note\"";
+    case Cell::Tone::kPlain:
+      break;
+  }
+  return "";
+}
+
+// A table cell's text for a pipe table: no line breaks, '|' escaped.
+std::string markdown_cell(const std::string& text) {
+  std::string one_line;
+  for (char c : text) one_line += (c == '\n' || c == '\r') ? ' ' : c;
+  return escape_markdown(one_line);
+}
+
+}  // namespace
+
+void Document::heading(int level, std::string text, std::string anchor) {
+  Block b;
+  b.kind = Block::Kind::kHeading;
+  b.level = level;
+  b.text = std::move(text);
+  b.anchor = std::move(anchor);
+  blocks_.push_back(std::move(b));
+}
+
+void Document::paragraph(std::string text) {
+  Block b;
+  b.kind = Block::Kind::kParagraph;
+  b.text = std::move(text);
+  blocks_.push_back(std::move(b));
+}
+
+void Document::list(std::vector<std::string> items) {
+  Block b;
+  b.kind = Block::Kind::kList;
+  b.items = std::move(items);
+  blocks_.push_back(std::move(b));
+}
+
+void Document::table(std::string caption, Table t) {
+  Block b;
+  b.kind = Block::Kind::kTable;
+  b.text = std::move(caption);
+  b.table = std::move(t);
+  blocks_.push_back(std::move(b));
+}
+
+void Document::figure(FigureRef f) {
+  Block b;
+  b.kind = Block::Kind::kFigure;
+  b.figure = std::move(f);
+  blocks_.push_back(std::move(b));
+}
+
+std::string escape_html(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string escape_markdown(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '\\':
+      case '`':
+      case '*':
+      case '_':
+      case '{':
+      case '}':
+      case '[':
+      case ']':
+      case '(':
+      case ')':
+      case '#':
+      case '+':
+      case '!':
+      case '|':
+      case '~':
+        out += '\\';
+        out += c;
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string render_html(const Document& doc) {
+  std::string out = fmt::format(
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+      "<title>{}</title>\n<style>{}</style>\n</head>\n<body>\n<h1>{}</h1>\n",
+      escape_html(doc.title()), kStyle, escape_html(doc.title()));
+  // Contents: the second-level headings.
+  out += "<nav><h2 id=\"contents\">Contents</h2>\n<ul>\n";
+  for (const Block& b : doc.blocks()) {
+    if (b.kind == Block::Kind::kHeading && b.level == 2) {
+      out += fmt::format("<li><a href=\"#{}\">{}</a></li>\n", escape_html(b.anchor),
+                         escape_html(b.text));
+    }
+  }
+  out += "</ul></nav>\n";
+  for (const Block& b : doc.blocks()) {
+    switch (b.kind) {
+      case Block::Kind::kHeading:
+        out += fmt::format("<h{0} id=\"{1}\">{2}</h{0}>\n", b.level, escape_html(b.anchor),
+                           escape_html(b.text));
+        break;
+      case Block::Kind::kParagraph:
+        out += fmt::format("<p>{}</p>\n", escape_html(b.text));
+        break;
+      case Block::Kind::kList:
+        out += "<ul>\n";
+        for (const std::string& item : b.items) {
+          out += fmt::format("<li>{}</li>\n", escape_html(item));
+        }
+        out += "</ul>\n";
+        break;
+      case Block::Kind::kTable: {
+        out += fmt::format("<div class=\"table\"><table>\n<caption>{}</caption>\n<thead><tr>",
+                           escape_html(b.text));
+        for (const std::string& h : b.table.header) {
+          out += fmt::format("<th>{}</th>", escape_html(h));
+        }
+        out += "</tr></thead>\n<tbody>\n";
+        for (const auto& row : b.table.rows) {
+          out += "<tr>";
+          for (const Cell& c : row) {
+            out += fmt::format("<td{}>{}</td>", html_cell_class(c.tone), escape_html(c.text));
+          }
+          out += "</tr>\n";
+        }
+        out += "</tbody>\n</table></div>\n";
+        break;
+      }
+      case Block::Kind::kFigure: {
+        const FigureRef& f = b.figure;
+        std::string files;
+        for (const std::string& s : f.sources) {
+          files += fmt::format("{}<a href=\"{}\">{}</a>", files.empty() ? "" : ", ", escape_html(s),
+                               escape_html(s));
+        }
+        out += fmt::format(
+            "<figure>\n<img src=\"{}\" alt=\"{}\" loading=\"lazy\">\n<figcaption><b>{}</b> "
+            "{}<br><span class=\"files\">Drawn from {}</span></figcaption>\n</figure>\n",
+            escape_html(f.image), escape_html(f.title), escape_html(f.title),
+            escape_html(f.caption), files);
+        break;
+      }
+    }
+  }
+  out += "</body>\n</html>\n";
+  return out;
+}
+
+std::string render_markdown(const Document& doc) {
+  std::string out = fmt::format("# {}\n\n", escape_markdown(doc.title()));
+  out += "Contents:\n\n";
+  for (const Block& b : doc.blocks()) {
+    if (b.kind == Block::Kind::kHeading && b.level == 2) {
+      out += fmt::format("- [{}](#{})\n", escape_markdown(b.text), b.anchor);
+    }
+  }
+  out += "\n";
+  for (const Block& b : doc.blocks()) {
+    switch (b.kind) {
+      case Block::Kind::kHeading:
+        // An explicit anchor, so the contents' links hold whatever the text.
+        out += fmt::format("<a id=\"{}\"></a>\n\n{} {}\n\n", escape_html(b.anchor),
+                           std::string(static_cast<std::size_t>(b.level), '#'),
+                           escape_markdown(b.text));
+        break;
+      case Block::Kind::kParagraph:
+        out += fmt::format("{}\n\n", escape_markdown(b.text));
+        break;
+      case Block::Kind::kList:
+        for (const std::string& item : b.items) out += fmt::format("- {}\n", escape_markdown(item));
+        out += "\n";
+        break;
+      case Block::Kind::kTable: {
+        out += fmt::format("**{}**\n\n|", escape_markdown(b.text));
+        for (const std::string& h : b.table.header) out += fmt::format(" {} |", markdown_cell(h));
+        out += "\n|";
+        for (std::size_t i = 0; i < b.table.header.size(); ++i) out += " --- |";
+        out += "\n";
+        for (const auto& row : b.table.rows) {
+          out += "|";
+          for (const Cell& c : row) {
+            const std::string text = markdown_cell(c.text);
+            out += c.tone == Cell::Tone::kBad ? fmt::format(" **{}** |", text)
+                                              : fmt::format(" {} |", text);
+          }
+          out += "\n";
+        }
+        out += "\n";
+        break;
+      }
+      case Block::Kind::kFigure: {
+        const FigureRef& f = b.figure;
+        std::string files;
+        for (const std::string& s : f.sources) {
+          files += fmt::format("{}[{}]({})", files.empty() ? "" : ", ", escape_markdown(s), s);
+        }
+        out += fmt::format("![{}]({})\n\n**{}** {} Drawn from {}.\n\n", escape_markdown(f.title),
+                           f.image, escape_markdown(f.title), escape_markdown(f.caption), files);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace modalbench::cli

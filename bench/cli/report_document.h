@@ -1,0 +1,78 @@
+// The report as a document: headings, paragraphs, lists, tables and figures,
+// rendered twice from the one description, as a self-contained HTML page and
+// as Markdown, so that index.html and README.md say the same thing. Every
+// piece of text is plain text; the renderers escape it (results carry names
+// and paths that must not become markup).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace modalbench::cli {
+
+/// A table cell: its text and how it reads (a class of the HTML page).
+struct Cell {
+  std::string text;
+  enum class Tone { kPlain, kNumber, kGood, kBad, kNote } tone = Tone::kPlain;
+
+  Cell() = default;
+  Cell(std::string t, Tone k = Tone::kPlain) : text(std::move(t)), tone(k) {}  // NOLINT
+  Cell(const char* t) : text(t) {}                                             // NOLINT
+};
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<Cell>> rows;
+};
+
+/// A figure: a PNG beside the page, with the files it is drawn from.
+struct FigureRef {
+  std::string image;  ///< relative to the report folder: "figures/modes.png"
+  std::string title;  ///< one line, also the image's alt text
+  std::string caption;
+  std::vector<std::string> sources;  ///< data and script files, relative
+};
+
+struct Block {
+  enum class Kind { kHeading, kParagraph, kList, kTable, kFigure } kind = Kind::kParagraph;
+  int level = 2;                   ///< heading level
+  std::string text;                ///< heading or paragraph; a table's caption
+  std::string anchor;              ///< heading id
+  std::vector<std::string> items;  ///< list items
+  Table table;
+  FigureRef figure;
+};
+
+class Document {
+ public:
+  explicit Document(std::string title) : title_(std::move(title)) {}
+
+  void heading(int level, std::string text, std::string anchor);
+  void paragraph(std::string text);
+  void list(std::vector<std::string> items);
+  void table(std::string caption, Table t);
+  void figure(FigureRef f);
+
+  const std::string& title() const { return title_; }
+  const std::vector<Block>& blocks() const { return blocks_; }
+
+ private:
+  std::string title_;
+  std::vector<Block> blocks_;
+};
+
+/// The page: one HTML file with its style inline, no script and nothing
+/// from the network; figures are <img> of files beside it.
+std::string render_html(const Document& doc);
+
+/// The same content as Markdown (GitHub's pipe tables, image links).
+std::string render_markdown(const Document& doc);
+
+/// Text made safe for HTML, as element content or a quoted attribute.
+std::string escape_html(const std::string& text);
+
+/// Text made safe for Markdown: every character that could start markup
+/// (and '|' in tables) is backslash-escaped, and <, >, & are entities.
+std::string escape_markdown(const std::string& text);
+
+}  // namespace modalbench::cli

@@ -1,0 +1,158 @@
+#include "bench/cli/report_plot.h"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "bench/cli/output_file.h"
+
+extern char** environ;
+
+namespace modalbench::cli {
+
+namespace fs = std::filesystem;
+
+std::string gp_quote(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) {
+    if (c == '\'') {
+      out += "''";
+    } else if (c != '\n' && c != '\r') {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+std::string csv_number(double v) {
+  if (!std::isfinite(v)) return "";
+  return fmt::format("{:.10g}", v);
+}
+
+std::string file_id(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      c == '.' || c == '-';
+    out += keep ? c : '-';
+  }
+  return out;
+}
+
+Plotter::Plotter(std::string folder, std::string gnuplot)
+    : folder_(std::move(folder)), gnuplot_(std::move(gnuplot)) {}
+
+std::string Plotter::data(const std::string& name, const std::string& csv) {
+  const std::string relative = "data/" + name;
+  OutputFile out((fs::path(folder_) / relative).string());
+  out.write(csv);
+  out.commit();
+  return relative;
+}
+
+FigureRef Plotter::figure(const std::string& id, int width, int height, const std::string& title,
+                          const std::string& caption, const std::string& body,
+                          std::vector<std::string> data_files) {
+  const std::string script = "plots/" + id + ".gp";
+  const std::string image = "figures/" + id + ".png";
+  const std::string text = fmt::format(
+      "# {}\n"
+      "# Written by `modalbench report`. To redraw {} after editing, run from the report\n"
+      "# folder: gnuplot {}\n"
+      "set terminal pngcairo size {},{} enhanced font 'DejaVu Sans,11' linewidth 1.2\n"
+      "set output '{}'\n"
+      "set datafile separator comma\n"
+      "set datafile columnheaders\n"
+      "set grid lc rgb '#dddddd'\n"
+      "set border lc rgb '#444444'\n"
+      "{}",
+      title, image, script, width, height, image, body);
+  OutputFile out((fs::path(folder_) / script).string());
+  out.write(text);
+  out.commit();
+  scripts_.push_back(script);
+  data_files.push_back(script);
+  return {image, title, caption, std::move(data_files)};
+}
+
+namespace {
+
+pid_t spawn_gnuplot(const std::string& gnuplot, const std::string& folder,
+                    const std::string& script, const std::string& log) {
+  std::vector<std::string> args = {gnuplot, script};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&files, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  // The scripts name their files relative to the report folder.
+  posix_spawn_file_actions_addchdir_np(&files, folder.c_str());
+  pid_t pid = 0;
+  const int error = posix_spawn(&pid, gnuplot.c_str(), &files, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&files);
+  if (error != 0) {
+    throw std::runtime_error(
+        fmt::format("cannot run gnuplot ({}): {}", gnuplot, std::strerror(error)));
+  }
+  return pid;
+}
+
+std::string read_all(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+void Plotter::draw() const {
+  const fs::path logs = fs::path(folder_) / "plots";
+  std::map<pid_t, std::string> running;
+  std::size_t next = 0;
+  auto wait_one = [&] {
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    const auto it = running.find(pid);
+    if (it == running.end()) return;
+    const std::string script = it->second;
+    running.erase(it);
+    const fs::path log = logs / (fs::path(script).stem().string() + ".log");
+    const std::string message = read_all(log);
+    fs::remove(log);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      for (const auto& [child, s] : running) ::waitpid(child, nullptr, 0);
+      std::string last = message;
+      while (!last.empty() && last.back() == '\n') last.pop_back();
+      if (const auto nl = last.rfind('\n'); nl != std::string::npos) last = last.substr(nl + 1);
+      throw std::runtime_error(fmt::format("gnuplot failed on {}: {}", script, last));
+    }
+  };
+  while (next < scripts_.size() || !running.empty()) {
+    if (next < scripts_.size() && running.size() < 2) {
+      const std::string& script = scripts_[next++];
+      const fs::path log = logs / (fs::path(script).stem().string() + ".log");
+      running[spawn_gnuplot(gnuplot_, folder_, script, log.string())] = script;
+      continue;
+    }
+    wait_one();
+  }
+}
+
+}  // namespace modalbench::cli
