@@ -21,6 +21,10 @@ packages=(
   libsimbody-dev
   libode-dev
   libbullet-dev
+  # the report: gnuplot draws its figures (with the DejaVu font they name);
+  # its test renders the page in headless Chromium
+  gnuplot-nox fonts-dejavu-core
+  chromium
 )
 
 if [ "$(id -u)" -ne 0 ]; then

@@ -23,11 +23,20 @@ modalbench_test(scenarios_test
 )
 modalbench_test(cli_test
   cli/cli_test.cc
+  cli/report_document_test.cc
+  cli/report_test.cc
   cli/sweep_test.cc
+  # the report's document and plotting pieces, tested on their own
+  ${PROJECT_SOURCE_DIR}/bench/cli/output_file.cc
+  ${PROJECT_SOURCE_DIR}/bench/cli/report_document.cc
+  ${PROJECT_SOURCE_DIR}/bench/cli/report_plot.cc
 )
 target_link_libraries(cli_test PRIVATE modalbench::engines nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(cli_test PRIVATE
-  MODALBENCH_CLI="$<TARGET_FILE:modalbench>")
+  MODALBENCH_CLI="$<TARGET_FILE:modalbench>"
+  MODALBENCH_CHROMIUM="${CHROMIUM_EXECUTABLE}"
+  # where tests leave what a person may want to look at (the report's screenshot)
+  MODALBENCH_TEST_ARTIFACTS="${CMAKE_BINARY_DIR}/test-artifacts")
 add_dependencies(cli_test modalbench)
 
 # The conformance suite runs on every registered variant; an engine's own

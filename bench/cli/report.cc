@@ -876,22 +876,39 @@ void about_section(Document& doc, const Report& r, const std::string& bench_path
   doc.table("The run this report is about", std::move(t));
 }
 
-void missing_section(Document& doc, const Report& r, bool bench_given) {
+// What the timings lack, added to the report's list of what is missing.
+void note_missing_timings(Report& r) {
+  if (!r.bench) {
+    r.missing.push_back(
+        "No timing benchmark was given: the work-precision figure, the time-per-step figure, "
+        "the time-per-step table and the ranking need one (build/bin/modalbench-bench "
+        "--benchmark_out=bench.json --benchmark_out_format=json, then --bench bench.json; "
+        "scripts/report.sh does both).");
+    return;
+  }
+  // The benchmark times one scenario's dt ladder; what of it is missing.
+  std::vector<std::string> untimed;
+  for (const Json& row : r.results.summary) {
+    if (str(row, "scenario") != r.scenario || str(row, "status") != "ok") continue;
+    const std::string full = str(row, "engine") + ":" + str(row, "variant");
+    const BenchmarkTiming* t = r.bench->find("step", full, r.scenario, num(row, "dt"));
+    if (t == nullptr || !std::isfinite(t->ns_per_step)) {
+      untimed.push_back(fmt::format("{} at dt {}", full, dt_str(num(row, "dt"))));
+    }
+  }
+  if (!untimed.empty()) {
+    r.missing.push_back(fmt::format(
+        "No step timing in {} for {} job(s) of {}, left out of the work-precision figure and "
+        "the ranking: {}.",
+        r.bench->path, untimed.size(), r.scenario, fmt::join(untimed, ", ")));
+  }
+}
+
+void missing_section(Document& doc, const Report& r) {
   doc.heading(2, "What is missing", "missing");
   std::vector<std::string> items;
   for (const std::string& p : r.results.problems) items.push_back(p);
   for (const std::string& p : r.missing) items.push_back(p);
-  if (!bench_given) {
-    items.push_back(
-        "No timing benchmark was given: the work-precision figure, the time-per-step figure, "
-        "the time-per-step table and the ranking need one (build/bin/modalbench-bench "
-        "--benchmark_format=json > bench.json, then --bench bench.json).");
-  } else if (r.work && r.work->unmatched > 0) {
-    items.push_back(fmt::format(
-        "{} jobs of the sweep have no step timing at their variant, scenario and dt in the "
-        "benchmark file, and are not in the work-precision figure.",
-        r.work->unmatched));
-  }
   if (items.empty()) {
     doc.paragraph(
         fmt::format("Nothing: every job of the sweep ran, every file it wrote was "
@@ -958,7 +975,7 @@ void findings_section(Document& doc, const Report& r, const Ranking& k) {
   }
   if (!below.empty()) {
     items.push_back(
-        fmt::format("Do not converge at their nominal order: {}.", fmt::join(below, ", ")));
+        fmt::format("Converge at another order than nominal: {}.", fmt::join(below, ", ")));
   }
   if (!no_order.empty()) {
     items.push_back(fmt::format("No observed order: {}.", fmt::join(no_order, ", ")));
@@ -1431,6 +1448,7 @@ int run_report(const ReportOptions& o) {
   }
   const std::string gnuplot = find_gnuplot(o.gnuplot);
   collect(r);
+  note_missing_timings(r);
 
   ReportFolder folder(o.out);
   Plotter plot(folder.temp().string(), gnuplot);
@@ -1452,7 +1470,7 @@ int run_report(const ReportOptions& o) {
       "named below.");
   about_section(doc, r, o.bench);
   findings_section(doc, r, ranking);
-  missing_section(doc, r, r.bench.has_value());
+  missing_section(doc, r);
   eigen_section(doc, plot, r);
 
   // The per-variant figures.

@@ -216,7 +216,7 @@ std::string render_html(const Document& doc) {
                                escape_html(s));
         }
         out += fmt::format(
-            "<figure>\n<img src=\"{}\" alt=\"{}\" loading=\"lazy\">\n<figcaption><b>{}</b> "
+            "<figure>\n<img src=\"{}\" alt=\"{}\">\n<figcaption><b>{}</b> "
             "{}<br><span class=\"files\">Drawn from {}</span></figcaption>\n</figure>\n",
             escape_html(f.image), escape_html(f.title), escape_html(f.title),
             escape_html(f.caption), files);

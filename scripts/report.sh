@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# The main job, after the build: the default sweep (every engine variant on
+# every scenario of scenarios/default-sweep.toml, at its five time steps),
+# the timing benchmark of the steps the report plots, and the report of
+# both. Prints where the report is and how long each part took.
+#
+#   scripts/report.sh [OUT_DIR]     (default: results/<UTC date and time>)
+#
+# OUT_DIR gets sweep/ (the results folder), bench.json (modalbench-bench's
+# JSON) and report/ (index.html, README.md, figures/, plots/, data/).
+# MODALBENCH_BIN (default build/bin) is where the binaries are;
+# MODALBENCH_JOBS (default: every core) how many sweep jobs run at a time.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+bin=${MODALBENCH_BIN:-build/bin}
+out=${1:-results/$(date -u +%Y%m%d-%H%M%S)}
+jobs=${MODALBENCH_JOBS:-$(nproc)}
+
+for b in modalbench modalbench-bench; do
+  if [ ! -x "$bin/$b" ]; then
+    echo "report.sh: $bin/$b not found: build first (cmake --preset release && cmake --build --preset release)" >&2
+    exit 2
+  fi
+done
+if [ -e "$out" ]; then
+  echo "report.sh: $out exists already: give a new folder" >&2
+  exit 2
+fi
+mkdir -p "$out"
+
+now_ms() { echo $(($(date +%s%N) / 1000000)); }
+seconds_since() { local d=$(($(now_ms) - $1)); printf '%d.%d' $((d / 1000)) $((d % 1000 / 100)); }
+start=$(now_ms)
+
+# 1. The accuracy sweep: each job a `modalbench run` of its own.
+t=$(now_ms)
+"$bin/modalbench" sweep --out "$out/sweep" --jobs "$jobs"
+sweep_s=$(seconds_since "$t")
+
+# 2. Time per step, alone on the machine: the step of every variant on
+#    `paper` at its default dt and at each dt of the sweep (the
+#    work-precision figure), and the cost floor. Three repetitions give the
+#    median and the spread; 0.05 s each is enough for steps of 1 ns to 1 ms.
+t=$(now_ms)
+"$bin/modalbench-bench" \
+  --benchmark_filter='^(step|step_readback|engine_step|floor)/[^/]+/paper' \
+  --benchmark_min_time=0.05 --benchmark_repetitions=3 \
+  --benchmark_out="$out/bench.json" --benchmark_out_format=json >"$out/bench.txt"
+bench_s=$(seconds_since "$t")
+
+# 3. The report.
+t=$(now_ms)
+"$bin/modalbench" report "$out/sweep" --bench "$out/bench.json" --out "$out/report"
+report_s=$(seconds_since "$t")
+
+echo "report.sh: sweep ${sweep_s} s, benchmark ${bench_s} s, report ${report_s} s;" \
+  "$(seconds_since "$start") s in all"
+echo "report.sh: the report is $out/report/index.html (and README.md beside it)"

@@ -1,0 +1,324 @@
+// Tests modalbench report end to end on a small sweep (MuJoCo's variants and
+// ODE's dWorldStep on `paper`, three time steps, 2 s) and a checked-in
+// benchmark file: the page renders in headless Chromium with every figure
+// loaded; README.md says the same; bad, partial and corrupt results folders
+// give a clear message or a report that lists what is missing; text from
+// the results is escaped.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+using modalbench::testing::read_text;
+
+const fs::path kBench = fs::path(MODALBENCH_SOURCE_DIR) / "tests/cli/data/report_bench.json";
+
+struct Result {
+  int exit_code;
+  std::string out;
+  std::string err;
+};
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+class ReportTest : public ::testing::Test {
+ protected:
+  // The sweep, once per test program: a few seconds.
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / fmt::format("modalbench-report-test-{}", ::getpid());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    const std::string command = fmt::format(
+        "'{}' sweep --engines 'mujoco:*,ode:step' --scenarios paper --dt 1e-2,3e-3,1e-3 --duration "
+        "2 "
+        "--jobs 2 --out '{}' >/dev/null 2>'{}' </dev/null",
+        MODALBENCH_CLI, (root_ / "sweep").string(), (root_ / "sweep.log").string());
+    sweep_ok_ = std::system(command.c_str()) == 0;
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  void SetUp() override {
+    ASSERT_TRUE(sweep_ok_) << read_text(root_ / "sweep.log");
+    dir_ = root_ / ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::create_directories(dir_);
+  }
+
+  // A copy of the sweep to damage.
+  fs::path copy_of_sweep() const {
+    const fs::path to = dir_ / "sweep";
+    fs::copy(root_ / "sweep", to, fs::copy_options::recursive);
+    return to;
+  }
+
+  Result run(const std::string& args) const {
+    const fs::path out = dir_ / "stdout";
+    const fs::path err = dir_ / "stderr";
+    const std::string command = fmt::format("'{}' {} >'{}' 2>'{}' </dev/null", MODALBENCH_CLI, args,
+                                            out.string(), err.string());
+    const int status = std::system(command.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(out), read_text(err)};
+  }
+
+  Result report(const fs::path& results, const fs::path& out, bool bench = true) const {
+    return run(fmt::format("report '{}' {} --out '{}'", results.string(),
+                           bench ? fmt::format("--bench '{}'", kBench.string()) : "",
+                           out.string()));
+  }
+
+  static inline fs::path root_;
+  static inline bool sweep_ok_ = false;
+  fs::path dir_;
+};
+
+void expect_one_line_error(const Result& r, const std::string& fragment) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+  EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+}
+
+TEST_F(ReportTest, PageRendersInChromiumWithEveryFigureLoaded) {
+  const fs::path out = dir_ / "report";
+  const Result r = report(root_ / "sweep", out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json manifest = Json::parse(read_text(out / "report.json"));
+
+  // Every figure the issue asks for, for every variant and engine.
+  std::vector<std::string> images;
+  for (const Json& f : manifest["figures"]) images.push_back(f["image"]);
+  std::vector<std::string> expected = {"figures/modes.png", "figures/time_per_step.png",
+                                       "figures/work_precision.png"};
+  for (const char* v :
+       {"v01-mujoco-euler", "v02-mujoco-rk4", "v03-mujoco-implicit", "v04-ode-step"}) {
+    expected.push_back(fmt::format("figures/{}_paper.png", v));
+  }
+  for (const char* e : {"e1-mujoco", "e2-ode"}) {
+    for (const char* kind : {"error", "energy", "convergence"}) {
+      expected.push_back(fmt::format("figures/{}_{}.png", e, kind));
+    }
+  }
+  for (const std::string& e : expected) {
+    EXPECT_NE(std::find(images.begin(), images.end(), e), images.end()) << e;
+  }
+  for (const std::string& image : images) {
+    const std::string png = read_text(out / image);
+    EXPECT_GT(png.size(), 5000u) << image;  // a drawn figure, not an empty frame
+    EXPECT_EQ(png.substr(1, 3), "PNG") << image;
+    const std::string script = fmt::format("plots/{}.gp", fs::path(image).stem().string());
+    EXPECT_TRUE(fs::exists(out / script)) << script;
+  }
+
+  // The page needs nothing from the network, and has no script of its own.
+  const std::string html = read_text(out / "index.html");
+  EXPECT_EQ(html.find("http://"), std::string::npos);
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+
+  // A copy of the page with a checker: every image loaded, every in-page
+  // link has its target, no unformatted number; the verdict goes into the DOM.
+  const std::string checker = R"(<script>
+window.addEventListener('load', () => {
+  const bad = [];
+  for (const img of document.images)
+    if (!img.complete || img.naturalWidth === 0) bad.push('image ' + img.getAttribute('src'));
+  for (const a of document.querySelectorAll('a[href^="#"]'))
+    if (!document.getElementById(a.getAttribute('href').slice(1))) bad.push('anchor ' + a.getAttribute('href'));
+  for (const a of document.querySelectorAll('a[href]:not([href^="#"])'))
+    bad.push('link ' + a.getAttribute('href'));
+  const m = document.body.innerText.match(/\b(nan|inf|NaN|undefined)\b/);
+  if (m) bad.push('text ' + m[0]);
+  if (document.querySelectorAll('table').length < 8) bad.push('tables missing');
+  document.body.setAttribute('data-check', bad.length ? bad.join(' | ') : 'ok');
+  document.body.setAttribute('data-images', String(document.images.length));
+});
+</script>)";
+  std::string page = html;
+  page.insert(page.rfind("</body>"), checker);
+  write_text(out / "check.html", page);
+  const fs::path profile = dir_ / "chromium-profile";
+  const std::string flags = fmt::format(
+      "--headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking "
+      "--disable-component-update --disable-sync --user-data-dir='{}' --virtual-time-budget=10000",
+      profile.string());
+  const std::string dump = (dir_ / "dom.html").string();
+  const std::string command =
+      fmt::format("'{}' {} --dump-dom 'file://{}' >'{}' 2>'{}'", MODALBENCH_CHROMIUM, flags,
+                  (out / "check.html").string(), dump, (dir_ / "chromium.log").string());
+  ASSERT_EQ(std::system(command.c_str()), 0) << read_text(dir_ / "chromium.log");
+  const std::string dom = read_text(dump);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-check=\"([^\"]*)\"")))
+      << dom.substr(0, 500);
+  // Links to the data files are the page's only other links: they exist.
+  std::string verdict = m[1];
+  std::string broken;
+  std::smatch link;
+  const std::regex link_re("link ([^ |]+)");
+  for (auto it = verdict.cbegin(); std::regex_search(it, verdict.cend(), link, link_re);
+       it = link.suffix().first) {
+    if (!fs::exists(out / link[1].str())) broken += fmt::format(" {}", link[1].str());
+  }
+  EXPECT_EQ(broken, "") << "links to files that do not exist";
+  verdict = std::regex_replace(verdict, std::regex("link [^ |]+( \\| )?"), "");
+  EXPECT_TRUE(verdict.empty() || verdict == "ok") << verdict;
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-images=\"([0-9]+)\"")));
+  EXPECT_EQ(std::stoul(m[1]), images.size());
+
+  // A screenshot of the page, kept as the test's artifact.
+  fs::create_directories(MODALBENCH_TEST_ARTIFACTS);
+  const fs::path shot = fs::path(MODALBENCH_TEST_ARTIFACTS) / "report_test_page.png";
+  const std::string screenshot =
+      fmt::format("'{}' {} --window-size=1300,9000 --screenshot='{}' 'file://{}' >/dev/null 2>&1",
+                  MODALBENCH_CHROMIUM, flags, shot.string(), (out / "index.html").string());
+  EXPECT_EQ(std::system(screenshot.c_str()), 0);
+  EXPECT_GT(fs::file_size(shot), 10000u);
+}
+
+TEST_F(ReportTest, ReadmeHasTheSameFiguresAndTables) {
+  const fs::path out = dir_ / "report";
+  ASSERT_EQ(report(root_ / "sweep", out).exit_code, 0);
+  const std::string md = read_text(out / "README.md");
+  const Json manifest = Json::parse(read_text(out / "report.json"));
+  for (const Json& f : manifest["figures"]) {
+    EXPECT_NE(md.find(fmt::format("]({})", f["image"].get<std::string>())), std::string::npos)
+        << f["image"];
+  }
+  EXPECT_GE(manifest["tables"].size(), 9u);  // with the timings: all of them
+  for (const char* heading : {"## Findings", "## Ranking", "## Convergence", "## Work-precision",
+                              "## The eigen-solution and the paper"}) {
+    EXPECT_NE(md.find(heading), std::string::npos) << heading;
+  }
+}
+
+TEST_F(ReportTest, ConclusionsComeFromTheRun) {
+  const fs::path out = dir_ / "report";
+  ASSERT_EQ(report(root_ / "sweep", out).exit_code, 0);
+  const std::string html = read_text(out / "index.html");
+  // MuJoCo's RK4 is fourth order here, its Euler first order.
+  EXPECT_TRUE(std::regex_search(html, std::regex("mujoco:rk4 [34]\\.[0-9]{2}"))) << "rk4's order";
+  EXPECT_TRUE(std::regex_search(html, std::regex("mujoco:euler [01]\\.[0-9]{2}")));
+  // The fixture's cheapest step is mujoco:euler's 900 ns.
+  EXPECT_NE(html.find("Cheapest step: mujoco:euler, 900 ns"), std::string::npos);
+}
+
+TEST_F(ReportTest, WithoutTimingsTheReportSaysWhatIsMissing) {
+  const fs::path out = dir_ / "report";
+  const Result r = report(root_ / "sweep", out, false);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json manifest = Json::parse(read_text(out / "report.json"));
+  EXPECT_NE(manifest["missing"].dump().find("No timing benchmark was given"), std::string::npos);
+  EXPECT_NE(r.err.find("No timing benchmark"), std::string::npos);
+}
+
+TEST_F(ReportTest, BadInputIsNamed) {
+  expect_one_line_error(report(dir_ / "nowhere", dir_ / "r"), "nowhere: no such folder");
+  fs::create_directories(dir_ / "empty");
+  expect_one_line_error(report(dir_ / "empty", dir_ / "r"), "empty: is empty");
+  fs::create_directories(dir_ / "junk");
+  write_text(dir_ / "junk" / "manifest.json", "{not json");
+  expect_one_line_error(report(dir_ / "junk", dir_ / "r"), "summary.json: missing");
+  expect_one_line_error(report(dir_ / "junk", dir_ / "r"), "manifest.json: not valid JSON");
+  // A summary of the wrong shape names the row and the field.
+  const fs::path bad = dir_ / "bad-summary";
+  fs::create_directories(bad);
+  write_text(bad / "summary.json", R"([{"engine": "mujoco", "variant": 4}])");
+  expect_one_line_error(report(bad, dir_ / "r"), "row 1: 'variant' must be a string");
+  // A benchmark file that is not one.
+  write_text(dir_ / "bench.json", "[1, 2");
+  expect_one_line_error(
+      run(fmt::format("report '{}' --bench '{}' --out '{}'", (root_ / "sweep").string(),
+                      (dir_ / "bench.json").string(), (dir_ / "r").string())),
+      "bench.json");
+  // An --out that holds something else is left alone.
+  fs::create_directories(dir_ / "mine");
+  write_text(dir_ / "mine" / "notes.txt", "keep");
+  expect_one_line_error(report(root_ / "sweep", dir_ / "mine"), "no report.json");
+  EXPECT_EQ(read_text(dir_ / "mine" / "notes.txt"), "keep");
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
+}
+
+TEST_F(ReportTest, APartialOrDamagedSweepStillGetsAReportListingWhatIsMissing) {
+  const fs::path sweep = copy_of_sweep();
+  // An interrupted sweep: no summary, one job never finished.
+  fs::remove(sweep / "summary.json");
+  fs::remove(sweep / "mujoco-rk4__paper__dt0.003" / "status.json");
+  // Damage: a corrupt metrics.json, a truncated trajectory.csv.
+  write_text(sweep / "mujoco-euler__paper__dt0.001" / "metrics.json", "{\"engine\": ");
+  const fs::path traj = sweep / "ode-step__paper__dt0.001" / "trajectory.csv";
+  const std::string text = read_text(traj);
+  write_text(traj, text.substr(0, text.find('\n', text.size() / 2) + 1) + "0.1,0.2,0.3");
+
+  const fs::path out = dir_ / "report";
+  const Result r = report(sweep, out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string missing = Json::parse(read_text(out / "report.json"))["missing"].dump();
+  EXPECT_NE(missing.find("summary.json: missing: the summary was rebuilt"), std::string::npos)
+      << missing;
+  EXPECT_NE(missing.find("mujoco:rk4 on paper at dt 0.003 s did not run"), std::string::npos)
+      << missing;
+  EXPECT_NE(missing.find("mujoco-euler__paper__dt0.001/metrics.json: not valid JSON"),
+            std::string::npos)
+      << missing;
+  EXPECT_TRUE(std::regex_search(missing, std::regex("ode-step__paper__dt0.001/trajectory.csv: "
+                                                    "line [0-9]+")))
+      << missing;
+  const std::string html = read_text(out / "index.html");
+  EXPECT_NE(html.find("not run"), std::string::npos);
+  EXPECT_NE(r.err.find("report: missing: "), std::string::npos);
+}
+
+TEST_F(ReportTest, TextFromTheResultsIsEscaped) {
+  const fs::path sweep = copy_of_sweep();
+  const std::string nasty = "pa<b>\"&'|*_[x](y)";
+  Json summary = Json::parse(read_text(sweep / "summary.json"));
+  for (Json& row : summary) {
+    row["scenario"] = nasty;
+    if (row["variant"] == "implicit") row["engine"] = "<script>alert(1)</script>";
+  }
+  write_text(sweep / "summary.json", summary.dump(2));
+  const fs::path out = dir_ / "report";
+  const Result r = report(sweep, out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;  // the gnuplot scripts quote it too
+  const std::string html = read_text(out / "index.html");
+  EXPECT_EQ(html.find(nasty), std::string::npos);
+  EXPECT_EQ(html.find("<script>"), std::string::npos);
+  EXPECT_NE(html.find("pa&lt;b&gt;&quot;&amp;&#39;|*_[x](y)"), std::string::npos);
+  EXPECT_NE(html.find("&lt;script&gt;alert(1)&lt;/script&gt;"), std::string::npos);
+  const std::string md = read_text(out / "README.md");
+  EXPECT_EQ(md.find(nasty), std::string::npos);
+  EXPECT_NE(md.find("pa&lt;b&gt;\"&amp;'\\|\\*\\_\\[x\\]\\(y\\)"), std::string::npos);
+  EXPECT_EQ(md.find("<script>"), std::string::npos);
+}
+
+TEST_F(ReportTest, AReportReplacesTheOldOneWhole) {
+  const fs::path out = dir_ / "report";
+  ASSERT_EQ(report(root_ / "sweep", out).exit_code, 0);
+  write_text(out / "figures" / "stale.png", "old");
+  ASSERT_EQ(report(root_ / "sweep", out, false).exit_code, 0);
+  EXPECT_FALSE(fs::exists(out / "figures" / "stale.png"));
+  EXPECT_FALSE(fs::exists(out / "figures" / "work_precision.png"));  // no timings this time
+  // Nothing left beside it.
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().filename().string().find(".report."), std::string::npos) << entry.path();
+  }
+}
+
+}  // namespace
