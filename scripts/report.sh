@@ -40,12 +40,15 @@ sweep_s=$(seconds_since "$t")
 
 # 2. Time per step, alone on the machine: the step of every variant on
 #    `paper` at its default dt and at each dt of the sweep (the
-#    work-precision figure), and the cost floor. Three repetitions give the
-#    median and the spread; 0.05 s each is enough for steps of 1 ns to 1 ms.
+#    work-precision figure), what the harness adds to it (step_readback,
+#    engine_step), and the cost floor: one run of at least 0.05 s each
+#    (thousands of steps even at Simbody's 100 us per step). One repetition:
+#    with more, Google Benchmark 1.7.1 writes the coefficient of variation
+#    of a counter that is 0 in every run (resets) as NaN, which is not JSON.
 t=$(now_ms)
 "$bin/modalbench-bench" \
   --benchmark_filter='^(step|step_readback|engine_step|floor)/[^/]+/paper' \
-  --benchmark_min_time=0.05 --benchmark_repetitions=3 \
+  --benchmark_min_time=0.05 --benchmark_repetitions=1 \
   --benchmark_out="$out/bench.json" --benchmark_out_format=json >"$out/bench.txt"
 bench_s=$(seconds_since "$t")
 

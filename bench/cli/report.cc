@@ -396,6 +396,7 @@ FigureRef engine_error_figure(Plotter& plot, const Report& r, const EngineData& 
                               bool energy_figure, std::vector<std::string>& left_out) {
   std::string plots;
   std::vector<std::string> files;
+  std::vector<const VariantData*> drawn;
   for (std::size_t i : e.variants) {
     const VariantData& v = r.variants[i];
     const auto f = error_files.find(i);
@@ -404,11 +405,38 @@ FigureRef engine_error_figure(Plotter& plot, const Report& r, const EngineData& 
       continue;
     }
     const char* colour = kVariantColours[v.index_in_engine % 10];
-    plots += fmt::format("{}'{}' using 't':'{}' with lines lw 1.6 lc rgb '{}' title {} noenhanced",
+    // Earlier variants drawn wider, so that one a later one covers still shows.
+    const double width = std::max(1.2, 3.0 - 0.3 * static_cast<double>(files.size()));
+    plots += fmt::format("{}'{}' using 't':'{}' with lines lw {} lc rgb '{}' title {} noenhanced",
                          plots.empty() ? "" : ", \\\n     ", f->second,
-                         energy_figure ? "energy_drift" : "theta_error", colour,
+                         energy_figure ? "energy_drift" : "theta_error", width, colour,
                          gp_quote(v.variant + (v.status == "diverged" ? " (diverged)" : "")));
     files.push_back(f->second);
+    drawn.push_back(&v);
+  }
+  // Variants whose trajectories are the same to within round-off draw one
+  // curve: say so, rather than let a reader look for the hidden one.
+  std::vector<std::string> same;
+  for (std::size_t a = 0; a < drawn.size(); ++a) {
+    for (std::size_t b = a + 1; b < drawn.size(); ++b) {
+      const TrajectoryTable& ta = *drawn[a]->trajectory;
+      const TrajectoryTable& tb = *drawn[b]->trajectory;
+      if (ta.t.size() != tb.t.size()) continue;
+      double diff = 0.0, peak = 0.0;
+      for (std::size_t k = 0; k < ta.t.size(); ++k) {
+        diff = std::max(diff, std::abs(ta.engine[k].theta - tb.engine[k].theta));
+        peak = std::max(peak, std::abs(ta.engine[k].theta));
+      }
+      if (diff <= 1e-9 * peak) {
+        same.push_back(fmt::format("{} and {} (theta within {} rad)", drawn[a]->variant,
+                                   drawn[b]->variant, sci(diff)));
+      }
+    }
+  }
+  if (energy_figure && !files.empty() && r.trajectory_digits > 0) {
+    plots += fmt::format(
+        ", \\\n     {} with lines lw 1 dt 3 lc rgb '#555555' title 'rounding of trajectory.csv'",
+        csv_number(std::pow(10.0, 1 - r.trajectory_digits)));
   }
   if (!energy_figure && !files.empty()) {
     plots += fmt::format(
@@ -438,13 +466,23 @@ FigureRef engine_error_figure(Plotter& plot, const Report& r, const EngineData& 
       energy_figure
           ? fmt::format(
                 "|E(t) - E(0)| / E(0), with E = T + U on the engine's state, every "
-                "variant of {}.",
-                e.name)
+                "variant of {}.{}",
+                e.name,
+                r.trajectory_digits > 0
+                    ? fmt::format(" The energy is computed from trajectory.csv's {} significant "
+                                  "digits, so a drift below about {} (the dotted line) is their "
+                                  "rounding; the drift table uses every step at full precision.",
+                                  r.trajectory_digits, sci(std::pow(10.0, 1 - r.trajectory_digits)))
+                    : std::string())
           : fmt::format(
                 "|theta_engine(t) - theta_reference(t)| for every variant of {}, with the "
                 "eigen-solution's distance from the nonlinear reference (grey) for "
                 "scale.{}",
                 e.name, rounding_note(r));
+  if (!same.empty()) {
+    caption +=
+        fmt::format(" Coinciding curves, drawn one over the other: {}.", fmt::join(same, "; "));
+  }
   if (!left_out.empty()) {
     caption += fmt::format(" Not drawn: {}.", fmt::join(left_out, ", "));
   }
@@ -599,6 +637,7 @@ FigureRef time_figure(Plotter& plot, const Report& r) {
   std::string csv = "variant,ns_per_step,ns_min,ns_max,colour\n";
   std::vector<std::string> left_out;
   int bars = 0;
+  bool spread = false;  // repetitions give a min to max
   for (const EngineData& e : r.engines) {
     for (std::size_t i : e.variants) {
       const VariantData& v = r.variants[i];
@@ -618,6 +657,7 @@ FigureRef time_figure(Plotter& plot, const Report& r) {
                       csv_number(t->ns_min), csv_number(t->ns_max),
                       std::stoi(std::string(kEngineColours[colour_index]).substr(1), nullptr, 16));
       ++bars;
+      spread = spread || t->repetitions > 1;
     }
   }
   const std::string file = plot.data("time_per_step.csv", csv);
@@ -638,24 +678,24 @@ FigureRef time_figure(Plotter& plot, const Report& r) {
       fmt::format("Time per step of every variant, {} at dt = {} s", r.scenario, dt_str(r.dt));
   std::string body = fmt::format(
       "set title {} noenhanced\nset logscale y\nset format y '10^{{%L}}'\n"
-      "set ylabel 'wall time per step (ns)'\nset style fill solid 0.85 border -1\n"
+      "set ylabel 'CPU time per step (ns)'\nset style fill solid 0.85 border -1\n"
       "set boxwidth 0.7\nset xtics rotate by -40 left noenhanced font ',10'\n"
       "set key top left noenhanced\nset xrange [-0.6:{}]\nset bmargin 9\n",
       gp_quote(title), std::max(bars, 1) - 0.4);
+  const std::string errorbars =
+      spread ? ", \\\n     '' using 0:'ns_per_step':'ns_min':'ns_max' with yerrorbars lc rgb "
+               "'black' pt 0 ps 0 title 'min to max over repetitions'"
+             : "";
   body += bars == 0 ? "set label 1 'no step timing in the benchmark file' at graph 0.3,0.5\n"
                       "plot [0:1] [1:10] NaN notitle\n"
                     : fmt::format(
                           "plot '{}' using 0:'ns_per_step':'colour':xtic(1) with boxes lc "
-                          "rgb variable notitle, \\\n"
-                          "     '' using 0:'ns_per_step':'ns_min':'ns_max' with "
-                          "yerrorbars lc rgb 'black' pt 0 ps 0 title 'min to max over "
-                          "repetitions'{}\n",
-                          file, floors);
+                          "rgb variable notitle{}{}\n",
+                          file, errorbars, floors);
   std::string caption = fmt::format(
-      "Median wall time of one step() (Google Benchmark, step/<variant>/{}), bars coloured by "
-      "engine; the lines are the cost floor, core's own integrators on the same 4-state "
-      "system ({}).",
-      r.scenario,
+      "{} of one step() (Google Benchmark, step/<variant>/{}), bars coloured by engine; the "
+      "lines are the cost floor, core's own integrators on the same 4-state system ({}).",
+      spread ? "Median CPU time over the repetitions" : "CPU time (one run each)", r.scenario,
       floor_text.empty() ? std::string("not in the benchmark file")
                          : fmt::format("{}", fmt::join(floor_text, ", ")));
   if (!left_out.empty()) caption += fmt::format(" Not drawn: {}.", fmt::join(left_out, ", "));
@@ -674,7 +714,7 @@ std::vector<WorkPoint> work_points(const Report& r, const VariantData& v) {
         str(row, "scenario") != r.scenario || str(row, "status") != "ok") {
       continue;
     }
-    const double cost = num(row, "wall_seconds_per_simulated_second");
+    const double cost = num(row, "cpu_seconds_per_simulated_second");
     const double err = num(row, "rms_theta_vs_nonlinear");
     if (cost > 0.0 && err > 0.0) out.push_back({cost, err, num(row, "dt")});
   }
@@ -711,7 +751,7 @@ FigureRef work_figure(Plotter& plot, const Report& r) {
   std::string body = fmt::format(
       "set title {} noenhanced\nset logscale xy\nset format x '10^{{%L}}'\n"
       "set format y '10^{{%L}}'\n"
-      "set xlabel 'cost: wall time per simulated second (s/s), from the benchmark'\n"
+      "set xlabel 'cost: CPU time per simulated second (s/s), from the benchmark'\n"
       "set ylabel 'RMS theta error vs nonlinear reference (rad)'\n"
       "set key outside right top Left reverse noenhanced font ',10'\n",
       gp_quote(title));
@@ -720,7 +760,7 @@ FigureRef work_figure(Plotter& plot, const Report& r) {
                         : "plot " + plots + "\n";
   std::string caption = fmt::format(
       "Each point is one time step of the sweep on {}: its RMS theta error (sweep) against the "
-      "benchmark's median time per step divided by dt, the wall time one simulated second "
+      "benchmark's median CPU time per step divided by dt, the CPU time one simulated second "
       "costs; colours are engines, markers variants. Down and to the left is better.",
       r.scenario);
   if (!left_out.empty()) {
@@ -1222,10 +1262,9 @@ void order_table(Document& doc, const Report& r) {
 }
 
 void timing_table(Document& doc, const Report& r) {
-  Table t{
-      {"variant", "step (ns, median)", "min to max (ns)", "step + state readback (ns)",
-       "engine's own step (ns)", "cost per simulated second (s/s)", "sweep run, wall ns per step"},
-      {}};
+  Table t{{"variant", "step (ns)", "min to max over repetitions (ns)", "step + state readback (ns)",
+           "engine's own step (ns)", "CPU s per simulated second", "sweep run, wall ns per step"},
+          {}};
   for (const VariantData& v : r.variants) {
     const BenchmarkTiming* s = step_timing(r, v);
     const BenchmarkTiming* rb = r.bench->find("step_readback", v.full, r.scenario);
@@ -1239,7 +1278,9 @@ void timing_table(Document& doc, const Report& r) {
     t.rows.push_back(
         {v.full,
          s ? number(sig(s->ns_per_step, 4)) : (any ? ns(any) : Cell("no timing", Cell::Tone::kBad)),
-         s ? number(fmt::format("{} to {}", sig(s->ns_min, 4), sig(s->ns_max, 4))) : Cell("-"),
+         s && s->repetitions > 1
+             ? number(fmt::format("{} to {}", sig(s->ns_min, 4), sig(s->ns_max, 4)))
+             : Cell("-"),
          ns(rb), ns(es), s ? number(sci(s->ns_per_step * 1e-9 / r.dt)) : Cell("-"),
          v.row ? number(sig(num(*v.row, "ns_per_step"), 4)) : Cell("-")});
   }
@@ -1248,8 +1289,10 @@ void timing_table(Document& doc, const Report& r) {
     if (b == nullptr) continue;
     t.rows.push_back({Cell(fmt::format("cost floor: core's {}", f), Cell::Tone::kNote),
                       number(sig(b->ns_per_step, 4)),
-                      number(fmt::format("{} to {}", sig(b->ns_min, 4), sig(b->ns_max, 4))), "-",
-                      "-", number(sci(b->ns_per_step * 1e-9 / r.dt)), "-"});
+                      b->repetitions > 1
+                          ? number(fmt::format("{} to {}", sig(b->ns_min, 4), sig(b->ns_max, 4)))
+                          : Cell("-"),
+                      "-", "-", number(sci(b->ns_per_step * 1e-9 / r.dt)), "-"});
   }
   doc.table(fmt::format("Time per step on {} at dt = {} s (Google Benchmark; the last column is "
                         "the sweep's own wall clock, jobs running in parallel, for comparison)",
@@ -1290,39 +1333,54 @@ void ranking_section(Document& doc, const Report& r, const Ranking& k) {
     const std::size_t e = k.order[place];
     std::vector<Cell> row = {number(std::to_string(place + 1)), r.engines[e].name,
                              number(fmt::format("{:.2f}", k.mean_place[e]))};
-    std::vector<std::string> won;
+    // Each criterion in a few words: first, or how far behind the first.
+    std::vector<std::string> why;
     for (std::size_t c = 0; c < k.targets.size(); ++c) {
       const Best& b = k.fastest[e][c];
       if (!std::isfinite(b.value)) {
         row.push_back(Cell("does not reach it", Cell::Tone::kNote));
+        why.push_back(fmt::format("does not reach {} rad", sci(k.targets[c])));
         continue;
       }
-      const bool first = b.value == winner(k.fastest, c);
+      const double best = winner(k.fastest, c);
       row.push_back(Cell(fmt::format("{} s/s ({}, dt {})", sci(b.value), b.variant, dt_str(b.dt)),
-                         first ? Cell::Tone::kGood : Cell::Tone::kNumber));
-      if (first)
-        won.push_back(fmt::format("fastest to {} rad ({}, dt {} s)", sci(k.targets[c]), b.variant,
-                                  dt_str(b.dt)));
+                         b.value == best ? Cell::Tone::kGood : Cell::Tone::kNumber));
+      why.push_back(b.value == best ? fmt::format("fastest to {} rad ({} at dt {} s)",
+                                                  sci(k.targets[c]), b.variant, dt_str(b.dt))
+                                    : fmt::format("{:.3g} times the fastest's cost to reach {} rad",
+                                                  b.value / best, sci(k.targets[c])));
     }
     for (std::size_t c = 0; c < k.budgets.size(); ++c) {
       const Best& b = k.most_accurate[e][c];
       if (!std::isfinite(b.value)) {
         row.push_back(Cell("nothing this cheap", Cell::Tone::kNote));
+        why.push_back(fmt::format("nothing within {} s/s", sig(k.budgets[c], 2)));
         continue;
       }
-      const bool first = b.value == winner(k.most_accurate, c);
+      const double best = winner(k.most_accurate, c);
       row.push_back(Cell(fmt::format("{} rad ({}, dt {})", sci(b.value), b.variant, dt_str(b.dt)),
-                         first ? Cell::Tone::kGood : Cell::Tone::kNumber));
-      if (first)
-        won.push_back(fmt::format("most accurate within {} s/s ({}, dt {} s)", sig(k.budgets[c], 2),
-                                  b.variant, dt_str(b.dt)));
+                         b.value == best ? Cell::Tone::kGood : Cell::Tone::kNumber));
+      why.push_back(b.value == best ? fmt::format("most accurate within {} s/s ({} at dt {} s)",
+                                                  sig(k.budgets[c], 2), b.variant, dt_str(b.dt))
+                                    : fmt::format("{:.3g} times the best error within {} s/s",
+                                                  b.value / best, sig(k.budgets[c], 2)));
     }
     t.rows.push_back(std::move(row));
-    reasons.push_back(fmt::format("{}. {}: {}.", place + 1, r.engines[e].name,
-                                  won.empty() ? std::string("first at no criterion")
-                                              : fmt::format("{}", fmt::join(won, "; "))));
+    reasons.push_back(
+        fmt::format("Place {}, {}: {}.", place + 1, r.engines[e].name, fmt::join(why, "; ")));
   }
-  doc.table(fmt::format("Engines ranked on {}", r.scenario), std::move(t));
+  // One column per engine, best first: the criteria are rows.
+  Table by_engine{{"criterion"}, {}};
+  for (std::size_t place = 0; place < k.order.size(); ++place) {
+    by_engine.header.push_back(fmt::format("{}. {}", place + 1, r.engines[k.order[place]].name));
+  }
+  for (std::size_t c = 2; c < t.header.size(); ++c) {
+    std::vector<Cell> row = {Cell(t.header[c])};
+    for (const auto& engine_row : t.rows) row.push_back(engine_row[c]);
+    by_engine.rows.push_back(std::move(row));
+  }
+  doc.table(fmt::format("Engines ranked on {} (green: first at that criterion)", r.scenario),
+            std::move(by_engine));
   doc.list(std::move(reasons));
 }
 

@@ -143,10 +143,7 @@ std::string escape_markdown(const std::string& text) {
       case '}':
       case '[':
       case ']':
-      case '(':
-      case ')':
       case '#':
-      case '+':
       case '!':
       case '|':
       case '~':

@@ -304,7 +304,7 @@ TEST_F(ReportTest, TextFromTheResultsIsEscaped) {
   EXPECT_NE(html.find("&lt;script&gt;alert(1)&lt;/script&gt;"), std::string::npos);
   const std::string md = read_text(out / "README.md");
   EXPECT_EQ(md.find(nasty), std::string::npos);
-  EXPECT_NE(md.find("pa&lt;b&gt;\"&amp;'\\|\\*\\_\\[x\\]\\(y\\)"), std::string::npos);
+  EXPECT_NE(md.find("pa&lt;b&gt;\"&amp;'\\|\\*\\_\\[x\\](y)"), std::string::npos);
   EXPECT_EQ(md.find("<script>"), std::string::npos);
 }
 
