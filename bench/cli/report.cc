@@ -396,31 +396,24 @@ FigureRef engine_error_figure(Plotter& plot, const Report& r, const EngineData& 
                               bool energy_figure, std::vector<std::string>& left_out) {
   std::string plots;
   std::vector<std::string> files;
-  std::vector<const VariantData*> drawn;
+  std::vector<std::size_t> drawn;
   for (std::size_t i : e.variants) {
     const VariantData& v = r.variants[i];
-    const auto f = error_files.find(i);
-    if (f == error_files.end()) {
+    if (error_files.find(i) == error_files.end()) {
       left_out.push_back(fmt::format("{} ({})", v.full, v.row ? status_text(*v.row) : "absent"));
       continue;
     }
-    const char* colour = kVariantColours[v.index_in_engine % 10];
-    // Earlier variants drawn wider, so that one a later one covers still shows.
-    const double width = std::max(1.2, 3.0 - 0.3 * static_cast<double>(files.size()));
-    plots += fmt::format("{}'{}' using 't':'{}' with lines lw {} lc rgb '{}' title {} noenhanced",
-                         plots.empty() ? "" : ", \\\n     ", f->second,
-                         energy_figure ? "energy_drift" : "theta_error", width, colour,
-                         gp_quote(v.variant + (v.status == "diverged" ? " (diverged)" : "")));
-    files.push_back(f->second);
-    drawn.push_back(&v);
+    drawn.push_back(i);
   }
   // Variants whose trajectories are the same to within round-off draw one
-  // curve: say so, rather than let a reader look for the hidden one.
+  // curve: the later one is dashed, so that the earlier shows through, and
+  // the caption says so.
   std::vector<std::string> same;
+  std::set<std::size_t> dashed;
   for (std::size_t a = 0; a < drawn.size(); ++a) {
     for (std::size_t b = a + 1; b < drawn.size(); ++b) {
-      const TrajectoryTable& ta = *drawn[a]->trajectory;
-      const TrajectoryTable& tb = *drawn[b]->trajectory;
+      const TrajectoryTable& ta = *r.variants[drawn[a]].trajectory;
+      const TrajectoryTable& tb = *r.variants[drawn[b]].trajectory;
       if (ta.t.size() != tb.t.size()) continue;
       double diff = 0.0, peak = 0.0;
       for (std::size_t k = 0; k < ta.t.size(); ++k) {
@@ -428,10 +421,24 @@ FigureRef engine_error_figure(Plotter& plot, const Report& r, const EngineData& 
         peak = std::max(peak, std::abs(ta.engine[k].theta));
       }
       if (diff <= 1e-9 * peak) {
-        same.push_back(fmt::format("{} and {} (theta within {} rad)", drawn[a]->variant,
-                                   drawn[b]->variant, sci(diff)));
+        same.push_back(fmt::format("{} and {} ({})", r.variants[drawn[a]].variant,
+                                   r.variants[drawn[b]].variant,
+                                   diff == 0.0 ? std::string("identical")
+                                               : fmt::format("theta within {} rad", sci(diff))));
+        dashed.insert(drawn[b]);
       }
     }
+  }
+  for (std::size_t i : drawn) {
+    const VariantData& v = r.variants[i];
+    const std::string& file = error_files.at(i);
+    plots += fmt::format(
+        "{}'{}' using 't':'{}' with lines lw 2 {}lc rgb '{}' title {} noenhanced",
+        plots.empty() ? "" : ", \\\n     ", file, energy_figure ? "energy_drift" : "theta_error",
+        dashed.count(i) != 0 ? "dt (6,6) " : "", kVariantColours[v.index_in_engine % 10],
+        gp_quote(v.variant + (v.status == "diverged" ? " (diverged)" : "") +
+                 (dashed.count(i) != 0 ? " (dashed: coincides)" : "")));
+    files.push_back(file);
   }
   if (energy_figure && !files.empty() && r.trajectory_digits > 0) {
     plots += fmt::format(
@@ -905,6 +912,18 @@ void about_section(Document& doc, const Report& r, const std::string& bench_path
     t.rows.push_back({"timing benchmark", bench_path});
     t.rows.push_back({"benchmark build", fmt::format("{} (commit {}), {}", ctx("build_type"),
                                                      ctx("modalbench_commit"), ctx("cxx_flags"))});
+    std::vector<std::string> engines;
+    for (const auto& [key, value] : c) {
+      if (key.starts_with("engine.") && key.ends_with(".version")) {
+        const std::string name = key.substr(7, key.size() - 7 - 8);
+        const auto p = c.find("engine." + name + ".precision");
+        engines.push_back(fmt::format("{} {}{}", name, value,
+                                      p == c.end() ? "" : fmt::format(" ({})", p->second)));
+      }
+    }
+    if (!engines.empty()) {
+      t.rows.push_back({"engine versions", fmt::format("{}", fmt::join(engines, ", "))});
+    }
     t.rows.push_back(
         {"benchmark host",
          fmt::format("{}, {} CPUs at {} MHz, CPU scaling {}, {}", ctx("host_name"), ctx("num_cpus"),
