@@ -607,6 +607,10 @@ FigureRef mode_figure(Plotter& plot, const Report& r, const ModalSolution& m) {
         "set title {} noenhanced\n"
         "set xrange [-0.25:{}]\nset yrange [{}:0.08]\n"
         "set arrow 1 from -0.2,{} to {},{} nohead lc rgb '#888888' lw 1 dt 3\n"
+        "set label 1 'pivot' at 0.03,0.03 font ',9' tc rgb '#555555'\n"
+        "set label 2 'rail' at -0.19,{} font ',9' tc rgb '#555555'\n"
+        "set label 3 'cart at rest' at {},{} center font ',9' tc rgb '#555555'\n"
+        "set label 4 'spring' at {},{} center font ',9' tc rgb '#555555'\n"
         "plot for [k=0:2] '{}' index k using 1:2 with lines lw 3 lc rgb '#bbbbbb' "
         "notitle, \\\n"
         "     for [k=3:5] '{}' index k using 1:2 with lines lw 3 lc rgb '#1f4fd8' "
@@ -619,7 +623,8 @@ FigureRef mode_figure(Plotter& plot, const Report& r, const ModalSolution& m) {
         "     '' every ::2::2 using 1:2 with points pt 7 ps 3 lc rgb '#d62728' notitle\n",
         gp_quote(fmt::format("Mode {}: omega = {:.4f} rad/s (f = {:.4f} Hz), {}", i + 1, m.omega(i),
                              m.frequency_hz(i), shape)),
-        cart_rest + 0.35, -p.L - 0.08, -p.a - 0.035, cart_rest + 0.3, -p.a - 0.035, lf, lf, lf, bf);
+        cart_rest + 0.35, -p.L - 0.08, -p.a - 0.035, cart_rest + 0.3, -p.a - 0.035, -p.a - 0.06,
+        cart_rest, -p.a + 0.065, 0.5 * (cart_rest - half), -p.a - 0.03, lf, lf, lf, bf);
   }
   body += "unset multiplot\n";
   return plot.figure(
