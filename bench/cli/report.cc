@@ -692,7 +692,7 @@ FigureRef time_figure(Plotter& plot, const Report& r) {
       "set title {} noenhanced\nset logscale y\nset format y '10^{{%L}}'\n"
       "set ylabel 'CPU time per step (ns)'\nset style fill solid 0.85 border -1\n"
       "set boxwidth 0.7\nset xtics rotate by -40 left noenhanced font ',10'\n"
-      "set key top left noenhanced\nset xrange [-0.6:{}]\nset bmargin 9\n",
+      "set key outside top center horizontal noenhanced\nset xrange [-0.6:{}]\nset bmargin 9\n",
       gp_quote(title), std::max(bars, 1) - 0.4);
   const std::string errorbars =
       spread ? ", \\\n     '' using 0:'ns_per_step':'ns_min':'ns_max' with yerrorbars lc rgb "
@@ -1456,7 +1456,9 @@ std::string summary_csv(const Json& summary) {
 // so that a reader never finds half a report; an old report is replaced.
 class ReportFolder {
  public:
-  explicit ReportFolder(const fs::path& out) : out_(out) {
+  explicit ReportFolder(const fs::path& out) : out_(out.lexically_normal()) {
+    // "report/" names the folder "report".
+    if (out_.filename().empty() && out_.has_parent_path()) out_ = out_.parent_path();
     std::error_code ec;
     if (fs::exists(out_, ec)) {
       if (!fs::is_directory(out_, ec)) {
