@@ -551,10 +551,12 @@ FigureRef convergence_figure(Plotter& plot, const Report& r, const EngineData& e
       "set title {} noenhanced\nset logscale xy\nset format x '10^{{%L}}'\n"
       "set format y '10^{{%L}}'\nset xlabel 'time step dt (s)'\n"
       "set ylabel 'RMS theta error vs nonlinear reference (rad)'\n"
-      "set key outside right top Left reverse noenhanced\n",
-      gp_quote(title));
+      "set key outside right top Left reverse noenhanced\n"
+      "set xrange [{}:{}]\n",
+      gp_quote(title), csv_number(r.dts.empty() ? 1e-4 : r.dts.front() / 1.5),
+      csv_number(r.dts.empty() ? 1e-2 : r.dts.back() * 1.5));
   body += plots.empty() ? "set label 1 'no job of this engine ran to the end' at graph 0.3,0.5\n"
-                          "plot [1e-4:1e-2] [1:10] NaN notitle\n"
+                          "plot [] [1:10] NaN notitle\n"
                         : "plot " + plots + "\n";
   std::string caption = fmt::format(
       "RMS error of theta against the nonlinear reference at each time step of the sweep, "
@@ -680,10 +682,9 @@ FigureRef time_figure(Plotter& plot, const Report& r) {
   for (int k = 0; k < 2; ++k) {
     const BenchmarkTiming* f = r.bench->find("floor", floor_names[k], r.scenario);
     if (f == nullptr || !std::isfinite(f->ns_per_step)) continue;
-    floors += fmt::format(", \\\n     {} with lines lw 2 {} title {}", csv_number(f->ns_per_step),
-                          floor_styles[k],
-                          gp_quote(fmt::format("cost floor: core's {} step, {:.3g} ns",
-                                               floor_names[k], f->ns_per_step)));
+    floors += fmt::format(
+        ", \\\n     {} with lines lw 2 {} title {}", csv_number(f->ns_per_step), floor_styles[k],
+        gp_quote(fmt::format("floor: core's {} ({:.3g} ns)", floor_names[k], f->ns_per_step)));
     floor_text.push_back(fmt::format("{} {:.3g} ns", floor_names[k], f->ns_per_step));
   }
   const std::string title =
@@ -692,7 +693,7 @@ FigureRef time_figure(Plotter& plot, const Report& r) {
       "set title {} noenhanced\nset logscale y\nset format y '10^{{%L}}'\n"
       "set ylabel 'CPU time per step (ns)'\nset style fill solid 0.85 border -1\n"
       "set boxwidth 0.7\nset xtics rotate by -40 left noenhanced font ',10'\n"
-      "set key outside top center horizontal noenhanced\nset xrange [-0.6:{}]\nset bmargin 9\n",
+      "set key outside below center horizontal noenhanced\nset xrange [-0.6:{}]\n",
       gp_quote(title), std::max(bars, 1) - 0.4);
   const std::string errorbars =
       spread ? ", \\\n     '' using 0:'ns_per_step':'ns_min':'ns_max' with yerrorbars lc rgb "
@@ -711,7 +712,7 @@ FigureRef time_figure(Plotter& plot, const Report& r) {
       floor_text.empty() ? std::string("not in the benchmark file")
                          : fmt::format("{}", fmt::join(floor_text, ", ")));
   if (!left_out.empty()) caption += fmt::format(" Not drawn: {}.", fmt::join(left_out, ", "));
-  return plot.figure("time_per_step", 1200, 640, title, caption, body, {file});
+  return plot.figure("time_per_step", 1150, 680, title, caption, body, {file});
 }
 
 // The work-precision rows of one variant: (cost s/s, RMS theta error, dt), ok jobs only.
