@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -88,6 +88,25 @@ class ReportTest : public ::testing::Test {
   fs::path dir_;
 };
 
+// The value of the first `name="..."` attribute in `html`, or nullopt.
+std::optional<std::string> attribute(const std::string& html, const std::string& name) {
+  const std::string key = name + "=\"";
+  const auto at = html.find(key);
+  if (at == std::string::npos) return std::nullopt;
+  const auto begin = at + key.size();
+  return html.substr(begin, html.find('"', begin) - begin);
+}
+
+// The text after the first `prefix` in `text`, up to the first character
+// not in `chars`.
+std::string run_of(const std::string& text, const std::string& prefix, const std::string& chars) {
+  const auto at = text.find(prefix);
+  if (at == std::string::npos) return "";
+  const auto begin = at + prefix.size();
+  const auto end = text.find_first_not_of(chars, begin);
+  return text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+}
+
 void expect_one_line_error(const Result& r, const std::string& fragment) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   ASSERT_FALSE(r.err.empty());
@@ -164,23 +183,27 @@ window.addEventListener('load', () => {
                   (out / "check.html").string(), dump, (dir_ / "chromium.log").string());
   ASSERT_EQ(std::system(command.c_str()), 0) << read_text(dir_ / "chromium.log");
   const std::string dom = read_text(dump);
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-check=\"([^\"]*)\"")))
-      << dom.substr(0, 500);
-  // Links to the data files are the page's only other links: they exist.
-  std::string verdict = m[1];
-  std::string broken;
-  std::smatch link;
-  const std::regex link_re("link ([^ |]+)");
-  for (auto it = verdict.cbegin(); std::regex_search(it, verdict.cend(), link, link_re);
-       it = link.suffix().first) {
-    if (!fs::exists(out / link[1].str())) broken += fmt::format(" {}", link[1].str());
+  const std::optional<std::string> verdict = attribute(dom, "data-check");
+  ASSERT_TRUE(verdict) << dom.substr(0, 500);
+  // Links to the data files are the page's only other links: they must exist.
+  std::vector<std::string> problems;
+  std::size_t from = 0;
+  while (from <= verdict->size()) {
+    const auto bar = verdict->find(" | ", from);
+    const std::string item = verdict->substr(from, bar == std::string::npos ? bar : bar - from);
+    if (item.rfind("link ", 0) == 0) {
+      if (!fs::exists(out / item.substr(5)))
+        problems.push_back(fmt::format("missing file {}", item.substr(5)));
+    } else if (item != "ok" && !item.empty()) {
+      problems.push_back(item);
+    }
+    if (bar == std::string::npos) break;
+    from = bar + 3;
   }
-  EXPECT_EQ(broken, "") << "links to files that do not exist";
-  verdict = std::regex_replace(verdict, std::regex("link [^ |]+( \\| )?"), "");
-  EXPECT_TRUE(verdict.empty() || verdict == "ok") << verdict;
-  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-images=\"([0-9]+)\"")));
-  EXPECT_EQ(std::stoul(m[1]), images.size());
+  EXPECT_TRUE(problems.empty()) << fmt::format("{}", fmt::join(problems, "; "));
+  const std::optional<std::string> count = attribute(dom, "data-images");
+  ASSERT_TRUE(count);
+  EXPECT_EQ(std::stoul(*count), images.size());
 
   // A screenshot of the page, kept as the test's artifact.
   fs::create_directories(MODALBENCH_TEST_ARTIFACTS);
@@ -213,8 +236,14 @@ TEST_F(ReportTest, ConclusionsComeFromTheRun) {
   ASSERT_EQ(report(root_ / "sweep", out).exit_code, 0);
   const std::string html = read_text(out / "index.html");
   // MuJoCo's RK4 is fourth order here, its Euler first order.
-  EXPECT_TRUE(std::regex_search(html, std::regex("mujoco:rk4 [34]\\.[0-9]{2}"))) << "rk4's order";
-  EXPECT_TRUE(std::regex_search(html, std::regex("mujoco:euler [01]\\.[0-9]{2}")));
+  const auto findings = html.find("Converge at their nominal order");
+  ASSERT_NE(findings, std::string::npos);
+  const std::string orders = html.substr(findings, html.find("</li>", findings) - findings);
+  EXPECT_NEAR(std::stod(fmt::format("0{}", run_of(orders, "mujoco:rk4 ", "0123456789."))), 4.0, 0.3)
+      << orders;
+  EXPECT_NEAR(std::stod(fmt::format("0{}", run_of(orders, "mujoco:euler ", "0123456789."))), 1.0,
+              0.3)
+      << orders;
   // The fixture's cheapest step is mujoco:euler's 900 ns.
   EXPECT_NE(html.find("Cheapest step: mujoco:euler, 900 ns"), std::string::npos);
 }
@@ -277,8 +306,8 @@ TEST_F(ReportTest, APartialOrDamagedSweepStillGetsAReportListingWhatIsMissing) {
   EXPECT_NE(missing.find("mujoco-euler__paper__dt0.001/metrics.json: not valid JSON"),
             std::string::npos)
       << missing;
-  EXPECT_TRUE(std::regex_search(missing, std::regex("ode-step__paper__dt0.001/trajectory.csv: "
-                                                    "line [0-9]+")))
+  EXPECT_FALSE(
+      run_of(missing, "ode-step__paper__dt0.001/trajectory.csv: line ", "0123456789").empty())
       << missing;
   const std::string html = read_text(out / "index.html");
   EXPECT_NE(html.find("not run"), std::string::npos);
