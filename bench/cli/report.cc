@@ -269,7 +269,7 @@ void collect(Report& r) {
       r.have_parameters = true;
     }
     if (v.metrics && !std::isfinite(r.theta_peak)) {
-      const Json& e = (*v.metrics)["errors"]["vs_nonlinear"];
+      const Json e = (*v.metrics)["errors"].value("vs_nonlinear", Json::object());
       if (e.contains("reference_peak")) r.theta_peak = num(e["reference_peak"], "theta");
     }
   }
@@ -1220,8 +1220,8 @@ void tables_section(Document& doc, const Report& r) {
          number(sig(num_at(m, "omega_rad_s", 0), 9)), number(rel(w1, r1)), number(sig(w2, 9)),
          number(sig(r2, 9)), number(sig(num_at(m, "omega_rad_s", 1), 9)), number(rel(w2, r2)),
          number(sci(num_at(m, "modal_damping", 0))), number(sci(num_at(m, "modal_damping", 1)))});
-    const Json& n = m["errors"]["vs_nonlinear"];
-    const Json& l = m["errors"]["vs_linear"];
+    const Json n = m["errors"].value("vs_nonlinear", Json::object());
+    const Json l = m["errors"].value("vs_linear", Json::object());
     auto c = [](const Json& j, const char* group, const char* coord) {
       return j.contains(group) ? num(j[group], coord) : kNaN;
     };

@@ -401,8 +401,9 @@ Json convergence_rows(const Json& summary) {
     if (points.find(key) == points.end()) order.push_back(key);
     auto& p = points[key];
     if (row["status"] != "ok") continue;
-    const Json& e = row["rms_theta_vs_nonlinear"];
-    const Json& en = row["rms_theta_vs_nonlinear_normalized"];
+    // A row whose metrics.json could not be read has no errors.
+    const Json e = row.value("rms_theta_vs_nonlinear", Json());
+    const Json en = row.value("rms_theta_vs_nonlinear_normalized", Json());
     if (!e.is_number() || !en.is_number() || !(en.get<double>() < 0.1) ||
         !(e.get<double>() > 0.0)) {
       continue;
