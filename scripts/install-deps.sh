@@ -22,6 +22,7 @@ packages=(
   libsimbody-dev
   libode-dev
   libbullet-dev
+  libdart-dev
   # the report: gnuplot draws its figures (with the DejaVu font they name);
   # its test renders the page in headless Chromium
   gnuplot-nox fonts-dejavu-core
