@@ -42,9 +42,9 @@ sweep_s=$(seconds_since "$t")
 #    `paper` at its default dt and at each dt of the sweep (the
 #    work-precision figure), what the harness adds to it (step_readback,
 #    engine_step), and the cost floor: one run of at least 0.05 s each
-#    (thousands of steps even at Simbody's 100 us per step). One repetition:
-#    with more, Google Benchmark 1.7.1 writes the coefficient of variation
-#    of a counter that is 0 in every run (resets) as NaN, which is not JSON.
+#    (thousands of steps even at Simbody's 100 us per step). One repetition
+#    keeps it near 13 s of the 3 minutes; three would triple that, for the
+#    min-to-max spread the report then draws.
 t=$(now_ms)
 "$bin/modalbench-bench" \
   --benchmark_filter='^(step|step_readback|engine_step|floor)/[^/]+/paper' \
