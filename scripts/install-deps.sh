@@ -23,6 +23,10 @@ packages=(
   libode-dev
   libbullet-dev
   libdart-dev
+  # the report: gnuplot draws its figures (with the DejaVu font they name);
+  # its test renders the page in headless Chromium
+  gnuplot-nox fonts-dejavu-core
+  chromium
 )
 
 if [ "$(id -u)" -ne 0 ]; then

@@ -33,6 +33,7 @@
 #include "bench/cli/commands.h"
 #include "bench/cli/json.h"
 #include "bench/cli/output_file.h"
+#include "bench/cli/sweep_results.h"
 #include "core/error.h"
 #include "core/parse.h"
 #include "engines/registry.h"
@@ -379,6 +380,8 @@ Json summary_rows(const std::vector<Job>& jobs, const fs::path& out) {
   return rows;
 }
 
+}  // namespace
+
 // The observed order of each variant on each scenario: the least-squares
 // slope of log(RMS theta error vs the nonlinear reference) on log(dt), over
 // the steps in the asymptotic range: the jobs that ran to the end with an
@@ -398,8 +401,9 @@ Json convergence_rows(const Json& summary) {
     if (points.find(key) == points.end()) order.push_back(key);
     auto& p = points[key];
     if (row["status"] != "ok") continue;
-    const Json& e = row["rms_theta_vs_nonlinear"];
-    const Json& en = row["rms_theta_vs_nonlinear_normalized"];
+    // A row whose metrics.json could not be read has no errors.
+    const Json e = row.value("rms_theta_vs_nonlinear", Json());
+    const Json en = row.value("rms_theta_vs_nonlinear_normalized", Json());
     if (!e.is_number() || !en.is_number() || !(en.get<double>() < 0.1) ||
         !(e.get<double>() > 0.0)) {
       continue;
@@ -455,6 +459,8 @@ Json convergence_rows(const Json& summary) {
   }
   return rows;
 }
+
+namespace {
 
 const std::vector<std::string> kSummaryColumns = {"engine",
                                                   "variant",
@@ -700,6 +706,11 @@ int run_sweep(const SweepOptions& o) {
   fmt::print(stderr, "sweep: wrote {}/summary.csv, summary.json, convergence.csv, manifest.json\n",
              out.string());
   return 0;
+}
+
+Json rebuild_summary(const std::string& results_dir, const Json& manifest) {
+  const std::vector<Job> jobs = job_matrix(spec_from_json(manifest.at("inputs")));
+  return summary_rows(jobs, fs::path(results_dir));
 }
 
 int run_merge(const MergeOptions& o) {
