@@ -46,6 +46,7 @@ add_executable(modalbench
   cli/json.cc
   cli/list.cc
   cli/output_file.cc
+  cli/process.cc
   cli/reference.cc
   cli/report.cc
   cli/report_data.cc

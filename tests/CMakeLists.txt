@@ -30,6 +30,7 @@ modalbench_test(cli_test
   ${PROJECT_SOURCE_DIR}/bench/cli/output_file.cc
   ${PROJECT_SOURCE_DIR}/bench/cli/report_document.cc
   ${PROJECT_SOURCE_DIR}/bench/cli/report_plot.cc
+  ${PROJECT_SOURCE_DIR}/bench/cli/process.cc
 )
 target_link_libraries(cli_test PRIVATE modalbench::engines nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(cli_test PRIVATE

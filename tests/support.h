@@ -46,6 +46,22 @@ double max_theta_difference(Simulation& sim, const Scenario& s, Step step) {
   return worst;
 }
 
+/// The value of `key` in an adapter's info, or "<missing>".
+inline std::string info_value(const EngineInfo& info, const std::string& key) {
+  for (const auto& [k, v] : info) {
+    if (k == key) return v;
+  }
+  return "<missing>";
+}
+
+/// The engine statistic `key` of `sim`, or NaN when it reports none.
+inline double statistic(const Simulation& sim, const std::string& key) {
+  for (const auto& [k, v] : sim.statistics()) {
+    if (k == key) return v;
+  }
+  return std::nan("");
+}
+
 /// The whole text of a file ("" if it cannot be read).
 inline std::string read_text(const std::filesystem::path& path) {
   std::ifstream in(path);

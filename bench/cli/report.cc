@@ -24,6 +24,7 @@
 #include "bench/cli/commands.h"
 #include "bench/cli/json.h"
 #include "bench/cli/output_file.h"
+#include "bench/cli/process.h"
 #include "bench/cli/report_data.h"
 #include "bench/cli/report_document.h"
 #include "bench/cli/report_plot.h"
@@ -70,15 +71,6 @@ std::string sig(double v, int digits) {
 std::string dt_str(double dt) { return fmt::format("{:g}", dt); }
 
 Cell number(std::string text) { return Cell(std::move(text), Cell::Tone::kNumber); }
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%d %H:%M:%S UTC", &tm);
-  return text;
-}
 
 // ---- what the report is about ---------------------------------------------
 
@@ -937,7 +929,7 @@ void about_section(Document& doc, const Report& r, const std::string& bench_path
   } else {
     t.rows.push_back({"timing benchmark", "not given (--bench)"});
   }
-  t.rows.push_back({"report written", utc_now()});
+  t.rows.push_back({"report written", utc_now("%Y-%m-%d %H:%M:%S UTC")});
   doc.table("The run this report is about", std::move(t));
 }
 
@@ -1650,7 +1642,7 @@ int run_report(const ReportOptions& o) {
               {"figures", figures},
               {"tables", tables},
               {"missing", missing},
-              {"written", utc_now()}});
+              {"written", utc_now("%Y-%m-%d %H:%M:%S UTC")}});
   folder.commit();
 
   for (const Json& m : missing) fmt::print(stderr, "report: missing: {}\n", m.get<std::string>());

@@ -1,6 +1,5 @@
 #include "bench/cli/report_plot.h"
 
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,8 +16,7 @@
 #include <fmt/format.h>
 
 #include "bench/cli/output_file.h"
-
-extern char** environ;
+#include "bench/cli/process.h"
 
 namespace modalbench::cli {
 
@@ -89,28 +87,11 @@ FigureRef Plotter::figure(const std::string& id, int width, int height, const st
 
 namespace {
 
+// The scripts name their files relative to the report folder.
 pid_t spawn_gnuplot(const std::string& gnuplot, const std::string& folder,
                     const std::string& script, const std::string& log) {
-  std::vector<std::string> args = {gnuplot, script};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t files;
-  posix_spawn_file_actions_init(&files);
-  posix_spawn_file_actions_addopen(&files, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&files, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  // The scripts name their files relative to the report folder.
-  posix_spawn_file_actions_addchdir_np(&files, folder.c_str());
-  pid_t pid = 0;
-  const int error = posix_spawn(&pid, gnuplot.c_str(), &files, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&files);
-  if (error != 0) {
-    throw std::runtime_error(
-        fmt::format("cannot run gnuplot ({}): {}", gnuplot, std::strerror(error)));
-  }
-  return pid;
+  return spawn_logged(gnuplot, {gnuplot, script}, log, {.working_dir = folder, .own_group = false},
+                      fmt::format("gnuplot ({})", gnuplot));
 }
 
 std::string read_all(const fs::path& path) {

@@ -2,7 +2,6 @@
 // time steps), each job a child process running `modalbench run`, so that an
 // engine that aborts, crashes or hangs costs its own job and nothing else.
 #include <fnmatch.h>
-#include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -33,12 +32,11 @@
 #include "bench/cli/commands.h"
 #include "bench/cli/json.h"
 #include "bench/cli/output_file.h"
+#include "bench/cli/process.h"
 #include "bench/cli/sweep_results.h"
 #include "core/error.h"
 #include "core/parse.h"
 #include "engines/registry.h"
-
-extern char** environ;
 
 namespace modalbench::cli {
 
@@ -235,15 +233,6 @@ std::string cpu_model() {
   return "unknown";
 }
 
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
-
 std::string last_line(const fs::path& path) {
   std::ifstream in(path);
   std::string line, last;
@@ -282,31 +271,10 @@ pid_t spawn_job(const Job& job, const SweepSpec& spec, const fs::path& out) {
     args.push_back("--duration");
     args.push_back(fmt::format("{:.17g}", *spec.duration));
   }
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-
-  posix_spawn_file_actions_t files;
-  posix_spawn_file_actions_init(&files);
-  posix_spawn_file_actions_addopen(&files, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  const std::string log = (dir / "log.txt").string();
-  posix_spawn_file_actions_addopen(&files, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
   // Its own process group: a Ctrl-C at the terminal reaches the sweep only,
   // which stops the jobs itself and records none of them as crashed.
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
-  posix_spawnattr_setpgroup(&attr, 0);
-  pid_t pid = 0;
-  const int error = posix_spawn(&pid, "/proc/self/exe", &files, &attr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&files);
-  posix_spawnattr_destroy(&attr);
-  if (error != 0) {
-    throw std::runtime_error(fmt::format("cannot start a job: {}", std::strerror(error)));
-  }
-  return pid;
+  return spawn_logged("/proc/self/exe", std::move(args), (dir / "log.txt").string(),
+                      {.working_dir = "", .own_group = true}, "a job");
 }
 
 // Records how a job ended in its status.json (written last: its presence
@@ -503,7 +471,7 @@ Json manifest(const SweepSpec& spec, const std::string& shard, const Json& engin
           {"build_type", kBuildType},
           {"cxx_flags", kCxxFlags},
           {"cpu", cpu_model()},
-          {"date", utc_now()},
+          {"date", utc_now("%Y-%m-%dT%H:%M:%SZ")},
           {"inputs", spec_json(spec)},
           {"shard", shard.empty() ? Json(nullptr) : Json(shard)},
           {"engines", engines}};

@@ -20,6 +20,9 @@
 namespace modalbench {
 namespace {
 
+using modalbench::testing::info_value;
+using modalbench::testing::statistic;
+
 constexpr const char* kVariants[] = {"multibody", "rigidbody"};
 
 Scenario scenario(const std::string& name, std::initializer_list<Override> overrides = {}) {
@@ -37,20 +40,6 @@ std::unique_ptr<Simulation> build_or_fail(const std::string& variant, const Scen
   BuildResult b = build(variant, s, dt);
   EXPECT_TRUE(b.simulation) << variant << ": " << b.refusal;
   return std::move(b.simulation);
-}
-
-std::string info_value(const EngineInfo& info, const std::string& key) {
-  for (const auto& [k, v] : info) {
-    if (k == key) return v;
-  }
-  return "<missing>";
-}
-
-double statistic(const Simulation& sim, const std::string& key) {
-  for (const auto& [k, v] : sim.statistics()) {
-    if (k == key) return v;
-  }
-  return std::nan("");
 }
 
 // Core's semi-implicit Euler over `steps` steps of dt from `s0`.

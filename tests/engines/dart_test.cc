@@ -20,6 +20,9 @@
 namespace modalbench {
 namespace {
 
+using modalbench::testing::info_value;
+using modalbench::testing::statistic;
+
 Scenario scenario(const std::string& name, std::initializer_list<Override> overrides = {}) {
   return find_scenario(name, std::span<const Override>(overrides.begin(), overrides.size()));
 }
@@ -33,20 +36,6 @@ std::unique_ptr<Simulation> build_or_fail(const Scenario& s, double dt) {
   BuildResult b = build(s, dt);
   EXPECT_TRUE(b.simulation) << b.refusal;
   return std::move(b.simulation);
-}
-
-std::string info_value(const EngineInfo& info, const std::string& key) {
-  for (const auto& [k, v] : info) {
-    if (k == key) return v;
-  }
-  return "<missing>";
-}
-
-double statistic(const Simulation& sim, const std::string& key) {
-  for (const auto& [k, v] : sim.statistics()) {
-    if (k == key) return v;
-  }
-  return std::nan("");
 }
 
 TEST(DartTest, InfoSaysDart612) {

@@ -20,6 +20,8 @@
 namespace modalbench {
 namespace {
 
+using modalbench::testing::info_value;
+
 BuildResult build(const std::string& variant, const Scenario& s, const EngineOptions& options = {},
                   double dt = 0.0) {
   const EngineVariant ev = find_variant("ode:" + variant);
@@ -34,13 +36,6 @@ RunResult run_with(const std::string& variant, const Scenario& s, const EngineOp
   settings.dt = dt;
   settings.options = options;
   return run(find_variant("ode:" + variant), s, settings);
-}
-
-std::string info_value(const EngineInfo& info, const std::string& key) {
-  for (const auto& [k, v] : info) {
-    if (k == key) return v;
-  }
-  return "(missing)";
 }
 
 Scenario short_paper(const char* duration) {
@@ -162,7 +157,7 @@ TEST(OdeTest, SettingsDefaultToOdesAndAreRecorded) {
   const BuildResult step = build("step", s);
   EXPECT_EQ(info_value(step.info, "erp"), "0.2");
   EXPECT_EQ(info_value(step.info, "cfm"), "1e-10");
-  EXPECT_EQ(info_value(step.info, "iterations"), "(missing)");
+  EXPECT_EQ(info_value(step.info, "iterations"), "<missing>");
   EXPECT_EQ(info_value(step.info, "engine_version"), dODE_VERSION);
   EXPECT_EQ(info_value(step.info, "precision").rfind("double", 0), 0u);
   const BuildResult quick =
