@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 #include <utility>
 
@@ -55,6 +56,8 @@ void split_name(BenchmarkTiming& t) {
 // The runs of one benchmark as the JSON lists them.
 struct Runs {
   std::vector<double> ns;  // each iteration run's cpu time per iteration
+  std::map<std::string, std::vector<double>> counters;  // likewise
+  std::map<std::string, double> median_counters;        // the median aggregate's
   double median_ns = kNaN;
   double dt = 0.0;
   int repetitions = 0;
@@ -166,12 +169,27 @@ BenchmarkResults read_benchmark_results(const std::string& path) {
     const std::string unit = b.value("time_unit", "ns");
     const double ns =
         field(b, "cpu_time", path, where).get<double>() * ns_per_unit(path, name, unit);
-    if (b.contains("dt")) run.dt = b["dt"].get<double>();
-    if (b.value("run_type", "iteration") == "aggregate") {
-      if (b.value("aggregate_name", "") == "median") run.median_ns = ns;
+    if (b.contains("dt") && b["dt"].is_number()) run.dt = b["dt"].get<double>();
+    const bool aggregate = b.value("run_type", "iteration") == "aggregate";
+    const bool median_run = aggregate && b.value("aggregate_name", "") == "median";
+    if (median_run) run.median_ns = ns;
+    if (aggregate) {
       run.repetitions = std::max(run.repetitions, b.value("repetitions", 0));
     } else {
       run.ns.push_back(ns);
+    }
+    // The user counters: every other number in the object.
+    static const std::set<std::string> kFields = {"family_index", "per_family_instance_index",
+                                                  "repetitions",  "repetition_index",
+                                                  "threads",      "iterations",
+                                                  "real_time",    "cpu_time"};
+    for (const auto& [key, value] : b.items()) {
+      if (!value.is_number() || kFields.contains(key)) continue;
+      if (median_run) {
+        run.median_counters[key] = value.get<double>();
+      } else if (!aggregate) {
+        run.counters[key].push_back(value.get<double>());
+      }
     }
   }
   for (const std::string& name : order) {
@@ -194,6 +212,10 @@ BenchmarkResults read_benchmark_results(const std::string& path) {
         t.ns_max = *std::max_element(run.ns.begin(), run.ns.end());
       }
       t.repetitions = std::max(run.repetitions, static_cast<int>(run.ns.size()));
+      t.counters = run.median_counters;
+      for (const auto& [key, values] : run.counters) {
+        if (!t.counters.contains(key)) t.counters[key] = median(values);
+      }
     }
     r.timings.push_back(std::move(t));
   }

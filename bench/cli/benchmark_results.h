@@ -7,6 +7,7 @@
 //   step/<engine>:<variant>/<scenario>[/dt=<dt>]  the adapter's step()
 //   step_readback/<engine>:<variant>/<scenario>   step() then state()
 //   engine_step/<engine>:<variant>/<scenario>     Simulation::engine_steps
+//   overhead/<engine>:<variant>/<scenario>        both, side by side (counters)
 //   floor/<integrator>/<scenario>                 core's rk4 / semi-implicit-euler
 //   reference/...                                 the nonlinear reference
 #pragma once
@@ -24,7 +25,7 @@ namespace modalbench::cli {
 /// One benchmark of a modalbench-bench run.
 struct BenchmarkTiming {
   std::string name;      ///< "step/mujoco:euler/paper/dt=0.01", as the JSON names it
-  std::string kind;      ///< "step", "step_readback", "engine_step", "floor", "reference"
+  std::string kind;      ///< "step", "step_readback", "engine_step", "overhead", "floor", ...
   std::string subject;   ///< "mujoco:euler"; for "floor", "rk4" or "semi-implicit-euler"
   std::string scenario;  ///< "paper"; empty for "reference"
   double dt = 0.0;       ///< s, from the benchmark's "dt" counter; 0 where it has none
@@ -34,6 +35,9 @@ struct BenchmarkTiming {
   double ns_per_step = 0.0;
   double ns_min = 0.0, ns_max = 0.0;  ///< over the repetitions
   int repetitions = 0;                ///< runs the median is over
+  /// The user counters (items_per_second, dt, step_over_engine, ...), each
+  /// the median over the repetitions like the time.
+  std::map<std::string, double> counters;
   std::string error;  ///< Google Benchmark's error_message (refused, diverged); empty if none
 };
 

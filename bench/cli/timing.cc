@@ -31,6 +31,14 @@ std::string ns_text(const BenchmarkTiming* t) {
 
 Json number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
+// overhead/'s ratio of the adapter's step to the engine's own, timed in
+// alternating blocks: the one that holds on a noisy machine.
+double side_by_side(const BenchmarkTiming* t) {
+  if (t == nullptr || !t->error.empty()) return NAN;
+  const auto it = t->counters.find("step_over_engine");
+  return it == t->counters.end() ? NAN : it->second;
+}
+
 double ratio(const BenchmarkTiming* a, const BenchmarkTiming* b) {
   if (a == nullptr || b == nullptr || !a->error.empty() || !b->error.empty()) return NAN;
   return a->ns_per_step / b->ns_per_step;
@@ -66,13 +74,15 @@ int run_timing(const TimingOptions& options) {
                     {"engine_step_ns", number_or_null(engine ? engine->ns_per_step : NAN)},
                     {"step_over_engine", number_or_null(ratio(&t, engine))},
                     {"readback_over_engine", number_or_null(ratio(readback, engine))},
+                    {"step_over_engine_side_by_side",
+                     number_or_null(side_by_side(r.find("overhead", t.subject, "paper")))},
                     {"repetitions", t.repetitions},
                     {"error", t.error}});
   }
   if (!options.csv.empty()) {
     write_csv(options.csv,
               {"variant", "step_ns", "step_readback_ns", "engine_step_ns", "step_over_engine",
-               "readback_over_engine", "repetitions", "error"},
+               "readback_over_engine", "step_over_engine_side_by_side", "repetitions", "error"},
               rows);
   }
 
@@ -82,14 +92,14 @@ int run_timing(const TimingOptions& options) {
              context_value(r, "build_type"), context_value(r, "reset"));
   fmt::print("Time per step on `paper` at its dt, CPU ns, median of the repetitions:\n\n");
   fmt::print(
-      "| variant | step | step + read-back | engine's own step | step / engine | step's spread | "
-      "|\n");
+      "| variant | step | step + read-back | engine's own step | step's spread | step / engine, "
+      "side by side | |\n");
   fmt::print("|---|---:|---:|---:|---:|---:|---|\n");
   int over = 0;
   for (const Json& row : rows) {
     const std::string v = row["variant"].get<std::string>();
     const BenchmarkTiming* step = r.find("step", v, "paper");
-    const double q = ratio(step, r.find("engine_step", v, "paper"));
+    const double q = side_by_side(r.find("overhead", v, "paper"));
     const bool too_much = std::isfinite(q) && q > kOverheadLimit;
     over += too_much ? 1 : 0;
     // (max - min) / median over the repetitions: the noise a ratio is read
@@ -100,8 +110,8 @@ int run_timing(const TimingOptions& options) {
     fmt::print("| {} | {} | {} | {} | {} | {} | {} |\n", v, ns_text(step),
                ns_text(r.find("step_readback", v, "paper")),
                ns_text(r.find("engine_step", v, "paper")),
-               std::isfinite(q) ? fmt::format("{:.3f}", q) : "-",
                std::isfinite(spread) ? fmt::format("{:.1f} %", 100 * spread) : "-",
+               std::isfinite(q) ? fmt::format("{:.3f}", q) : "-",
                too_much ? fmt::format("over {:.0f} %", 100 * (kOverheadLimit - 1)) : "");
   }
   fmt::print("\nThe cost floor (core's integrators on the same equations), CPU ns per step:\n\n");

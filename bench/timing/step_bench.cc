@@ -3,6 +3,8 @@
 // the problem (core's integrators on the same equations).
 #include "bench/timing/step_bench.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -150,6 +152,84 @@ void run_step_case(benchmark::State& state, const StepCase& c) {
   if (!state.error_occurred() && bounded()) set_counters(state, dt, resets);
 }
 
+// The thread's CPU time, ns.
+double thread_cpu_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e9 * static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec);
+}
+
+// overhead/<variant>/paper: the adapter's step() and the engine's own step
+// (engine_steps) timed in alternating blocks of the same number of steps,
+// each on its own copy of the system, in one benchmark: whatever else the
+// machine does (this one is shared, and its times swing by tens of per cent
+// from one second to the next) falls on both alike, so their ratio holds
+// where two separate benchmarks' medians do not. The order of the two
+// blocks alternates too. One iteration is one block of each; both copies
+// reset together after each scenario duration.
+void run_overhead_case(benchmark::State& state, const EngineVariant& ev) {
+  const Scenario s = find_scenario("paper");
+  BuildResult a = ev.engine->build(s, *ev.variant, s.dt, {});
+  BuildResult e = ev.engine->build(s, *ev.variant, s.dt, {});
+  if (!a.simulation || !e.simulation) {
+    state.SkipWithError(fmt::format("refused: {}", a.refusal).c_str());
+    return;
+  }
+  Simulation& adapter = *a.simulation;
+  Simulation& engine = *e.simulation;
+  const State initial = s.initial_state();
+  adapter.set_state(initial);
+  engine.set_state(initial);
+  const std::int64_t interval = std::max<std::int64_t>(1, std::llround(s.duration / s.dt));
+  const std::int64_t block = std::min<std::int64_t>(200, interval);
+  std::int64_t since_reset = 0;
+  double adapter_ns = 0.0;
+  double engine_ns = 0.0;
+  bool adapter_first = true;
+  auto time_adapter = [&] {
+    const double t0 = thread_cpu_ns();
+    for (std::int64_t i = 0; i < block; ++i) adapter.step();
+    adapter_ns += thread_cpu_ns() - t0;
+  };
+  auto time_engine = [&] {
+    const double t0 = thread_cpu_ns();
+    engine.engine_steps(block);
+    engine_ns += thread_cpu_ns() - t0;
+  };
+  try {
+    for (auto _ : state) {
+      if (since_reset + block > interval) {
+        state.PauseTiming();
+        const bool left = has_left_scenario(adapter.state()) || has_left_scenario(engine.state());
+        if (left) state.SkipWithError("diverged within the scenario's duration");
+        adapter.set_state(initial);
+        engine.set_state(initial);
+        since_reset = 0;
+        state.ResumeTiming();
+        if (left) break;
+      }
+      if (adapter_first) {
+        time_adapter();
+        time_engine();
+      } else {
+        time_engine();
+        time_adapter();
+      }
+      adapter_first = !adapter_first;
+      since_reset += block;
+    }
+  } catch (const std::exception& ex) {
+    state.SkipWithError(fmt::format("the engine threw: {}", ex.what()).c_str());
+    return;
+  }
+  if (state.error_occurred()) return;
+  const double steps = static_cast<double>(state.iterations() * block);
+  state.counters["dt"] = s.dt;
+  state.counters["step_ns"] = adapter_ns / steps;
+  state.counters["engine_step_ns"] = engine_ns / steps;
+  state.counters["step_over_engine"] = adapter_ns / engine_ns;
+}
+
 // The cost floor: the same equations, stepped by core's integrators with no
 // engine at all; reset as the engines are.
 template <State (*kStep)(const Parameters&, const State&, double)>
@@ -219,6 +299,11 @@ void register_step_benchmarks(std::span<const double> sweep_dts, Reset reset) {
     const StepCase engine{ev, "paper", 0.0, Timed::kEngineStep, reset};
     add(fmt::format("engine_step/{}/paper", ev.full_name()),
         [engine](benchmark::State& st) { run_step_case(st, engine); });
+  }
+  // The adapter's step against the engine's own, side by side.
+  for (const EngineVariant& ev : variants) {
+    add(fmt::format("overhead/{}/paper", ev.full_name()),
+        [ev](benchmark::State& st) { run_overhead_case(st, ev); });
   }
   // The cost floor, on every scenario.
   for (const BuiltinScenario& b : builtin_scenarios()) {

@@ -18,6 +18,9 @@ enum class Reset { kEveryDuration, kNever };
 ///   step/<engine>:<variant>/paper/dt=<dt> at each of `sweep_dts`;
 /// - step_readback/<engine>:<variant>/paper: step() and state();
 /// - engine_step/<engine>:<variant>/paper: Simulation::engine_steps;
+/// - overhead/<engine>:<variant>/paper: step() and engine_steps in
+///   alternating blocks, with counters step_ns, engine_step_ns and
+///   step_over_engine (the ratio measured side by side);
 /// and floor/rk4/<scenario>, floor/semi-implicit-euler/<scenario>.
 /// Counters: items_per_second (steps), real_time_factor, dt, resets.
 void register_step_benchmarks(std::span<const double> sweep_dts, Reset reset);

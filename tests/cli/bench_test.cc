@@ -75,6 +75,7 @@ TEST_F(BenchTest, EveryRegisteredVariantHasItsBenchmarks) {
     }
     EXPECT_TRUE(listed.contains(fmt::format("step_readback/{}/paper", v))) << v;
     EXPECT_TRUE(listed.contains(fmt::format("engine_step/{}/paper", v))) << v;
+    EXPECT_TRUE(listed.contains(fmt::format("overhead/{}/paper", v))) << v;
   }
   for (const auto& s : modalbench::builtin_scenarios()) {
     EXPECT_TRUE(listed.contains(fmt::format("floor/rk4/{}", s.name))) << s.name;
@@ -155,7 +156,9 @@ TEST_F(BenchTest, TimingAndWorkPrecisionReadTheJson) {
   ASSERT_FALSE(variants.empty());
   const std::string v = variants.front().full_name();
   const fs::path json = dir_ / "b.json";
-  short_run(fmt::format("^(step|step_readback|engine_step)/{}/paper(/dt=0.01)?$|^floor/", v), json);
+  short_run(
+      fmt::format("^(step|step_readback|engine_step|overhead)/{}/paper(/dt=0.01)?$|^floor/", v),
+      json);
 
   const fs::path csv = dir_ / "timing.csv";
   const CommandResult t = cli(fmt::format("timing '{}' --csv '{}'", json.string(), csv.string()));
@@ -207,13 +210,20 @@ TEST_F(BenchTest, TimingReadsNaNAndMedianOfRepetitions) {
       {"name": "engine_step/e:v/paper", "run_name": "engine_step/e:v/paper",
        "run_type": "iteration", "cpu_time": 1000.0, "time_unit": "ns", "dt": 0.001},
       {"name": "step_readback/e:v/paper", "run_name": "step_readback/e:v/paper",
-       "error_occurred": true, "error_message": "refused: no"}]})";
+       "error_occurred": true, "error_message": "refused: no"},
+      {"name": "overhead/e:v/paper", "run_name": "overhead/e:v/paper", "run_type": "iteration",
+       "cpu_time": 1.0, "time_unit": "ms", "step_over_engine": 1.2},
+      {"name": "overhead/e:v/paper", "run_name": "overhead/e:v/paper", "run_type": "iteration",
+       "cpu_time": 1.0, "time_unit": "ms", "step_over_engine": 1.04},
+      {"name": "overhead/e:v/paper", "run_name": "overhead/e:v/paper", "run_type": "iteration",
+       "cpu_time": 1.0, "time_unit": "ms", "step_over_engine": 1.05}]})";
   const CommandResult r = cli(fmt::format("timing '{}'", json.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("on test cpu"), std::string::npos) << r.out;
   // Median of 3, 1 and 2 us; the engine's 1000 ns; the read-back's error;
-  // a spread of (3 - 1) / 2.
-  EXPECT_NE(r.out.find("| e:v | 2000.0 | error | 1000.0 | 2.000 | 100.0 % | over 3 % |"),
+  // a spread of (3 - 1) / 2; the side-by-side ratio's median of 1.2, 1.04
+  // and 1.05, over 3 %.
+  EXPECT_NE(r.out.find("| e:v | 2000.0 | error | 1000.0 | 100.0 % | 1.050 | over 3 % |"),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.err.find("1 variant(s) whose step costs more than 3 % over"), std::string::npos)
