@@ -33,9 +33,10 @@ namespace {
 // steps cost what its NaN arithmetic costs, not what the engine does.
 //
 // Reset::kNever (--modalbench_reset=never) lets the run go on, to measure
-// that the reset does not change the timing: on this machine the medians of
-// the two differ by less than the run-to-run noise for every variant that
-// stays bounded (the closing note of issue 6 gives the figures).
+// that the reset does not change the timing. Measured on the 2-core CI
+// machine, step/<variant>/paper and floor/*/paper, the minimum of 3
+// repetitions with and without the reset: never / duration between 0.986
+// and 1.037 for every variant, the run-to-run noise of that machine.
 bool has_left_scenario(const State& s) {
   return !std::isfinite(s.theta) || !std::isfinite(s.x) || !std::isfinite(s.thetadot) ||
          !std::isfinite(s.xdot) || std::abs(s.theta) > 1e3 || std::abs(s.x) > 1e3;
