@@ -94,64 +94,57 @@ void Document::figure(FigureRef f) {
   blocks_.push_back(std::move(b));
 }
 
+namespace {
+
+// The HTML entity for `c` (one of & < > " '), or null.
+const char* html_entity(char c) {
+  switch (c) {
+    case '&':
+      return "&amp;";
+    case '<':
+      return "&lt;";
+    case '>':
+      return "&gt;";
+    case '"':
+      return "&quot;";
+    case '\'':
+      return "&#39;";
+    default:
+      return nullptr;
+  }
+}
+
+}  // namespace
+
 std::string escape_html(const std::string& text) {
   std::string out;
   out.reserve(text.size());
   for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
+    const char* entity = html_entity(c);
+    if (entity != nullptr) {
+      out += entity;
+    } else {
+      out += c;
     }
   }
   return out;
 }
 
 std::string escape_markdown(const std::string& text) {
+  // Markdown's inline markup, escaped with a backslash; & < > as entities
+  // (a code-hosting site renders Markdown's raw HTML).
+  static constexpr std::string_view kMarkup = "\\`*_{}[]#!|~";
   std::string out;
   out.reserve(text.size());
   for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '\\':
-      case '`':
-      case '*':
-      case '_':
-      case '{':
-      case '}':
-      case '[':
-      case ']':
-      case '#':
-      case '!':
-      case '|':
-      case '~':
-        out += '\\';
-        out += c;
-        break;
-      default:
-        out += c;
+    const char* entity = c == '"' || c == '\'' ? nullptr : html_entity(c);
+    if (entity != nullptr) {
+      out += entity;
+    } else if (kMarkup.find(c) != std::string_view::npos) {
+      out += '\\';
+      out += c;
+    } else {
+      out += c;
     }
   }
   return out;
