@@ -61,23 +61,48 @@ std::vector<BenchmarkTiming> sorted(std::vector<BenchmarkTiming> v) {
 int run_timing(const TimingOptions& options) {
   const BenchmarkResults r = read_benchmark_results(options.bench);
   const std::vector<BenchmarkTiming> timings = sorted(r.timings);
-  Json rows = Json::array();
+  // Every variant with any of its per-step timings on `paper` at its dt (a
+  // run filtered to overhead/ alone still gets its rows).
+  std::vector<std::string> variants;
   for (const BenchmarkTiming& t : timings) {
-    if (t.kind != "step" || t.scenario != "paper" || t.name.find("/dt=") != std::string::npos) {
-      continue;
+    const bool per_step = t.kind == "step" || t.kind == "step_readback" ||
+                          t.kind == "engine_step" || t.kind == "overhead";
+    if (per_step && t.scenario == "paper" && t.name.find("/dt=") == std::string::npos &&
+        std::find(variants.begin(), variants.end(), t.subject) == variants.end()) {
+      variants.push_back(t.subject);
     }
-    const BenchmarkTiming* readback = r.find("step_readback", t.subject, "paper");
-    const BenchmarkTiming* engine = r.find("engine_step", t.subject, "paper");
-    rows.push_back({{"variant", t.subject},
-                    {"step_ns", number_or_null(t.ns_per_step)},
+  }
+  std::sort(variants.begin(), variants.end());
+
+  Json rows = Json::array();
+  std::string table;
+  int over = 0;
+  for (const std::string& v : variants) {
+    const BenchmarkTiming* step = r.find("step", v, "paper");
+    const BenchmarkTiming* readback = r.find("step_readback", v, "paper");
+    const BenchmarkTiming* engine = r.find("engine_step", v, "paper");
+    const double q = side_by_side(r.find("overhead", v, "paper"));
+    const bool too_much = std::isfinite(q) && q > kOverheadLimit;
+    over += too_much ? 1 : 0;
+    // (max - min) / median over the repetitions: the noise a ratio is read
+    // against.
+    const double spread = step != nullptr && step->repetitions > 1 && step->error.empty()
+                              ? (step->ns_max - step->ns_min) / step->ns_per_step
+                              : NAN;
+    rows.push_back({{"variant", v},
+                    {"step_ns", number_or_null(step ? step->ns_per_step : NAN)},
                     {"step_readback_ns", number_or_null(readback ? readback->ns_per_step : NAN)},
                     {"engine_step_ns", number_or_null(engine ? engine->ns_per_step : NAN)},
-                    {"step_over_engine", number_or_null(ratio(&t, engine))},
+                    {"step_over_engine", number_or_null(ratio(step, engine))},
                     {"readback_over_engine", number_or_null(ratio(readback, engine))},
-                    {"step_over_engine_side_by_side",
-                     number_or_null(side_by_side(r.find("overhead", t.subject, "paper")))},
-                    {"repetitions", t.repetitions},
-                    {"error", t.error}});
+                    {"step_over_engine_side_by_side", number_or_null(q)},
+                    {"repetitions", step ? step->repetitions : 0},
+                    {"error", step ? step->error : ""}});
+    table += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", v, ns_text(step),
+                         ns_text(readback), ns_text(engine),
+                         std::isfinite(spread) ? fmt::format("{:.1f} %", 100 * spread) : "-",
+                         std::isfinite(q) ? fmt::format("{:.3f}", q) : "-",
+                         too_much ? fmt::format("over {:.0f} %", 100 * (kOverheadLimit - 1)) : "");
   }
   if (!options.csv.empty()) {
     write_csv(options.csv,
@@ -94,26 +119,7 @@ int run_timing(const TimingOptions& options) {
   fmt::print(
       "| variant | step | step + read-back | engine's own step | step's spread | step / engine, "
       "side by side | |\n");
-  fmt::print("|---|---:|---:|---:|---:|---:|---|\n");
-  int over = 0;
-  for (const Json& row : rows) {
-    const std::string v = row["variant"].get<std::string>();
-    const BenchmarkTiming* step = r.find("step", v, "paper");
-    const double q = side_by_side(r.find("overhead", v, "paper"));
-    const bool too_much = std::isfinite(q) && q > kOverheadLimit;
-    over += too_much ? 1 : 0;
-    // (max - min) / median over the repetitions: the noise a ratio is read
-    // against.
-    const double spread = step != nullptr && step->repetitions > 1 && step->error.empty()
-                              ? (step->ns_max - step->ns_min) / step->ns_per_step
-                              : NAN;
-    fmt::print("| {} | {} | {} | {} | {} | {} | {} |\n", v, ns_text(step),
-               ns_text(r.find("step_readback", v, "paper")),
-               ns_text(r.find("engine_step", v, "paper")),
-               std::isfinite(spread) ? fmt::format("{:.1f} %", 100 * spread) : "-",
-               std::isfinite(q) ? fmt::format("{:.3f}", q) : "-",
-               too_much ? fmt::format("over {:.0f} %", 100 * (kOverheadLimit - 1)) : "");
-  }
+  fmt::print("|---|---:|---:|---:|---:|---:|---|\n{}", table);
   fmt::print("\nThe cost floor (core's integrators on the same equations), CPU ns per step:\n\n");
   fmt::print("| scenario | rk4 | semi-implicit-euler |\n|---|---:|---:|\n");
   for (const BenchmarkTiming& t : timings) {

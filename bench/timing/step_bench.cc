@@ -168,7 +168,7 @@ double thread_cpu_ns() {
 // where two separate benchmarks' medians do not. The order of the two
 // blocks alternates too. One iteration is one block of each; both copies
 // reset together after each scenario duration.
-void run_overhead_case(benchmark::State& state, const EngineVariant& ev) {
+void run_overhead_case(benchmark::State& state, const EngineVariant& ev, Reset reset) {
   const Scenario s = find_scenario("paper");
   BuildResult a = ev.engine->build(s, *ev.variant, s.dt, {});
   BuildResult e = ev.engine->build(s, *ev.variant, s.dt, {});
@@ -181,7 +181,7 @@ void run_overhead_case(benchmark::State& state, const EngineVariant& ev) {
   const State initial = s.initial_state();
   adapter.set_state(initial);
   engine.set_state(initial);
-  const std::int64_t interval = std::max<std::int64_t>(1, std::llround(s.duration / s.dt));
+  const std::int64_t interval = steps_per_reset(s, s.dt, reset);
   const std::int64_t block = std::min<std::int64_t>(200, interval);
   std::int64_t since_reset = 0;
   double adapter_ns = 0.0;
@@ -304,7 +304,7 @@ void register_step_benchmarks(std::span<const double> sweep_dts, Reset reset) {
   // The adapter's step against the engine's own, side by side.
   for (const EngineVariant& ev : variants) {
     add(fmt::format("overhead/{}/paper", ev.full_name()),
-        [ev](benchmark::State& st) { run_overhead_case(st, ev); });
+        [ev, reset](benchmark::State& st) { run_overhead_case(st, ev, reset); });
   }
   // The cost floor, on every scenario.
   for (const BuiltinScenario& b : builtin_scenarios()) {

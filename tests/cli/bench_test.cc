@@ -230,6 +230,17 @@ TEST_F(BenchTest, TimingReadsNaNAndMedianOfRepetitions) {
       << r.err;
 }
 
+// A run filtered to the side-by-side benchmarks alone still gets its rows.
+TEST_F(BenchTest, TimingOfOverheadAloneHasItsRows) {
+  const fs::path json = dir_ / "b.json";
+  std::ofstream(json) << R"({"context": {}, "benchmarks": [
+      {"name": "overhead/e:v/paper", "run_name": "overhead/e:v/paper", "run_type": "iteration",
+       "cpu_time": 1.0, "time_unit": "ms", "step_over_engine": 1.01}]})";
+  const CommandResult r = cli(fmt::format("timing '{}'", json.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("| e:v | - | - | - | - | 1.010 |  |"), std::string::npos) << r.out;
+}
+
 TEST_F(BenchTest, WorkPrecisionBadInputNamesTheFile) {
   const fs::path missing = dir_ / "no-such-results";
   CommandResult r =
