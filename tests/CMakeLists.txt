@@ -21,24 +21,31 @@ modalbench_test(core_test
 modalbench_test(scenarios_test
   scenarios/scenario_test.cc
 )
-modalbench_test(cli_test
-  cli/cli_test.cc
-  cli/report_document_test.cc
-  cli/report_test.cc
-  cli/sweep_test.cc
-  # the report's document and plotting pieces, tested on their own
-  ${PROJECT_SOURCE_DIR}/bench/cli/output_file.cc
-  ${PROJECT_SOURCE_DIR}/bench/cli/report_document.cc
-  ${PROJECT_SOURCE_DIR}/bench/cli/report_plot.cc
-  ${PROJECT_SOURCE_DIR}/bench/cli/process.cc
-)
-target_link_libraries(cli_test PRIVATE modalbench::engines nlohmann_json::nlohmann_json fmt::fmt)
-target_compile_definitions(cli_test PRIVATE
-  MODALBENCH_CLI="$<TARGET_FILE:modalbench>"
-  MODALBENCH_CHROMIUM="${CHROMIUM_EXECUTABLE}"
-  # where tests leave what a person may want to look at (the report's screenshot)
-  MODALBENCH_TEST_ARTIFACTS="${CMAKE_BINARY_DIR}/test-artifacts")
-add_dependencies(cli_test modalbench)
+# The command-line tool, run as a user would: one binary per part of bench/.
+# modalbench_cli_test(<name> <source>...): a test that runs `modalbench`.
+function(modalbench_cli_test name)
+  modalbench_test(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE modalbench::engines nlohmann_json::nlohmann_json fmt::fmt)
+  target_compile_definitions(${name} PRIVATE
+    MODALBENCH_CLI="$<TARGET_FILE:modalbench>"
+    # where tests leave what a person may want to look at (the report's screenshot)
+    MODALBENCH_TEST_ARTIFACTS="${CMAKE_BINARY_DIR}/test-artifacts")
+  add_dependencies(${name} modalbench)
+endfunction()
+
+modalbench_cli_test(cli_test cli/cli_test.cc)
+modalbench_cli_test(sweep_test sweep/sweep_test.cc)
+# The report, through the command and its document and plotting pieces on
+# their own.
+modalbench_cli_test(report_test report/report_test.cc report/document_test.cc)
+target_link_libraries(report_test PRIVATE modalbench::report)
+target_compile_definitions(report_test PRIVATE MODALBENCH_CHROMIUM="${CHROMIUM_EXECUTABLE}")
+
+# The repository itself: what a clone must carry and must not cite.
+modalbench_test(docs_test docs/docs_test.cc)
+find_package(Git REQUIRED)
+target_link_libraries(docs_test PRIVATE modalbench::engines fmt::fmt)
+target_compile_definitions(docs_test PRIVATE MODALBENCH_GIT="${GIT_EXECUTABLE}")
 
 # The timing binary's tests, with Google Benchmark's compare.py (Debian's
 # libbenchmark-tools; it imports scipy).
@@ -56,12 +63,12 @@ if(MODALBENCH_BUILD_BENCHMARKS)
     message(FATAL_ERROR "compare.py needs scipy: apt-get install python3-scipy "
       "(scripts/install-deps.sh does)")
   endif()
-  target_sources(cli_test PRIVATE cli/bench_test.cc)
-  target_compile_definitions(cli_test PRIVATE
+  modalbench_cli_test(timing_test timing/bench_test.cc)
+  target_compile_definitions(timing_test PRIVATE
     MODALBENCH_BENCH="$<TARGET_FILE:modalbench-bench>"
     MODALBENCH_COMPARE_PY="${MODALBENCH_COMPARE_PY}"
     MODALBENCH_PYTHON3="${MODALBENCH_DEBIAN_PYTHON3}")
-  add_dependencies(cli_test modalbench-bench)
+  add_dependencies(timing_test modalbench-bench)
 endif()
 
 # The conformance suite runs on every registered variant; an engine's own

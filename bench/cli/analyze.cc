@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 #include "bench/cli/commands.h"
-#include "bench/cli/json.h"
+#include "bench/common/json.h"
 #include "core/modal.h"
 #include "core/paper.h"
 

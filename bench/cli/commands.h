@@ -5,7 +5,6 @@
 
 #include <cstdint>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "scenarios/scenario.h"
@@ -54,9 +53,6 @@ struct MergeOptions {
   std::string out;
 };
 int run_merge(const MergeOptions& options);
-
-/// scenarios/default-sweep.toml, compiled in.
-std::string_view default_sweep_toml();
 
 struct AnalyzeOptions {
   ScenarioOptions scenario;

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 
 #include "bench/cli/commands.h"
-#include "bench/cli/output_file.h"
+#include "bench/common/output_file.h"
 #include "core/modal.h"
 #include "core/reference.h"
 

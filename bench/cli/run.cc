@@ -12,8 +12,8 @@
 #include <fmt/format.h>
 
 #include "bench/cli/commands.h"
-#include "bench/cli/json.h"
-#include "bench/cli/output_file.h"
+#include "bench/common/json.h"
+#include "bench/common/output_file.h"
 #include "core/error.h"
 #include "engines/registry.h"
 #include "engines/run.h"

@@ -10,9 +10,9 @@
 
 #include <fmt/format.h>
 
-#include "bench/cli/benchmark_results.h"
+#include "bench/common/benchmark_results.h"
 #include "bench/cli/commands.h"
-#include "bench/cli/json.h"
+#include "bench/common/json.h"
 #include "core/error.h"
 
 namespace modalbench::cli {

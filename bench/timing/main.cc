@@ -12,7 +12,6 @@
 // precision.
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,26 +20,15 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include "bench/cli/build_info.h"
-#include "bench/cli/commands.h"
+#include "bench/common/build_info.h"
+#include "bench/common/process.h"
+#include "bench/sweep/spec.h"
 #include "bench/timing/step_bench.h"
 #include "engines/registry.h"
 
 namespace {
 
 using modalbench::timing::Reset;
-
-// The CPU's name, which Google Benchmark's context leaves out.
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);) {
-    if (line.starts_with("model name")) {
-      const auto colon = line.find(':');
-      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
-    }
-  }
-  return "unknown";
-}
 
 // An engine's version and precision, as its adapter reports them when it
 // builds `paper` with its first variant.
@@ -63,7 +51,7 @@ void add_engine_context(const modalbench::Engine& e) {
 
 // The time steps of the default sweep (scenarios/default-sweep.toml).
 std::vector<double> default_sweep_dts() {
-  const toml::table sweep = toml::parse(modalbench::cli::default_sweep_toml());
+  const toml::table sweep = toml::parse(modalbench::sweep::default_sweep_toml());
   std::vector<double> dts;
   if (const toml::array* a = sweep["dt"].as_array()) {
     for (const toml::node& n : *a) dts.push_back(n.value<double>().value_or(0.0));
@@ -109,13 +97,13 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, args.data());
   if (benchmark::ReportUnrecognizedArguments(argc, args.data())) return 2;
 
-  namespace info = modalbench::cli;
+  namespace info = modalbench::build_info;
   benchmark::AddCustomContext("modalbench_version", info::kModalbenchVersion);
   benchmark::AddCustomContext("modalbench_commit", info::kGitCommit);
   benchmark::AddCustomContext("compiler", info::kCompiler);
   benchmark::AddCustomContext("build_type", info::kBuildType);
   benchmark::AddCustomContext("cxx_flags", info::kCxxFlags);
-  benchmark::AddCustomContext("cpu_model", cpu_model());
+  benchmark::AddCustomContext("cpu_model", modalbench::cpu_model());
   benchmark::AddCustomContext("reset", reset_name);
   benchmark::AddCustomContext("random_interleaving", interleave_given
                                                          ? "as given on the command line"

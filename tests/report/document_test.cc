@@ -1,4 +1,4 @@
-// Tests bench/cli/report_document.cc and report_plot.cc: both renderings of
+// Tests bench/report/document.cc and plot.cc: both renderings of
 // one document carry the same content, every text is escaped for where it
 // goes (HTML, Markdown, a gnuplot string), and numbers gnuplot cannot draw
 // become missing values.
@@ -8,14 +8,14 @@
 
 #include <gtest/gtest.h>
 
-#include "bench/cli/report_document.h"
-#include "bench/cli/report_plot.h"
+#include "bench/report/document.h"
+#include "bench/report/plot.h"
 
 namespace {
 
-using modalbench::cli::Cell;
-using modalbench::cli::Document;
-using modalbench::cli::Table;
+using modalbench::report::Cell;
+using modalbench::report::Document;
+using modalbench::report::Table;
 
 Document sample() {
   Document doc("Report <1>");
@@ -31,7 +31,7 @@ Document sample() {
 }
 
 TEST(ReportDocumentTest, HtmlEscapesEveryTextAndLinksTheFigureAndItsFiles) {
-  const std::string html = modalbench::cli::render_html(sample());
+  const std::string html = modalbench::report::render_html(sample());
   EXPECT_NE(html.find("<title>Report &lt;1&gt;</title>"), std::string::npos);
   EXPECT_NE(html.find("<h2 id=\"errors\">Errors &amp; drift</h2>"), std::string::npos);
   EXPECT_NE(html.find("<a href=\"#errors\">"), std::string::npos);  // the contents
@@ -44,7 +44,7 @@ TEST(ReportDocumentTest, HtmlEscapesEveryTextAndLinksTheFigureAndItsFiles) {
 }
 
 TEST(ReportDocumentTest, MarkdownEscapesMarkupAndKeepsTablesOnePerLine) {
-  const std::string md = modalbench::cli::render_markdown(sample());
+  const std::string md = modalbench::report::render_markdown(sample());
   EXPECT_EQ(md.rfind("# Report &lt;1&gt;\n", 0), 0u);
   EXPECT_NE(md.find("## Errors &amp; drift"), std::string::npos);
   EXPECT_NE(md.find("- [Errors &amp; drift](#errors)"), std::string::npos);
@@ -59,11 +59,11 @@ TEST(ReportDocumentTest, MarkdownEscapesMarkupAndKeepsTablesOnePerLine) {
 }
 
 TEST(ReportPlotTest, GnuplotStringsAndNumbers) {
-  EXPECT_EQ(modalbench::cli::gp_quote("it's a_b\nc"), "'it''s a_bc'");
-  EXPECT_EQ(modalbench::cli::csv_number(std::numeric_limits<double>::quiet_NaN()), "");
-  EXPECT_EQ(modalbench::cli::csv_number(INFINITY), "");
-  EXPECT_EQ(modalbench::cli::csv_number(0.1), "0.1");
-  EXPECT_EQ(modalbench::cli::file_id("simbody:semi/explicit euler"), "simbody-semi-explicit-euler");
+  EXPECT_EQ(modalbench::report::gp_quote("it's a_b\nc"), "'it''s a_bc'");
+  EXPECT_EQ(modalbench::report::csv_number(std::numeric_limits<double>::quiet_NaN()), "");
+  EXPECT_EQ(modalbench::report::csv_number(INFINITY), "");
+  EXPECT_EQ(modalbench::report::csv_number(0.1), "0.1");
+  EXPECT_EQ(modalbench::report::file_id("simbody:semi/explicit euler"), "simbody-semi-explicit-euler");
 }
 
 }  // namespace

@@ -18,9 +18,9 @@
 #include <string_view>
 #include <vector>
 
-#include "bench/cli/json.h"
+#include "bench/common/json.h"
 
-namespace modalbench::cli {
+namespace modalbench {
 
 /// One benchmark of a modalbench-bench run.
 struct BenchmarkTiming {
@@ -74,4 +74,4 @@ struct WorkPrecision {
 };
 WorkPrecision work_precision(const Json& summary, const BenchmarkResults& bench);
 
-}  // namespace modalbench::cli
+}  // namespace modalbench

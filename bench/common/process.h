@@ -1,5 +1,5 @@
-// Child processes of the commands (the sweep's jobs, the report's gnuplot)
-// and the time stamps they record.
+// Child processes of the commands (the sweep's jobs, the report's gnuplot),
+// and the time and machine their results record.
 #pragma once
 
 #include <sys/types.h>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace modalbench::cli {
+namespace modalbench {
 
 struct SpawnOptions {
   std::string working_dir;  ///< the child's current folder; empty: ours
@@ -23,4 +23,7 @@ pid_t spawn_logged(const std::string& program, std::vector<std::string> args,
 /// The time now in UTC, formatted by strftime's `format`.
 std::string utc_now(const char* format);
 
-}  // namespace modalbench::cli
+/// The CPU's model name (/proc/cpuinfo), or "unknown".
+std::string cpu_model();
+
+}  // namespace modalbench

@@ -1,4 +1,4 @@
-#include "bench/cli/report_plot.h"
+#include "bench/report/plot.h"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,10 +15,10 @@
 
 #include <fmt/format.h>
 
-#include "bench/cli/output_file.h"
-#include "bench/cli/process.h"
+#include "bench/common/output_file.h"
+#include "bench/common/process.h"
 
-namespace modalbench::cli {
+namespace modalbench::report {
 
 namespace fs = std::filesystem;
 
@@ -136,4 +136,4 @@ void Plotter::draw() const {
   }
 }
 
-}  // namespace modalbench::cli
+}  // namespace modalbench::report

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-namespace modalbench::cli {
+namespace modalbench {
 
 class OutputFile {
  public:
@@ -32,4 +32,4 @@ class OutputFile {
   std::FILE* file_ = nullptr;
 };
 
-}  // namespace modalbench::cli
+}  // namespace modalbench

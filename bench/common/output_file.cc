@@ -1,4 +1,4 @@
-#include "bench/cli/output_file.h"
+#include "bench/common/output_file.h"
 
 #include <cerrno>
 #include <cstring>
@@ -10,7 +10,7 @@
 
 #include "core/error.h"
 
-namespace modalbench::cli {
+namespace modalbench {
 
 OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   namespace fs = std::filesystem;
@@ -55,4 +55,4 @@ void OutputFile::commit() {
   }
 }
 
-}  // namespace modalbench::cli
+}  // namespace modalbench

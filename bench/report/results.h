@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "bench/cli/json.h"
+#include "bench/common/json.h"
 #include "core/model.h"
 
-namespace modalbench::cli {
+namespace modalbench::report {
 
 /// A job's trajectory.csv: t, the engine's state, the nonlinear reference's
 /// and the eigen-solution's at the same times.
@@ -51,4 +51,4 @@ std::optional<Json> read_job_metrics(const Results& r, const Json& row,
 Parameters metrics_parameters(const Json& metrics);
 State metrics_initial_state(const Json& metrics);
 
-}  // namespace modalbench::cli
+}  // namespace modalbench::report

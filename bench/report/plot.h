@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "bench/cli/report_document.h"
+#include "bench/report/document.h"
 
-namespace modalbench::cli {
+namespace modalbench::report {
 
 /// A gnuplot string literal of any text: single-quoted, quotes doubled,
 /// line breaks dropped. Use it with `noenhanced` where text comes from
@@ -52,4 +52,4 @@ class Plotter {
   std::vector<std::string> scripts_;
 };
 
-}  // namespace modalbench::cli
+}  // namespace modalbench::report

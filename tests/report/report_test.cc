@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 using Json = nlohmann::json;
 using modalbench::testing::read_text;
 
-const fs::path kBench = fs::path(MODALBENCH_SOURCE_DIR) / "tests/cli/data/report_bench.json";
+const fs::path kBench = fs::path(MODALBENCH_SOURCE_DIR) / "tests/report/data/report_bench.json";
 
 struct Result {
   int exit_code;

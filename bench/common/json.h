@@ -10,7 +10,7 @@
 #include "core/metrics.h"
 #include "scenarios/scenario.h"
 
-namespace modalbench::cli {
+namespace modalbench {
 
 using Json = nlohmann::ordered_json;
 
@@ -33,4 +33,4 @@ std::optional<Json> read_json(const std::string& path);
 /// missing field or null is an empty cell, text is quoted where it must be.
 void write_csv(const std::string& path, const std::vector<std::string>& columns, const Json& rows);
 
-}  // namespace modalbench::cli
+}  // namespace modalbench

@@ -1,4 +1,4 @@
-#include "bench/cli/benchmark_results.h"
+#include "bench/common/benchmark_results.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +13,7 @@
 
 #include "core/error.h"
 
-namespace modalbench::cli {
+namespace modalbench {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -258,4 +258,4 @@ WorkPrecision work_precision(const Json& summary, const BenchmarkResults& bench)
   return wp;
 }
 
-}  // namespace modalbench::cli
+}  // namespace modalbench

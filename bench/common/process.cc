@@ -1,4 +1,4 @@
-#include "bench/cli/process.h"
+#include "bench/common/process.h"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -6,13 +6,14 @@
 
 #include <cstring>
 #include <ctime>
+#include <fstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 extern char** environ;
 
-namespace modalbench::cli {
+namespace modalbench {
 
 pid_t spawn_logged(const std::string& program, std::vector<std::string> args,
                    const std::string& log, const SpawnOptions& options, const std::string& what) {
@@ -53,4 +54,15 @@ std::string utc_now(const char* format) {
   return text;
 }
 
-}  // namespace modalbench::cli
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.starts_with("model name")) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  }
+  return "unknown";
+}
+
+}  // namespace modalbench

@@ -1,8 +1,8 @@
-#include "bench/cli/report_document.h"
+#include "bench/report/document.h"
 
 #include <fmt/format.h>
 
-namespace modalbench::cli {
+namespace modalbench::report {
 
 namespace {
 
@@ -275,4 +275,4 @@ std::string render_markdown(const Document& doc) {
   return out;
 }
 
-}  // namespace modalbench::cli
+}  // namespace modalbench::report

@@ -1,4 +1,4 @@
-#include "bench/cli/report_data.h"
+#include "bench/report/results.h"
 
 #include <cmath>
 #include <filesystem>
@@ -8,11 +8,11 @@
 
 #include <fmt/format.h>
 
-#include "bench/cli/sweep_results.h"
+#include "bench/sweep/summary.h"
 #include "core/error.h"
 #include "core/parse.h"
 
-namespace modalbench::cli {
+namespace modalbench::report {
 
 namespace fs = std::filesystem;
 
@@ -152,7 +152,7 @@ Results read_results(const std::string& dir) {
   // An interrupted or damaged sweep: the manifest says which jobs there
   // were, and their folders say how each ended.
   try {
-    r.summary = rebuild_summary(dir, *manifest.json);
+    r.summary = sweep::rebuild_summary(dir, *manifest.json);
   } catch (const std::exception& e) {
     throw InputError(fmt::format("{}: {}, and it cannot be rebuilt from {}: {}",
                                  summary_path.string(), summary_problem, manifest_path.string(),
@@ -213,4 +213,4 @@ State metrics_initial_state(const Json& m) {
           p["thetadot0"].get<double>(), p["xdot0"].get<double>()};
 }
 
-}  // namespace modalbench::cli
+}  // namespace modalbench::report

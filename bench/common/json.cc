@@ -1,13 +1,13 @@
-#include "bench/cli/json.h"
+#include "bench/common/json.h"
 
 #include <fstream>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "bench/cli/output_file.h"
+#include "bench/common/output_file.h"
 
-namespace modalbench::cli {
+namespace modalbench {
 
 Json parameters_json(const Scenario& s) {
   const Parameters& p = s.parameters;
@@ -77,4 +77,4 @@ void write_csv(const std::string& path, const std::vector<std::string>& columns,
   out.commit();
 }
 
-}  // namespace modalbench::cli
+}  // namespace modalbench

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace modalbench::cli {
+namespace modalbench::report {
 
 /// A table cell: its text and how it reads (a class of the HTML page).
 struct Cell {
@@ -75,4 +75,4 @@ std::string escape_html(const std::string& text);
 /// (and '|' in tables) is backslash-escaped, and <, >, & are entities.
 std::string escape_markdown(const std::string& text);
 
-}  // namespace modalbench::cli
+}  // namespace modalbench::report

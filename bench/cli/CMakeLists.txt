@@ -1,0 +1,17 @@
+# `modalbench`, the command-line tool: main and one file per command.
+add_executable(modalbench
+  main.cc
+  analyze.cc
+  list.cc
+  merge.cc
+  reference.cc
+  report.cc
+  run.cc
+  scenario_options.cc
+  sweep.cc
+  timing.cc
+)
+target_link_libraries(modalbench PRIVATE
+  modalbench::sweep modalbench::report modalbench::bench_common
+  modalbench::core modalbench::scenarios modalbench::engines
+  CLI11::CLI11 fmt::fmt modalbench::warnings)

@@ -1,0 +1,130 @@
+// A report's data: what `modalbench report` has read of a sweep (and of its
+// timings), organised by engine and variant, with the helpers its figures,
+// sections and ranking share to read it. Each of those uses this header and
+// none uses another's file.
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bench/common/benchmark_results.h"
+#include "bench/common/json.h"
+#include "bench/report/document.h"
+#include "bench/report/results.h"
+#include "core/model.h"
+#include "engines/engine.h"
+
+namespace modalbench::report {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---- numbers as text -------------------------------------------------------
+
+/// j[key] as a number, NaN when absent or not a number.
+double num(const Json& j, const char* key);
+/// j[key][i] as a number, NaN when absent or not a number.
+double num_at(const Json& j, const char* key, std::size_t i);
+/// j[key] as text, "" when absent or not text.
+std::string str(const Json& j, const char* key);
+/// 3 significant digits in scientific notation; "-" for a missing value.
+std::string sci(double v);
+/// `digits` significant digits; "-" for a missing value.
+std::string sig(double v, int digits);
+/// A time step as the sweep's folders name it.
+std::string dt_str(double dt);
+/// A table cell holding a number.
+Cell number(std::string text);
+
+// ---- what the report is about ---------------------------------------------
+
+// One engine variant of the sweep, with its job at the report's scenario and
+// step, and what was read for it.
+struct VariantData {
+  std::string engine, variant, full;
+  std::string id;  // file name part
+  int index_in_engine = 0;
+  std::optional<Variant> info;  // from the registry, when compiled in
+  const Json* row = nullptr;    // the job at the focus scenario and dt, if in the sweep
+  std::optional<Json> metrics;
+  std::optional<TrajectoryTable> trajectory;
+  std::string status = "absent";
+};
+
+struct EngineData {
+  std::string name;
+  std::string id;
+  std::vector<std::size_t> variants;  // indices into Report::variants
+};
+
+struct Report {
+  Results results;
+  std::optional<BenchmarkResults> bench;
+  std::optional<WorkPrecision> work;
+  std::string scenario;                // the focus scenario
+  double default_dt = 0.0;             // that scenario's own dt
+  double dt = 0.0;                     // the sweep's step nearest it
+  Json convergence;                    // convergence_rows(summary)
+  std::vector<std::string> scenarios;  // of the sweep, in order
+  std::vector<double> dts;             // of the sweep, ascending
+  std::vector<VariantData> variants;
+  std::vector<EngineData> engines;
+  std::vector<std::string> missing;  // shown in "What is missing"
+  Parameters parameters;             // of the focus scenario
+  State initial;
+  bool have_parameters = false;
+  int trajectory_digits = 0;  // 0: exact
+  double theta_peak = kNaN;   // of the nonlinear reference, focus scenario
+};
+
+/// The ranking of engines on the work-precision plane (ranking.cc).
+struct Best {
+  double value = kNaN;  // cost (s/s) or error (rad)
+  std::string variant;
+  double dt = kNaN;
+};
+
+struct Ranking {
+  std::vector<double> targets;  // error, rad
+  std::vector<double> budgets;  // cost, s/s
+  // [engine][criterion]
+  std::vector<std::vector<Best>> fastest, most_accurate;
+  std::vector<double> mean_place;
+  std::vector<std::size_t> order;  // engines, best first
+};
+
+/// The statuses a job can end with, in the order the report counts them.
+extern const char* const kStatusWords[7];
+
+/// A job's status in words ("diverged at t = 1.2 s", "crashed (Aborted)").
+std::string status_text(const Json& row);
+/// The status of a variant's job as a table cell, marked when not ok.
+Cell status_cell(const VariantData& v);
+/// "N jobs: N ok, N diverged, ..." of summary.json's rows.
+std::string status_counts(const Json& summary);
+
+/// The convergence row of `v` on `scenario`, or null.
+const Json* convergence_row(const Report& r, const VariantData& v, const std::string& scenario);
+/// A convergence row's observed order in words.
+std::string order_text(const Json* c);
+
+/// The step/ timing of `v` on the focus scenario at the report's dt, or null
+/// when there is none or it reported an error.
+const BenchmarkTiming* step_timing(const Report& r, const VariantData& v);
+
+/// One work-precision point of a variant.
+struct WorkPoint {
+  double cost, error, dt;
+};
+/// The work-precision points of `v` on the focus scenario: (CPU s per
+/// simulated s, RMS theta error, dt) of its ok jobs, coarsest dt first.
+std::vector<WorkPoint> work_points(const Report& r, const VariantData& v);
+
+/// The report's data from a results folder and (optionally) a benchmark:
+/// the focus scenario and dt, every variant and engine, the job each shows,
+/// its metrics and trajectory, and every sentence of what is missing.
+Report collect(Results results, std::optional<BenchmarkResults> bench);
+
+}  // namespace modalbench::report

@@ -1,0 +1,198 @@
+#include "bench/report/report.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "bench/common/build_info.h"
+#include "bench/common/output_file.h"
+#include "bench/common/process.h"
+#include "bench/report/data.h"
+#include "bench/report/figures.h"
+#include "bench/report/folder.h"
+#include "bench/report/ranking.h"
+#include "bench/report/sections.h"
+#include "core/error.h"
+
+namespace modalbench::report {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// summary.json's rows as CSV, for data/summary.csv.
+std::string summary_csv(const Json& summary) {
+  std::vector<std::string> columns;
+  for (const Json& row : summary) {
+    for (const auto& [key, value] : row.items()) {
+      if (std::find(columns.begin(), columns.end(), key) == columns.end()) columns.push_back(key);
+    }
+  }
+  auto field = [](const Json& v) -> std::string {
+    if (v.is_null()) return "";
+    std::string s = v.is_string() ? v.get<std::string>() : v.dump();
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  };
+  std::string out = fmt::format("{}\n", fmt::join(columns, ","));
+  for (const Json& row : summary) {
+    std::vector<std::string> fields;
+    for (const std::string& c : columns) fields.push_back(row.contains(c) ? field(row[c]) : "");
+    out += fmt::format("{}\n", fmt::join(fields, ","));
+  }
+  return out;
+}
+
+std::string find_gnuplot(const std::string& given) {
+  const std::string path = given.empty() ? build_info::kGnuplot : given;
+  if (::access(path.c_str(), X_OK) != 0) {
+    throw std::runtime_error(fmt::format(
+        "gnuplot not found at {} ({}): install the Debian package gnuplot-nox, or give its path "
+        "with --gnuplot",
+        path, std::strerror(errno)));
+  }
+  return path;
+}
+
+}  // namespace
+
+void write_report(const Options& o) {
+  Results results = read_results(o.results);
+  if (results.summary.empty()) {
+    throw InputError(fmt::format("{}/summary.json: holds no jobs", o.results));
+  }
+  std::optional<BenchmarkResults> bench;
+  if (!o.bench.empty()) bench = read_benchmark_results(o.bench);
+  const std::string gnuplot = find_gnuplot(o.gnuplot);
+  const Report r = collect(std::move(results), std::move(bench));
+
+  ReportFolder folder(o.out);
+  Plotter plot(folder.temp().string(), gnuplot);
+  plot.data("summary.csv", summary_csv(r.results.summary));
+  if (r.bench) {
+    Json rows = r.work->rows;
+    write_json((folder.temp() / "data" / "work_precision.json").string(), rows);
+  }
+
+  const Ranking ranking = r.work ? rank_engines(r) : Ranking{};
+  Document doc(
+      fmt::format("modalbench report: {} engines on the pendulum-spring-cart", r.engines.size()));
+  doc.paragraph(
+      "Every engine variant of the sweep on the two-degree-of-freedom pendulum-spring-cart of "
+      "Öksüz (Vibration Analysis: Validation of the Mathematical Model and the Physical Simulink "
+      "Multibody Model), measured against the nonlinear reference and the eigen-solution "
+      "(shared/MODEL.md): the paper's Figures 6 to 10 for every variant, then the engines "
+      "against each other. Every number and every statement here is computed from the results "
+      "named below.");
+  about_section(doc, r, o.bench);
+  findings_section(doc, r, ranking);
+  missing_section(doc, r);
+  eigen_section(doc, r,
+                r.have_parameters ? std::optional(mode_figure(plot, r)) : std::nullopt);
+
+  // The per-variant figures.
+  std::map<std::size_t, std::string> error_files;
+  doc.heading(2, "Each variant against both models (the paper's Figures 7 to 10)", "paper-figures");
+  doc.paragraph(fmt::format(
+      "For each engine variant on {} at dt = {} s: theta(t), x(t), thetadot(t) and xdot(t) of "
+      "the engine, the nonlinear reference and the eigen-solution, one panel each.",
+      r.scenario, dt_str(r.dt)));
+  for (const EngineData& e : r.engines) {
+    doc.heading(3, e.name, "paper-" + e.id);
+    std::vector<std::string> absent;
+    for (std::size_t i : e.variants) {
+      const VariantData& v = r.variants[i];
+      if (!v.trajectory || !r.have_parameters) {
+        absent.push_back(fmt::format("{} ({})", v.full,
+                                     v.row == nullptr ? "no job"
+                                     : (v.status == "ok" || v.status == "diverged")
+                                         ? "its files could not be read"
+                                         : status_text(*v.row)));
+        continue;
+      }
+      doc.figure(paper_figure(plot, r, v));
+      error_files[i] = error_data(plot, r, v);
+    }
+    if (!absent.empty()) {
+      doc.paragraph(fmt::format("No figure for {}.", fmt::join(absent, ", ")));
+    }
+  }
+
+  doc.heading(2, "Error over time", "error-time");
+  for (const EngineData& e : r.engines) {
+    std::vector<std::string> left_out;
+    doc.figure(engine_error_figure(plot, r, e, error_files, false, left_out));
+  }
+  tables_section(doc, r);
+  doc.heading(3, "Energy drift over time", "energy-time");
+  for (const EngineData& e : r.engines) {
+    std::vector<std::string> left_out;
+    doc.figure(engine_error_figure(plot, r, e, error_files, true, left_out));
+  }
+
+  doc.heading(2, "Convergence", "convergence");
+  for (const EngineData& e : r.engines) doc.figure(convergence_figure(plot, r, e));
+  order_table(doc, r);
+
+  doc.heading(2, "Cost", "cost");
+  if (r.bench) {
+    doc.figure(time_figure(plot, r));
+    timing_table(doc, r);
+    doc.heading(2, "Work-precision", "work-precision");
+    doc.figure(work_figure(plot, r));
+  } else {
+    doc.paragraph("No timing benchmark was given (--bench): see What is missing.");
+  }
+  ranking_section(doc, r, ranking);
+  jobs_section(doc, r);
+
+  doc.heading(2, "Files", "files");
+  doc.paragraph(
+      "Beside this page: figures/ (the PNGs), plots/ (one gnuplot script per figure) and "
+      "data/ (the CSV files the scripts read, and summary.csv of the whole sweep). To restyle a "
+      "figure, edit its script and run gnuplot plots/<figure>.gp from this folder.");
+
+  plot.draw();
+
+  Json figures = Json::array();
+  Json tables = Json::array();
+  for (const Block& b : doc.blocks()) {
+    if (b.kind == Block::Kind::kFigure) {
+      figures.push_back({{"image", b.figure.image}, {"title", b.figure.title}});
+    }
+    if (b.kind == Block::Kind::kTable) tables.push_back(b.text);
+  }
+  Json missing = Json::array();
+  for (const std::string& p : r.results.problems) missing.push_back(p);
+  for (const std::string& p : r.missing) missing.push_back(p);
+  {
+    OutputFile html((folder.temp() / "index.html").string());
+    html.write(render_html(doc));
+    html.commit();
+    OutputFile md((folder.temp() / "README.md").string());
+    md.write(render_markdown(doc));
+    md.commit();
+  }
+  write_json((folder.temp() / "report.json").string(),
+             {{"results", o.results},
+              {"bench", o.bench.empty() ? Json(nullptr) : Json(o.bench)},
+              {"scenario", r.scenario},
+              {"dt", r.dt},
+              {"figures", figures},
+              {"tables", tables},
+              {"missing", missing},
+              {"written", utc_now("%Y-%m-%d %H:%M:%S UTC")}});
+  folder.commit();
+
+  for (const Json& m : missing) fmt::print(stderr, "report: missing: {}\n", m.get<std::string>());
+  fmt::print("report: {} figures and {} tables in {}/index.html (and README.md)\n", figures.size(),
+             tables.size(), o.out);
+}
+
+}  // namespace modalbench::report

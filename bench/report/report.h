@@ -1,0 +1,24 @@
+// modalbench report: a sweep's results (and, optionally, modalbench-bench's
+// timings) as one page of figures and tables, index.html and README.md, for
+// every engine variant: the paper's Figures 6 to 10 for each, then the
+// engines against each other. Every statement the report makes is computed
+// from the numbers of the run it reads.
+#pragma once
+
+#include <string>
+
+namespace modalbench::report {
+
+struct Options {
+  std::string results;  ///< a sweep's results folder
+  std::string bench;    ///< modalbench-bench's JSON, or empty
+  std::string out;      ///< the report folder (replaced whole)
+  std::string gnuplot;  ///< gnuplot's path; empty: the one found at configuration
+};
+
+/// Writes the report. Throws InputError for unusable inputs (nothing to
+/// report, a damaged benchmark file, an --out that is not a report's) and
+/// std::runtime_error when gnuplot is missing or fails.
+void write_report(const Options& o);
+
+}  // namespace modalbench::report

@@ -1,0 +1,323 @@
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "bench/common/process.h"
+#include "bench/report/sections.h"
+#include "core/modal.h"
+#include "core/paper.h"
+
+namespace modalbench::report {
+
+void about_section(Document& doc, const Report& r, const std::string& bench_path) {
+  doc.heading(2, "The run", "run");
+  Table t{{"what", "value"}, {}};
+  t.rows.push_back({"results folder", r.results.dir});
+  if (r.results.manifest) {
+    const Json& m = *r.results.manifest;
+    t.rows.push_back({"sweep date", str(m, "date")});
+    t.rows.push_back({"modalbench", fmt::format("{} (commit {})", str(m, "modalbench_version"),
+                                                str(m, "git_commit"))});
+    t.rows.push_back(
+        {"compiler and flags",
+         fmt::format("{}, {} {}", str(m, "compiler"), str(m, "build_type"), str(m, "cxx_flags"))});
+    t.rows.push_back({"CPU", str(m, "cpu")});
+    const Json& in = m["inputs"];
+    if (in.contains("duration") && in["duration"].is_number()) {
+      t.rows.push_back({"simulated time of every job", fmt::format("{} s", num(in, "duration"))});
+    } else {
+      t.rows.push_back({"simulated time of every job", "each scenario's own"});
+    }
+  }
+  std::vector<std::string> dts;
+  for (double d : r.dts) dts.push_back(dt_str(d));
+  t.rows.push_back({"jobs", status_counts(r.results.summary)});
+  t.rows.push_back({"engines and variants",
+                    fmt::format("{} engines, {} variants", r.engines.size(), r.variants.size())});
+  t.rows.push_back({"scenarios", fmt::format("{}", fmt::join(r.scenarios, ", "))});
+  t.rows.push_back({"time steps (s)", fmt::format("{}", fmt::join(dts, ", "))});
+  t.rows.push_back({"figures and per-variant tables",
+                    fmt::format("scenario {} at dt = {} s", r.scenario, dt_str(r.dt))});
+  if (r.bench) {
+    const auto& c = r.bench->context;
+    auto ctx = [&](const char* key) {
+      const auto it = c.find(key);
+      return it == c.end() ? std::string("-") : it->second;
+    };
+    t.rows.push_back({"timing benchmark", bench_path});
+    t.rows.push_back({"benchmark build", fmt::format("{} (commit {}), {}", ctx("build_type"),
+                                                     ctx("modalbench_commit"), ctx("cxx_flags"))});
+    std::vector<std::string> engines;
+    for (const auto& [key, value] : c) {
+      if (key.starts_with("engine.") && key.ends_with(".version")) {
+        const std::string name = key.substr(7, key.size() - 7 - 8);
+        const auto p = c.find("engine." + name + ".precision");
+        engines.push_back(fmt::format("{} {}{}", name, value,
+                                      p == c.end() ? "" : fmt::format(" ({})", p->second)));
+      }
+    }
+    if (!engines.empty()) {
+      t.rows.push_back({"engine versions", fmt::format("{}", fmt::join(engines, ", "))});
+    }
+    t.rows.push_back(
+        {"benchmark host",
+         fmt::format("{}, {} CPUs at {} MHz, CPU scaling {}, {}", ctx("host_name"), ctx("num_cpus"),
+                     ctx("mhz_per_cpu"), ctx("cpu_scaling_enabled"), ctx("date"))});
+  } else {
+    t.rows.push_back({"timing benchmark", "not given (--bench)"});
+  }
+  t.rows.push_back({"report written", utc_now("%Y-%m-%d %H:%M:%S UTC")});
+  doc.table("The run this report is about", std::move(t));
+}
+
+
+void missing_section(Document& doc, const Report& r) {
+  doc.heading(2, "What is missing", "missing");
+  std::vector<std::string> items;
+  for (const std::string& p : r.results.problems) items.push_back(p);
+  for (const std::string& p : r.missing) items.push_back(p);
+  if (items.empty()) {
+    doc.paragraph(
+        fmt::format("Nothing: every job of the sweep ran, every file it wrote was "
+                    "read, and the timings cover the figures ({}).",
+                    status_counts(r.results.summary)));
+  } else {
+    doc.list(std::move(items));
+  }
+}
+
+void eigen_section(Document& doc, const Report& r, const std::optional<FigureRef>& modes) {
+  doc.heading(2, "The eigen-solution and the paper", "eigen");
+  const Parameters paper{};  // the paper's point mass
+  const ModalResponse printed =
+      linear_response(paper, {5.0 * std::numbers::pi / 180.0, 0.02, 0, 0});
+  std::optional<ModalResponse> mine;
+  const bool paper_like = r.have_parameters && is_paper_configuration(r.parameters, r.initial);
+  if (paper_like && r.parameters.bob_radius != 0.0) mine = linear_response(r.parameters, r.initial);
+  const std::vector<PrintedValue> values = compare_with_paper(printed);
+  std::vector<PrintedValue> values_mine;
+  if (mine) values_mine = compare_with_paper(*mine);
+  Table t{{"quantity", "where", "unit", "printed", "computed (point mass)", "agrees", "erratum"},
+          {}};
+  if (mine)
+    t.header.push_back(fmt::format("computed ({}, r = {} m)", r.scenario, r.parameters.bob_radius));
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const PrintedValue& v = values[i];
+    std::vector<Cell> row = {
+        std::string(v.quantity),
+        std::string(v.where),
+        std::string(v.unit),
+        number(fmt::format("{:.{}f}", v.printed, v.decimals)),
+        number(fmt::format("{:.6g}", v.computed)),
+        v.agrees() ? Cell("yes", Cell::Tone::kGood) : Cell("no", Cell::Tone::kBad),
+        v.erratum == 0 ? Cell("")
+                       : Cell(fmt::format("{}: {}", v.erratum, v.note), Cell::Tone::kNote)};
+    if (mine) row.push_back(number(fmt::format("{:.6g}", values_mine[i].computed)));
+    t.rows.push_back(std::move(row));
+  }
+  doc.table(
+      "The paper's printed values (section 4) beside the eigen-solution, errata of "
+      "MODEL.md flagged",
+      std::move(t));
+  std::vector<std::string> errata;
+  for (const Erratum& e : paper_errata()) {
+    errata.push_back(fmt::format("Erratum {}: {}.", e.number, e.text));
+  }
+  doc.list(std::move(errata));
+  if (!r.have_parameters) return;
+  const ModalResponse resp = linear_response(r.parameters, r.initial);
+  const ModalSolution& m = resp.modes;
+  Table s{{"mode", "lambda (rad^2/s^2)", "omega (rad/s)", "f (Hz)", "x/theta (m/rad)",
+           "modal amplitude R", "phase psi (rad)"},
+          {}};
+  for (int i = 0; i < 2; ++i) {
+    s.rows.push_back({std::to_string(i + 1), number(sig(m.eigenvalues(i), 8)),
+                      number(sig(m.omega(i), 8)), number(sig(m.frequency_hz(i), 8)),
+                      number(m.shapes(0, i) != 0.0 ? sig(m.ratio(i), 8) : "cart alone"),
+                      number(sig(resp.amplitude(i), 6)), number(sig(resp.phase(i), 6))});
+  }
+  doc.table(
+      fmt::format("The eigen-solution of {} (m1 = {} kg, m2 = {} kg, k = {} N/m, L = {} m, "
+                  "a = {} m, bob radius {} m; theta0 = {:.4g} rad, x0 = {} m)",
+                  r.scenario, r.parameters.m1, r.parameters.m2, r.parameters.k, r.parameters.L,
+                  r.parameters.a, r.parameters.bob_radius, r.initial.theta, r.initial.x),
+      std::move(s));
+  if (modes) doc.figure(*modes);
+}
+
+namespace {
+
+std::string rel(double a, double b) {
+  return std::isfinite(a) && std::isfinite(b) && b != 0.0 ? sci((a - b) / b) : "-";
+}
+
+}  // namespace
+
+void tables_section(Document& doc, const Report& r) {
+  doc.heading(2, "Natural frequencies", "frequencies");
+  doc.paragraph(
+      "Measured by projecting each trajectory onto the modal coordinates and fitting damped "
+      "sinusoids (MODEL.md); the same estimator on the nonlinear reference gives the "
+      "nonlinear system's own frequencies at this amplitude, which differ from the "
+      "eigen-solution's by the linearisation. The growth rate is the numerical damping "
+      "(negative) or excitation (positive) of each mode.");
+  Table f{{"variant", "status", "omega 1 measured (rad/s)", "omega 1 reference", "omega 1 eigen",
+           "rel. to reference", "omega 2 measured (rad/s)", "omega 2 reference", "omega 2 eigen",
+           "rel. to reference", "growth 1 (1/s)", "growth 2 (1/s)"},
+          {}};
+  Table e{{"variant", "status", "RMS theta (rad)", "of peak", "max theta (rad)", "RMS x (m)",
+           "RMS thetadot (rad/s)", "RMS xdot (m/s)", "RMS theta vs eigen-solution (rad)"},
+          {}};
+  Table d{{"variant", "status", "energy drift, final", "energy drift, largest |.|",
+           "pivot drift, largest (m)", "rail drift, largest (m)"},
+          {}};
+  for (const VariantData& v : r.variants) {
+    if (!v.metrics) {
+      const std::vector<Cell> blank = {v.full, status_cell(v)};
+      auto padded = [&](std::size_t n) {
+        std::vector<Cell> row = blank;
+        row.resize(n, Cell("-"));
+        return row;
+      };
+      f.rows.push_back(padded(f.header.size()));
+      e.rows.push_back(padded(e.header.size()));
+      d.rows.push_back(padded(d.header.size()));
+      continue;
+    }
+    const Json& m = *v.metrics;
+    const double w1 = num_at(m, "measured_omega_rad_s", 0),
+                 w2 = num_at(m, "measured_omega_rad_s", 1);
+    const double r1 = num_at(m, "reference_omega_rad_s", 0),
+                 r2 = num_at(m, "reference_omega_rad_s", 1);
+    f.rows.push_back(
+        {v.full, status_cell(v), number(sig(w1, 9)), number(sig(r1, 9)),
+         number(sig(num_at(m, "omega_rad_s", 0), 9)), number(rel(w1, r1)), number(sig(w2, 9)),
+         number(sig(r2, 9)), number(sig(num_at(m, "omega_rad_s", 1), 9)), number(rel(w2, r2)),
+         number(sci(num_at(m, "modal_damping", 0))), number(sci(num_at(m, "modal_damping", 1)))});
+    const Json n = m["errors"].value("vs_nonlinear", Json::object());
+    const Json l = m["errors"].value("vs_linear", Json::object());
+    auto c = [](const Json& j, const char* group, const char* coord) {
+      return j.contains(group) ? num(j[group], coord) : kNaN;
+    };
+    e.rows.push_back({v.full, status_cell(v), number(sci(c(n, "rms", "theta"))),
+                      number(sci(c(n, "rms_normalized", "theta"))),
+                      number(sci(c(n, "max", "theta"))), number(sci(c(n, "rms", "x"))),
+                      number(sci(c(n, "rms", "thetadot"))), number(sci(c(n, "rms", "xdot"))),
+                      number(sci(c(l, "rms", "theta")))});
+    const Json& ed = m.contains("energy_drift") ? m["energy_drift"] : Json::object();
+    const Json& cd = m.contains("constraint_drift") ? m["constraint_drift"] : Json();
+    const bool has_cd = cd.is_object();
+    d.rows.push_back({v.full, status_cell(v), number(sci(num(ed, "final"))),
+                      number(sci(num(ed, "max_abs"))),
+                      has_cd ? number(sci(num(cd, "pivot_max_abs")))
+                             : Cell("none: reduced coordinates", Cell::Tone::kNote),
+                      has_cd ? number(sci(num(cd, "rail_max_abs")))
+                             : Cell("none: reduced coordinates", Cell::Tone::kNote)});
+  }
+  doc.table(
+      fmt::format("Measured natural frequencies on {} at dt = {} s", r.scenario, dt_str(r.dt)),
+      std::move(f));
+  doc.heading(2, "Errors", "errors");
+  doc.table(fmt::format("Errors against the nonlinear reference (and the eigen-solution) on {} at "
+                        "dt = {} s, every step",
+                        r.scenario, dt_str(r.dt)),
+            std::move(e));
+  doc.heading(2, "Energy and constraint drift", "drift");
+  doc.paragraph(
+      "Energy drift is (E(t) - E(0)) / E(0) on the engine's own state. Constraint drift is "
+      "how far an engine in maximal coordinates lets the bob leave its circle about the pivot "
+      "and the cart leave its rail; an engine in reduced coordinates has none by construction.");
+  doc.table(fmt::format("Energy and constraint drift on {} at dt = {} s", r.scenario, dt_str(r.dt)),
+            std::move(d));
+}
+
+void order_table(Document& doc, const Report& r) {
+  Table t{{"variant", "nominal order"}, {}};
+  for (const std::string& s : r.scenarios) t.header.push_back(s);
+  for (const VariantData& v : r.variants) {
+    std::vector<Cell> row = {v.full, v.info ? number(std::to_string(v.info->order)) : Cell("-")};
+    for (const std::string& s : r.scenarios) {
+      const Json* c = convergence_row(r, v, s);
+      if (c == nullptr) {
+        row.push_back("-");
+        continue;
+      }
+      const double o = num(*c, "observed_order"), nominal = num(*c, "nominal_order");
+      if (!std::isfinite(o)) {
+        row.push_back(Cell(str(*c, "step_control") == "accuracy" ? "accuracy-controlled" : "no fit",
+                           Cell::Tone::kNote));
+        continue;
+      }
+      const std::string text =
+          fmt::format("{:.2f} ({} steps, dt {} to {})", o, static_cast<int>(num(*c, "points")),
+                      dt_str(num(*c, "dt_max")), dt_str(num(*c, "dt_min")));
+      const bool good = std::isfinite(nominal) && std::abs(o - nominal) <= 0.3;
+      row.push_back(Cell(text, good ? Cell::Tone::kGood : Cell::Tone::kBad));
+    }
+    t.rows.push_back(std::move(row));
+  }
+  doc.table("Observed order of convergence on every scenario (green: within 0.3 of nominal)",
+            std::move(t));
+}
+
+void timing_table(Document& doc, const Report& r) {
+  Table t{{"variant", "step (ns)", "min to max over repetitions (ns)", "step + state readback (ns)",
+           "engine's own step (ns)", "CPU s per simulated second", "sweep run, wall ns per step"},
+          {}};
+  for (const VariantData& v : r.variants) {
+    const BenchmarkTiming* s = step_timing(r, v);
+    const BenchmarkTiming* rb = r.bench->find("step_readback", v.full, r.scenario);
+    const BenchmarkTiming* es = r.bench->find("engine_step", v.full, r.scenario);
+    auto ns = [](const BenchmarkTiming* b) {
+      return b == nullptr ? Cell("-")
+                          : (std::isfinite(b->ns_per_step) ? number(sig(b->ns_per_step, 4))
+                                                           : Cell(b->error, Cell::Tone::kBad));
+    };
+    const BenchmarkTiming* any = r.bench->find("step", v.full, r.scenario, r.dt);
+    t.rows.push_back(
+        {v.full,
+         s ? number(sig(s->ns_per_step, 4)) : (any ? ns(any) : Cell("no timing", Cell::Tone::kBad)),
+         s && s->repetitions > 1
+             ? number(fmt::format("{} to {}", sig(s->ns_min, 4), sig(s->ns_max, 4)))
+             : Cell("-"),
+         ns(rb), ns(es), s ? number(sci(s->ns_per_step * 1e-9 / r.dt)) : Cell("-"),
+         v.row ? number(sig(num(*v.row, "ns_per_step"), 4)) : Cell("-")});
+  }
+  for (const char* f : {"rk4", "semi-implicit-euler"}) {
+    const BenchmarkTiming* b = r.bench->find("floor", f, r.scenario);
+    if (b == nullptr) continue;
+    t.rows.push_back({Cell(fmt::format("cost floor: core's {}", f), Cell::Tone::kNote),
+                      number(sig(b->ns_per_step, 4)),
+                      b->repetitions > 1
+                          ? number(fmt::format("{} to {}", sig(b->ns_min, 4), sig(b->ns_max, 4)))
+                          : Cell("-"),
+                      "-", "-", number(sci(b->ns_per_step * 1e-9 / r.dt)), "-"});
+  }
+  doc.table(fmt::format("Time per step on {} at dt = {} s (Google Benchmark; the last column is "
+                        "the sweep's own wall clock, jobs running in parallel, for comparison)",
+                        r.scenario, dt_str(r.dt)),
+            std::move(t));
+}
+
+void jobs_section(Document& doc, const Report& r) {
+  doc.heading(2, "Every job", "jobs");
+  doc.paragraph(status_counts(r.results.summary) +
+                ". Every job that did not run to the end normally is listed; the whole matrix is "
+                "in data/summary.csv.");
+  Table t{{"engine:variant", "scenario", "dt (s)", "status", "message", "folder"}, {}};
+  for (const Json& row : r.results.summary) {
+    if (str(row, "status") == "ok") continue;
+    t.rows.push_back({str(row, "engine") + ":" + str(row, "variant"), str(row, "scenario"),
+                      number(dt_str(num(row, "dt"))), Cell(status_text(row), Cell::Tone::kBad),
+                      Cell(str(row, "message"), Cell::Tone::kNote), str(row, "folder")});
+  }
+  if (t.rows.empty()) {
+    doc.paragraph("Every job ran to the end.");
+  } else {
+    doc.table("The jobs that did not run to the end normally", std::move(t));
+  }
+}
+
+}  // namespace modalbench::report

@@ -1,0 +1,41 @@
+// The report's sections: each adds its headings, paragraphs, tables and
+// figures to the document, from the report's data.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "bench/report/data.h"
+#include "bench/report/document.h"
+
+namespace modalbench::report {
+
+/// The run: results folder, build, machine, matrix, and the benchmark's.
+void about_section(Document& doc, const Report& r, const std::string& bench_path);
+
+/// Findings computed from the run's numbers (sections_findings.cc).
+void findings_section(Document& doc, const Report& r, const Ranking& k);
+
+/// Every file that could not be read and every job that did not run.
+void missing_section(Document& doc, const Report& r);
+
+/// The paper's printed values beside the eigen-solution, the errata, the
+/// focus scenario's eigen-solution and the mode-shape figure `modes`.
+void eigen_section(Document& doc, const Report& r, const std::optional<FigureRef>& modes);
+
+/// Per variant: measured frequencies, errors, energy and constraint drift.
+void tables_section(Document& doc, const Report& r);
+
+/// The observed order of every variant on every scenario.
+void order_table(Document& doc, const Report& r);
+
+/// ns per step: step, with read-back, the engine's own, the floor.
+void timing_table(Document& doc, const Report& r);
+
+/// The ranking of engines with its reasons (sections_findings.cc).
+void ranking_section(Document& doc, const Report& r, const Ranking& k);
+
+/// Every job that did not run to the end normally.
+void jobs_section(Document& doc, const Report& r);
+
+}  // namespace modalbench::report

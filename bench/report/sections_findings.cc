@@ -1,0 +1,228 @@
+// The report's conclusions: the findings computed from the run's numbers,
+// and the ranking with its reasons.
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "bench/report/sections.h"
+
+namespace modalbench::report {
+
+void findings_section(Document& doc, const Report& r, const Ranking& k) {
+  doc.heading(2, "Findings", "findings");
+  doc.paragraph(
+      fmt::format("Computed from this run's numbers, on {} at dt = {} s unless said otherwise.",
+                  r.scenario, dt_str(r.dt)));
+  std::vector<std::string> items;
+  // Accuracy.
+  const VariantData* best = nullptr;
+  const VariantData* worst = nullptr;
+  for (const VariantData& v : r.variants) {
+    if (v.row == nullptr || v.status != "ok") continue;
+    const double e = num(*v.row, "rms_theta_vs_nonlinear");
+    if (!std::isfinite(e)) continue;
+    if (best == nullptr || e < num(*best->row, "rms_theta_vs_nonlinear")) best = &v;
+    if (worst == nullptr || e > num(*worst->row, "rms_theta_vs_nonlinear")) worst = &v;
+  }
+  if (best != nullptr) {
+    items.push_back(fmt::format(
+        "Most accurate: {}, RMS theta error {} rad against the nonlinear reference ({} of the "
+        "peak); least accurate of those that ran to the end: {}, {} rad ({} of the peak).",
+        best->full, sci(num(*best->row, "rms_theta_vs_nonlinear")),
+        sci(num(*best->row, "rms_theta_vs_nonlinear_normalized")), worst->full,
+        sci(num(*worst->row, "rms_theta_vs_nonlinear")),
+        sci(num(*worst->row, "rms_theta_vs_nonlinear_normalized"))));
+    // The linearisation error, from the best variant's error against the
+    // eigen-solution (the engine is far closer to the nonlinear model).
+    items.push_back(fmt::format(
+        "The eigen-solution (the linearised model) is {} rad RMS in theta from the best engine "
+        "run and so from the nonlinear model: at {} deg that is the linearisation error, the "
+        "paper's 'small differences' between its linear and nonlinear curves; every variant "
+        "with a smaller error than this is closer to the nonlinear model than the linear model "
+        "is.",
+        sci(num(*best->row, "rms_theta_vs_linear")),
+        r.have_parameters ? sig(r.initial.theta * 180.0 / std::numbers::pi, 3) : "-"));
+  }
+  // Orders.
+  std::vector<std::string> as_nominal, below, no_order;
+  for (const VariantData& v : r.variants) {
+    const Json* c = convergence_row(r, v, r.scenario);
+    if (c == nullptr) continue;
+    const double o = num(*c, "observed_order");
+    const double nominal = num(*c, "nominal_order");
+    if (!std::isfinite(o) || !std::isfinite(nominal)) {
+      no_order.push_back(fmt::format("{} ({})", v.full, order_text(c)));
+    } else if (std::abs(o - nominal) <= 0.3) {
+      as_nominal.push_back(fmt::format("{} {:.2f}", v.full, o));
+    } else {
+      below.push_back(fmt::format("{} {:.2f} (nominal {})", v.full, o, nominal));
+    }
+  }
+  if (!as_nominal.empty()) {
+    items.push_back(fmt::format("Converge at their nominal order (within 0.3): {}.",
+                                fmt::join(as_nominal, ", ")));
+  }
+  if (!below.empty()) {
+    items.push_back(
+        fmt::format("Converge at another order than nominal: {}.", fmt::join(below, ", ")));
+  }
+  if (!no_order.empty()) {
+    items.push_back(fmt::format("No observed order: {}.", fmt::join(no_order, ", ")));
+  }
+  // Energy.
+  std::vector<std::string> drifting;
+  const VariantData* steadiest = nullptr;
+  for (const VariantData& v : r.variants) {
+    if (v.row == nullptr || v.status != "ok") continue;
+    const double f = num(*v.row, "energy_drift_final");
+    const double m = num(*v.row, "energy_drift_max_abs");
+    if (!std::isfinite(m)) continue;
+    if (steadiest == nullptr || m < num(*steadiest->row, "energy_drift_max_abs")) steadiest = &v;
+    // A drift is a trend: the final value near the largest, not an oscillation around 0.
+    if (std::abs(f) > 1e-3 && std::abs(f) > 0.5 * m) {
+      drifting.push_back(fmt::format("{} ({} after {} s: {} energy)", v.full, sci(f),
+                                     sig(num(*v.row, "steps") * num(*v.row, "dt"), 4),
+                                     f < 0 ? "loses" : "gains"));
+    }
+  }
+  if (!drifting.empty()) {
+    items.push_back(fmt::format("Energy drifts by more than 1e-3 of E(0), steadily: {}.",
+                                fmt::join(drifting, ", ")));
+  }
+  if (steadiest != nullptr) {
+    items.push_back(fmt::format("Best energy behaviour: {}, largest |E - E(0)| / E(0) = {}.",
+                                steadiest->full,
+                                sci(num(*steadiest->row, "energy_drift_max_abs"))));
+  }
+  // Failures.
+  std::vector<std::string> bad;
+  for (const Json& row : r.results.summary) {
+    const std::string s = str(row, "status");
+    if (s == "diverged" || s == "crashed" || s == "timed_out" || s == "failed") {
+      bad.push_back(fmt::format("{}:{} on {} at dt {} ({})", str(row, "engine"),
+                                str(row, "variant"), str(row, "scenario"), dt_str(num(row, "dt")),
+                                status_text(row)));
+    }
+  }
+  if (!bad.empty()) {
+    items.push_back(fmt::format("{} jobs did not finish normally (all scenarios): {}.", bad.size(),
+                                fmt::join(bad, "; ")));
+  }
+  // Cost.
+  if (r.bench) {
+    const VariantData* fastest = nullptr;
+    for (const VariantData& v : r.variants) {
+      const BenchmarkTiming* t = step_timing(r, v);
+      if (t != nullptr &&
+          (fastest == nullptr || t->ns_per_step < step_timing(r, *fastest)->ns_per_step)) {
+        fastest = &v;
+      }
+    }
+    const BenchmarkTiming* floor = r.bench->find("floor", "semi-implicit-euler", r.scenario);
+    if (fastest != nullptr) {
+      const double ns = step_timing(r, *fastest)->ns_per_step;
+      items.push_back(fmt::format(
+          "Cheapest step: {}, {:.3g} ns{}.", fastest->full, ns,
+          floor != nullptr && std::isfinite(floor->ns_per_step)
+              ? fmt::format(", {:.3g} times core's own semi-implicit Euler step ({:.3g} ns)",
+                            ns / floor->ns_per_step, floor->ns_per_step)
+              : ""));
+    }
+  }
+  if (!k.order.empty()) {
+    std::vector<std::string> places;
+    for (std::size_t e : k.order) {
+      places.push_back(fmt::format("{} (mean place {:.2f})", r.engines[e].name, k.mean_place[e]));
+    }
+    items.push_back(
+        fmt::format("Ranking on this problem (see Ranking): {}.", fmt::join(places, ", ")));
+  }
+  doc.list(std::move(items));
+}
+
+void ranking_section(Document& doc, const Report& r, const Ranking& k) {
+  doc.heading(2, "Ranking", "ranking");
+  if (k.order.empty()) {
+    doc.paragraph("No ranking: it needs jobs that ran to the end with a step timing each.");
+    return;
+  }
+  doc.paragraph(fmt::format(
+      "On {}, from the work-precision points (each variant at each dt of the sweep): for each "
+      "accuracy, the engine whose cheapest variant reaches it; for each cost budget, the engine "
+      "whose variant within it is the most accurate. Each criterion places the engines 1, 2, "
+      "...; one that cannot meet a criterion places after every one that can. Engines are "
+      "ranked by their mean place. Only the measured steps count: an engine may do better at a "
+      "dt the sweep did not try.",
+      r.scenario));
+  Table t{{"place", "engine", "mean place"}, {}};
+  for (double target : k.targets) {
+    t.header.push_back(
+        fmt::format("fastest to RMS theta <= {} rad ({} of peak)", sci(target),
+                    std::isfinite(r.theta_peak) ? sig(target / r.theta_peak, 2) : "-"));
+  }
+  for (double budget : k.budgets) {
+    t.header.push_back(fmt::format("most accurate within {} s per simulated s", sig(budget, 2)));
+  }
+  auto winner = [&](const std::vector<std::vector<Best>>& table, std::size_t c) {
+    double best = INFINITY;
+    for (const auto& e : table) best = std::min(best, e[c].value);
+    return best;
+  };
+  std::vector<std::string> reasons;
+  for (std::size_t place = 0; place < k.order.size(); ++place) {
+    const std::size_t e = k.order[place];
+    std::vector<Cell> row = {number(std::to_string(place + 1)), r.engines[e].name,
+                             number(fmt::format("{:.2f}", k.mean_place[e]))};
+    // Each criterion in a few words: first, or how far behind the first.
+    std::vector<std::string> why;
+    for (std::size_t c = 0; c < k.targets.size(); ++c) {
+      const Best& b = k.fastest[e][c];
+      if (!std::isfinite(b.value)) {
+        row.push_back(Cell("does not reach it", Cell::Tone::kNote));
+        why.push_back(fmt::format("does not reach {} rad", sci(k.targets[c])));
+        continue;
+      }
+      const double best = winner(k.fastest, c);
+      row.push_back(Cell(fmt::format("{} s/s ({}, dt {})", sci(b.value), b.variant, dt_str(b.dt)),
+                         b.value == best ? Cell::Tone::kGood : Cell::Tone::kNumber));
+      why.push_back(b.value == best ? fmt::format("fastest to {} rad ({} at dt {} s)",
+                                                  sci(k.targets[c]), b.variant, dt_str(b.dt))
+                                    : fmt::format("{:.3g} times the fastest's cost to reach {} rad",
+                                                  b.value / best, sci(k.targets[c])));
+    }
+    for (std::size_t c = 0; c < k.budgets.size(); ++c) {
+      const Best& b = k.most_accurate[e][c];
+      if (!std::isfinite(b.value)) {
+        row.push_back(Cell("nothing this cheap", Cell::Tone::kNote));
+        why.push_back(fmt::format("nothing within {} s/s", sig(k.budgets[c], 2)));
+        continue;
+      }
+      const double best = winner(k.most_accurate, c);
+      row.push_back(Cell(fmt::format("{} rad ({}, dt {})", sci(b.value), b.variant, dt_str(b.dt)),
+                         b.value == best ? Cell::Tone::kGood : Cell::Tone::kNumber));
+      why.push_back(b.value == best ? fmt::format("most accurate within {} s/s ({} at dt {} s)",
+                                                  sig(k.budgets[c], 2), b.variant, dt_str(b.dt))
+                                    : fmt::format("{:.3g} times the best error within {} s/s",
+                                                  b.value / best, sig(k.budgets[c], 2)));
+    }
+    t.rows.push_back(std::move(row));
+    reasons.push_back(
+        fmt::format("Place {}, {}: {}.", place + 1, r.engines[e].name, fmt::join(why, "; ")));
+  }
+  // One column per engine, best first: the criteria are rows.
+  Table by_engine{{"criterion"}, {}};
+  for (std::size_t place = 0; place < k.order.size(); ++place) {
+    by_engine.header.push_back(fmt::format("{}. {}", place + 1, r.engines[k.order[place]].name));
+  }
+  for (std::size_t c = 2; c < t.header.size(); ++c) {
+    std::vector<Cell> row = {Cell(t.header[c])};
+    for (const auto& engine_row : t.rows) row.push_back(engine_row[c]);
+    by_engine.rows.push_back(std::move(row));
+  }
+  doc.table(fmt::format("Engines ranked on {} (green: first at that criterion)", r.scenario),
+            std::move(by_engine));
+  doc.list(std::move(reasons));
+}
+
+}  // namespace modalbench::report

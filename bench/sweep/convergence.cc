@@ -1,0 +1,95 @@
+#include "bench/sweep/convergence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "engines/registry.h"
+
+namespace modalbench::sweep {
+
+// The observed order of each variant on each scenario: the least-squares
+// slope of log(RMS theta error vs the nonlinear reference) on log(dt), over
+// the steps in the asymptotic range: the jobs that ran to the end with an
+// error below a tenth of the peak, from the coarsest such step to the finest
+// at which the error still falls (by at least the square root of the step
+// ratio; below that it has met its round-off floor).
+Json convergence_rows(const Json& summary) {
+  struct Point {
+    double dt, error;
+  };
+  std::map<std::pair<std::string, std::string>, std::vector<Point>> points;
+  std::vector<std::pair<std::string, std::string>> order;
+  for (const Json& row : summary) {
+    const auto key = std::make_pair(
+        fmt::format("{}:{}", row["engine"].get<std::string>(), row["variant"].get<std::string>()),
+        row["scenario"].get<std::string>());
+    if (points.find(key) == points.end()) order.push_back(key);
+    auto& p = points[key];
+    if (row["status"] != "ok") continue;
+    // A row whose metrics.json could not be read has no errors.
+    const Json e = row.value("rms_theta_vs_nonlinear", Json());
+    const Json en = row.value("rms_theta_vs_nonlinear_normalized", Json());
+    if (!e.is_number() || !en.is_number() || !(en.get<double>() < 0.1) ||
+        !(e.get<double>() > 0.0)) {
+      continue;
+    }
+    p.push_back({row["dt"].get<double>(), e.get<double>()});
+  }
+  Json rows = Json::array();
+  for (const auto& key : order) {
+    Json row = {{"engine", key.first.substr(0, key.first.find(':'))},
+                {"variant", key.first.substr(key.first.find(':') + 1)},
+                {"scenario", key.second},
+                {"nominal_order", nullptr},
+                {"step_control", nullptr},
+                {"observed_order", nullptr}};
+    int nominal = 1;
+    try {
+      const Variant& v = *find_variant(key.first).variant;
+      nominal = v.order;
+      row["nominal_order"] = v.order;
+      // Under accuracy control the error does not follow dt: no order.
+      row["step_control"] = v.accuracy > 0.0 ? "accuracy" : "fixed";
+      if (v.accuracy > 0.0) points[key].clear();
+    } catch (const InputError&) {
+      // merged on a machine without that engine
+    }
+    std::vector<Point> p = points[key];
+    std::sort(p.begin(), p.end(), [](const Point& a, const Point& b) { return a.dt > b.dt; });
+    // Round-off shows as an error that falls by less than the step ratio to
+    // the power (nominal order - 1), or its square root for first order.
+    std::size_t used = p.empty() ? 0 : 1;
+    while (used < p.size()) {
+      const double step_ratio = p[used - 1].dt / p[used].dt;
+      const double least = std::max(std::sqrt(step_ratio), std::pow(step_ratio, nominal - 1));
+      if (!(p[used - 1].error / p[used].error > least)) break;
+      ++used;
+    }
+    row["points"] = used;
+    row["dt_max"] = used > 0 ? Json(p[0].dt) : Json(nullptr);
+    row["dt_min"] = used > 0 ? Json(p[used - 1].dt) : Json(nullptr);
+    if (used >= 2) {
+      double sx = 0, sy = 0, sxx = 0, sxy = 0;
+      for (std::size_t i = 0; i < used; ++i) {
+        const double x = std::log(p[i].dt), y = std::log(p[i].error);
+        sx += x;
+        sy += y;
+        sxx += x * x;
+        sxy += x * y;
+      }
+      const double n = static_cast<double>(used);
+      row["observed_order"] = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace modalbench::sweep

@@ -1,0 +1,18 @@
+// Convergence order: each variant's observed order on each scenario, from a
+// sweep's summary rows.
+#pragma once
+
+#include "bench/common/json.h"
+
+namespace modalbench::sweep {
+
+/// The rows of convergence.csv for summary.json's rows: per variant and
+/// scenario, the least-squares slope of log(RMS theta error against the
+/// nonlinear reference) on log(dt), over the steps in the asymptotic range
+/// (the jobs that ran to the end with an error below a tenth of the peak,
+/// from the coarsest such step to the finest at which the error still
+/// falls as the order predicts; below that it has met its round-off floor).
+/// Variants under accuracy control get no order.
+Json convergence_rows(const Json& summary);
+
+}  // namespace modalbench::sweep

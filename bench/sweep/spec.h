@@ -1,0 +1,72 @@
+// What a sweep is: its inputs (from a sweep file and the command line) and
+// the job matrix they expand to, engine variants x scenarios x time steps,
+// in one fixed order that shards, resumes and merges rely on.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "bench/common/json.h"
+
+namespace modalbench::sweep {
+
+/// The sweep's inputs, after the file and the command line.
+struct Spec {
+  std::vector<std::string> engines;    ///< expanded engine:variant names
+  std::vector<std::string> scenarios;  ///< as given: names or paths
+  std::vector<double> dts;
+  std::optional<double> duration;  ///< overrides every scenario's
+  std::int64_t trajectory_rows = 1000;
+  int trajectory_digits = 10;
+  std::int64_t output_every = 0;  ///< 0: from trajectory_rows
+  double timeout = 300.0;         ///< s, per job
+};
+
+/// One job of the matrix: one variant on one scenario at one time step.
+struct Job {
+  std::string engine;    ///< engine:variant
+  std::string scenario;  ///< as given
+  std::string scenario_name;
+  double dt = 0.0;
+  std::int64_t steps = 0;
+  std::string folder;  ///< under the results folder
+};
+
+/// scenarios/default-sweep.toml, compiled in.
+std::string_view default_sweep_toml();
+
+/// Reads a sweep file (engines, scenarios, dt, and optionally duration,
+/// trajectory_rows, trajectory_digits, timeout) into `spec`, and its engine
+/// patterns (globs, expanded by expand_engines). `source` names the file in
+/// errors. Throws InputError.
+void read_sweep_file(std::string_view text, const std::string& source, Spec& spec,
+                     std::vector<std::string>& engine_patterns);
+
+/// Every engine:variant that one of `patterns` (fnmatch globs) matches, in
+/// the patterns' order, each once. Throws InputError for a pattern that
+/// matches nothing, naming the nearest variant.
+std::vector<std::string> expand_engines(const std::vector<std::string>& patterns);
+
+/// The comma-separated items of a command-line list. Throws InputError for
+/// an empty list or item, naming `option`.
+std::vector<std::string> split_list(const std::string& text, const char* option);
+
+/// A positive finite number, or InputError naming `where`.
+double positive_number(const std::string& text, const std::string& where);
+
+/// The spec as manifest.json's "inputs", and back.
+Json spec_json(const Spec& spec);
+Spec spec_from_json(const Json& j);
+
+/// Every job of the matrix, engine-major. Scenarios are resolved here, so a
+/// bad one stops the sweep before any job starts.
+std::vector<Job> job_matrix(const Spec& spec);
+
+/// The jobs of shard `shard` ("I/N"): every Nth job from the Ith. Throws
+/// InputError for a malformed shard.
+std::vector<Job> shard_jobs(const std::vector<Job>& jobs, const std::string& shard);
+
+}  // namespace modalbench::sweep

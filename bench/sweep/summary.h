@@ -1,0 +1,41 @@
+// A sweep's results folder: its manifest.json, each job's row in
+// summary.json and summary.csv, and convergence.csv, built from the job
+// folders as they are on disk.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "bench/common/json.h"
+#include "bench/sweep/spec.h"
+
+namespace modalbench::sweep {
+
+/// One row per job of `jobs`, read from its folder under `out`: its status
+/// ("not_run" without a status.json) and, when it has a metrics.json, the
+/// errors, energy drift, measured frequencies, cost and engine version.
+Json summary_rows(const std::vector<Job>& jobs, const std::filesystem::path& out);
+
+/// summary.csv, summary.json and convergence.csv of `jobs`, written whole
+/// into `out`.
+void write_summary(const std::vector<Job>& jobs, const std::filesystem::path& out);
+
+/// summary.json's rows rebuilt from a results folder's job folders, for the
+/// sweep its manifest.json describes. Throws InputError when the manifest's
+/// inputs do not resolve.
+Json rebuild_summary(const std::string& results_dir, const Json& manifest);
+
+/// manifest.json: the inputs, the shard ("" for none), the engines, and what
+/// the results depend on (version, commit, compiler and flags, CPU, date).
+Json manifest(const Spec& spec, const std::string& shard, const Json& engines);
+
+/// The registered engines, name and description, for the manifest.
+Json engine_list();
+
+/// Checks the results folder before any job starts: absent, empty, or this
+/// sweep's own with `resume`. Throws InputError otherwise.
+void check_results_folder(const std::filesystem::path& out, const Spec& spec,
+                          const std::string& shard, bool resume);
+
+}  // namespace modalbench::sweep

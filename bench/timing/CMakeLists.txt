@@ -1,0 +1,10 @@
+# `modalbench-bench`, the Google Benchmark timing binary.
+add_executable(modalbench-bench
+  main.cc
+  reference_bench.cc
+  step_bench.cc
+)
+target_link_libraries(modalbench-bench PRIVATE
+  modalbench::sweep modalbench::bench_common
+  modalbench::core modalbench::scenarios modalbench::engines benchmark::benchmark
+  fmt::fmt tomlplusplus::tomlplusplus modalbench::warnings)
