@@ -1,4 +1,4 @@
-# modalbench::core: the model of shared/MODEL.md, its eigen-solution and the
+# modalbench::core: the model of docs/model.md, its eigen-solution and the
 # nonlinear reference. Knows nothing of engines or scenarios files.
 add_library(modalbench_core
   model.cc

@@ -1,7 +1,7 @@
 // Fixed-step integrators written directly on the 4-state system: the
-// cross-check for engine adapters (ENGINE-NOTES.md: every first-order engine
-// integrator here is one semi-implicit Euler step) and the cost floor of the
-// problem.
+// cross-check for engine adapters (docs/adding-an-engine.md: every first-order
+// engine integrator here is one semi-implicit Euler step) and the cost floor of
+// the problem.
 #pragma once
 
 #include "core/model.h"

@@ -1,4 +1,4 @@
-// Accuracy metrics of shared/MODEL.md ("How accuracy is measured"): errors
+// Accuracy metrics of docs/model.md (how accuracy is measured): errors
 // against a reference at the trajectory's own times, energy drift, and the
 // natural frequencies and numerical damping measured from a trajectory by
 // modal projection.

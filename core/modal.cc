@@ -44,7 +44,7 @@ ModalSolution solve_modes(const Parameters& p) {
     s.frequency_hz(i) = s.omega(i) / (2.0 * std::numbers::pi);
 
     const Eigen::Vector2d v = solver.eigenvectors().col(i);
-    // Normalise to theta = 1 (MODEL.md's (1, x/theta)), unless the pendulum
+    // Normalise to theta = 1 (docs/model.md's (1, x/theta)), unless the pendulum
     // takes no part in the mode (the free cart of k = 0).
     if (std::abs(v(0)) > 1e-12 * std::abs(v(1))) {
       s.shapes.col(i) = v / v(0);

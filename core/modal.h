@@ -1,4 +1,4 @@
-// The eigen-solution of the linearised model M q'' + K q = 0 (shared/MODEL.md,
+// The eigen-solution of the linearised model M q'' + K q = 0 (docs/model.md,
 // paper section 4): natural frequencies, mode shapes, and the modal response
 // to any initial positions and velocities.
 #pragma once

@@ -1,6 +1,6 @@
-// The pendulum-spring-cart of shared/MODEL.md: parameters, state, the
+// The pendulum-spring-cart of docs/model.md: parameters, state, the
 // nonlinear equations of motion, the linearised matrices and the energy.
-// Names and units are those of MODEL.md (SI, theta in radians).
+// Names and units are those of docs/model.md (SI, theta in radians).
 #pragma once
 
 #include <Eigen/Core>

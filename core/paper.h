@@ -1,6 +1,7 @@
-// The numbers the paper (shared/seeds/, section 4) prints, beside the values
-// the model gives for the same configuration, with the errata of
-// shared/MODEL.md flagged.
+// The numbers the paper (Öksüz, "Vibration Analysis: Validation of the
+// Mathematical Model and the Physical Simulink Multibody Model", section 4)
+// prints, beside the values the model gives for the same configuration, with
+// the errata of docs/model.md flagged.
 #pragma once
 
 #include <span>
@@ -12,13 +13,13 @@
 
 namespace modalbench {
 
-/// One erratum of shared/MODEL.md.
+/// One erratum of the paper, as docs/model.md lists it.
 struct Erratum {
   int number;
   std::string_view text;
 };
 
-/// The five errata, numbered as in MODEL.md.
+/// The five errata, numbered as in docs/model.md.
 std::span<const Erratum> paper_errata();
 
 /// A value printed in the paper and the model's value of the same quantity.
@@ -29,7 +30,7 @@ struct PrintedValue {
   double printed;             ///< as printed (in `unit`)
   int decimals;               ///< decimals printed
   double computed;            ///< the model's value (in `unit`)
-  int erratum;                ///< MODEL.md erratum number, 0 for none
+  int erratum;                ///< docs/model.md's erratum number, 0 for none
   std::string_view note;      ///< what the printed value really is, if wrong
 
   /// True when the computed value rounds to the printed one.

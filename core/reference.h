@@ -1,4 +1,4 @@
-// The nonlinear reference: the equations of motion of shared/MODEL.md
+// The nonlinear reference: the equations of motion of docs/model.md
 // integrated by a high-order adaptive method to a tolerance far below any
 // engine's error, with dense output so that it can be evaluated at any time
 // (engines are compared with it at their own step times).

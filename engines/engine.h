@@ -1,6 +1,6 @@
 // The engine adapter interface. An adapter builds the scenario's system in
 // its engine, sets its state, steps it by a fixed dt and reads the state back
-// in the generalised coordinates of shared/MODEL.md. Everything else (the
+// in the generalised coordinates of docs/model.md. Everything else (the
 // references, the metrics, the output) is the harness's and the same for
 // every engine.
 #pragma once

@@ -1,6 +1,6 @@
 // The harness's accuracy run: builds a scenario in an engine variant, steps
 // it to the end, and measures it against the nonlinear reference and the
-// eigen-solution (shared/MODEL.md, "How accuracy is measured").
+// eigen-solution (docs/model.md, how accuracy is measured).
 #pragma once
 
 #include <cstdint>

@@ -43,7 +43,7 @@ struct Scenario {
   std::int64_t steps(double step) const;
 };
 
-/// One `--set name=value` override; `name` is a field name of MODEL.md
+/// One `--set name=value` override; `name` is a field name of docs/model.md
 /// (m1, k, theta0_deg, ...), `duration`, `dt` or `excite_mode`.
 struct Override {
   std::string name;

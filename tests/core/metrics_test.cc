@@ -75,7 +75,7 @@ Trajectory sampled(const ModalResponse& r, double dt, double span) {
   return t;
 }
 
-// MODEL.md's estimator must resolve 1e-5 on a clean 10 s signal; it does far
+// docs/model.md's estimator must resolve 1e-5 on a clean 10 s signal; it does far
 // better.
 TEST(MetricsTest, FitRecoversTheEigenFrequenciesOfTheLinearResponse) {
   const Parameters p = paper_with_bob();

@@ -1,4 +1,4 @@
-// Tests core/modal: the eigen-solution against shared/MODEL.md's reference
+// Tests core/modal: the eigen-solution against docs/model.md's reference
 // numbers and against closed forms, and the modal response against the
 // equations it solves.
 #include "core/modal.h"
@@ -23,7 +23,7 @@ namespace {
 using testing::kDeg;
 using testing::paper_with_bob;
 
-// MODEL.md prints six decimals: agree to half a unit in the last place.
+// docs/model.md prints six decimals: agree to half a unit in the last place.
 constexpr double kPrinted = 5e-7;
 
 TEST(ModalTest, PointMassMatchesModelReferenceNumbers) {

@@ -1,5 +1,5 @@
 // Tests core/model: the equations of motion, their energy, and the
-// linearised matrices of shared/MODEL.md.
+// linearised matrices of docs/model.md.
 #include "core/model.h"
 #include "tests/support.h"
 
@@ -23,7 +23,7 @@ const State kStates[] = {
 
 TEST(ModelTest, PivotInertiaAddsTheSphereAboutItsCentre) {
   const Parameters p = paper_with_bob();
-  EXPECT_DOUBLE_EQ(bob_inertia_cm(p), 1.6e-4);  // MODEL.md
+  EXPECT_DOUBLE_EQ(bob_inertia_cm(p), 1.6e-4);  // docs/model.md
   EXPECT_DOUBLE_EQ(pivot_inertia(p), 4.0 * 0.16 + 1.6e-4);
   EXPECT_DOUBLE_EQ(pivot_inertia(Parameters{}), 0.64);  // point mass: m1 L^2
 }

@@ -1,5 +1,5 @@
 // Tests core/paper: the paper's printed numbers agree with the model at their
-// printed precision exactly where shared/MODEL.md lists no erratum.
+// printed precision exactly where docs/model.md lists no erratum.
 #include "core/paper.h"
 
 #include <numbers>
@@ -27,7 +27,7 @@ TEST(PaperTest, PrintedValuesAgreeExceptTheErrata) {
   EXPECT_EQ(errata_seen, (std::set<int>{1, 2, 3, 5}));
 }
 
-// The corrections MODEL.md states, value by value.
+// The corrections docs/model.md states, value by value.
 TEST(PaperTest, ErrataCorrections) {
   const ModalResponse r = linear_response(Parameters{}, kPaperStart);
   const ModalSolution& m = r.modes;

@@ -41,7 +41,7 @@ struct Case {
 
 class ReferenceEnergyTest : public ::testing::TestWithParam<Case> {};
 
-// MODEL.md: relative energy error below 1e-10 over the horizon (100 s here,
+// docs/model.md: relative energy error below 1e-10 over the horizon (100 s here,
 // ten times the scenarios' duration), at the nodes and between them.
 TEST_P(ReferenceEnergyTest, ConservesEnergyOver100Seconds) {
   const State s0 = GetParam().s0;
