@@ -1,7 +1,9 @@
 // The Bullet adapter, two variants: btMultiBody (Featherstone, reduced
 // coordinates) in a btMultiBodyDynamicsWorld, and btRigidBody's held by a
-// hinge and a slider in a btDiscreteDynamicsWorld. Each trap of
-// shared/ENGINE-NOTES.md (Bullet) is handled where a comment names it.
+// hinge and a slider in a btDiscreteDynamicsWorld. Each trap is handled where
+// a comment names it: Trap (<name>, README) for Bullet's own, listed in
+// engines/bullet/README.md, and Trap (<name>, docs/adding-an-engine.md) for
+// those every engine sets.
 #include "engines/bullet/bullet_adapter.h"
 
 #include <btBulletDynamicsCommon.h>
@@ -34,11 +36,11 @@ constexpr std::string_view kEngineName = "bullet";
 // The test pose of the build-time geometry checks (rad, m, rad/s, m/s).
 constexpr State kTestPose{0.3, 0.05, 0.7, -0.2};
 
-// ENGINE-NOTES (Bullet): Debian ships a float and a double build of Bullet,
-// and btScalar's size is part of their ABI: headers compiled without
-// BT_USE_DOUBLE_PRECISION against the -float64 libraries (or the reverse)
-// link, and then read each other's numbers wrongly. Checked at every build:
-// our headers' btScalar, then the library's, by sending a double that no
+// Trap (float and double builds, README): Debian ships a float and a double
+// build of Bullet, and btScalar's size is part of their ABI: headers compiled
+// without BT_USE_DOUBLE_PRECISION against the -float64 libraries (or the
+// reverse) link, and then read each other's numbers wrongly. Checked at every
+// build: our headers' btScalar, then the library's, by sending a double that no
 // float holds through one of the library's own (non-inline) functions.
 void check_double_precision() {
   constexpr std::size_t kScalarBytes = sizeof(btScalar);
@@ -65,8 +67,9 @@ std::string bullet_version() {
   return fmt::format("{}.{:02d}", v / 100, v % 100);
 }
 
-// stepSimulation(dt, 0) takes one step of exactly dt, and none for a dt
-// Bullet deems zero: refuse such a step rather than run a frozen system.
+// Trap (a dt Bullet deems zero, README): stepSimulation(dt, 0) takes one step
+// of exactly dt, and none for a dt Bullet deems zero: refuse such a step
+// rather than run a frozen system.
 std::string check_dt(double dt) {
   if (!(dt > SIMD_EPSILON)) {
     return fmt::format("Bullet takes no step of dt = {} s (its least step is {} s)", dt,
@@ -94,11 +97,11 @@ struct Collision {
   btDbvtBroadphase broadphase;
 };
 
-// ENGINE-NOTES (Bullet): stepSimulation(dt) with its defaults (maxSubSteps
-// 1, fixedTimeStep 1/60) accumulates time, steps by 1/60 s every 17 calls,
-// interpolates in between and drops the forces of the calls that did not
-// step. maxSubSteps = 0 takes exactly one step of dt, with no
-// interpolation. Returns the number of steps Bullet took (always 1).
+// Trap (stepSimulation's defaults, README): stepSimulation(dt) with its
+// defaults (maxSubSteps 1, fixedTimeStep 1/60) accumulates time, steps by
+// 1/60 s every 17 calls, interpolates in between and drops the forces of the
+// calls that did not step. maxSubSteps = 0 takes exactly one step of dt, with
+// no interpolation. Returns the number of steps Bullet took (always 1).
 int step_once(btDiscreteDynamicsWorld& world, double dt) { return world.stepSimulation(dt, 0); }
 
 std::string vector_text(const btVector3& v) {
@@ -107,7 +110,7 @@ std::string vector_text(const btVector3& v) {
 
 bool near(const btVector3& a, const btVector3& b, double tol) { return (a - b).length() <= tol; }
 
-/// The bob's centre for theta, MODEL.md: (L sin theta, 0, -L cos theta).
+/// The bob's centre for theta, docs/model.md: (L sin theta, 0, -L cos theta).
 btVector3 bob_centre(const Parameters& p, double theta) {
   return {p.L * std::sin(theta), 0.0, -p.L * std::cos(theta)};
 }
@@ -134,12 +137,14 @@ class MultibodySimulation final : public Simulation {
     body_->setBasePos(btVector3(0, 0, 0));
     body_->setWorldToBaseRot(btQuaternion::getIdentity());
     // Link 0, the pendulum: a revolute joint at the pivot.
-    // ENGINE-NOTES (sign): a hinge about +y swings the bob towards -x; about
-    // (0, -1, 0) positive theta swings it towards +x (checked below).
-    // ENGINE-NOTES (inertia): the bob's inertia about its own centre, which
-    // is L below the pivot; Bullet adds m1 L^2 itself. The rod is massless.
-    // bob_radius = 0 gives a zero inertia, which btMultiBody handles right
-    // (its joint-space inertia is m1 L^2 > 0).
+    // Trap (sign, docs/adding-an-engine.md): a hinge about +y swings the bob
+    // towards -x; about (0, -1, 0) positive theta swings it towards +x
+    // (checked below).
+    // Trap (inertia, docs/adding-an-engine.md): the bob's inertia about its own
+    // centre, which is L below the pivot; Bullet adds m1 L^2 itself. The rod is
+    // massless. Trap (zero inertia, docs/adding-an-engine.md): bob_radius = 0
+    // gives a zero inertia, which btMultiBody handles right (its joint-space
+    // inertia is m1 L^2 > 0).
     const double icm = bob_inertia_cm(p_);
     body_->setupRevolute(kPendulum, p_.m1, btVector3(icm, icm, icm), -1,
                          btQuaternion::getIdentity(), btVector3(0, -1, 0), btVector3(0, 0, 0),
@@ -150,18 +155,20 @@ class MultibodySimulation final : public Simulation {
     body_->setupPrismatic(kCart, p_.m2, btVector3(1, 1, 1), -1, btQuaternion::getIdentity(),
                           btVector3(1, 0, 0), btVector3(0, 0, -p_.a), btVector3(0, 0, 0), true);
     body_->finalizeMultiDof();
-    // ENGINE-NOTES (Bullet): btMultiBody applies linear and angular damping
-    // 0.04 by default (the pendulum loses 36 % of its energy in 10 s): off.
+    // Trap (btMultiBody's default damping, README): btMultiBody applies
+    // linear and angular damping 0.04 by default (the pendulum loses 36 % of
+    // its energy in 10 s): off.
     body_->setLinearDamping(0.0);
     body_->setAngularDamping(0.0);
-    // It clamps every joint speed to maxCoordinateVelocity (default 100):
-    // the cap is removed (infinity), so no speed is ever clipped; this model
-    // stays below 10 rad/s and 10 m/s in every scenario, and a diverging run
-    // still shows as divergence.
+    // Trap (joint speed cap, README): it clamps every joint speed to
+    // maxCoordinateVelocity (default 100): the cap is removed (infinity), so no
+    // speed is ever clipped; this model stays below 10 rad/s and 10 m/s in
+    // every scenario, and a diverging run still shows as divergence.
     body_->setMaxCoordinateVelocity(std::numeric_limits<double>::infinity());
-    // Its RK4 re-evaluates gravity at its stages but holds the user joint
-    // torques (the spring) through them: first order and worse than its
-    // Euler, so it is not offered. Semi-implicit Euler it is.
+    // Trap (btMultiBody's RK4, README): its RK4 re-evaluates gravity at its
+    // stages but holds the user joint torques (the spring) through them: first
+    // order and worse than its Euler, so it is not offered. Semi-implicit Euler
+    // it is.
     body_->useRK4Integration(false);
     body_->setHasSelfCollision(false);
     // No colliders are attached: nothing collides, no broadphase pair.
@@ -177,7 +184,7 @@ class MultibodySimulation final : public Simulation {
 
   void set_state(const State& s) override {
     // The joint coordinates are theta and x themselves (the axis gives
-    // MODEL.md's sign). setJointPos updates the links' cached frames.
+    // docs/model.md's sign). setJointPos updates the links' cached frames.
     body_->setJointPos(kPendulum, s.theta);
     body_->setJointPos(kCart, s.x);
     body_->setJointVel(kPendulum, s.thetadot);
@@ -217,10 +224,11 @@ class MultibodySimulation final : public Simulation {
   // One step of the world, returning Bullet's count of the steps it took.
   int spring_and_step() {
     // The spring: a joint torque on theta and a joint force on x, from the
-    // state at the start of the step. Bullet holds them through its one
-    // Euler step and clears them after it (clearForcesAndTorques in
-    // solveExternalForces); they are cleared here too, so nothing can carry
-    // over from one step into the next.
+    // state at the start of the step.
+    // Trap (forces cleared or kept by the step, docs/adding-an-engine.md):
+    // Bullet holds them through its one Euler step and clears them after it
+    // (clearForcesAndTorques in solveExternalForces); they are cleared here
+    // too, so nothing can carry over from one step into the next.
     const double theta = body_->getJointPos(kPendulum);
     const double elongation = spring_elongation(p_, theta, body_->getJointPos(kCart));
     body_->clearForcesAndTorques();
@@ -229,8 +237,8 @@ class MultibodySimulation final : public Simulation {
     return step_once(*world_, dt_);
   }
 
-  // ENGINE-NOTES (sign): on a test pose, the bob's centre must be at
-  // (L sin theta, 0, -L cos theta) and the cart at (x, 0, -a).
+  // Trap (sign, docs/adding-an-engine.md): on a test pose, the bob's centre
+  // must be at (L sin theta, 0, -L cos theta) and the cart at (x, 0, -a).
   void check_geometry() {
     body_->setJointPos(kPendulum, kTestPose.theta);
     body_->setJointPos(kCart, kTestPose.x);
@@ -241,7 +249,7 @@ class MultibodySimulation final : public Simulation {
         !near(cart, btVector3(kTestPose.x, 0, -p_.a), tol)) {
       throw std::runtime_error(fmt::format(
           "Bullet adapter (multibody): at theta = {}, x = {} the bob is at {} and the cart at "
-          "{}: the model's sign convention is not MODEL.md's",
+          "{}: the model's sign convention is not docs/model.md's",
           kTestPose.theta, kTestPose.x, vector_text(bob), vector_text(cart)));
     }
   }
@@ -286,23 +294,25 @@ class RigidbodySimulation final : public Simulation {
     solver_info.m_erp = settings.erp;
 
     // The ground: a static body the joints hold on to, not in the world.
-    // (Bullet's single-body joint constructors use one process-wide fixed
-    // body instead; an own one keeps instances independent.)
+    // Trap (Bullet's shared fixed body, README): Bullet's single-body joint
+    // constructors use one process-wide fixed body instead; an own one keeps
+    // instances independent.
     ground_ = std::make_unique<btRigidBody>(0.0, nullptr, nullptr, btVector3(0, 0, 0));
 
     // The bodies are made in the reference pose (theta = 0, x = 0), where
     // the joints' frames are set; set_state then places them.
-    // ENGINE-NOTES (inertia): the bob's inertia about its own centre (zero
-    // inertia is refused before this point: btRigidBody would make it
-    // infinite).
+    // Trap (inertia, docs/adding-an-engine.md): the bob's inertia about its
+    // own centre (zero inertia is refused before this point: btRigidBody would
+    // make it infinite).
     const double icm = bob_inertia_cm(p_);
     bob_ = make_body(p_.m1, btVector3(icm, icm, icm), btVector3(0, 0, -p_.L));
     // The cart's rotational inertia plays no part: the slider locks it.
     cart_ = make_body(p_.m2, btVector3(1, 1, 1), btVector3(0, 0, -p_.a));
 
     // The hinge at the pivot (the world origin), L above the bob's centre.
-    // ENGINE-NOTES (sign): about (0, -1, 0), so that positive theta swings
-    // the bob towards +x (a hinge about +y swings it towards -x).
+    // Trap (sign, docs/adding-an-engine.md): about (0, -1, 0), so that
+    // positive theta swings the bob towards +x (a hinge about +y swings it
+    // towards -x).
     hinge_ = std::make_unique<btHingeConstraint>(*bob_, *ground_, btVector3(0, 0, p_.L),
                                                  btVector3(0, 0, 0), btVector3(0, -1, 0),
                                                  btVector3(0, -1, 0));
@@ -395,11 +405,13 @@ class RigidbodySimulation final : public Simulation {
     // pivot along the rod (L - a above the bob's centre, in the bob's own
     // frame), and the cart's centre; horizontal, so its elongation is the
     // difference of their x. The forces are those of the step's starting
-    // state, applied fresh before every step: the world clears them after
-    // each step, and they are cleared here too, so nothing accumulates.
+    // state, applied fresh before every step.
+    // Trap (forces cleared or kept by the step, docs/adding-an-engine.md): the
+    // world clears them after each step, and they are cleared here too, so
+    // nothing accumulates.
     const btTransform& bob = bob_->getCenterOfMassTransform();
-    // ENGINE-NOTES (Bullet): applyForce takes the world-frame offset of the
-    // point from the centre of mass.
+    // Trap (applyForce's offset, README): applyForce takes the world-frame
+    // offset of the point from the centre of mass.
     const btVector3 bob_to_p = bob.getBasis() * btVector3(0, 0, p_.L - p_.a);
     const double elongation =
         cart_->getCenterOfMassPosition().x() - (bob.getOrigin().x() + bob_to_p.x());
@@ -421,7 +433,7 @@ class RigidbodySimulation final : public Simulation {
     info.m_angularDamping = 0.0;
     info.m_additionalDamping = false;
     auto body = std::make_unique<btRigidBody>(info);
-    // ENGINE-NOTES (Bullet): bodies fall asleep after 2 s below 0.8 m/s and
+    // Trap (sleeping, README): bodies fall asleep after 2 s below 0.8 m/s and
     // 1 rad/s and then freeze, whatever force is applied: never.
     body->forceActivationState(DISABLE_DEACTIVATION);
     body->setSleepingThresholds(0.0, 0.0);
@@ -432,12 +444,12 @@ class RigidbodySimulation final : public Simulation {
     return body;
   }
 
-  // ENGINE-NOTES (sign): on a test pose, the bob's centre must be at
-  // (L sin theta, 0, -L cos theta), the hinge's pivot and axis on the bob at
-  // the world's origin and (0, -1, 0), the bob's rotation consistent with
-  // its centre's motion (its pivot point at rest), the spring's point P at
-  // (a sin theta, 0, -a cos theta), the cart at (x, 0, -a) and the rail on
-  // its frame; and the state must read back.
+  // Trap (sign, docs/adding-an-engine.md): on a test pose, the bob's centre
+  // must be at (L sin theta, 0, -L cos theta), the hinge's pivot and axis on
+  // the bob at the world's origin and (0, -1, 0), the bob's rotation consistent
+  // with its centre's motion (its pivot point at rest), the spring's point P at
+  // (a sin theta, 0, -a cos theta), the cart at (x, 0, -a) and the rail on its
+  // frame; and the state must read back.
   void check_geometry() {
     set_state(kTestPose);
     const double tol = 1e-12 * (1.0 + p_.L);
@@ -464,7 +476,7 @@ class RigidbodySimulation final : public Simulation {
       throw std::runtime_error(fmt::format(
           "Bullet adapter (rigidbody): at theta = {}, x = {} the bob is at {}, the hinge's pivot "
           "at {} with axis {}, P at {}, the cart at {}, and the state reads ({}, {}, {}, {}): "
-          "the model's sign convention is not MODEL.md's",
+          "the model's sign convention is not docs/model.md's",
           kTestPose.theta, kTestPose.x, vector_text(bob.getOrigin()), vector_text(pivot),
           vector_text(axis), vector_text(p), vector_text(cart_->getCenterOfMassPosition()), q.theta,
           q.x, q.thetadot, q.xdot));
@@ -527,9 +539,9 @@ BuildResult build_rigidbody(const Scenario& s, double dt, const EngineOptions& o
       integer_option(kEngineName, options, "iterations", settings.iterations, 1, 100000));
   settings.erp = number_option(kEngineName, options, "erp", settings.erp, 0.0, 1.0);
   if (std::string refusal = check_dt(dt); !refusal.empty()) return {nullptr, refusal, {}};
-  // ENGINE-NOTES (zero inertia): btRigidBody takes a zero principal inertia
-  // as infinite (the bob could not turn): a different system, silently.
-  // Refused here, before Bullet is called.
+  // Trap (zero inertia, docs/adding-an-engine.md): btRigidBody takes a zero
+  // principal inertia as infinite (the bob could not turn): a different
+  // system, silently. Refused here, before Bullet is called.
   if (std::string why = zero_inertia_refusal(
           s,
           "btRigidBody treats a zero rotational inertia as infinite (bullet:multibody does not)");
@@ -564,14 +576,15 @@ constexpr Variant kVariants[] = {
     {"multibody",
      "btMultiBody (Featherstone, reduced coordinates): fixed base, revolute and prismatic links", 1,
      Scheme::kSemiImplicitEuler, 1e-13},
-    // Against core's semi-implicit Euler over 10 s of `paper` at dt 1e-3:
-    // 3.9e-7 rad. Each step moves the bob's centre along the tangent, off the
-    // circle by L (thetadot dt)^2 / 2; the ERP (0.2) pulls it back over the
-    // next steps, so the pendulum runs about 1.7e-7 m long (the pivot drift
-    // reported), and theta differs by about that over L. It scales as dt^2
-    // (3.9e-9 rad at dt 1e-4) and falls with the ERP (6.5e-8 at ERP 1);
-    // solver iterations (10 or 100) do not change it. An adapter bug (sign,
-    // inertia, force timing) gives 1e-4 rad or more.
+    // Trap (ERP position correction, README). Against core's semi-implicit
+    // Euler over 10 s of `paper` at dt 1e-3: 3.9e-7 rad. Each step moves the
+    // bob's centre along the tangent, off the circle by L (thetadot dt)^2 / 2;
+    // the ERP (0.2) pulls it back over the next steps, so the pendulum runs
+    // about 1.7e-7 m long (the pivot drift reported), and theta differs by
+    // about that over L. It scales as dt^2 (3.9e-9 rad at dt 1e-4) and falls
+    // with the ERP (6.5e-8 at ERP 1); solver iterations (10 or 100) do not
+    // change it. An adapter bug (sign, inertia, force timing) gives 1e-4 rad or
+    // more.
     {"rigidbody",
      "btRigidBody's held by a btHingeConstraint and a btSliderConstraint (sequential impulses)", 1,
      Scheme::kSemiImplicitEuler, 1e-6},

@@ -2,8 +2,9 @@
 // pendulum on a revolute joint and the cart on a prismatic joint, in reduced
 // (joint) coordinates; the spring as generalised forces on the two joints.
 // It steps with World::step, DART's own (and only) stepping: semi-implicit
-// Euler. Each trap of DART's is handled where a comment says "DART trap"
-// (engines/dart/README.md lists them).
+// Euler. Each trap is handled where a comment names it: Trap (<name>, README)
+// for DART's own, listed in engines/dart/README.md, and
+// Trap (<name>, docs/adding-an-engine.md) for those every engine sets.
 #include "engines/dart/dart_adapter.h"
 
 #include <dart/config.hpp>
@@ -49,18 +50,20 @@ class Model {
   explicit Model(const Parameters& p) : p_(p), skeleton_(dd::Skeleton::create("modalbench")) {
     // The pendulum: a revolute joint from the world at the pivot (the world
     // origin). Its body's frame is the pivot; the bob's centre of mass is L
-    // below it in that frame. ENGINE-NOTES (sign): a hinge about +y swings
-    // the bob towards -x; about (0, -1, 0) positive theta swings it towards
-    // +x (checked below).
+    // below it in that frame. Trap (sign, docs/adding-an-engine.md): a hinge
+    // about +y swings the bob towards -x; about (0, -1, 0) positive theta
+    // swings it towards +x (checked below).
     dd::RevoluteJoint::Properties pendulum_joint;
     pendulum_joint.mAxis = Eigen::Vector3d(0.0, -1.0, 0.0);
     dd::BodyNode::Properties pendulum_body;
     pendulum_body.mIsCollidable = false;
-    // ENGINE-NOTES (inertia): DART's Inertia takes the moment about the
-    // centre of mass, here the bob's own 2/5 m1 r^2; DART adds m1 L^2
-    // through the offset of the centre. DART trap: a BodyNode's default
-    // inertia is 1 kg with a moment of identity (1 kg m^2, 6000 times this
-    // bob's), so every field is set. DART trap: bob_radius = 0 gives a zero
+    // Trap (inertia, docs/adding-an-engine.md): DART's Inertia takes the
+    // moment about the centre of mass, here the bob's own 2/5 m1 r^2; DART
+    // adds m1 L^2 through the offset of the centre.
+    // Trap (default inertia, README): a BodyNode's default inertia is 1 kg
+    // with a moment of identity (1 kg m^2, 6000 times this bob's), so every
+    // field is set.
+    // Trap (zero-moment warnings, README): bob_radius = 0 gives a zero
     // moment, for which DART prints warnings to stderr ("Results might not
     // by physically accurate") and then models it right: its articulated-
     // body algorithm needs only the joint's inertia, m1 L^2 > 0 (measured:
@@ -73,8 +76,9 @@ class Model {
         nullptr, pendulum_joint, pendulum_body);
     pendulum_joint_ = pendulum.first;
     pendulum_ = pendulum.second;
-    // Named here, not in the properties: GCC 12 reports a false -Wrestrict
-    // on assigning a short literal to their std::string members.
+    // Trap (headers and GCC 12, README): named here, not in the properties:
+    // GCC 12 reports a false -Wrestrict on assigning a short literal to their
+    // std::string members.
     pendulum_joint_->setName(std::string("theta"));
     pendulum_->setName(std::string("pendulum"));
 
@@ -110,10 +114,11 @@ class Model {
     // No collision shapes at all: nothing here can collide, with anything
     // or itself (self-collision checking is off, DART's default, too).
     skeleton_->setSelfCollisionCheck(false);
-    // DART trap: a skeleton's gravity, and a world's, default to
-    // (0, 0, -9.81), the paper's g, whatever the scenario says: a forgotten
-    // setGravity passes every scenario but those with another g. Set on
-    // both (World::addSkeleton gives the skeleton the world's).
+    // Trap (gravity defaults to 9.81, README): a skeleton's gravity, and a
+    // world's, default to (0, 0, -9.81), the paper's g, whatever the scenario
+    // says: a forgotten setGravity passes every scenario but those with
+    // another g. Set on both (World::addSkeleton gives the skeleton the
+    // world's).
     skeleton_->setGravity(Eigen::Vector3d(0.0, 0.0, -p_.g));
     skeleton_->setMobile(true);
   }
@@ -136,7 +141,7 @@ class Model {
             pendulum_joint_->getVelocity(0), cart_joint_->getVelocity(0)};
   }
 
-  // The spring (MODEL.md): horizontal, elongation e = x - a sin(theta); its
+  // The spring (docs/model.md): horizontal, elongation e = x - a sin(theta); its
   // generalised forces k a cos(theta) e on theta and -k e on x, set (not
   // added) from the skeleton's current positions.
   void set_spring_forces() {
@@ -146,11 +151,11 @@ class Model {
     cart_joint_->setForce(0, -p_.k * elongation);
   }
 
-  // ENGINE-NOTES (sign): on a test pose, the bob's centre must be at
-  // (L sin theta, 0, -L cos theta) moving at L thetadot (cos theta, 0,
-  // sin theta), the spring's point P (a from the pivot along the rod) at
-  // (a sin theta, 0, -a cos theta), and the cart at (x, 0, -a) moving at
-  // (xdot, 0, 0); the state must read back.
+  // Trap (sign, docs/adding-an-engine.md): on a test pose, the bob's centre
+  // must be at (L sin theta, 0, -L cos theta) moving at L thetadot
+  // (cos theta, 0, sin theta), the spring's point P (a from the pivot along
+  // the rod) at (a sin theta, 0, -a cos theta), and the cart at (x, 0, -a)
+  // moving at (xdot, 0, 0); the state must read back.
   void check_geometry() {
     set_state(kTestPose);
     const double th = kTestPose.theta;
@@ -172,7 +177,7 @@ class Model {
     if (!ok) {
       throw std::runtime_error(fmt::format(
           "DART adapter: at theta = {}, x = {} the bob is at {} moving at {}, P at {}, the cart "
-          "at {} moving at {}: the model's sign convention is not MODEL.md's",
+          "at {} moving at {}: the model's sign convention is not docs/model.md's",
           kTestPose.theta, kTestPose.x, vector_text(bob), vector_text(bob_velocity), vector_text(p),
           vector_text(cart), vector_text(cart_velocity)));
     }
@@ -223,9 +228,9 @@ class WorldSimulation final : public Simulation {
 
   State state() const override { return model_.state(); }
 
-  // Counted, not accumulated. DART trap: its own clock (World::getTime)
-  // adds dt at every step and drifts by round-off (1e-11 s short after 1e5
-  // steps of 1e-4, measured).
+  // Counted, not accumulated. Trap (DART's clock, README): its own clock
+  // (World::getTime) adds dt at every step and drifts by round-off (1e-11 s
+  // short after 1e5 steps of 1e-4, measured).
   double time() const override { return static_cast<double>(steps_) * dt_; }
 
   std::vector<std::pair<std::string, double>> statistics() const override {
@@ -242,11 +247,12 @@ class WorldSimulation final : public Simulation {
   // One World::step. It integrates semi-implicit Euler: the forward
   // dynamics at the step's starting state (with the spring forces set
   // here), the velocities from them, the constraint solver (nothing to
-  // solve), then the positions from the new velocities. DART trap: with
-  // its default resetCommand = true, step() clears the joint forces after
-  // each step; step(false) would keep them, and a force set once would be
-  // held stale through every later step. They are set fresh before every
-  // step, from its starting state.
+  // solve), then the positions from the new velocities.
+  // Trap (World::step clears the joint forces, README): with its default
+  // resetCommand = true, step() clears the joint forces after each step;
+  // step(false) would keep them, and a force set once would be held stale
+  // through every later step. They are set fresh before every step, from its
+  // starting state.
   void spring_and_step() {
     model_.set_spring_forces();
     world_->step();

@@ -23,13 +23,14 @@ namespace {
 // field below, so that one process-wide callback serves every model.
 constexpr const char* kSpringField = "modalbench_spring";
 
-// ENGINE-NOTES (MuJoCo): the spring must be evaluated at every stage of RK4.
-// mjcb_passive runs inside every mj_forward, so RK4's four stages each see
-// the spring of their own state (qfrc_applied would be held through them,
-// making RK4 first order). It is one pointer for the whole process: it is
-// set once and reads everything from the model it is called with, so it is
-// correct for any number of models in any number of threads. Models that do
-// not carry the field (not built here) get no force.
+// Trap (RK4 stages, README): the spring must be evaluated at every stage of
+// RK4. mjcb_passive runs inside every mj_forward, so RK4's four stages each
+// see the spring of their own state (qfrc_applied would be held through them,
+// making RK4 first order). Trap (one passive-force callback, README): it is
+// one pointer for the whole process: it is set once and reads everything from
+// the model it is called with, so it is correct for any number of models in
+// any number of threads. Models that do not carry the field (not built here)
+// get no force.
 void spring_passive_force(const mjModel* m, mjData* d) {
   if (m->nnumeric < 1 || std::strcmp(m->names + m->name_numericadr[0], kSpringField) != 0) {
     return;
@@ -40,15 +41,15 @@ void spring_passive_force(const mjModel* m, mjData* d) {
   // Joint 0 is the hinge (theta), joint 1 the slide (x): see make_mjcf.
   const mjtNum theta = d->qpos[m->jnt_qposadr[0]];
   const mjtNum x = d->qpos[m->jnt_qposadr[1]];
-  // shared/MODEL.md: the horizontal spring, exact (not linearised).
+  // docs/model.md: the horizontal spring, exact (not linearised).
   const mjtNum elongation = x - a * std::sin(theta);
   d->qfrc_passive[m->jnt_dofadr[0]] += k * a * std::cos(theta) * elongation;
   d->qfrc_passive[m->jnt_dofadr[1]] -= k * elongation;
 }
 
-// MuJoCo's default warning handler prints to stdout, where `run --json`
-// writes its JSON, and appends to MUJOCO_LOG.TXT in the working directory:
-// warnings go to stderr instead, as one line each.
+// Trap (warnings on stdout, README): MuJoCo's default warning handler prints
+// to stdout, where `run --json` writes its JSON, and appends to MUJOCO_LOG.TXT
+// in the working directory: warnings go to stderr instead, as one line each.
 void warning_to_stderr(const char* message) {
   std::fprintf(stderr, "modalbench: MuJoCo warning: %s\n", message);
 }
@@ -71,7 +72,9 @@ const char* integrator_name(std::string_view variant) {
 }
 
 // MJCF of the scenario. Every number with 17 significant digits, so the
-// model holds exactly the scenario's doubles.
+// model holds exactly the scenario's doubles. Trap (default gravity,
+// docs/adding-an-engine.md): g is the scenario's, in <option>; MuJoCo's
+// default is 9.81.
 std::string make_mjcf(const Scenario& s, std::string_view variant, double dt) {
   const Parameters& p = s.parameters;
   const double icm = bob_inertia_cm(p);
@@ -86,12 +89,12 @@ std::string make_mjcf(const Scenario& s, std::string_view variant, double dt) {
   </custom>
   <worldbody>
     <body name="pendulum">
-      <!-- ENGINE-NOTES (sign): a hinge about +y swings the bob towards -x;
-           about -y, positive theta swings it towards +x. -->
+      <!-- Trap (sign, docs/adding-an-engine.md): a hinge about +y swings the
+           bob towards -x; about -y, positive theta swings it towards +x. -->
       <joint name="theta" type="hinge" axis="0 -1 0"/>
-      <!-- ENGINE-NOTES (inertia): the bob's inertia about its own centre,
-           which sits at L below the pivot; MuJoCo adds m1 L^2 itself. The
-           rod is massless. -->
+      <!-- Trap (inertia, docs/adding-an-engine.md): the bob's inertia about
+           its own centre, which sits at L below the pivot; MuJoCo adds m1 L^2
+           itself. The rod is massless. -->
       <inertial pos="0 0 {minus_L:.17g}" mass="{m1:.17g}" diaginertia="{icm:.17g} {icm:.17g} {icm:.17g}"/>
       <geom type="sphere" pos="0 0 {minus_L:.17g}" size="{r:.17g}" contype="0" conaffinity="0"/>
     </body>
@@ -119,7 +122,8 @@ struct DataDeleter {
 };
 
 mjModel* load_model(const std::string& xml) {
-  // The VFS struct is about 2 MB: on the heap, not the stack.
+  // Trap (no model-building API, README): MJCF through a VFS, whose struct
+  // is about 2 MB: on the heap, not the stack.
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
   constexpr const char* kFile = "modalbench.xml";
@@ -131,7 +135,8 @@ mjModel* load_model(const std::string& xml) {
   std::array<char, 1024> error{};
   mjModel* m = nullptr;
   {
-    // Model compilation is not documented as thread-safe in 2.2: one at a time.
+    // Trap (model compilation and threads, README): the compiler is not
+    // documented as thread-safe in 2.2: one at a time.
     static std::mutex mutex;
     const std::lock_guard<std::mutex> lock(mutex);
     m = mj_loadXML(kFile, vfs.get(), error.data(), static_cast<int>(error.size()));
@@ -163,12 +168,14 @@ class MujocoSimulation final : public Simulation {
 
   void step() override {
     mjData* d = data_.get();
-    // mj_step, not mj_step1/mj_step2: the split form always integrates with
-    // Euler, whatever the model's integrator (RK4 silently lost).
+    // Trap (mj_step only, README): mj_step, not mj_step1/mj_step2: the split
+    // form always integrates with Euler, whatever the model's integrator (RK4
+    // silently lost).
     mj_step(model_.get(), d);
-    // MuJoCo resets the whole state, with a warning, when it meets a bad
-    // number in qpos, qvel or qacc: that hides a divergence as a fresh start.
-    // Any such warning marks the run diverged instead.
+    // Trap (state reset on bad numbers, README): MuJoCo resets the whole
+    // state, with a warning, when it meets a bad number in qpos, qvel or qacc:
+    // that hides a divergence as a fresh start. Any such warning marks the run
+    // diverged instead.
     diverged_ = diverged_ || d->warning[mjWARN_BADQPOS].number > 0 ||
                 d->warning[mjWARN_BADQVEL].number > 0 || d->warning[mjWARN_BADQACC].number > 0;
   }
@@ -190,7 +197,7 @@ class MujocoSimulation final : public Simulation {
   }
 
  private:
-  // ENGINE-NOTES (sign): the bob's world position must be
+  // Trap (sign, docs/adding-an-engine.md): the bob's world position must be
   // (L sin theta, ., -L cos theta) and the cart's x must move with x; checked
   // on a test pose before anything runs.
   void check_geometry(const Parameters& p) {
@@ -209,7 +216,7 @@ class MujocoSimulation final : public Simulation {
         std::abs(d->xipos[3 * cart + 2] + p.a) > tol) {
       throw std::runtime_error(
           fmt::format("MuJoCo adapter: at theta = {}, x = {} the bob is at ({}, {}, {}) and the "
-                      "cart at x = {}: the model's sign convention is not MODEL.md's",
+                      "cart at x = {}: the model's sign convention is not docs/model.md's",
                       kTheta, kX, c[0], c[1], c[2], d->xipos[3 * cart]));
     }
   }
@@ -222,8 +229,8 @@ class MujocoSimulation final : public Simulation {
 BuildResult build(const Scenario& s, const Variant& variant, double dt,
                   const EngineOptions& options) {
   check_engine_options("mujoco", options, {});
-  // ENGINE-NOTES (zero inertia): MuJoCo refuses to compile a body without
-  // rotational inertia; say why before calling it.
+  // Trap (zero inertia, docs/adding-an-engine.md): MuJoCo refuses to compile a
+  // body without rotational inertia; say why before calling it.
   if (std::string why = zero_inertia_refusal(s, "MuJoCo needs positive rotational inertia");
       !why.empty()) {
     return {nullptr, std::move(why), {}};
@@ -246,7 +253,8 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
 
 constexpr Variant kVariants[] = {
     // Against core's semi-implicit Euler over 10 s of `paper`: 4e-16 rad (euler) and
-    // 9e-17 rad (implicit, which equals Euler without damping): round-off.
+    // 9e-17 rad (implicit): round-off. Trap (implicit is Euler here, README):
+    // without damping, implicit equals Euler.
     {"euler", "MuJoCo's semi-implicit Euler (mjINT_EULER)", 1, Scheme::kSemiImplicitEuler, 1e-14},
     {"rk4", "MuJoCo's classical fourth-order Runge-Kutta (mjINT_RK4)", 4},
     {"implicit", "MuJoCo's implicit-in-velocity Euler (mjINT_IMPLICIT); no damping here", 1,

@@ -26,8 +26,9 @@ namespace modalbench::engines::ode {
 
 namespace {
 
-// The headers this adapter is compiled against must be double precision; the
-// library it is linked with is checked at build() (dCheckConfiguration).
+// Trap (float builds, docs/adding-an-engine.md): the headers this adapter is
+// compiled against must be double precision; the library it is linked with is
+// checked at build() (dCheckConfiguration).
 static_assert(sizeof(dReal) == 8, "modalbench needs ODE's double-precision headers (dDOUBLE)");
 
 // The cart's body sits at x + kCartOffset on the rail. Zero: the cart's x is
@@ -38,12 +39,13 @@ constexpr double kCartOffset = 0.0;
 // so any positive inertia gives the same motion.
 constexpr double kCartSide = 0.1;  // m
 
-// ODE's process-wide and per-thread set-up. dInitODE2 may be called once per
-// process (again only after dCloseODE, which is never called here);
-// dAllocateODEDataForThread is required in every thread that calls ODE, and
-// runs may build and step in parallel threads. Called by build(), set_state()
-// and step(): after a thread's first call it is one thread-local test. With
-// dInitODE2(0), ODE frees a thread's data itself when the thread exits.
+// Trap (threading, README): ODE's process-wide and per-thread set-up. dInitODE2
+// may be called once per process (again only after dCloseODE, which is never
+// called here); dAllocateODEDataForThread is required in every thread that
+// calls ODE, and runs may build and step in parallel threads. Called by
+// build(), set_state() and step(): after a thread's first call it is one
+// thread-local test. With dInitODE2(0), ODE frees a thread's data itself when
+// the thread exits.
 void prepare_thread() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -58,13 +60,13 @@ void prepare_thread() {
   }
 }
 
-// ENGINE-NOTES (ODE): dWorldQuickStep shuffles its constraint rows with ODE's
-// one global random generator (dRand), a plain variable shared by every world
-// in the process. Each quickstep simulation keeps its own generator state:
-// under this mutex it loads it (dRandSetSeed), steps, and saves it back
-// (dRandGetSeed). A run is then bit-identical for its seed whatever else runs
-// in parallel threads, at the price of QuickStep steps of different runs
-// never overlapping in time.
+// Trap (QuickStep's random generator, README): dWorldQuickStep shuffles its
+// constraint rows with ODE's one global random generator (dRand), a plain
+// variable shared by every world in the process. Each quickstep simulation
+// keeps its own generator state: under this mutex it loads it (dRandSetSeed),
+// steps, and saves it back (dRandGetSeed). A run is then bit-identical for its
+// seed whatever else runs in parallel threads, at the price of QuickStep steps
+// of different runs never overlapping in time.
 std::mutex& random_generator_mutex() {
   static std::mutex mutex;
   return mutex;
@@ -99,19 +101,21 @@ class OdeSimulation final : public Simulation {
         world_(dWorldCreate()) {
     if (!threading_ || !world_) throw std::runtime_error("ODE: could not create a world");
     dWorldID w = world_.get();
-    // A world without a threading implementation of its own steps through
-    // ODE's one built-in default, shared by every world in the process:
-    // worlds stepped in parallel threads then corrupt its job list and ODE
-    // aborts ("assertion current_job->m_prev_job_next_ptr == NULL failed in
-    // ReleaseAJob()", seen here in two parallel runs). Each world gets its own
-    // single-threaded implementation, freed after the world (member order).
+    // Trap (threading, README): a world without a threading implementation of
+    // its own steps through ODE's one built-in default, shared by every world
+    // in the process: worlds stepped in parallel threads then corrupt its job
+    // list and ODE aborts ("assertion current_job->m_prev_job_next_ptr == NULL
+    // failed in ReleaseAJob()", seen here in two parallel runs). Each world
+    // gets its own single-threaded implementation, freed after the world
+    // (member order).
     dWorldSetStepThreadingImplementation(w, dThreadingImplementationGetFunctions(threading_.get()),
                                          threading_.get());
     read_settings(variant, options);
 
     dWorldSetGravity(w, 0.0, 0.0, -p_.g);
-    // ODE's defaults, said explicitly: no damping (ODE's linear and angular
-    // damping default to 0), no auto-disable (a resting body would freeze).
+    // Trap (defaults said explicitly, README): ODE's defaults, said
+    // explicitly: no damping (ODE's linear and angular damping default to 0),
+    // no auto-disable (a resting body would freeze).
     dWorldSetLinearDamping(w, 0.0);
     dWorldSetAngularDamping(w, 0.0);
     dWorldSetAutoDisableFlag(w, 0);
@@ -121,11 +125,12 @@ class OdeSimulation final : public Simulation {
     // No collision geometry and no space: nothing here collides.
 
     // The pendulum: one body whose position is its centre of mass, the bob's
-    // centre (ODE bodies carry the centre of mass at the body's position);
-    // the rod is massless. ENGINE-NOTES (inertia): dMassSetSphereTotal gives
-    // the inertia about the bob's own centre, 2/5 m1 r^2; ODE's hinge adds
-    // m1 L^2 through the joint. Built hanging straight down (theta = 0), the
-    // pose the hinge's own angle is measured from.
+    // centre (ODE bodies carry the centre of mass at the body's position); the
+    // rod is massless. Trap (inertia, docs/adding-an-engine.md):
+    // dMassSetSphereTotal gives the inertia about the bob's own centre,
+    // 2/5 m1 r^2; ODE's hinge adds m1 L^2 through the joint. Built hanging
+    // straight down (theta = 0), the pose the hinge's own angle is measured
+    // from (Trap (hinge angle from the attach pose, README)).
     pendulum_ = dBodyCreate(w);
     dMass bob;
     dMassSetSphereTotal(&bob, p_.m1, p_.bob_radius);
@@ -135,8 +140,9 @@ class OdeSimulation final : public Simulation {
     hinge_ = dJointCreateHinge(w, nullptr);
     dJointAttach(hinge_, pendulum_, nullptr);  // to the static environment
     dJointSetHingeAnchor(hinge_, 0.0, 0.0, 0.0);
-    // ENGINE-NOTES (sign): a hinge about +y swings the bob towards -x; about
-    // -y, positive theta swings it towards +x. check_geometry() verifies it.
+    // Trap (sign, docs/adding-an-engine.md): a hinge about +y swings the bob
+    // towards -x; about -y, positive theta swings it towards +x.
+    // check_geometry() verifies it.
     dJointSetHingeAxis(hinge_, 0.0, -1.0, 0.0);
 
     // The cart on its rail at z = -a, along x; built at x = 0, where the
@@ -179,14 +185,16 @@ class OdeSimulation final : public Simulation {
       dBodySetForce(b, 0.0, 0.0, 0.0);
       dBodySetTorque(b, 0.0, 0.0, 0.0);
     }
-    // ENGINE-NOTES (ODE): without a fixed seed QuickStep differs from run to
-    // run. The seed restarts with the state; see random_generator_mutex().
+    // Trap (QuickStep's random generator, README): without a fixed seed
+    // QuickStep differs from run to run. The seed restarts with the state; see
+    // random_generator_mutex().
     if (quickstep_) {
       const std::lock_guard<std::mutex> lock(random_generator_mutex());
       dRandSetSeed(settings_.seed);
       random_state_ = dRandGetSeed();
     }
-    // ODE keeps no time of its own: steps are counted and time is steps * dt.
+    // Trap (time, docs/adding-an-engine.md): ODE keeps no time of its own:
+    // steps are counted and time is steps * dt.
     steps_ = 0;
     max_spin_mismatch_ = 0.0;
     state_.theta = s.theta;  // the branch read_state() unwraps theta onto
@@ -268,14 +276,15 @@ class OdeSimulation final : public Simulation {
     }
   }
 
-  // The spring (MODEL.md): horizontal, elongation e = x - a sin(theta); -k e
+  // The spring (docs/model.md): horizontal, elongation e = x - a sin(theta); -k e
   // along x on the cart, +k e along x on the pendulum at P, the rod's point
   // at a from the pivot (taken on the body as it is, at L - a above its
   // centre in its own frame). ODE has no spring element, and its steppers
   // are first order: the force is computed from the state at the start of
-  // the step and held through it, the way ODE users apply springs. ODE
-  // consumes and zeroes the forces added with dBodyAddForce* at each step,
-  // so they are added afresh before every step, never accumulated.
+  // the step and held through it, the way ODE users apply springs.
+  // Trap (forces consumed by the step, README): ODE consumes and zeroes the
+  // forces added with dBodyAddForce* at each step, so they are added afresh
+  // before every step, never accumulated.
   void add_spring_forces() {
     dVector3 attachment;
     dBodyGetRelPointPos(pendulum_, 0.0, 0.0, p_.L - p_.a, attachment);
@@ -293,12 +302,14 @@ class OdeSimulation final : public Simulation {
     if (ok == 0) throw std::runtime_error("ODE: the step could not allocate its working memory");
   }
 
-  // The generalised coordinates from the bodies. ENGINE-NOTES (ODE): a
-  // hinge's own angle is measured from its attach pose, so theta is read
-  // from the bob's position, atan2(x, -z), and unwrapped onto the branch of
-  // the last state read (theta is not confined to one turn; a pendulum
-  // turning more than half a turn between two reads would lose a turn). thetadot is the
-  // rate of that same theta, the motion of the bob's centre about the pivot,
+  // The generalised coordinates from the bodies.
+  // Trap (hinge angle from the attach pose, README): a hinge's own angle is
+  // measured from its attach pose, so theta is read from the bob's position,
+  // atan2(x, -z), and unwrapped onto the branch of the last state read (theta
+  // is not confined to one turn; a pendulum turning more than half a turn
+  // between two reads would lose a turn).
+  // Trap (thetadot from the orbit, README): thetadot is the rate of that same
+  // theta, the motion of the bob's centre about the pivot,
   // (r x v) . (0, -1, 0) / |r|^2, so that theta and thetadot describe one
   // motion; the body's own spin, which only an exactly held hinge keeps
   // equal to it, is compared in spin_mismatch().
@@ -319,7 +330,7 @@ class OdeSimulation final : public Simulation {
   // bob spin about its own centre out of step with its swing.
   double spin_mismatch() const { return -dBodyGetAngularVel(pendulum_)[1] - state_.thetadot; }
 
-  // ENGINE-NOTES (sign): on a test pose, the bob must be at
+  // Trap (sign, docs/adding-an-engine.md): on a test pose, the bob must be at
   // (L sin theta, 0, -L cos theta) and the joints must measure what the
   // state says: the hinge's angle and rate (measured from the attach pose,
   // theta = 0, about its axis) equal theta and thetadot, its anchor on the
@@ -346,7 +357,7 @@ class OdeSimulation final : public Simulation {
     if (!ok) {
       throw std::runtime_error(fmt::format(
           "ODE adapter: at theta = {}, x = {} the bob is at ({}, {}, {}), the hinge reads {} rad "
-          "and {} rad/s, the slider {} m: the model's sign convention is not MODEL.md's",
+          "and {} rad/s, the slider {} m: the model's sign convention is not docs/model.md's",
           test.theta, test.x, b[0], b[1], b[2], dJointGetHingeAngle(hinge_),
           dJointGetHingeAngleRate(hinge_), dJointGetSliderPosition(slider_)));
     }
@@ -378,17 +389,18 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
   check_engine_options(fmt::format("ode:{}", variant.name), options,
                        is_quickstep(variant) ? std::span<const std::string_view>(kQuickStepOptions)
                                              : std::span<const std::string_view>(kStepOptions));
-  // ENGINE-NOTES (zero inertia): given a body without rotational inertia,
-  // dBodySetMass prints "inertia must be positive definite" and aborts the
-  // whole process. Refuse first, saying why.
+  // Trap (zero inertia, docs/adding-an-engine.md): given a body without
+  // rotational inertia, dBodySetMass prints "inertia must be positive
+  // definite" and aborts the whole process. Refuse first, saying why.
   if (std::string why = zero_inertia_refusal(
           s, "ODE aborts the process on a body without it ('inertia must be positive definite')");
       !why.empty()) {
     return {nullptr, std::move(why), {}};
   }
   prepare_thread();
-  // The library linked in must be the double-precision build the headers
-  // promise (static_assert above); a mismatch would break the ABI silently.
+  // Trap (float builds, docs/adding-an-engine.md): the library linked in must
+  // be the double-precision build the headers promise (static_assert above);
+  // a mismatch would break the ABI silently.
   if (dCheckConfiguration("ODE_double_precision") == 0) {
     throw std::runtime_error(
         fmt::format("ODE adapter: the ODE library is not double precision (its configuration: {})",
@@ -419,20 +431,21 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
 }
 
 constexpr Variant kVariants[] = {
-    // Against core's semi-implicit Euler over 10 s of `paper` at dt 1e-3:
-    // 3.9e-7 rad (3.9e-9 at dt 1e-4: it scales with dt^2). Not round-off:
-    // each step's position update moves the bob along its velocity, off the
-    // circle by (v dt)^2 / 2L, and ERP takes back only 0.2 of that per step,
-    // so the bob runs at up to 1.7e-7 m beyond L (erp=1 gives 6.5e-8 rad, erp=0
-    // 2.7e-5 rad). An adapter bug (sign, inertia, force timing, accumulated
-    // forces) shows as 1e-4 rad or more.
+    // Trap (ERP position correction, README). Against core's semi-implicit
+    // Euler over 10 s of `paper` at dt 1e-3: 3.9e-7 rad (3.9e-9 at dt 1e-4: it
+    // scales with dt^2). Not round-off: each step's position update moves the
+    // bob along its velocity, off the circle by (v dt)^2 / 2L, and ERP takes
+    // back only 0.2 of that per step, so the bob runs at up to 1.7e-7 m beyond
+    // L (erp=1 gives 6.5e-8 rad, erp=0 2.7e-5 rad). An adapter bug (sign,
+    // inertia, force timing, accumulated forces) shows as 1e-4 rad or more.
     {"step", "ODE's dWorldStep: the joints solved exactly (Dantzig LCP)", 1,
      Scheme::kSemiImplicitEuler, 1e-6},
-    // QuickStep is that scheme only with its iterations converged: at ODE's
-    // default 20 it is 1.7e-3 rad from core's semi-implicit Euler over 10 s of
-    // `paper` at dt 1e-3 (1.3e-4 at 50 iterations, 4.7e-6 at 100, dWorldStep's
-    // 3.9e-7 from 200 on). At its defaults it is not one semi-implicit Euler
-    // step, so it does not claim the scheme.
+    // Trap (QuickStep unconverged, README). QuickStep is that scheme only with
+    // its iterations converged: at ODE's default 20 it is 1.7e-3 rad from
+    // core's semi-implicit Euler over 10 s of `paper` at dt 1e-3 (1.3e-4 at 50
+    // iterations, 4.7e-6 at 100, dWorldStep's 3.9e-7 from 200 on). At its
+    // defaults it is not one semi-implicit Euler step, so it does not claim the
+    // scheme.
     {"quickstep", "ODE's dWorldQuickStep: the joints solved iteratively (SOR; 20 iterations)", 1,
      Scheme::kOther, 0.0, 0.0, /*unconverged_solver=*/true},
 };

@@ -28,10 +28,11 @@ constexpr VariantSpec kSpecs[] = {
     {{"rkf", "Runge-Kutta-Feldberg at a fixed step", 4}, Method::kFeldberg},
     {{"rk3", "third-order Runge-Kutta at a fixed step", 3}, Method::kRk3},
     {{"rk2", "second-order Runge-Kutta at a fixed step", 2}, Method::kRk2},
-    // ENGINE-NOTES: one semi-implicit Euler step of the equations of motion.
-    // Against core's over 10 s of `paper` at dt 1e-3: 2.9e-13 rad, the
-    // round-off of Simbody's own arithmetic (an adapter bug in a sign, an
-    // inertia or a force shows as 1e-4 rad or more).
+    // Trap (first-order integrators are one scheme, docs/adding-an-engine.md):
+    // one semi-implicit Euler step of the equations of motion. Against core's
+    // over 10 s of `paper` at dt 1e-3: 2.9e-13 rad, the round-off of Simbody's
+    // own arithmetic (an adapter bug in a sign, an inertia or a force shows as
+    // 1e-4 rad or more).
     {{"semi-explicit-euler", "semi-explicit (symplectic) Euler at a fixed step", 1,
       Scheme::kSemiImplicitEuler, 1e-12},
      Method::kSemiExplicitEuler},
@@ -108,8 +109,9 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
       {"gravity", "Force::UniformGravity"},
       {"contacts", "none (no contact geometry)"},
   };
-  // A bob without rotational inertia is modelled correctly (the Pin's
-  // inertia about the pivot is still m1 L^2): nothing to refuse.
+  // Trap (zero inertia, docs/adding-an-engine.md): a bob without rotational
+  // inertia is modelled correctly (the Pin's inertia about the pivot is still
+  // m1 L^2): nothing to refuse.
   return {std::make_unique<SimbodySimulation>(s, method, dt), "", std::move(info)};
 }
 

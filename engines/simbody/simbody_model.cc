@@ -12,9 +12,10 @@ namespace modalbench::engines::simbody {
 
 namespace {
 
-// The horizontal spring of MODEL.md as generalised forces on the two
-// mobilisers. ENGINE-NOTES (Simbody): calcForce runs at every stage of every
-// integrator, so the spring is exact at any order; it adds into the arrays.
+// The horizontal spring of docs/model.md as generalised forces on the two
+// mobilisers. Trap (spring at every stage, README): calcForce runs at every
+// stage of every integrator, so the spring is exact at any order; it adds into
+// the arrays.
 class Spring : public SimTK::Force::Custom::Implementation {
  public:
   Spring(const SimTK::MobilizedBody::Pin& pin, const SimTK::MobilizedBody::Slider& cart, double k,
@@ -46,16 +47,17 @@ class Spring : public SimTK::Force::Custom::Implementation {
   double a_;
 };
 
-// A Pin turns about the common z axis of its frames. Turned by +90 deg about
-// x, that axis is world -y, about which positive theta swings the bob
-// towards +x (ENGINE-NOTES, sign).
+// Trap (sign, docs/adding-an-engine.md): a Pin turns about the common z axis
+// of its frames. Turned by +90 deg about x, that axis is world -y, about which
+// positive theta swings the bob towards +x.
 SimTK::Transform pin_frame() {
   return SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::XAxis));
 }
 
 // The pendulum body's origin is the pivot and its mass centre the bob's, L
-// below. ENGINE-NOTES (Simbody): MassProperties takes the inertia about the
-// body's origin, so the sphere's inertia about its centre is shifted there.
+// below. Trap (MassProperties about the body's origin, README): MassProperties
+// takes the inertia about the body's origin, so the sphere's inertia about its
+// centre is shifted there.
 SimTK::Body::Rigid bob_body(const ModelParameters& p) {
   const SimTK::Vec3 centre(0, 0, -p.L);
   const SimTK::Inertia about_centre(p.bob_inertia_cm);
@@ -106,9 +108,9 @@ std::unique_ptr<SimTK::Integrator> make_integrator(Method m, const SimTK::Multib
     integ->setAccuracy(kAdaptiveAccuracy);
   } else {
     integ->setFixedStepSize(dt);
-    // ENGINE-NOTES (Simbody): a stepTo(t_i) per step costs as much report
-    // bookkeeping as the step itself; returning after every internal step
-    // at a fixed size is the fast way to take exactly one step per call.
+    // Trap (a stepTo per step, README): a stepTo(t_i) per step costs as much
+    // report bookkeeping as the step itself; returning after every internal
+    // step at a fixed size is the fast way to take exactly one step per call.
     integ->setReturnEveryInternalStep(true);
   }
   return integ;
@@ -150,8 +152,8 @@ struct Model::Impl {
 
 Model::Model(const ModelParameters& p, Method method, double dt)
     : impl_(std::make_unique<Impl>(p, method, dt)) {
-  // ENGINE-NOTES (sign): on a test pose the bob's centre must be at
-  // (L sin theta, 0, -L cos theta) and the cart at (x, 0, -a).
+  // Trap (sign, docs/adding-an-engine.md): on a test pose the bob's centre
+  // must be at (L sin theta, 0, -L cos theta) and the cart at (x, 0, -a).
   constexpr double kTheta = 0.3;
   constexpr double kX = 0.05;
   Impl& m = *impl_;
@@ -167,7 +169,7 @@ Model::Model(const ModelParameters& p, Method method, double dt)
       std::abs(cart[2] + p.a) > tol) {
     throw std::runtime_error(fmt::format(
         "Simbody adapter: at theta = {}, x = {} the bob is at ({}, {}, {}) and the cart at x = "
-        "{}: the model's sign convention is not MODEL.md's",
+        "{}: the model's sign convention is not docs/model.md's",
         kTheta, kX, bob[0], bob[1], bob[2], cart[0]));
   }
 }
@@ -185,9 +187,9 @@ void Model::set_state(const ModelState& s) {
   m.integrator->initialize(state);
   m.steps = 0;
   m.diverged = false;
-  // ENGINE-NOTES (Simbody): the first stepTo() after initialize() returns
-  // StartOfContinuousInterval without taking a step; take that return here,
-  // so that every step() advances by exactly one step.
+  // Trap (first stepTo takes no step, README): the first stepTo() after
+  // initialize() returns StartOfContinuousInterval without taking a step; take
+  // that return here, so that every step() advances by exactly one step.
   const auto status = m.integrator->stepTo(m.adaptive() ? m.dt : SimTK::Infinity);
   if (status != SimTK::Integrator::StartOfContinuousInterval || m.integrator->getTime() != 0.0) {
     throw std::runtime_error(fmt::format(
@@ -205,8 +207,9 @@ void Model::step() {
     // internal steps as its accuracy needs to reach the next report time.
     m.integrator->stepTo(m.adaptive() ? static_cast<double>(m.steps) * m.dt : SimTK::Infinity);
   } catch (const std::exception&) {
-    // Simbody throws when a step fails (a non-finite state, a step size
-    // underflow): that is divergence, and is reported as such.
+    // Trap (a failed step throws, README): Simbody throws when a step fails
+    // (a non-finite state, a step size underflow): that is divergence, and is
+    // reported as such.
     m.diverged = true;
   }
 }
@@ -227,9 +230,9 @@ ModelState Model::state() const {
   return {m.pin.getOneQ(s, 0), m.cart.getOneQ(s, 0), m.pin.getOneU(s, 0), m.cart.getOneU(s, 0)};
 }
 
-// ENGINE-NOTES (Simbody): at a fixed step Simbody accumulates its time by
-// addition (~1e-11 s short after 1e5 steps); this is Simbody's own clock, at
-// which the harness evaluates the references.
+// Trap (accumulated clock, README): at a fixed step Simbody accumulates its
+// time by addition (~1e-11 s short after 1e5 steps); this is Simbody's own
+// clock, at which the harness evaluates the references.
 double Model::time() const { return impl_->integrator->getTime(); }
 
 bool Model::diverged() const { return impl_->diverged; }

@@ -1,7 +1,8 @@
-// The Simbody side of the adapter, behind a C++17 interface: Simbody 3.7's
-// headers do not compile as C++20 (their comparison operators become
-// ambiguous under C++20's rewritten candidates), so simbody_model.cc is
-// built as C++17 and only this header is shared with the C++20 adapter.
+// The Simbody side of the adapter, behind a C++17 interface.
+// Trap (headers not C++20, README): Simbody 3.7's headers do not compile as
+// C++20 (their comparison operators become ambiguous under C++20's rewritten
+// candidates), so simbody_model.cc is built as C++17 and only this header is
+// shared with the C++20 adapter.
 #pragma once
 
 #include <cstdint>
@@ -27,7 +28,7 @@ enum class Method {
 /// Accuracy of Method::kMersonAdaptive.
 inline constexpr double kAdaptiveAccuracy = 1e-8;
 
-/// The system in MODEL.md's names and units.
+/// The system in docs/model.md's names and units.
 struct ModelParameters {
   double m1, m2, k, L, a, g;
   double bob_inertia_cm;  ///< 2/5 m1 r^2
@@ -41,7 +42,7 @@ struct ModelState {
 class Model {
  public:
   /// Builds the system and checks its sign convention on a test pose
-  /// (throws std::runtime_error if it is not MODEL.md's).
+  /// (throws std::runtime_error if it is not docs/model.md's).
   Model(const ModelParameters& p, Method method, double dt);
   ~Model();
   Model(const Model&) = delete;

@@ -1,4 +1,4 @@
-// Tests of the Bullet adapter's handling of Bullet's traps (ENGINE-NOTES.md):
+// Tests of the Bullet adapter's handling of Bullet's traps (engines/bullet/README.md):
 // double precision, one step of exactly dt, damping off, no sleeping, the
 // zero-inertia bob, the uncapped joint speeds, the rigid bodies' constraint
 // drift, and its options.

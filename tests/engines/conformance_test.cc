@@ -1,5 +1,5 @@
 // The conformance suite: every registered engine variant, with no test
-// written for it, must build the scenario as MODEL.md specifies (or refuse
+// written for it, must build the scenario as docs/model.md specifies (or refuse
 // it), follow the sign convention, converge to the nonlinear reference at its
 // order, measure the right frequencies, and be deterministic. Tests ask a
 // variant what it is (its order, its scheme), never its name.
@@ -75,8 +75,12 @@ TEST_P(ConformanceTest, InitialStateReadsBack) {
   EXPECT_NEAR(sim->time(), s.dt, 1e-15);
 }
 
-// MODEL.md: positive theta swings the bob towards +x, so from theta0 = 5 deg
-// with the cart at x = 0 the spring pulls the cart towards +x.
+// docs/model.md: positive theta swings the bob towards +x, so from
+// theta0 = 5 deg with the cart at x = 0 the spring pulls the cart towards +x.
+// (Where the spring acts as generalised forces in joint coordinates, a
+// reversed hinge axis moves (theta, x) the same way: there the adapter's
+// build-time geometry check is what shows the sign; see
+// docs/adding-an-engine.md, Sign.)
 TEST_P(ConformanceTest, CartFirstMovesTowardsPlusX) {
   const EngineVariant& ev = GetParam();
   const Scenario s = scenario("paper", {{"x0", "0"}});
@@ -226,10 +230,11 @@ TEST_P(ConformanceTest, ZeroInertiaIsBuiltRightOrRefused) {
             error_bound(*ev.variant, r.modes.omega(1) * settings.dt));
 }
 
-// ENGINE-NOTES: the first-order engine integrators are all one semi-implicit
-// Euler step of the equations of motion. Against core's, a variant of that
-// scheme disagrees by no more than its formulation allows; anything larger
-// is an adapter bug (sign, inertia, force, timing).
+// Trap (first-order integrators are one scheme, docs/adding-an-engine.md): the
+// first-order engine integrators are all one semi-implicit Euler step of the
+// equations of motion. Against core's, a variant of that scheme disagrees by no
+// more than its formulation allows; anything larger is an adapter bug (sign,
+// inertia, force, timing).
 TEST_P(ConformanceTest, SemiImplicitEulerVariantsMatchCoresStep) {
   const EngineVariant& ev = GetParam();
   if (ev.variant->scheme != Scheme::kSemiImplicitEuler) {

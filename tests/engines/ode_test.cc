@@ -82,11 +82,12 @@ TEST(OdeTest, StepReportsSmallConstraintDrift) {
   EXPECT_LT(r.constraint_drift->rail, 1e-9);
 }
 
-// ENGINE-NOTES: QuickStep at its default 20 iterations does not converge this
-// hinge. That is a finding, reported, not hidden: the pivot drifts 2.3e-5 m
-// over 10 s of `paper` at dt 1e-3 (a hundred times dWorldStep's), and the
-// bob's spin parts from its orbit (up to 0.22 rad/s; 1.9e-8 rad/s in dWorldStep); with 1000
-// iterations both fall to dWorldStep's.
+// Trap (QuickStep unconverged, engines/ode/README.md): QuickStep at its default
+// 20 iterations does not converge this hinge. That is a finding, reported, not
+// hidden: the pivot drifts 2.3e-5 m over 10 s of `paper` at dt 1e-3 (a hundred
+// times dWorldStep's), and the bob's spin parts from its orbit (up to
+// 0.22 rad/s; 1.9e-8 rad/s in dWorldStep); with 1000 iterations both fall to
+// dWorldStep's.
 TEST(OdeTest, QuickStepReportsItsUnconvergedHinge) {
   const Scenario s = find_scenario("paper");
   const RunResult twenty = run_with("quickstep", s, {});
