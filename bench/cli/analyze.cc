@@ -189,7 +189,7 @@ void print_text(const Scenario& s, const ModalResponse& r) {
     fmt::print("  {:<26} {:<28} {:>10.{}f} {:>12.{}f}  {} {}\n", v.quantity, v.where, v.printed,
                v.decimals, v.computed, v.decimals + 2, v.unit, verdict);
   }
-  fmt::print("\nErrata in the paper (shared/MODEL.md)\n");
+  fmt::print("\nErrata in the paper (docs/model.md)\n");
   for (const Erratum& e : paper_errata()) fmt::print("  {}. {}\n", e.number, e.text);
 }
 

@@ -47,7 +47,7 @@ void add_override_flag(CLI::App* cmd, ScenarioOptions& options, const std::strin
 int main(int argc, char** argv) {
   CLI::App app{
       "modalbench: physics engines benchmarked on a 2-DOF pendulum-spring-cart with a known "
-      "answer (shared/MODEL.md).",
+      "answer (docs/model.md).",
       "modalbench"};
   app.require_subcommand(1, 1);
   app.set_help_all_flag("--help-all", "Show the help of every subcommand");

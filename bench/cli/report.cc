@@ -1,12 +1,13 @@
 // modalbench report: a sweep's results and timings as a report folder
 // (bench/report/ does the work).
-#include "bench/cli/commands.h"
 #include "bench/report/report.h"
+#include "bench/cli/commands.h"
 
 namespace modalbench::cli {
 
 int run_report(const ReportOptions& o) {
-  report::write_report({.results = o.results, .bench = o.bench, .out = o.out, .gnuplot = o.gnuplot});
+  report::write_report(
+      {.results = o.results, .bench = o.bench, .out = o.out, .gnuplot = o.gnuplot});
   return 0;
 }
 

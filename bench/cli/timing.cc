@@ -10,8 +10,8 @@
 
 #include <fmt/format.h>
 
-#include "bench/common/benchmark_results.h"
 #include "bench/cli/commands.h"
+#include "bench/common/benchmark_results.h"
 #include "bench/common/json.h"
 #include "core/error.h"
 

@@ -14,7 +14,7 @@ namespace modalbench {
 
 using Json = nlohmann::ordered_json;
 
-/// The scenario's parameters and initial conditions, by MODEL.md's names.
+/// The scenario's parameters and initial conditions, by the names of docs/model.md.
 Json parameters_json(const Scenario& s);
 
 /// {"theta": v[0], "x": v[1], "thetadot": v[2], "xdot": v[3]}.

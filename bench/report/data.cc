@@ -45,7 +45,7 @@ std::string dt_str(double dt) { return fmt::format("{:g}", dt); }
 Cell number(std::string text) { return Cell(std::move(text), Cell::Tone::kNumber); }
 
 const char* const kStatusWords[7] = {"ok",      "diverged",  "refused", "failed",
-                              "crashed", "timed_out", "not_run"};
+                                     "crashed", "timed_out", "not_run"};
 
 std::string status_text(const Json& row) {
   const std::string s = str(row, "status");

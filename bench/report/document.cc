@@ -1,5 +1,7 @@
 #include "bench/report/document.h"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 namespace modalbench::report {
@@ -28,6 +30,8 @@ figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
 figcaption { font-size: .9em; color: #333; margin-top: .3em; }
 figcaption .files { color: #666; font-size: .92em; }
 nav ul { columns: 2; }
+pre { background: #f6f8fa; border: 1px solid #ddd; padding: .6em .8em; overflow-x: auto;
+      font-size: .88em; line-height: 1.3; }
 code { background: #f3f3f3; padding: 0 .2em; }
 )";
 
@@ -68,6 +72,19 @@ void Document::heading(int level, std::string text, std::string anchor) {
 void Document::paragraph(std::string text) {
   Block b;
   b.kind = Block::Kind::kParagraph;
+  b.text = std::move(text);
+  blocks_.push_back(std::move(b));
+}
+
+void Document::paragraph(std::string text, std::string label, std::string href) {
+  paragraph(std::move(text));
+  blocks_.back().link_label = std::move(label);
+  blocks_.back().link = std::move(href);
+}
+
+void Document::preformatted(std::string text) {
+  Block b;
+  b.kind = Block::Kind::kPreformatted;
   b.text = std::move(text);
   blocks_.push_back(std::move(b));
 }
@@ -172,7 +189,14 @@ std::string render_html(const Document& doc) {
                            escape_html(b.text));
         break;
       case Block::Kind::kParagraph:
-        out += fmt::format("<p>{}</p>\n", escape_html(b.text));
+        out +=
+            fmt::format("<p>{}{}</p>\n", escape_html(b.text),
+                        b.link.empty() ? ""
+                                       : fmt::format(" <a href=\"{}\">{}</a>", escape_html(b.link),
+                                                     escape_html(b.link_label)));
+        break;
+      case Block::Kind::kPreformatted:
+        out += fmt::format("<pre>{}</pre>\n", escape_html(b.text));
         break;
       case Block::Kind::kList:
         out += "<ul>\n";
@@ -218,6 +242,20 @@ std::string render_html(const Document& doc) {
   return out;
 }
 
+namespace {
+
+// A Markdown code fence longer than any run of backquotes in `text`.
+std::string code_fence(const std::string& text) {
+  std::size_t longest = 0, run = 0;
+  for (char c : text) {
+    run = c == '`' ? run + 1 : 0;
+    longest = std::max(longest, run);
+  }
+  return std::string(std::max<std::size_t>(3, longest + 1), '`');
+}
+
+}  // namespace
+
 std::string render_markdown(const Document& doc) {
   std::string out = fmt::format("# {}\n\n", escape_markdown(doc.title()));
   out += "Contents:\n\n";
@@ -236,7 +274,12 @@ std::string render_markdown(const Document& doc) {
                            escape_markdown(b.text));
         break;
       case Block::Kind::kParagraph:
-        out += fmt::format("{}\n\n", escape_markdown(b.text));
+        out += fmt::format(
+            "{}{}\n\n", escape_markdown(b.text),
+            b.link.empty() ? "" : fmt::format(" [{}]({})", escape_markdown(b.link_label), b.link));
+        break;
+      case Block::Kind::kPreformatted:
+        out += fmt::format("{0}\n{1}\n{0}\n\n", code_fence(b.text), b.text);
         break;
       case Block::Kind::kList:
         for (const std::string& item : b.items) out += fmt::format("- {}\n", escape_markdown(item));

@@ -34,9 +34,17 @@ struct FigureRef {
 };
 
 struct Block {
-  enum class Kind { kHeading, kParagraph, kList, kTable, kFigure } kind = Kind::kParagraph;
+  enum class Kind {
+    kHeading,
+    kParagraph,
+    kList,
+    kTable,
+    kFigure,
+    kPreformatted
+  } kind = Kind::kParagraph;
   int level = 2;                   ///< heading level
-  std::string text;                ///< heading or paragraph; a table's caption
+  std::string text;                ///< heading, paragraph or preformatted; a table's caption
+  std::string link_label, link;    ///< a paragraph's closing link, if any (relative)
   std::string anchor;              ///< heading id
   std::vector<std::string> items;  ///< list items
   Table table;
@@ -49,6 +57,10 @@ class Document {
 
   void heading(int level, std::string text, std::string anchor);
   void paragraph(std::string text);
+  /// A paragraph closed by a link to `href` (a file of the report) reading `label`.
+  void paragraph(std::string text, std::string label, std::string href);
+  /// Text kept as it is, in a fixed-width font: a sketch, equations.
+  void preformatted(std::string text);
   void list(std::vector<std::string> items);
   void table(std::string caption, Table t);
   void figure(FigureRef f);

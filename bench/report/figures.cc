@@ -64,7 +64,6 @@ double peak_of(const TrajectoryTable& t, int c) {
   return peak;
 }
 
-
 std::string rounding_note(const Report& r) {
   if (r.trajectory_digits == 0) return "";
   return fmt::format(
@@ -122,7 +121,6 @@ FigureRef paper_figure(Plotter& plot, const Report& r, const VariantData& v) {
           diverged ? " The run diverged; the axes keep the references' range." : ""),
       body, {data});
 }
-
 
 std::string error_data(Plotter& plot, const Report& r, const VariantData& v) {
   return plot.data(v.id + "_errors.csv", error_csv(*v.trajectory, r.parameters, r.initial));
@@ -359,7 +357,7 @@ FigureRef mode_figure(Plotter& plot, const Report& r) {
                   "each mode of the eigen-solution, at theta = +20 deg (blue) and -20 deg (red) "
                   "with the cart displaced by x = (x/theta) theta; grey: at rest. The "
                   "angle is exaggerated for legibility; the spring's rest length is a drawing "
-                  "choice (MODEL.md's horizontal spring has none)."),
+                  "choice (the model's horizontal spring has none)."),
       body, files);
 }
 

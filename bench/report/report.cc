@@ -87,14 +87,14 @@ void write_report(const Options& o) {
       "Every engine variant of the sweep on the two-degree-of-freedom pendulum-spring-cart of "
       "Öksüz (Vibration Analysis: Validation of the Mathematical Model and the Physical Simulink "
       "Multibody Model), measured against the nonlinear reference and the eigen-solution "
-      "(shared/MODEL.md): the paper's Figures 6 to 10 for every variant, then the engines "
+      "(see The system): the paper's Figures 6 to 10 for every variant, then the engines "
       "against each other. Every number and every statement here is computed from the results "
       "named below.");
+  system_section(doc, r);
   about_section(doc, r, o.bench);
   findings_section(doc, r, ranking);
   missing_section(doc, r);
-  eigen_section(doc, r,
-                r.have_parameters ? std::optional(mode_figure(plot, r)) : std::nullopt);
+  eigen_section(doc, r, r.have_parameters ? std::optional(mode_figure(plot, r)) : std::nullopt);
 
   // The per-variant figures.
   std::map<std::size_t, std::string> error_files;
@@ -178,6 +178,9 @@ void write_report(const Options& o) {
     OutputFile md((folder.temp() / "README.md").string());
     md.write(render_markdown(doc));
     md.commit();
+    OutputFile model((folder.temp() / "model.md").string());
+    model.write(model_specification_file());
+    model.commit();
   }
   write_json((folder.temp() / "report.json").string(),
              {{"results", o.results},

@@ -72,7 +72,6 @@ void about_section(Document& doc, const Report& r, const std::string& bench_path
   doc.table("The run this report is about", std::move(t));
 }
 
-
 void missing_section(Document& doc, const Report& r) {
   doc.heading(2, "What is missing", "missing");
   std::vector<std::string> items;
@@ -118,8 +117,8 @@ void eigen_section(Document& doc, const Report& r, const std::optional<FigureRef
     t.rows.push_back(std::move(row));
   }
   doc.table(
-      "The paper's printed values (section 4) beside the eigen-solution, errata of "
-      "MODEL.md flagged",
+      "The paper's printed values (section 4) beside the eigen-solution, errata flagged "
+      "(see the model's specification, docs/model.md)",
       std::move(t));
   std::vector<std::string> errata;
   for (const Erratum& e : paper_errata()) {
@@ -159,7 +158,7 @@ void tables_section(Document& doc, const Report& r) {
   doc.heading(2, "Natural frequencies", "frequencies");
   doc.paragraph(
       "Measured by projecting each trajectory onto the modal coordinates and fitting damped "
-      "sinusoids (MODEL.md); the same estimator on the nonlinear reference gives the "
+      "sinusoids (docs/model.md); the same estimator on the nonlinear reference gives the "
       "nonlinear system's own frequencies at this amplitude, which differ from the "
       "eigen-solution's by the linearisation. The growth rate is the numerical damping "
       "(negative) or excitation (positive) of each mode.");

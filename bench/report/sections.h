@@ -4,11 +4,23 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "bench/report/data.h"
 #include "bench/report/document.h"
 
 namespace modalbench::report {
+
+/// The system, its equations, the focus scenario's parameters and what each
+/// metric means, for a reader with only the report folder (system.cc).
+void system_section(Document& doc, const Report& r);
+
+/// docs/model.md, compiled in.
+std::string_view model_specification();
+
+/// model.md of the report folder: docs/model.md under a line naming the
+/// commit it is from.
+std::string model_specification_file();
 
 /// The run: results folder, build, machine, matrix, and the benchmark's.
 void about_section(Document& doc, const Report& r, const std::string& bench_path);

@@ -14,12 +14,10 @@
 
 namespace modalbench::sweep {
 
-// The observed order of each variant on each scenario: the least-squares
-// slope of log(RMS theta error vs the nonlinear reference) on log(dt), over
-// the steps in the asymptotic range: the jobs that ran to the end with an
-// error below a tenth of the peak, from the coarsest such step to the finest
-// at which the error still falls (by at least the square root of the step
-// ratio; below that it has met its round-off floor).
+// The asymptotic range ends where the error stops falling by more than
+// max(sqrt(s), s^(p - 1)) for a step ratio s and nominal order p: below that
+// it has met its round-off (or a solver's) floor. See docs/model.md,
+// "Convergence order".
 Json convergence_rows(const Json& summary) {
   struct Point {
     double dt, error;

@@ -11,7 +11,8 @@ namespace modalbench::sweep {
 /// nonlinear reference) on log(dt), over the steps in the asymptotic range
 /// (the jobs that ran to the end with an error below a tenth of the peak,
 /// from the coarsest such step to the finest at which the error still
-/// falls as the order predicts; below that it has met its round-off floor).
+/// falls by more than max(sqrt(s), s^(p - 1)) for step ratio s and nominal
+/// order p; below that it has met its round-off floor).
 /// Variants under accuracy control get no order.
 Json convergence_rows(const Json& summary);
 

@@ -37,7 +37,6 @@ const std::vector<std::string> kSummaryColumns = {"engine",
                                                   "message",
                                                   "folder"};
 
-
 }  // namespace
 
 Json summary_rows(const std::vector<Job>& jobs, const fs::path& out) {
@@ -75,7 +74,6 @@ Json summary_rows(const std::vector<Job>& jobs, const fs::path& out) {
   }
   return rows;
 }
-
 
 // summary.csv, summary.json and convergence.csv of the jobs.
 void write_summary(const std::vector<Job>& jobs, const fs::path& out) {

@@ -25,7 +25,8 @@ const fs::path kSource = MODALBENCH_SOURCE_DIR;
 // work tree (a source archive), where the test is skipped.
 std::vector<std::string> tracked_files() {
   const fs::path dir = modalbench::testing::fresh_test_dir("docs_test");
-  const auto r = run_command(MODALBENCH_GIT, fmt::format("-C '{}' ls-files", kSource.string()), dir);
+  const auto r =
+      run_command(MODALBENCH_GIT, fmt::format("-C '{}' ls-files", kSource.string()), dir);
   fs::remove_all(dir);
   std::vector<std::string> files;
   if (r.exit_code != 0) return files;
@@ -108,8 +109,8 @@ TEST(Docs, ReadmeLayoutTableNamesEveryFolderOfTheTree) {
     EXPECT_TRUE(table.count(d)) << "README.md's layout table lacks `" << d << "/`";
   }
   for (const std::string& d : table) {
-    EXPECT_TRUE(expected.count(d)) << "README.md's layout table names `" << d
-                                   << "/`, which the tree does not have";
+    EXPECT_TRUE(expected.count(d))
+        << "README.md's layout table names `" << d << "/`, which the tree does not have";
   }
 }
 

@@ -63,7 +63,26 @@ TEST(ReportPlotTest, GnuplotStringsAndNumbers) {
   EXPECT_EQ(modalbench::report::csv_number(std::numeric_limits<double>::quiet_NaN()), "");
   EXPECT_EQ(modalbench::report::csv_number(INFINITY), "");
   EXPECT_EQ(modalbench::report::csv_number(0.1), "0.1");
-  EXPECT_EQ(modalbench::report::file_id("simbody:semi/explicit euler"), "simbody-semi-explicit-euler");
+  EXPECT_EQ(modalbench::report::file_id("simbody:semi/explicit euler"),
+            "simbody-semi-explicit-euler");
+}
+
+}  // namespace
+
+namespace {
+
+TEST(ReportDocumentTest, PreformattedTextAndLinksKeepTheirCharactersInBothRenderings) {
+  Document doc("t");
+  doc.preformatted("a < b\n  ``` x & y");
+  doc.paragraph("see <it>:", "model & spec", "model.md");
+  const std::string html = modalbench::report::render_html(doc);
+  EXPECT_NE(html.find("<pre>a &lt; b\n  ``` x &amp; y</pre>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<p>see &lt;it&gt;: <a href=\"model.md\">model &amp; spec</a></p>"),
+            std::string::npos);
+  const std::string md = modalbench::report::render_markdown(doc);
+  // The fence outlasts the text's own run of backquotes; the text is kept as it is.
+  EXPECT_NE(md.find("````\na < b\n  ``` x & y\n````\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("see &lt;it&gt;: [model &amp; spec](model.md)"), std::string::npos) << md;
 }
 
 }  // namespace

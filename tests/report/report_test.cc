@@ -231,6 +231,35 @@ TEST_F(ReportTest, ReadmeHasTheSameFiguresAndTables) {
   }
 }
 
+TEST_F(ReportTest, CopiedAnywhereTheFolderSaysWhatTheSystemIs) {
+  const fs::path out = dir_ / "report";
+  ASSERT_EQ(report(root_ / "sweep", out).exit_code, 0);
+  const fs::path copy = dir_ / "elsewhere";
+  fs::copy(out, copy, fs::copy_options::recursive);
+  fs::remove_all(out);
+  const std::string html = read_text(copy / "index.html");
+  const std::string md = read_text(copy / "README.md");
+  for (const std::string& page : {html, md}) {
+    // The section comes first, with the equations and the scenario's numbers.
+    EXPECT_LT(page.find("The system"), page.find("The run")) << page.substr(0, 400);
+    EXPECT_NE(page.find("I thetaddot + m1 g L sin theta - k a cos theta (x - a sin theta) = 0"),
+              std::string::npos);
+    EXPECT_NE(page.find("The scenario paper, as its jobs recorded it"), std::string::npos);
+    EXPECT_NE(page.find("Energy drift: (E(t) - E(0)) / E(0)"), std::string::npos);
+    EXPECT_NE(page.find("Observed order:"), std::string::npos);
+  }
+  EXPECT_NE(html.find("<pre>"), std::string::npos);
+  EXPECT_NE(html.find("<a href=\"model.md\">model.md</a>"), std::string::npos);
+  EXPECT_NE(md.find("[model.md](model.md)"), std::string::npos);
+  // model.md is the project's specification, whole, under a line naming its commit.
+  const std::string model = read_text(copy / "model.md");
+  const std::string spec = read_text(fs::path(MODALBENCH_SOURCE_DIR) / "docs/model.md");
+  ASSERT_FALSE(spec.empty());
+  ASSERT_GT(model.size(), spec.size());
+  EXPECT_EQ(model.substr(model.size() - spec.size()), spec);
+  EXPECT_TRUE(model.starts_with("<!-- docs/model.md of modalbench commit ")) << model.substr(0, 80);
+}
+
 TEST_F(ReportTest, ConclusionsComeFromTheRun) {
   const fs::path out = dir_ / "report";
   ASSERT_EQ(report(root_ / "sweep", out).exit_code, 0);
