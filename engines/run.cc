@@ -1,11 +1,17 @@
 #include "engines/run.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <sstream>
 
 #include <fmt/format.h>
-
-#include "core/reference.h"
 
 namespace modalbench {
 
@@ -25,7 +31,106 @@ Trajectory sample(const std::vector<double>& times, const auto& f) {
   return out;
 }
 
+// The step count of `scenario` at `dt`, checked against kMaxSteps.
+std::int64_t checked_steps(const Scenario& scenario, double dt) {
+  const std::int64_t steps = scenario.steps(dt);
+  if (steps > kMaxSteps) {
+    throw InputError(fmt::format(
+        "scenario '{}': {} s at dt {} s is {} steps, more than the {} a run keeps in memory "
+        "(the trajectory and both references at every step); use a larger dt or a shorter "
+        "duration",
+        scenario.name, scenario.duration, dt, steps, kMaxSteps));
+  }
+  return steps;
+}
+
+// The reference covers the engine's last time (or one step, for a run that
+// diverged at once).
+double reference_end(double last_time, double dt) { return std::max(last_time, dt); }
+
 }  // namespace
+
+std::shared_ptr<const References> References::at(const Parameters& p, const State& s0, double dt,
+                                                 std::vector<double> times) {
+  NonlinearReference reference(p, s0, reference_end(times.back(), dt));
+  ModalResponse linear = linear_response(p, s0);
+  Trajectory reference_samples = sample(times, [&](double t) { return reference.state(t); });
+  Trajectory linear_samples = sample(times, [&](double t) { return linear.state(t); });
+  ModalFit fit = fit_modes(linear.modes, reference_samples);
+  return std::make_shared<const References>(
+      References{p, s0, dt, std::move(times), std::move(reference), std::move(linear),
+                 std::move(reference_samples), std::move(linear_samples), std::move(fit)});
+}
+
+std::shared_ptr<const References> References::make(const Scenario& scenario, double dt) {
+  const std::int64_t steps = checked_steps(scenario, dt);
+  std::vector<double> times(static_cast<std::size_t>(steps) + 1);
+  for (std::size_t k = 0; k < times.size(); ++k) times[k] = static_cast<double>(k) * dt;
+  return at(scenario.parameters, scenario.initial_state(), dt, std::move(times));
+}
+
+std::string capture_output(const std::function<void()>& f) {
+  static std::mutex mutex;
+  const std::lock_guard<std::mutex> lock(mutex);
+  std::fflush(nullptr);
+  std::cout.flush();
+  std::cerr.flush();
+  std::FILE* temp = std::tmpfile();
+  if (temp == nullptr) {  // nowhere to put it: let it through
+    f();
+    return "";
+  }
+  const int saved_out = ::dup(STDOUT_FILENO);
+  const int saved_err = ::dup(STDERR_FILENO);
+  ::dup2(::fileno(temp), STDOUT_FILENO);
+  ::dup2(::fileno(temp), STDERR_FILENO);
+  auto restore = [&] {
+    std::fflush(nullptr);
+    std::cout.flush();
+    std::cerr.flush();
+    ::dup2(saved_out, STDOUT_FILENO);
+    ::dup2(saved_err, STDERR_FILENO);
+    ::close(saved_out);
+    ::close(saved_err);
+  };
+  try {
+    f();
+  } catch (...) {
+    restore();
+    std::fclose(temp);
+    throw;
+  }
+  restore();
+  std::string text;
+  std::rewind(temp);
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, temp)) > 0;) text.append(buffer, n);
+  std::fclose(temp);
+  return text;
+}
+
+std::string one_line_summary(const std::string& text) {
+  std::istringstream in(text);
+  std::string first;
+  int lines = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    ++lines;
+    if (first.empty()) {
+      // Drop terminal escape sequences (ESC [ ... letter).
+      for (std::size_t i = 0; i < line.size(); ++i) {
+        if (line[i] == '\x1b' && i + 1 < line.size() && line[i + 1] == '[') {
+          i += 2;
+          while (i < line.size() && !std::isalpha(static_cast<unsigned char>(line[i]))) ++i;
+          continue;
+        }
+        first += line[i];
+      }
+    }
+  }
+  if (lines == 0) return "";
+  return lines == 1 ? first : fmt::format("{} (and {} more lines)", first, lines - 1);
+}
 
 RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettings& settings) {
   RunResult r;
@@ -33,16 +138,11 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
   r.variant = std::string(ev.variant->name);
   r.scenario = scenario;
   r.dt = settings.dt > 0.0 ? settings.dt : scenario.dt;
-  r.planned_steps = scenario.steps(r.dt);
-  if (r.planned_steps > kMaxSteps) {
-    throw InputError(fmt::format(
-        "scenario '{}': {} s at dt {} s is {} steps, more than the {} a run keeps in memory "
-        "(the trajectory and both references at every step); use a larger dt or a shorter "
-        "duration",
-        scenario.name, scenario.duration, r.dt, r.planned_steps, kMaxSteps));
-  }
+  r.planned_steps = checked_steps(scenario, r.dt);
 
-  BuildResult built = ev.engine->build(scenario, *ev.variant, r.dt, settings.options);
+  BuildResult built;
+  r.engine_output = capture_output(
+      [&] { built = ev.engine->build(scenario, *ev.variant, r.dt, settings.options); });
   if (!built.simulation) {
     throw RefusedError(fmt::format("{} cannot run scenario '{}': {}", ev.full_name(), scenario.name,
                                    built.refusal));
@@ -87,18 +187,22 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
   r.steps = static_cast<std::int64_t>(tr.t.size()) - 1 + (r.diverged ? 1 : 0);
 
   // The references at the engine's own step times (the engine's clock may
-  // differ from i * dt by round-off; the reference covers it).
-  const NonlinearReference reference(scenario.parameters, s0, std::max(tr.t.back(), r.dt));
-  r.reference_energy_error = reference.max_relative_energy_error();
-  const ModalResponse linear = linear_response(scenario.parameters, s0);
-  r.modes = linear.modes;
-  r.reference = sample(tr.t, [&](double t) { return reference.state(t); });
-  r.linear = sample(tr.t, [&](double t) { return linear.state(t); });
+  // differ from k dt by round-off; the reference covers it). Shared ones
+  // serve when the engine's times are their nominal times.
+  const std::shared_ptr<const References>& shared = settings.references;
+  const bool use_shared = shared && shared->parameters == scenario.parameters &&
+                          shared->initial == s0 && shared->dt == r.dt && shared->times == tr.t;
+  const std::shared_ptr<const References> refs =
+      use_shared ? shared : References::at(scenario.parameters, s0, r.dt, tr.t);
+  r.reference_energy_error = refs->reference.max_relative_energy_error();
+  r.modes = refs->linear.modes;
+  r.reference = refs->reference_samples;
+  r.linear = refs->linear_samples;
+  r.reference_fit = refs->reference_fit;
   r.vs_nonlinear = trajectory_errors(tr, r.reference);
   r.vs_linear = trajectory_errors(tr, r.linear);
   r.energy = energy_drift(scenario.parameters, tr);
   r.measured = fit_modes(r.modes, tr);
-  r.reference_fit = fit_modes(r.modes, r.reference);
   return r;
 }
 

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -12,6 +14,7 @@
 #include "core/error.h"
 #include "core/metrics.h"
 #include "core/modal.h"
+#include "core/reference.h"
 #include "engines/registry.h"
 #include "scenarios/scenario.h"
 
@@ -24,9 +27,36 @@ class RefusedError : public InputError {
   using InputError::InputError;
 };
 
+/// What a run compares with, for one scenario and step, sampled at the
+/// nominal step times t_k = k dt (k = 0..N) or at an engine's own: the nonlinear reference, the
+/// eigen-solution and the reference's modal fit. Every variant run on the
+/// same scenario and dt shares them (a sweep builds them once); a run whose
+/// engine reports other times computes its own, with the same functions, so
+/// that sharing never changes a result.
+struct References {
+  Parameters parameters;
+  State initial;
+  double dt = 0.0;
+  std::vector<double> times;  ///< k dt, k = 0..N
+  NonlinearReference reference;
+  ModalResponse linear;
+  Trajectory reference_samples;  ///< at `times`
+  Trajectory linear_samples;     ///< at `times`
+  ModalFit reference_fit;        ///< fit_modes of reference_samples
+
+  /// Builds them for `scenario` at `dt`. Throws InputError for a run too long.
+  static std::shared_ptr<const References> make(const Scenario& scenario, double dt);
+  /// Builds them at any `times` (an engine's own), from s0 at time 0.
+  static std::shared_ptr<const References> at(const Parameters& p, const State& s0, double dt,
+                                              std::vector<double> times);
+};
+
 struct RunSettings {
   double dt = 0.0;  ///< the step; the scenario's when 0
   EngineOptions options;
+  /// Built beforehand for this scenario and dt, or null: run() builds what
+  /// it needs.
+  std::shared_ptr<const References> references;
 };
 
 /// The most steps one run takes: it keeps three trajectories of that many
@@ -60,7 +90,20 @@ struct RunResult {
   /// Largest |drift| over the run, for maximal-coordinate engines.
   std::optional<ConstraintDrift> constraint_drift;
   std::vector<std::pair<std::string, double>> engine_statistics;
+  /// What the engine printed on stdout and stderr while it built the model
+  /// (warnings), kept so that the caller decides where it goes.
+  std::string engine_output;
 };
+
+/// Runs `f` with the process's stdout and stderr (file descriptors 1 and 2)
+/// sent to a temporary file, and returns what was written there. Engines
+/// print warnings of their own when they build a model; this keeps them out
+/// of the harness's output. Captures are serialised process-wide.
+std::string capture_output(const std::function<void()>& f);
+
+/// `text` (an engine's output) as one line: its first non-empty line, without
+/// terminal colour codes, and how many lines there were; "" if none.
+std::string one_line_summary(const std::string& text);
 
 /// Runs `variant` on `scenario`. Throws RefusedError when the engine refuses
 /// the scenario, InputError for bad settings.

@@ -43,6 +43,7 @@ struct SweepOptions {
   int jobs = 0;           ///< concurrent jobs; 0: the number of cores
   std::string out;
   bool resume = false;
+  bool verbose = false;           ///< a line per job on a terminal too
   std::string shard;              ///< "I/N"
   std::int64_t output_every = 0;  ///< trajectory.csv stride; 0: from trajectory_rows
 };

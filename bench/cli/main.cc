@@ -105,6 +105,8 @@ int main(int argc, char** argv) {
   sweep->add_option("--out", sweep_options.out, "Results folder")->required()->type_name("DIR");
   sweep->add_flag("--resume", sweep_options.resume,
                   "Run only the jobs the results folder does not hold yet");
+  sweep->add_flag("--verbose", sweep_options.verbose,
+                  "One line per job, also on a terminal (where the progress is one line)");
   sweep
       ->add_option("--shard", sweep_options.shard,
                    "Run the I-th of N deterministic parts of the matrix (I from 1)")

@@ -80,7 +80,7 @@ int run_sweep(const SweepOptions& o) {
   fmt::print(stderr, "sweep: {} jobs ({} to run), {} at a time, into {}\n", jobs.size(),
              pending.size(), parallel, out.string());
 
-  const sweep::RunOutcome outcome = sweep::run_jobs(pending, spec, out, parallel);
+  const sweep::RunOutcome outcome = sweep::run_jobs(pending, spec, out, parallel, o.verbose);
   sweep::write_summary(jobs, out);
   if (outcome.interrupted != 0) {
     fmt::print(stderr, "sweep: interrupted; {} jobs unfinished, run again with --resume\n",

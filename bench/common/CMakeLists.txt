@@ -33,9 +33,10 @@ add_library(modalbench_bench_common STATIC
   json.cc
   output_file.cc
   process.cc
+  run_files.cc
 )
 add_library(modalbench::bench_common ALIAS modalbench_bench_common)
 target_include_directories(modalbench_bench_common PUBLIC ${generated})
 target_link_libraries(modalbench_bench_common
-  PUBLIC modalbench::core modalbench::scenarios nlohmann_json::nlohmann_json
+  PUBLIC modalbench::core modalbench::scenarios modalbench::engines nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt modalbench::warnings)

@@ -170,7 +170,7 @@ std::vector<Job> job_matrix(const Spec& spec) {
         if (spec.duration) overrides.push_back({"duration", dt_text(*spec.duration), "--duration"});
         const Scenario s = find_scenario(scenario, overrides);
         jobs.push_back(
-            {engine, scenario, s.name, dt, s.steps(dt), folder_name(engine, s.name, dt)});
+            {engine, scenario, s.name, s, dt, s.steps(dt), folder_name(engine, s.name, dt)});
       }
     }
   }

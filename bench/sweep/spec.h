@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bench/common/json.h"
+#include "scenarios/scenario.h"
 
 namespace modalbench::sweep {
 
@@ -30,6 +31,7 @@ struct Job {
   std::string engine;    ///< engine:variant
   std::string scenario;  ///< as given
   std::string scenario_name;
+  Scenario resolved;  ///< with the job's dt and the sweep's duration
   double dt = 0.0;
   std::int64_t steps = 0;
   std::string folder;  ///< under the results folder

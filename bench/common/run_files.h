@@ -1,0 +1,31 @@
+// What one run writes: its metrics.json and trajectory.csv, the same for
+// `modalbench run --out` and for every job of a sweep.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "bench/common/json.h"
+#include "engines/registry.h"
+#include "engines/run.h"
+
+namespace modalbench {
+
+/// metrics.json of a run: its inputs, errors against both references,
+/// energy and constraint drift, measured frequencies and growth rates, the
+/// engine's info and statistics (docs/model.md, "Metrics").
+Json metrics_json(const RunResult& r);
+
+/// Writes `folder`/trajectory.csv (every `every`th step and the last, with
+/// `digits` significant digits, 0: exact) and then `metrics` (metrics_json of
+/// `r`) as `folder`/metrics.json, whose presence marks a complete result.
+/// Each file is written whole or not at all.
+void write_run_files(const RunResult& r, const Json& metrics, const std::string& folder,
+                     std::int64_t every, int digits);
+
+/// For the sweep's tests: MODALBENCH_TEST_FAULT=engine:variant=abort|segv|hang
+/// makes a run of that variant abort, crash or hang before it starts, as a
+/// misbehaving engine would.
+void inject_test_fault(const EngineVariant& ev);
+
+}  // namespace modalbench
