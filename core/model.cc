@@ -4,21 +4,6 @@
 
 namespace modalbench {
 
-double bob_inertia_cm(const Parameters& p) { return 0.4 * p.m1 * p.bob_radius * p.bob_radius; }
-
-double pivot_inertia(const Parameters& p) { return p.m1 * p.L * p.L + bob_inertia_cm(p); }
-
-double spring_elongation(const Parameters& p, double theta, double x) {
-  return x - p.a * std::sin(theta);
-}
-
-Accelerations accelerations(const Parameters& p, double theta, double x) {
-  const double s = std::sin(theta);
-  const double c = std::cos(theta);
-  const double e = x - p.a * s;
-  return {(-p.m1 * p.g * p.L * s + p.k * p.a * c * e) / pivot_inertia(p), -p.k * e / p.m2};
-}
-
 Accelerations jerk(const Parameters& p, const State& st) {
   const double s = std::sin(st.theta);
   const double c = std::cos(st.theta);
@@ -29,11 +14,6 @@ Accelerations jerk(const Parameters& p, const State& st) {
       (-p.m1 * p.g * p.L * c * st.thetadot + p.k * p.a * (c * edot - s * st.thetadot * e)) /
       pivot_inertia(p);
   return {theta3, -p.k * edot / p.m2};
-}
-
-State derivative(const Parameters& p, const State& s) {
-  const Accelerations acc = accelerations(p, s.theta, s.x);
-  return {s.thetadot, s.xdot, acc.theta, acc.x};
 }
 
 double kinetic_energy(const Parameters& p, const State& s) {

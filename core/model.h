@@ -3,6 +3,8 @@
 // Names and units are those of docs/model.md (SI, theta in radians).
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 
 namespace modalbench {
@@ -38,24 +40,40 @@ struct Accelerations {
   double x = 0.0;
 };
 
+// The equations of motion are inline: integrators and the cost floor call
+// them several times a step, and the optimiser must see them where they are
+// used (out of line, every stage was an opaque call: 1.4 times slower).
+
 /// Bob inertia about its own centre, 2/5 m1 r^2 (kg m^2).
-double bob_inertia_cm(const Parameters& p);
+inline double bob_inertia_cm(const Parameters& p) {
+  return 0.4 * p.m1 * p.bob_radius * p.bob_radius;
+}
 
 /// Pendulum inertia about the pivot, I = m1 L^2 + Icm (kg m^2).
-double pivot_inertia(const Parameters& p);
+inline double pivot_inertia(const Parameters& p) { return p.m1 * p.L * p.L + bob_inertia_cm(p); }
 
 /// Spring elongation x - a sin(theta), m (the spring stays horizontal).
-double spring_elongation(const Parameters& p, double theta, double x);
+inline double spring_elongation(const Parameters& p, double theta, double x) {
+  return x - p.a * std::sin(theta);
+}
 
 /// The nonlinear equations of motion solved for (thetaddot, xddot).
-Accelerations accelerations(const Parameters& p, double theta, double x);
+inline Accelerations accelerations(const Parameters& p, double theta, double x) {
+  const double s = std::sin(theta);
+  const double c = std::cos(theta);
+  const double e = x - p.a * s;
+  return {(-p.m1 * p.g * p.L * s + p.k * p.a * c * e) / pivot_inertia(p), -p.k * e / p.m2};
+}
 
 /// Time derivative of the accelerations along the motion (thetadddot,
 /// xdddot); used for high-order Hermite interpolation of the reference.
 Accelerations jerk(const Parameters& p, const State& s);
 
 /// Time derivative of the 4-state: (thetadot, xdot, thetaddot, xddot).
-State derivative(const Parameters& p, const State& s);
+inline State derivative(const Parameters& p, const State& s) {
+  const Accelerations acc = accelerations(p, s.theta, s.x);
+  return {s.thetadot, s.xdot, acc.theta, acc.x};
+}
 
 /// Kinetic energy T = 1/2 I thetadot^2 + 1/2 m2 xdot^2, J.
 double kinetic_energy(const Parameters& p, const State& s);

@@ -35,6 +35,8 @@ endfunction()
 
 modalbench_cli_test(cli_test cli/cli_test.cc)
 modalbench_cli_test(sweep_test sweep/sweep_test.cc)
+find_package(Git REQUIRED)
+target_compile_definitions(sweep_test PRIVATE MODALBENCH_GIT="${GIT_EXECUTABLE}")
 # The report, through the command and its document and plotting pieces on
 # their own.
 modalbench_cli_test(report_test report/report_test.cc report/document_test.cc)
@@ -43,7 +45,6 @@ target_compile_definitions(report_test PRIVATE MODALBENCH_CHROMIUM="${CHROMIUM_E
 
 # The repository itself: what a clone must carry and must not cite.
 modalbench_test(docs_test docs/docs_test.cc)
-find_package(Git REQUIRED)
 target_link_libraries(docs_test PRIVATE modalbench::engines fmt::fmt)
 target_compile_definitions(docs_test PRIVATE MODALBENCH_GIT="${GIT_EXECUTABLE}")
 

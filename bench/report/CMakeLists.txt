@@ -30,3 +30,5 @@ add_library(modalbench::report ALIAS modalbench_report)
 target_link_libraries(modalbench_report
   PUBLIC modalbench::bench_common
   PRIVATE modalbench::sweep modalbench::engines fmt::fmt modalbench::warnings)
+# Includes the header of the commit built.
+add_dependencies(modalbench_report modalbench_build_info)

@@ -24,3 +24,5 @@ add_library(modalbench::sweep ALIAS modalbench_sweep)
 target_link_libraries(modalbench_sweep
   PUBLIC modalbench::bench_common modalbench::engines
   PRIVATE fmt::fmt tomlplusplus::tomlplusplus modalbench::warnings)
+# Includes the header of the commit built.
+add_dependencies(modalbench_sweep modalbench_build_info)

@@ -23,6 +23,7 @@
 #include "bench/common/build_info.h"
 #include "bench/common/process.h"
 #include "bench/sweep/spec.h"
+#include "bench/timing/floor_bench.h"
 #include "bench/timing/step_bench.h"
 #include "engines/registry.h"
 
@@ -111,6 +112,7 @@ int main(int argc, char** argv) {
   for (const modalbench::Engine* e : modalbench::registered_engines()) add_engine_context(*e);
 
   modalbench::timing::register_step_benchmarks(default_sweep_dts(), reset);
+  modalbench::timing::register_floor_check_benchmarks();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <exception>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 
 #include "core/integrators.h"
 #include "engines/registry.h"
+#include "engines/run.h"
 
 namespace modalbench::timing {
 namespace {
@@ -61,7 +63,7 @@ void set_counters(benchmark::State& state, double dt, std::int64_t resets) {
   // repetitions, Google Benchmark's coefficient of variation of a counter
   // that is 0 in every run is 0/0, written as NaN, which is not JSON.
   if (resets > 0) state.counters["resets"] = static_cast<double>(resets);
-  // Simulated seconds per wall second.
+  // Simulated seconds per CPU second (Google Benchmark's rates divide by CPU time).
   state.counters["real_time_factor"] = benchmark::Counter(steps * dt, benchmark::Counter::kIsRate);
 }
 
@@ -71,6 +73,21 @@ enum class Timed {
   kStepReadback,  // step() then state(), as run() does each step
   kEngineStep,    // engine_steps(): the engine's own step function alone
 };
+
+// Builds the model with the engine's own output kept aside: what it prints
+// (a warning for every point-mass model, say) is shown once per engine, on
+// one line, instead of once per benchmark and repetition.
+BuildResult quiet_build(const EngineVariant& ev, const Scenario& s, double dt) {
+  BuildResult built;
+  const std::string said =
+      one_line_summary(capture_output([&] { built = ev.engine->build(s, *ev.variant, dt, {}); }));
+  static std::set<std::string> reported;
+  if (!said.empty() && reported.insert(std::string(ev.engine->name)).second) {
+    fmt::print(stderr, "modalbench-bench: {} printed while building a model: {}\n", ev.engine->name,
+               said);
+  }
+  return built;
+}
 
 struct StepCase {
   EngineVariant ev;
@@ -85,7 +102,7 @@ void run_step_case(benchmark::State& state, const StepCase& c) {
   const double dt = c.dt > 0.0 ? c.dt : s.dt;
   BuildResult built;
   try {
-    built = c.ev.engine->build(s, *c.ev.variant, dt, {});
+    built = quiet_build(c.ev, s, dt);
   } catch (const std::exception& e) {
     state.SkipWithError(fmt::format("build failed: {}", e.what()).c_str());
     return;
@@ -170,8 +187,8 @@ double thread_cpu_ns() {
 // reset together after each scenario duration.
 void run_overhead_case(benchmark::State& state, const EngineVariant& ev, Reset reset) {
   const Scenario s = find_scenario("paper");
-  BuildResult a = ev.engine->build(s, *ev.variant, s.dt, {});
-  BuildResult e = ev.engine->build(s, *ev.variant, s.dt, {});
+  BuildResult a = quiet_build(ev, s, s.dt);
+  BuildResult e = quiet_build(ev, s, s.dt);
   if (!a.simulation || !e.simulation) {
     state.SkipWithError(fmt::format("refused: {}", a.refusal).c_str());
     return;

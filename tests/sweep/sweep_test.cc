@@ -306,3 +306,114 @@ TEST_F(SweepTest, BadInputStopsBeforeAnyJob) {
 }
 
 }  // namespace
+
+namespace {
+
+// The commit the sources are at, by git; empty outside a work tree.
+std::string source_commit(const fs::path& dir) {
+  const auto r = modalbench::testing::run_command(
+      MODALBENCH_GIT, fmt::format("-C '{}' rev-parse HEAD", MODALBENCH_SOURCE_DIR), dir);
+  return r.exit_code == 0 ? r.out.substr(0, r.out.find('\n')) : "";
+}
+
+TEST_F(SweepTest, ManifestNamesTheCommitThatWasBuilt) {
+  const std::string head = source_commit(dir_);
+  if (head.empty()) GTEST_SKIP() << "not a git work tree";
+  const fs::path out = dir_ / "r";
+  ASSERT_EQ(run(fmt::format("sweep --engines '{}' --scenarios paper --dt 1e-2 --duration 0.1 "
+                            "--out '{}'",
+                            variants_.first, out.string())),
+            0)
+      << err();
+  const std::string commit =
+      Json::parse(read_text(out / "manifest.json"))["git_commit"].get<std::string>();
+  // Taken at build time: the commit built, marked when its tree had changes
+  // (a build older than the last commit fails here: rebuild).
+  EXPECT_TRUE(commit == head || commit == head + "-dirty") << commit << " vs HEAD " << head;
+}
+
+TEST_F(SweepTest, ProgressWithoutATerminalIsOneLinePerJob) {
+  const fs::path out = dir_ / "r";
+  ASSERT_EQ(run(fmt::format("sweep {} --jobs 2 --out '{}'", matrix(), out.string())), 0) << err();
+  std::istringstream in(err());
+  int job_lines = 0;
+  for (std::string line; std::getline(in, line);) {
+    EXPECT_EQ(line.find('\r'), std::string::npos) << line;  // nothing rewritten in place
+    if (line.starts_with("sweep: [")) ++job_lines;
+  }
+  EXPECT_EQ(job_lines, 8) << err();
+  EXPECT_NE(err().find("sweep: [8/8] "), std::string::npos) << err();
+}
+
+// A job is the run `modalbench run --out` makes, bit for bit, although the
+// sweep builds its references once for every variant.
+TEST_F(SweepTest, AJobIsWhatRunWrites) {
+  const fs::path out = dir_ / "r";
+  ASSERT_EQ(run(fmt::format("sweep {} --output-every 1 --out '{}'", matrix(), out.string())), 0)
+      << err();
+  const auto swept = results(out);
+  for (const Json& row : summary(out)) {
+    const std::string folder = row["folder"];
+    const fs::path alone = dir_ / ("alone-" + folder);
+    ASSERT_EQ(run(fmt::format("run --engine '{}:{}' --scenario {} --dt {:.17g} --duration 0.5 "
+                              "--output-every 1 --trajectory-digits 10 --out '{}'",
+                              row["engine"].get<std::string>(), row["variant"].get<std::string>(),
+                              row["scenario"].get<std::string>(), row["dt"].get<double>(),
+                              alone.string())),
+              0)
+        << err();
+    Json m = Json::parse(read_text(alone / "metrics.json"));
+    m.erase("wall_seconds");
+    m.erase("ns_per_step");
+    EXPECT_EQ(m, swept.at(folder)["metrics"]) << folder;
+    EXPECT_EQ(read_text(alone / "trajectory.csv"),
+              swept.at(folder)["trajectory"].get<std::string>())
+        << folder;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// An engine's own output while it builds a model (a warning) reaches the
+// user once, as one line naming the engine, from `run`; in a sweep it goes
+// whole to the job's log.txt and never to the sweep's own stderr.
+TEST_F(SweepTest, EngineChatterGoesToTheJobsLogAndRunShowsItOnce) {
+  // The variants that print while building the point-mass bob, as found.
+  std::string chatty, said;
+  for (const auto& ev : modalbench::all_variants()) {
+    const auto r = modalbench::testing::run_command(
+        MODALBENCH_CLI,
+        fmt::format("run --engine '{}' --scenario paper-point-mass --duration 0.01",
+                    ev.full_name()),
+        dir_);
+    const std::string marker = fmt::format("modalbench: {} printed while building the model: ",
+                                           std::string(ev.engine->name));
+    const auto at = r.err.find(marker);
+    if (at == std::string::npos) continue;
+    EXPECT_EQ(r.err.find('\n', at), r.err.size() - 1) << "more than one line: " << r.err;
+    EXPECT_EQ(r.err.find("\x1b["), std::string::npos) << "terminal codes: " << r.err;
+    chatty = ev.full_name();
+    said = r.err.substr(at + marker.size());
+    said = said.substr(0, said.find(" (and "));
+    said = said.substr(0, said.find('\n'));
+    break;
+  }
+  if (chatty.empty()) GTEST_SKIP() << "no registered variant prints while building a model";
+  ASSERT_GT(said.size(), 20u) << said;
+  const std::string tail = said.substr(said.size() - 20);
+  const fs::path out = dir_ / "r";
+  ASSERT_EQ(run(fmt::format("sweep --engines '{}' --scenarios paper-point-mass --dt 1e-2 "
+                            "--duration 0.1 --out '{}'",
+                            chatty, out.string())),
+            0)
+      << err();
+  EXPECT_EQ(err().find(tail), std::string::npos) << err();
+  const Json s = summary(out);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NE(read_text(out / s[0]["folder"].get<std::string>() / "log.txt").find(tail),
+            std::string::npos);
+}
+
+}  // namespace
