@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,17 +36,18 @@ struct RunOptions {
 int run_run(const RunOptions& options);
 
 struct SweepOptions {
-  std::string config;     ///< sweep file; empty: the built-in default sweep
-  std::string engines;    ///< comma-separated globs, overriding the file's
-  std::string scenarios;  ///< comma-separated names or paths
-  std::string dts;        ///< comma-separated time steps
-  std::string duration;   ///< overrides every scenario's
-  int jobs = 0;           ///< concurrent jobs; 0: the number of cores
+  std::string config;  ///< sweep file; empty: the built-in default sweep
+  // Each overrides the file's when given (an empty value is an error).
+  std::optional<std::string> engines;    ///< comma-separated globs
+  std::optional<std::string> scenarios;  ///< comma-separated names or paths
+  std::optional<std::string> dts;        ///< comma-separated time steps
+  std::optional<std::string> duration;   ///< overrides every scenario's
+  int jobs = 0;                          ///< concurrent jobs; 0: the number of cores
   std::string out;
   bool resume = false;
-  bool verbose = false;           ///< a line per job on a terminal too
-  std::string shard;              ///< "I/N"
-  std::int64_t output_every = 0;  ///< trajectory.csv stride; 0: from trajectory_rows
+  bool verbose = false;              ///< a line per job on a terminal too
+  std::optional<std::string> shard;  ///< "I/N"
+  std::int64_t output_every = 0;     ///< trajectory.csv stride; 0: from trajectory_rows
 };
 int run_sweep(const SweepOptions& options);
 

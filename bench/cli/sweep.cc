@@ -40,15 +40,15 @@ sweep::Spec sweep_spec(const SweepOptions& o) {
     text << in.rdbuf();
     sweep::read_sweep_file(text.str(), o.config, spec, engine_patterns);
   }
-  if (!o.engines.empty()) engine_patterns = sweep::split_list(o.engines, "--engines");
-  if (!o.scenarios.empty()) spec.scenarios = sweep::split_list(o.scenarios, "--scenarios");
-  if (!o.dts.empty()) {
+  if (o.engines) engine_patterns = sweep::split_list(*o.engines, "--engines");
+  if (o.scenarios) spec.scenarios = sweep::split_list(*o.scenarios, "--scenarios");
+  if (o.dts) {
     spec.dts.clear();
-    for (const std::string& d : sweep::split_list(o.dts, "--dt")) {
-      spec.dts.push_back(sweep::positive_number(d, "--dt " + o.dts + ": " + d));
+    for (const std::string& d : sweep::split_list(*o.dts, "--dt")) {
+      spec.dts.push_back(sweep::positive_number(d, "--dt " + *o.dts + ": " + d));
     }
   }
-  if (!o.duration.empty()) spec.duration = sweep::positive_number(o.duration, "--duration");
+  if (o.duration) spec.duration = sweep::positive_number(*o.duration, "--duration");
   if (o.output_every < 0) {
     throw InputError(fmt::format("--output-every {}: must be >= 1", o.output_every));
   }
@@ -65,17 +65,26 @@ int run_sweep(const SweepOptions& o) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const std::size_t parallel = o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores;
 
+  if (o.out.empty()) throw InputError("--out '': give the results folder");
+  const std::string shard = o.shard.value_or("");
   std::vector<sweep::Job> jobs = sweep::job_matrix(spec);
-  if (!o.shard.empty()) jobs = sweep::shard_jobs(jobs, o.shard);
+  if (o.shard) jobs = sweep::shard_jobs(jobs, shard);
   const fs::path out(o.out);
-  sweep::check_results_folder(out, spec, o.shard, o.resume);
+  sweep::check_results_folder(out, spec, shard, o.resume);
   fs::create_directories(out);
-  write_json((out / "manifest.json").string(),
-             sweep::manifest(spec, o.shard, sweep::engine_list()));
+  write_json((out / "manifest.json").string(), sweep::manifest(spec, shard, sweep::engine_list()));
 
+  // On --resume, every job whose folder does not hold a finished, whole
+  // result runs again: never run, interrupted, damaged, or failed.
   std::vector<sweep::Job> pending;
   for (const sweep::Job& job : jobs) {
-    if (!(o.resume && fs::exists(out / job.folder / "status.json"))) pending.push_back(job);
+    std::string why;
+    if (!o.resume || !sweep::job_done(out / job.folder, why)) {
+      if (o.resume && why != "not run") {
+        fmt::print(stderr, "sweep: {} runs again: {}\n", job.folder, why);
+      }
+      pending.push_back(job);
+    }
   }
   fmt::print(stderr, "sweep: {} jobs ({} to run), {} at a time, into {}\n", jobs.size(),
              pending.size(), parallel, out.string());

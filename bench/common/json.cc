@@ -1,11 +1,17 @@
 #include "bench/common/json.h"
 
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
 #include <fstream>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include "bench/common/output_file.h"
+#include "core/error.h"
 
 namespace modalbench {
 
@@ -46,6 +52,105 @@ std::optional<Json> read_json(const std::string& path) {
   } catch (const Json::exception&) {
     return std::nullopt;
   }
+}
+
+Json read_json_file(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    throw InputError(fmt::format("{}: cannot read (no such file)", path));
+  }
+  if (!std::filesystem::is_regular_file(status)) {
+    throw InputError(fmt::format("{}: is not a regular file", path));
+  }
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot read ({})", path, std::strerror(errno)));
+  try {
+    return Json::parse(in);
+  } catch (const Json::exception& e) {
+    // nlohmann's message names the byte; the file is ours to name.
+    std::string why = e.what();
+    if (const auto at = why.find("] "); at != std::string::npos) why = why.substr(at + 2);
+    throw InputError(fmt::format("{}: is not JSON ({})", path, why));
+  }
+}
+
+JsonField::JsonField(const Json& j, std::string file, std::string field)
+    : j_(j), file_(std::move(file)), field_(std::move(field)) {}
+
+void JsonField::fail(const std::string& allowed) const {
+  std::string value = j_.dump();
+  if (value.size() > 40) value = value.substr(0, 37) + "...";
+  throw InputError(fmt::format("{}: {} holds {}: must be {}", file_,
+                               field_.empty() ? std::string("the file") : field_, value, allowed));
+}
+
+bool JsonField::has(const char* key) const {
+  return j_.is_object() && j_.contains(key) && !j_[key].is_null();
+}
+
+JsonField JsonField::operator[](const char* key) const {
+  if (!j_.is_object()) fail("an object");
+  const std::string name = field_.empty() ? key : field_ + "." + key;
+  const auto it = j_.find(key);
+  if (it == j_.end()) {
+    throw InputError(fmt::format("{}: {} is missing", file_, name));
+  }
+  return JsonField(*it, file_, name);
+}
+
+JsonField JsonField::element(std::size_t i) const {
+  if (!j_.is_array() || i >= j_.size()) fail(fmt::format("a list of at least {} items", i + 1));
+  return JsonField(j_[i], file_, fmt::format("{}[{}]", field_, i));
+}
+
+std::size_t JsonField::size() const {
+  if (!j_.is_array()) fail("a list");
+  return j_.size();
+}
+
+std::string JsonField::string() const {
+  if (!j_.is_string()) fail("text");
+  return j_.get<std::string>();
+}
+
+double JsonField::number() const {
+  if (!j_.is_number()) fail("a number");
+  return j_.get<double>();
+}
+
+const Json& JsonField::number_or_null() const {
+  if (!j_.is_number() && !j_.is_null()) fail("a number or null");
+  return j_;
+}
+
+double JsonField::positive() const {
+  const double v = j_.is_number() ? j_.get<double>() : 0.0;
+  if (!(v > 0.0) || !std::isfinite(v)) fail("a positive number");
+  return v;
+}
+
+std::int64_t JsonField::integer(std::int64_t lo, std::int64_t hi) const {
+  if (!j_.is_number_integer() || j_.get<std::int64_t>() < lo || j_.get<std::int64_t>() > hi) {
+    fail(fmt::format("a whole number from {} to {}", lo, hi));
+  }
+  return j_.get<std::int64_t>();
+}
+
+std::vector<std::string> JsonField::strings(bool non_empty) const {
+  if (!j_.is_array() || (non_empty && j_.empty())) {
+    fail(non_empty ? "a non-empty list of text" : "a list of text");
+  }
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < j_.size(); ++i) out.push_back(element(i).string());
+  return out;
+}
+
+std::vector<double> JsonField::positives() const {
+  if (!j_.is_array() || j_.empty()) fail("a non-empty list of positive numbers");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < j_.size(); ++i) out.push_back(element(i).positive());
+  return out;
 }
 
 namespace {

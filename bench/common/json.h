@@ -29,6 +29,45 @@ void write_json(const std::string& path, const Json& j);
 /// The JSON in `path`, or nullopt if it cannot be read or parsed.
 std::optional<Json> read_json(const std::string& path);
 
+/// The JSON in `path`. Throws InputError naming the file when it cannot be
+/// read, is not a regular file, or is not JSON.
+Json read_json_file(const std::string& path);
+
+/// A JSON value of a file, read with its shape checked: each accessor throws
+/// InputError naming the file and the field ("inputs.dt[2]"), what it holds
+/// and what it must hold. For every file the tools read back (a manifest, a
+/// job's status or metrics), so that a damaged one is named, never trusted.
+class JsonField {
+ public:
+  JsonField(const Json& j, std::string file, std::string field = "");
+
+  /// The member `key` of this object; absent or null members fail unless
+  /// asked for with `optional`.
+  JsonField operator[](const char* key) const;
+  /// Whether this object has `key`, not null.
+  bool has(const char* key) const;
+  JsonField element(std::size_t i) const;
+  std::size_t size() const;  ///< of an array
+
+  const Json& json() const { return j_; }
+  std::string string() const;
+  double number() const;
+  /// A number, or null (how NaN is written): the JSON value itself.
+  const Json& number_or_null() const;
+  double positive() const;  ///< finite and > 0
+  std::int64_t integer(std::int64_t lo, std::int64_t hi) const;
+  std::vector<std::string> strings(bool non_empty = true) const;
+  std::vector<double> positives() const;  ///< a non-empty list of numbers > 0
+
+  /// Throws InputError: "<file>: <field> holds <value>: must be <allowed>".
+  [[noreturn]] void fail(const std::string& allowed) const;
+
+ private:
+  const Json& j_;
+  std::string file_;
+  std::string field_;
+};
+
 /// Writes `rows` (objects) as CSV with `columns`, whole or not at all: a
 /// missing field or null is an empty cell, text is quoted where it must be.
 void write_csv(const std::string& path, const std::vector<std::string>& columns, const Json& rows);

@@ -44,8 +44,8 @@ std::string dt_str(double dt) { return fmt::format("{:g}", dt); }
 
 Cell number(std::string text) { return Cell(std::move(text), Cell::Tone::kNumber); }
 
-const char* const kStatusWords[7] = {"ok",      "diverged",  "refused", "failed",
-                                     "crashed", "timed_out", "not_run"};
+const char* const kStatusWords[8] = {"ok",      "diverged",  "refused", "failed",
+                                     "crashed", "timed_out", "damaged", "not_run"};
 
 std::string status_text(const Json& row) {
   const std::string s = str(row, "status");
@@ -53,6 +53,7 @@ std::string status_text(const Json& row) {
   if (s == "crashed") return "crashed (" + str(row, "signal") + ")";
   if (s == "timed_out") return "timed out";
   if (s == "not_run") return "not run";
+  if (s == "damaged") return "damaged files";
   return s;
 }
 
@@ -216,6 +217,7 @@ void collect_variants(Report& r) {
                                       str(row, "engine"), str(row, "variant"), str(row, "scenario"),
                                       dt_str(num(row, "dt")), str(row, "folder")));
     }
+    if (s == "damaged") r.missing.push_back(str(row, "message"));
   }
 
   // The jobs the per-variant figures and tables show.

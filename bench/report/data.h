@@ -96,7 +96,7 @@ struct Ranking {
 };
 
 /// The statuses a job can end with, in the order the report counts them.
-extern const char* const kStatusWords[7];
+extern const char* const kStatusWords[8];
 
 /// A job's status in words ("diverged at t = 1.2 s", "crashed (Aborted)").
 std::string status_text(const Json& row);

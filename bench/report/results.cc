@@ -152,7 +152,7 @@ Results read_results(const std::string& dir) {
   // An interrupted or damaged sweep: the manifest says which jobs there
   // were, and their folders say how each ended.
   try {
-    r.summary = sweep::rebuild_summary(dir, *manifest.json);
+    r.summary = sweep::rebuild_summary(dir);
   } catch (const std::exception& e) {
     throw InputError(fmt::format("{}: {}, and it cannot be rebuilt from {}: {}",
                                  summary_path.string(), summary_problem, manifest_path.string(),

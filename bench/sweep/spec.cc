@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -12,6 +13,7 @@
 #include "core/error.h"
 #include "core/parse.h"
 #include "engines/registry.h"
+#include "engines/run.h"
 #include "scenarios/scenario.h"
 
 namespace modalbench::sweep {
@@ -30,6 +32,9 @@ std::string folder_name(const std::string& engine, const std::string& scenario, 
 
 std::vector<std::string> split_list(const std::string& text, const char* option) {
   std::vector<std::string> out;
+  if (!text.empty() && text.back() == ',') {
+    throw InputError(fmt::format("{} {}: an empty item in the list", option, text));
+  }
   std::stringstream in(text);
   for (std::string item; std::getline(in, item, ',');) {
     if (item.empty()) {
@@ -100,15 +105,42 @@ void read_sweep_file(std::string_view text, const std::string& source, Spec& spe
     }
     spec.dts.push_back(*d);
   }
-  if (auto d = t["duration"].value<double>()) spec.duration = *d;
-  if (auto r = t["trajectory_rows"].value<std::int64_t>()) spec.trajectory_rows = *r;
-  if (auto s = t["timeout"].value<double>()) spec.timeout = *s;
-  if (auto d = t["trajectory_digits"].value<int>()) spec.trajectory_digits = *d;
-  if (spec.trajectory_rows < 2 || !(spec.timeout > 0.0) || spec.trajectory_digits < 0 ||
-      spec.trajectory_digits > 17) {
-    throw InputError(fmt::format(
-        "{}: trajectory_rows must be >= 2, trajectory_digits 0 (exact) to 17 and timeout > 0 s",
-        source));
+  // The optional settings: each, when present, of its type and in its range.
+  auto text_of = [](const toml::node& n) {
+    std::ostringstream os;
+    n.visit([&](const auto& v) { os << v; });
+    return os.str();
+  };
+  auto number = [&](const char* key, double lo, double hi,
+                    const char* allowed) -> std::optional<double> {
+    const toml::node* n = t.get(key);
+    if (n == nullptr) return std::nullopt;
+    const std::optional<double> v = n->is_number() ? n->value<double>() : std::nullopt;
+    if (!v || !std::isfinite(*v) || !(*v > lo) || *v > hi) {
+      throw InputError(fmt::format("{}: {} = {}: must be {}", source, key, text_of(*n), allowed));
+    }
+    return v;
+  };
+  auto whole = [&](const char* key, std::int64_t lo, std::int64_t hi,
+                   const char* allowed) -> std::optional<std::int64_t> {
+    const toml::node* n = t.get(key);
+    if (n == nullptr) return std::nullopt;
+    const std::optional<std::int64_t> v =
+        n->is_integer() ? n->value<std::int64_t>() : std::nullopt;
+    if (!v || *v < lo || *v > hi) {
+      throw InputError(fmt::format("{}: {} = {}: must be {}", source, key, text_of(*n), allowed));
+    }
+    return v;
+  };
+  if (auto d = number("duration", 0.0, 1e300, "a positive number of seconds")) spec.duration = *d;
+  if (auto r = whole("trajectory_rows", 2, kMaxSteps + 1, "a whole number of rows >= 2")) {
+    spec.trajectory_rows = *r;
+  }
+  if (auto d = whole("trajectory_digits", 0, 17, "a whole number from 0 (exact) to 17")) {
+    spec.trajectory_digits = static_cast<int>(*d);
+  }
+  if (auto s = number("timeout", 0.0, 604800.0, "a number of seconds, > 0 and at most a week")) {
+    spec.timeout = *s;
   }
 }
 
@@ -145,16 +177,16 @@ Json spec_json(const Spec& spec) {
           {"timeout", spec.timeout}};
 }
 
-Spec spec_from_json(const Json& j) {
+Spec spec_from_json(const JsonField& j) {
   Spec s;
-  s.engines = j.at("engines").get<std::vector<std::string>>();
-  s.scenarios = j.at("scenarios").get<std::vector<std::string>>();
-  s.dts = j.at("dt").get<std::vector<double>>();
-  if (!j.at("duration").is_null()) s.duration = j.at("duration").get<double>();
-  s.trajectory_rows = j.at("trajectory_rows").get<std::int64_t>();
-  s.trajectory_digits = j.at("trajectory_digits").get<int>();
-  s.output_every = j.at("output_every").get<std::int64_t>();
-  s.timeout = j.at("timeout").get<double>();
+  s.engines = j["engines"].strings();
+  s.scenarios = j["scenarios"].strings();
+  s.dts = j["dt"].positives();
+  if (j.has("duration")) s.duration = j["duration"].positive();
+  s.trajectory_rows = j["trajectory_rows"].integer(2, kMaxSteps);
+  s.trajectory_digits = static_cast<int>(j["trajectory_digits"].integer(0, 17));
+  s.output_every = j["output_every"].integer(0, kMaxSteps);
+  s.timeout = j["timeout"].positive();
   return s;
 }
 
@@ -163,14 +195,32 @@ Spec spec_from_json(const Json& j) {
 // sweep before any job starts.
 std::vector<Job> job_matrix(const Spec& spec) {
   std::vector<Job> jobs;
+  std::map<std::string, std::size_t> by_folder;  // folder -> job
   for (const std::string& engine : spec.engines) {
     for (const std::string& scenario : spec.scenarios) {
       for (double dt : spec.dts) {
         std::vector<Override> overrides = {{"dt", dt_text(dt), "--dt"}};
         if (spec.duration) overrides.push_back({"duration", dt_text(*spec.duration), "--duration"});
         const Scenario s = find_scenario(scenario, overrides);
-        jobs.push_back(
-            {engine, scenario, s.name, s, dt, s.steps(dt), folder_name(engine, s.name, dt)});
+        Job job{engine, scenario, s.name, s, dt, s.steps(dt), folder_name(engine, s.name, dt)};
+        // Two jobs of one folder would overwrite each other, the survivor
+        // depending on --jobs: the matrix is refused, naming both.
+        const auto [it, fresh] = by_folder.emplace(job.folder, jobs.size());
+        if (!fresh) {
+          const Job& other = jobs[it->second];
+          throw InputError(
+              other.scenario != job.scenario
+                  ? fmt::format("scenarios: '{}' and '{}' are both named '{}': their jobs would "
+                                "share the results folder {}; give each scenario a name of its "
+                                "own (its file's `name`)",
+                                other.scenario, job.scenario, job.scenario_name, job.folder)
+                  : fmt::format("the matrix holds {} on '{}' at dt {} twice (dt {} and {} are one "
+                                "step; scenarios '{}' and '{}'): each job needs a folder of its "
+                                "own; list each scenario and time step once",
+                                engine, job.scenario_name, dt_text(dt), dt_text(other.dt),
+                                dt_text(dt), other.scenario, job.scenario));
+        }
+        jobs.push_back(std::move(job));
       }
     }
   }

@@ -59,9 +59,10 @@ std::vector<std::string> split_list(const std::string& text, const char* option)
 /// A positive finite number, or InputError naming `where`.
 double positive_number(const std::string& text, const std::string& where);
 
-/// The spec as manifest.json's "inputs", and back.
+/// The spec as manifest.json's "inputs", and back: the inputs read back are
+/// checked field by field (InputError naming the file and field).
 Json spec_json(const Spec& spec);
-Spec spec_from_json(const Json& j);
+Spec spec_from_json(const JsonField& inputs);
 
 /// Every job of the matrix, engine-major. Scenarios are resolved here, so a
 /// bad one stops the sweep before any job starts.

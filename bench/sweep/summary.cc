@@ -1,12 +1,18 @@
 #include "bench/sweep/summary.h"
 
+#include <algorithm>
+#include <fstream>
+#include <optional>
+
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "bench/common/build_info.h"
 #include "bench/common/process.h"
 #include "bench/sweep/convergence.h"
 #include "core/error.h"
 #include "engines/registry.h"
+#include "engines/run.h"
 
 namespace modalbench::sweep {
 
@@ -39,6 +45,103 @@ const std::vector<std::string> kSummaryColumns = {"engine",
 
 }  // namespace
 
+namespace {
+
+// The statuses a job's status.json may hold.
+const std::vector<std::string> kStatuses = {"ok",      "diverged",  "refused", "failed",
+                                            "crashed", "timed_out"};
+
+// A job's folder, read with every file's shape checked.
+struct JobFiles {
+  std::optional<Json> status;  ///< status.json, if whole
+  Json row;                    ///< the summary's fields from metrics.json, if whole
+  std::string problem;         ///< what is missing or damaged, naming the file
+};
+
+// The summary's fields of a metrics.json (throws InputError naming the field).
+Json metrics_row(const JsonField& m) {
+  const JsonField n = m["errors"]["vs_nonlinear"];
+  return {{"steps", m["steps"].integer(0, kMaxSteps)},
+          {"wall_seconds", m["wall_seconds"].number()},
+          {"ns_per_step", m["ns_per_step"].number()},
+          {"diverged_at", m["diverged_at"].number_or_null()},
+          {"rms_theta_vs_nonlinear", n["rms"]["theta"].number_or_null()},
+          {"rms_theta_vs_nonlinear_normalized", n["rms_normalized"]["theta"].number_or_null()},
+          {"rms_x_vs_nonlinear", n["rms"]["x"].number_or_null()},
+          {"rms_theta_vs_linear", m["errors"]["vs_linear"]["rms"]["theta"].number_or_null()},
+          {"energy_drift_final", m["energy_drift"]["final"].number_or_null()},
+          {"energy_drift_max_abs", m["energy_drift"]["max_abs"].number_or_null()},
+          {"measured_omega_1", m["measured_omega_rad_s"].element(0).number_or_null()},
+          {"measured_omega_2", m["measured_omega_rad_s"].element(1).number_or_null()},
+          {"reference_omega_1", m["reference_omega_rad_s"].element(0).number_or_null()},
+          {"reference_omega_2", m["reference_omega_rad_s"].element(1).number_or_null()},
+          {"engine_version", m["engine_info"].has("engine_version")
+                                 ? m["engine_info"]["engine_version"].string()
+                                 : std::string()}};
+}
+
+// Whether trajectory.csv is whole: its header, and a last line that ends.
+std::string trajectory_problem(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fmt::format("{}: is missing", path.string());
+  std::string header;
+  std::getline(in, header);
+  if (header.rfind("t,theta,x,", 0) != 0) {
+    return fmt::format("{}: has no trajectory header", path.string());
+  }
+  in.clear();
+  in.seekg(-1, std::ios::end);
+  char last = 0;
+  if (!in.get(last) || last != '\n') return fmt::format("{}: is cut short", path.string());
+  return "";
+}
+
+JobFiles read_job(const fs::path& dir) {
+  JobFiles f;
+  const fs::path status_path = dir / "status.json";
+  std::error_code ec;
+  if (!fs::exists(status_path, ec)) return f;
+  try {
+    const Json j = read_json_file(status_path.string());
+    const JsonField s(j, status_path.string());
+    const std::string status = s["status"].string();
+    if (std::find(kStatuses.begin(), kStatuses.end(), status) == kStatuses.end()) {
+      s["status"].fail(fmt::format("one of {}", fmt::join(kStatuses, ", ")));
+    }
+    s["message"].string();
+    if (s.has("signal")) s["signal"].string();
+    f.status = j;
+    if (status == "ok" || status == "diverged") {
+      const fs::path metrics_path = dir / "metrics.json";
+      const Json m = read_json_file(metrics_path.string());
+      f.row = metrics_row(JsonField(m, metrics_path.string()));
+      f.problem = trajectory_problem(dir / "trajectory.csv");
+    }
+  } catch (const InputError& e) {
+    f.problem = e.what();
+  }
+  return f;
+}
+
+}  // namespace
+
+bool job_done(const fs::path& dir, std::string& why) {
+  const JobFiles f = read_job(dir);
+  if (!f.problem.empty()) {
+    why = f.problem;
+    return false;
+  }
+  if (!f.status) {
+    why = "not run";
+    return false;
+  }
+  if ((*f.status)["status"] == "failed") {
+    why = fmt::format("failed: {}", (*f.status)["message"].get<std::string>());
+    return false;
+  }
+  return true;
+}
+
 Json summary_rows(const std::vector<Job>& jobs, const fs::path& out) {
   Json rows = Json::array();
   for (const Job& job : jobs) {
@@ -47,28 +150,22 @@ Json summary_rows(const std::vector<Job>& jobs, const fs::path& out) {
                 {"scenario", job.scenario_name},
                 {"dt", job.dt},
                 {"folder", job.folder}};
-    const auto status = read_json((out / job.folder / "status.json").string());
-    row["status"] = status ? (*status)["status"] : Json("not_run");
-    row["message"] = status ? (*status)["message"] : Json("");
-    row["signal"] = status ? (*status)["signal"] : Json(nullptr);
-    const auto m = read_json((out / job.folder / "metrics.json").string());
-    if (status && m) {
-      const Json& n = (*m)["errors"]["vs_nonlinear"];
-      row["steps"] = (*m)["steps"];
-      row["wall_seconds"] = (*m)["wall_seconds"];
-      row["ns_per_step"] = (*m)["ns_per_step"];
-      row["diverged_at"] = (*m)["diverged_at"];
-      row["rms_theta_vs_nonlinear"] = n["rms"]["theta"];
-      row["rms_theta_vs_nonlinear_normalized"] = n["rms_normalized"]["theta"];
-      row["rms_x_vs_nonlinear"] = n["rms"]["x"];
-      row["rms_theta_vs_linear"] = (*m)["errors"]["vs_linear"]["rms"]["theta"];
-      row["energy_drift_final"] = (*m)["energy_drift"]["final"];
-      row["energy_drift_max_abs"] = (*m)["energy_drift"]["max_abs"];
-      row["measured_omega_1"] = (*m)["measured_omega_rad_s"][0];
-      row["measured_omega_2"] = (*m)["measured_omega_rad_s"][1];
-      row["reference_omega_1"] = (*m)["reference_omega_rad_s"][0];
-      row["reference_omega_2"] = (*m)["reference_omega_rad_s"][1];
-      row["engine_version"] = (*m)["engine_info"].value("engine_version", "");
+    const JobFiles f = read_job(out / job.folder);
+    if (!f.problem.empty()) {
+      // Never a row marked ok without its results: the damage is the result
+      // (and --resume runs the job again).
+      row["status"] = "damaged";
+      row["message"] = f.problem;
+      row["signal"] = nullptr;
+    } else if (f.status) {
+      row["status"] = (*f.status)["status"];
+      row["message"] = (*f.status)["message"];
+      row["signal"] = f.status->value("signal", Json(nullptr));
+      if (f.row.is_object()) row.update(f.row);
+    } else {
+      row["status"] = "not_run";
+      row["message"] = "";
+      row["signal"] = nullptr;
     }
     rows.push_back(row);
   }
@@ -115,8 +212,7 @@ void check_results_folder(const fs::path& out, const Spec& spec, const std::stri
   if (!fs::is_directory(out, ec)) {
     throw InputError(fmt::format("--out {}: is not a folder", out.string()));
   }
-  const auto m = read_json((out / "manifest.json").string());
-  if (!m) {
+  if (!fs::exists(out / "manifest.json", ec)) {
     if (fs::directory_iterator(out, ec) != fs::directory_iterator()) {
       throw InputError(fmt::format(
           "--out {}: holds files but no sweep's manifest.json: choose an empty or new folder",
@@ -124,8 +220,8 @@ void check_results_folder(const fs::path& out, const Spec& spec, const std::stri
     }
     return;
   }
-  const bool same = (*m)["inputs"] == spec_json(spec) &&
-                    (*m)["shard"] == (shard.empty() ? Json(nullptr) : Json(shard));
+  const Manifest m = read_manifest(out / "manifest.json");  // damaged: named, never trusted
+  const bool same = spec_json(m.spec) == spec_json(spec) && m.shard == shard;
   if (!same) {
     throw InputError(fmt::format(
         "--out {}: holds another sweep's results (its manifest.json has other inputs or another "
@@ -140,9 +236,19 @@ void check_results_folder(const fs::path& out, const Spec& spec, const std::stri
   }
 }
 
-Json rebuild_summary(const std::string& results_dir, const Json& manifest) {
-  const std::vector<Job> jobs = job_matrix(spec_from_json(manifest.at("inputs")));
-  return summary_rows(jobs, fs::path(results_dir));
+Manifest read_manifest(const fs::path& file) {
+  Manifest out;
+  out.json = read_json_file(file.string());
+  const JsonField m(out.json, file.string());
+  out.spec = spec_from_json(m["inputs"]);
+  out.shard = m.has("shard") ? m["shard"].string() : "";
+  m["engines"].size();  // a list
+  return out;
+}
+
+Json rebuild_summary(const std::string& results_dir) {
+  const Manifest m = read_manifest(fs::path(results_dir) / "manifest.json");
+  return summary_rows(job_matrix(m.spec), fs::path(results_dir));
 }
 
 }  // namespace modalbench::sweep

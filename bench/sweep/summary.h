@@ -21,10 +21,28 @@ Json summary_rows(const std::vector<Job>& jobs, const std::filesystem::path& out
 /// into `out`.
 void write_summary(const std::vector<Job>& jobs, const std::filesystem::path& out);
 
+/// A results folder's manifest.json, read with its shape checked.
+struct Manifest {
+  Spec spec;
+  std::string shard;  ///< "" for none
+  Json json;          ///< the whole file
+};
+
+/// Reads `file`. Throws InputError naming the file and the field when it is
+/// missing, not JSON, or of another shape.
+Manifest read_manifest(const std::filesystem::path& file);
+
 /// summary.json's rows rebuilt from a results folder's job folders, for the
-/// sweep its manifest.json describes. Throws InputError when the manifest's
-/// inputs do not resolve.
-Json rebuild_summary(const std::string& results_dir, const Json& manifest);
+/// sweep its manifest.json describes. Throws InputError when the manifest
+/// is unreadable or its inputs do not resolve.
+Json rebuild_summary(const std::string& results_dir);
+
+/// Whether the job folder `dir` holds a finished job whose files are whole:
+/// a status.json of its shape, and for a job that ran to the end (ok,
+/// diverged) a metrics.json of its shape and a complete trajectory.csv. A
+/// job that failed (exit 1: the harness, not the engine, as on a full disk)
+/// is not done. Otherwise `why` says what is missing or damaged.
+bool job_done(const std::filesystem::path& dir, std::string& why);
 
 /// manifest.json: the inputs, the shard ("" for none), the engines, and what
 /// the results depend on (version, commit, compiler and flags, CPU, date).

@@ -332,11 +332,12 @@ TEST_F(ReportTest, APartialOrDamagedSweepStillGetsAReportListingWhatIsMissing) {
       << missing;
   EXPECT_NE(missing.find("mujoco:rk4 on paper at dt 0.003 s did not run"), std::string::npos)
       << missing;
-  EXPECT_NE(missing.find("mujoco-euler__paper__dt0.001/metrics.json: not valid JSON"),
+  // The summary rebuilt from the folders marks both jobs damaged, naming the file.
+  EXPECT_NE(missing.find("mujoco-euler__paper__dt0.001/metrics.json: is not JSON"),
             std::string::npos)
       << missing;
-  EXPECT_FALSE(
-      run_of(missing, "ode-step__paper__dt0.001/trajectory.csv: line ", "0123456789").empty())
+  EXPECT_NE(missing.find("ode-step__paper__dt0.001/trajectory.csv: is cut short"),
+            std::string::npos)
       << missing;
   const std::string html = read_text(out / "index.html");
   EXPECT_NE(html.find("not run"), std::string::npos);
