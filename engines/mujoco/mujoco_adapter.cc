@@ -3,7 +3,9 @@
 #include "engines/mujoco/mujoco_adapter.h"
 
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -20,8 +22,22 @@ namespace modalbench::engines::mujoco {
 namespace {
 
 // The spring's parameters travel inside each model, as the custom numeric
-// field below, so that one process-wide callback serves every model.
+// field below, so that one process-wide callback serves every model. Its
+// numbers: k, a, and a tag that tag_spring() writes once the model is
+// compiled: the model's own address, so that the callback recognises
+// modalbench's models by one comparison, with no name looked up per call.
 constexpr const char* kSpringField = "modalbench_spring";
+constexpr int kSpringSize = 3;  // k, a, tag
+static_assert(sizeof(mjtNum) == sizeof(std::uint64_t) &&
+                  sizeof(std::uintptr_t) <= sizeof(std::uint64_t),
+              "the spring's tag is a model address held in one mjtNum");
+
+// The tag of model `m` is its address, held as the bits of one mjtNum and
+// compared as bits, never as a number (an address read as a double is a
+// subnormal, which a flush-to-zero mode would compare equal to 0).
+std::uint64_t address_of(const mjModel* m) {
+  return static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(m));
+}
 
 // Trap (RK4 stages, README): the spring must be evaluated at every stage of
 // RK4. mjcb_passive runs inside every mj_forward, so RK4's four stages each
@@ -29,22 +45,40 @@ constexpr const char* kSpringField = "modalbench_spring";
 // making RK4 first order). Trap (one passive-force callback, README): it is
 // one pointer for the whole process: it is set once and reads everything from
 // the model it is called with, so it is correct for any number of models in
-// any number of threads. Models that do not carry the field (not built here)
-// get no force.
+// any number of threads. Models not built here get no force: only a model
+// whose numeric field 0 has three numbers, the last its own address (written
+// by tag_spring()), is one of modalbench's. Trap (cost per call, README): the
+// test is a few loads and one comparison, not a name compared on every call
+// (four calls a step under RK4).
 void spring_passive_force(const mjModel* m, mjData* d) {
-  if (m->nnumeric < 1 || std::strcmp(m->names + m->name_numericadr[0], kSpringField) != 0) {
-    return;
-  }
+  if (m->nnumeric < 1 || m->numeric_size[0] != kSpringSize) return;
   const mjtNum* spring = m->numeric_data + m->numeric_adr[0];
+  if (std::bit_cast<std::uint64_t>(spring[2]) != address_of(m)) return;
   const mjtNum k = spring[0];
   const mjtNum a = spring[1];
-  // Joint 0 is the hinge (theta), joint 1 the slide (x): see make_mjcf.
-  const mjtNum theta = d->qpos[m->jnt_qposadr[0]];
-  const mjtNum x = d->qpos[m->jnt_qposadr[1]];
+  // Joint 0 is the hinge (theta), joint 1 the slide (x), each with one qpos
+  // and one dof at index 0 and 1 (make_mjcf; checked by tag_spring()).
+  const mjtNum theta = d->qpos[0];
   // docs/model.md: the horizontal spring, exact (not linearised).
-  const mjtNum elongation = x - a * std::sin(theta);
-  d->qfrc_passive[m->jnt_dofadr[0]] += k * a * std::cos(theta) * elongation;
-  d->qfrc_passive[m->jnt_dofadr[1]] -= k * elongation;
+  const mjtNum elongation = d->qpos[1] - a * std::sin(theta);
+  d->qfrc_passive[0] += k * a * std::cos(theta) * elongation;
+  d->qfrc_passive[1] -= k * elongation;
+}
+
+// Resolves the spring once per model, after it is compiled: checks that the
+// model is laid out as the callback reads it (field 0 is the spring, with
+// its three numbers; theta and x are qpos and dof 0 and 1) and writes the
+// tag that makes the callback act on it.
+void tag_spring(mjModel* m) {
+  const bool ok = m->nnumeric == 1 &&
+                  std::strcmp(m->names + m->name_numericadr[0], kSpringField) == 0 &&
+                  m->numeric_size[0] == kSpringSize && m->njnt == 2 && m->nq == 2 && m->nv == 2 &&
+                  m->jnt_qposadr[0] == 0 && m->jnt_qposadr[1] == 1 && m->jnt_dofadr[0] == 0 &&
+                  m->jnt_dofadr[1] == 1;
+  if (!ok)
+    throw std::logic_error(
+        "MuJoCo adapter: the compiled model is not laid out as make_mjcf writes it");
+  m->numeric_data[m->numeric_adr[0] + 2] = std::bit_cast<mjtNum>(address_of(m));
 }
 
 // Trap (warnings on stdout, README): MuJoCo's default warning handler prints
@@ -74,7 +108,10 @@ const char* integrator_name(std::string_view variant) {
 // MJCF of the scenario. Every number with 17 significant digits, so the
 // model holds exactly the scenario's doubles. Trap (default gravity,
 // docs/adding-an-engine.md): g is the scenario's, in <option>; MuJoCo's
-// default is 9.81.
+// default is 9.81. Trap (geoms cost every step, README): no geom at all:
+// nothing collides and nothing is drawn, and mj_step would still place every
+// geom at every stage (measured: two geoms cost 2 to 3 % of the step); the
+// inertial elements give the bodies their mass, not geoms.
 std::string make_mjcf(const Scenario& s, std::string_view variant, double dt) {
   const Parameters& p = s.parameters;
   const double icm = bob_inertia_cm(p);
@@ -85,7 +122,8 @@ std::string make_mjcf(const Scenario& s, std::string_view variant, double dt) {
     <flag contact="disable"/>
   </option>
   <custom>
-    <numeric name="{field}" data="{k:.17g} {a:.17g}"/>
+    <!-- k, a, and the tag that tag_spring() writes after compiling. -->
+    <numeric name="{field}" data="{k:.17g} {a:.17g} 0"/>
   </custom>
   <worldbody>
     <body name="pendulum">
@@ -96,13 +134,11 @@ std::string make_mjcf(const Scenario& s, std::string_view variant, double dt) {
            its own centre, which sits at L below the pivot; MuJoCo adds m1 L^2
            itself. The rod is massless. -->
       <inertial pos="0 0 {minus_L:.17g}" mass="{m1:.17g}" diaginertia="{icm:.17g} {icm:.17g} {icm:.17g}"/>
-      <geom type="sphere" pos="0 0 {minus_L:.17g}" size="{r:.17g}" contype="0" conaffinity="0"/>
     </body>
     <!-- The cart on its rail at z = -a; its rotational inertia plays no part. -->
     <body name="cart" pos="0 0 {minus_a:.17g}">
       <joint name="x" type="slide" axis="1 0 0"/>
       <inertial pos="0 0 0" mass="{m2:.17g}" diaginertia="1 1 1"/>
-      <geom type="box" size="0.05 0.05 0.05" contype="0" conaffinity="0"/>
     </body>
   </worldbody>
 </mujoco>
@@ -110,8 +146,7 @@ std::string make_mjcf(const Scenario& s, std::string_view variant, double dt) {
       fmt::arg("name", s.name), fmt::arg("dt", dt), fmt::arg("minus_g", -p.g),
       fmt::arg("integrator", integrator_name(variant)), fmt::arg("field", kSpringField),
       fmt::arg("k", p.k), fmt::arg("a", p.a), fmt::arg("minus_L", -p.L), fmt::arg("m1", p.m1),
-      fmt::arg("icm", icm), fmt::arg("r", p.bob_radius), fmt::arg("minus_a", -p.a),
-      fmt::arg("m2", p.m2));
+      fmt::arg("icm", icm), fmt::arg("minus_a", -p.a), fmt::arg("m2", p.m2));
 }
 
 struct ModelDeleter {
@@ -237,6 +272,7 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
   }
   install_callbacks();
   std::unique_ptr<mjModel, ModelDeleter> model(load_model(make_mjcf(s, variant.name, dt)));
+  tag_spring(model.get());
   auto sim = std::make_unique<MujocoSimulation>(model.release(), s);
   EngineInfo info = {
       {"engine_version", mj_versionString()},
