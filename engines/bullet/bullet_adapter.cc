@@ -227,11 +227,12 @@ class MultibodySimulation final : public Simulation {
     // state at the start of the step.
     // Trap (forces cleared or kept by the step, docs/adding-an-engine.md):
     // Bullet holds them through its one Euler step and clears them after it
-    // (clearForcesAndTorques in solveExternalForces); they are cleared here
-    // too, so nothing can carry over from one step into the next.
+    // (clearForcesAndTorques in solveExternalForces, and again in the
+    // world's clearForces at the end of stepSimulation), and set_state clears
+    // them: they are added to zeros, so nothing carries over from one step
+    // into the next, and the step clears nothing again.
     const double theta = body_->getJointPos(kPendulum);
     const double elongation = spring_elongation(p_, theta, body_->getJointPos(kCart));
-    body_->clearForcesAndTorques();
     body_->addJointTorque(kPendulum, p_.k * p_.a * std::cos(theta) * elongation);
     body_->addJointTorque(kCart, -p_.k * elongation);
     return step_once(*world_, dt_);
@@ -407,8 +408,9 @@ class RigidbodySimulation final : public Simulation {
     // difference of their x. The forces are those of the step's starting
     // state, applied fresh before every step.
     // Trap (forces cleared or kept by the step, docs/adding-an-engine.md): the
-    // world clears them after each step, and they are cleared here too, so
-    // nothing accumulates.
+    // world clears them at the end of each stepSimulation (clearForces), and
+    // set_state clears them: they are applied to zeros, so nothing
+    // accumulates, and the step clears nothing again.
     const btTransform& bob = bob_->getCenterOfMassTransform();
     // Trap (applyForce's offset, README): applyForce takes the world-frame
     // offset of the point from the centre of mass.
@@ -416,8 +418,6 @@ class RigidbodySimulation final : public Simulation {
     const double elongation =
         cart_->getCenterOfMassPosition().x() - (bob.getOrigin().x() + bob_to_p.x());
     const double force = p_.k * elongation;
-    bob_->clearForces();
-    cart_->clearForces();
     bob_->applyForce(btVector3(force, 0, 0), bob_to_p);
     cart_->applyCentralForce(btVector3(-force, 0, 0));
     return step_once(*world_, dt_);
