@@ -40,9 +40,30 @@ ModalSamples modal_samples(const ModalSolution& modes, const Trajectory& tr,
 /// Least-squares fit of y by c0 + sum_j a_j cos(w_j t) + b_j sin(w_j t) for
 /// the frequencies w (those > 0), on every `stride`-th sample. Returns the residual sum of squares
 /// and, through `amplitudes`, hypot(a_j, b_j).
+/// cos(w t_k) and sin(w t_k) at every sample: the basis of a mode whose
+/// frequency a search holds while it moves the other's (computed once, the
+/// same numbers as computing them in each fit).
+struct FixedMode {
+  int mode = -1;  ///< which of the two, or -1 for none
+  std::vector<double> c, s;
+};
+
+FixedMode fixed_mode(const std::vector<double>& t, int mode, double w) {
+  FixedMode f;
+  if (!(w > 0.0)) return f;
+  f.mode = mode;
+  f.c.reserve(t.size());
+  f.s.reserve(t.size());
+  for (double tk : t) {
+    f.c.push_back(std::cos(w * tk));
+    f.s.push_back(std::sin(w * tk));
+  }
+  return f;
+}
+
 double sinusoid_fit(const std::vector<double>& t, const std::vector<double>& y,
                     const Eigen::Vector2d& w, Eigen::Vector2d* amplitudes = nullptr,
-                    std::size_t stride = 1) {
+                    std::size_t stride = 1, const FixedMode* fixed = nullptr) {
   constexpr int kMax = 5;
   int columns = 1;
   int column_of[2] = {-1, -1};
@@ -60,6 +81,11 @@ double sinusoid_fit(const std::vector<double>& t, const std::vector<double>& y,
     basis(0) = 1.0;
     for (int j = 0; j < 2; ++j) {
       if (column_of[j] < 0) continue;
+      if (fixed != nullptr && fixed->mode == j) {
+        basis(column_of[j]) = fixed->c[k];
+        basis(column_of[j] + 1) = fixed->s[k];
+        continue;
+      }
       basis(column_of[j]) = std::cos(w(j) * t[k]);
       basis(column_of[j] + 1) = std::sin(w(j) * t[k]);
     }
@@ -99,6 +125,19 @@ DampedFit damped_sinusoid_fit(const std::vector<double>& t, const std::vector<do
   Vec p = Vec::Zero();
   p(3) = sigma0(i);
   p(4) = w0(i);
+  // The other mode's terms, its sigma and w held: the same at every
+  // evaluation, so computed once.
+  std::vector<double> other_c, other_s;
+  if (other) {
+    other_c.reserve(t.size());
+    other_s.reserve(t.size());
+    for (double tk : t) {
+      const double tau = tk - t_mid;
+      const double ej = std::exp(sigma0(j) * tau);
+      other_c.push_back(ej * std::cos(w0(j) * tau));
+      other_s.push_back(ej * std::sin(w0(j) * tau));
+    }
+  }
   auto residual_and_normal = [&](const Vec& q, Mat* jtj, Vec* jtr) {
     double rss = 0.0;
     if (jtj != nullptr) {
@@ -118,9 +157,8 @@ DampedFit damped_sinusoid_fit(const std::vector<double>& t, const std::vector<do
       g(3) = tau * ei * osc;
       g(4) = tau * ei * (q(2) * ci - q(1) * si);
       if (other) {
-        const double ej = std::exp(sigma0(j) * tau);
-        g(5) = ej * std::cos(w0(j) * tau);
-        g(6) = ej * std::sin(w0(j) * tau);
+        g(5) = other_c[k];
+        g(6) = other_s[k];
         model += q(5) * g(5) + q(6) * g(6);
       }
       const double r = y[k] - model;
@@ -245,11 +283,12 @@ ModalFit fit_modes(const ModalSolution& modes, const Trajectory& tr, std::size_t
                               std::max<std::size_t>(1, n / 256));
   for (int i = 0; i < 2; ++i) {
     if (!(guess(i) > 0.0)) continue;
+    const FixedMode held = fixed_mode(s.t, 1 - i, w(1 - i));
     // On the scan's subset of samples.
     auto coarse = [&](double wi) {
       Eigen::Vector2d trial = w;
       trial(i) = wi;
-      return sinusoid_fit(s.t, s.eta[i], trial, nullptr, scan_stride);
+      return sinusoid_fit(s.t, s.eta[i], trial, nullptr, scan_stride, &held);
     };
     double best = w(i);
     double best_residual = coarse(best);
@@ -267,10 +306,11 @@ ModalFit fit_modes(const ModalSolution& modes, const Trajectory& tr, std::size_t
   for (int pass = 0; pass < 2; ++pass) {
     for (int i = 0; i < 2; ++i) {
       if (!(guess(i) > 0.0)) continue;
+      const FixedMode held = fixed_mode(s.t, 1 - i, w(1 - i));
       auto residual = [&](double wi) {
         Eigen::Vector2d trial = w;
         trial(i) = wi;
-        return sinusoid_fit(s.t, s.eta[i], trial);
+        return sinusoid_fit(s.t, s.eta[i], trial, nullptr, 1, &held);
       };
       const double step = pass == 0 ? grid : grid / 8;
       w(i) = boost::math::tools::brent_find_minima(residual, w(i) - step, w(i) + step,

@@ -69,9 +69,9 @@ void merge(const std::vector<std::string>& inputs, const std::string& out_dir) {
     }
     shards.push_back(read_manifest(fs::path(in) / "manifest.json"));
     if (spec_json(shards.back().spec) != spec_json(shards.front().spec)) {
-      throw InputError(fmt::format(
-          "{}: its sweep has other inputs than {}'s: only shards of one sweep merge", in,
-          inputs.front()));
+      throw InputError(
+          fmt::format("{}: its sweep has other inputs than {}'s: only shards of one sweep merge",
+                      in, inputs.front()));
     }
   }
   if (out_dir.empty()) throw InputError("--out '': give the folder to merge into");
@@ -80,8 +80,8 @@ void merge(const std::vector<std::string>& inputs, const std::string& out_dir) {
   std::error_code ec;
   if (fs::exists(out, ec)) {
     if (!fs::is_directory(out, ec) || fs::directory_iterator(out, ec) != fs::directory_iterator()) {
-      throw InputError(fmt::format(
-          "--out {}: holds files already: merge into a new or empty folder", out_dir));
+      throw InputError(
+          fmt::format("--out {}: holds files already: merge into a new or empty folder", out_dir));
     }
   }
 

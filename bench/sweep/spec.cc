@@ -125,8 +125,7 @@ void read_sweep_file(std::string_view text, const std::string& source, Spec& spe
                    const char* allowed) -> std::optional<std::int64_t> {
     const toml::node* n = t.get(key);
     if (n == nullptr) return std::nullopt;
-    const std::optional<std::int64_t> v =
-        n->is_integer() ? n->value<std::int64_t>() : std::nullopt;
+    const std::optional<std::int64_t> v = n->is_integer() ? n->value<std::int64_t>() : std::nullopt;
     if (!v || *v < lo || *v > hi) {
       throw InputError(fmt::format("{}: {} = {}: must be {}", source, key, text_of(*n), allowed));
     }

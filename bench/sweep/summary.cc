@@ -48,8 +48,8 @@ const std::vector<std::string> kSummaryColumns = {"engine",
 namespace {
 
 // The statuses a job's status.json may hold.
-const std::vector<std::string> kStatuses = {"ok",      "diverged",  "refused", "failed",
-                                            "crashed", "timed_out"};
+const std::vector<std::string> kStatuses = {"ok",     "diverged", "refused",
+                                            "failed", "crashed",  "timed_out"};
 
 // A job's folder, read with every file's shape checked.
 struct JobFiles {
