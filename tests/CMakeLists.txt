@@ -34,7 +34,12 @@ function(modalbench_cli_test name)
 endfunction()
 
 modalbench_cli_test(cli_test cli/cli_test.cc)
-modalbench_cli_test(sweep_test sweep/sweep_test.cc)
+# The sweep, and the results contract of sweep, merge and the timing binary.
+modalbench_cli_test(sweep_test sweep/sweep_test.cc sweep/contract_test.cc)
+if(MODALBENCH_BUILD_BENCHMARKS)
+  target_compile_definitions(sweep_test PRIVATE MODALBENCH_BENCH="$<TARGET_FILE:modalbench-bench>")
+  add_dependencies(sweep_test modalbench-bench)
+endif()
 find_package(Git REQUIRED)
 target_compile_definitions(sweep_test PRIVATE MODALBENCH_GIT="${GIT_EXECUTABLE}")
 # The report, through the command and its document and plotting pieces on

@@ -6,27 +6,29 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include "core/error.h"
 
 namespace modalbench {
 
-OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
+OutputFile::OutputFile(std::string path, std::string option) : path_(std::move(path)) {
   namespace fs = std::filesystem;
   const fs::path target(path_);
   const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) {
-    throw InputError(fmt::format("--out {}: folder '{}' does not exist", path_, folder.string()));
+    throw InputError(
+        fmt::format("{} {}: folder '{}' does not exist", option, path_, folder.string()));
   }
   if (fs::is_directory(target, ec)) {
-    throw InputError(fmt::format("--out {}: is a folder; give a file name", path_));
+    throw InputError(fmt::format("{} {}: is a folder; give a file name", option, path_));
   }
   temp_ = fmt::format("{}.tmp-{}", path_, ::getpid());
   file_ = std::fopen(temp_.c_str(), "wb");
   if (file_ == nullptr) {
-    throw InputError(fmt::format("--out {}: cannot write in '{}' ({})", path_, folder.string(),
+    throw InputError(fmt::format("{} {}: cannot write in '{}' ({})", option, path_, folder.string(),
                                  std::strerror(errno)));
   }
 }
@@ -52,6 +54,30 @@ void OutputFile::commit() {
     const int error = errno;
     std::remove(temp_.c_str());
     throw std::runtime_error(fmt::format("writing {}: {}", path_, std::strerror(error)));
+  }
+}
+
+std::filesystem::path staging_path(const std::filesystem::path& target, std::string_view kind) {
+  const std::filesystem::path parent =
+      target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  return parent / fmt::format(".{}.{}-{}", target.filename().string(), kind, ::getpid());
+}
+
+void remove_stale_staging(const std::filesystem::path& target, std::string_view kind) {
+  namespace fs = std::filesystem;
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string prefix = fmt::format(".{}.{}-", target.filename().string(), kind);
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(parent, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!name.starts_with(prefix)) continue;
+    const std::string pid_text = name.substr(prefix.size());
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::stol(pid_text);
+    if (pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == -1 && errno == ESRCH) {
+      fs::remove_all(entry.path(), ec);
+    }
   }
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <string_view>
 
@@ -11,9 +12,10 @@ namespace modalbench {
 
 class OutputFile {
  public:
-  /// Opens a temporary beside `path`. Throws InputError when the folder does
-  /// not exist or cannot be written.
-  explicit OutputFile(std::string path);
+  /// Opens a temporary beside `path`. Throws InputError, naming `option` (how
+  /// the user gave the path), when the folder does not exist or cannot be
+  /// written.
+  explicit OutputFile(std::string path, std::string option = "--out");
   ~OutputFile();
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
@@ -31,5 +33,13 @@ class OutputFile {
   std::string temp_;
   std::FILE* file_ = nullptr;
 };
+
+/// The folder built beside `target` before it is renamed onto it,
+/// ".<name>.<kind>-<pid>" (the report's "partial", the merge's "merging").
+std::filesystem::path staging_path(const std::filesystem::path& target, std::string_view kind);
+
+/// Removes what a killed process left beside `target`: every
+/// ".<name>.<kind>-<pid>" whose process is gone (a live one is another run's).
+void remove_stale_staging(const std::filesystem::path& target, std::string_view kind);
 
 }  // namespace modalbench

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "bench/common/output_file.h"
 #include "core/error.h"
 
 namespace modalbench::report {
@@ -30,7 +31,10 @@ ReportFolder::ReportFolder(const fs::path& out) : out_(out.lexically_normal()) {
     throw InputError(
         fmt::format("--out {}: its folder {} does not exist", out_.string(), parent.string()));
   }
-  temp_ = parent / fmt::format(".{}.partial-{}", out_.filename().string(), ::getpid());
+  // What an earlier, killed report left beside it goes first.
+  remove_stale_staging(out_, "partial");
+  remove_stale_staging(out_, "old");
+  temp_ = staging_path(out_, "partial");
   fs::remove_all(temp_);
   for (const char* sub : {"data", "plots", "figures"}) fs::create_directories(temp_ / sub);
 }
@@ -44,7 +48,7 @@ void ReportFolder::commit() {
   std::error_code ec;
   fs::path old;
   if (fs::exists(out_, ec)) {
-    old = out_.parent_path() / fmt::format(".{}.old-{}", out_.filename().string(), ::getpid());
+    old = staging_path(out_, "old");
     fs::remove_all(old);
     fs::rename(out_, old);
   }

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "bench/common/json.h"
+#include "bench/common/output_file.h"
 #include "bench/common/process.h"
 #include "bench/sweep/spec.h"
 #include "bench/sweep/summary.h"
@@ -26,7 +27,8 @@ class StagingFolder {
   explicit StagingFolder(const fs::path& out) : out_(out) {
     const fs::path parent = out_.has_parent_path() ? out_.parent_path() : fs::path(".");
     fs::create_directories(parent);
-    temp_ = parent / fmt::format(".{}.merging-{}", out_.filename().string(), ::getpid());
+    remove_stale_staging(out_, "merging");  // what a killed merge left
+    temp_ = staging_path(out_, "merging");
     fs::remove_all(temp_);
     fs::create_directories(temp_);
   }

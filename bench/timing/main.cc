@@ -12,6 +12,9 @@
 // precision.
 #include <cstdio>
 #include <cstring>
+#include <iostream>
+#include <memory>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,10 +24,12 @@
 #include <toml++/toml.h>
 
 #include "bench/common/build_info.h"
+#include "bench/common/output_file.h"
 #include "bench/common/process.h"
 #include "bench/sweep/spec.h"
 #include "bench/timing/floor_bench.h"
 #include "bench/timing/step_bench.h"
+#include "core/error.h"
 #include "engines/registry.h"
 
 namespace {
@@ -60,6 +65,30 @@ std::vector<double> default_sweep_dts() {
   return dts;
 }
 
+// Both reporters of a run: what the terminal shows, and what the output
+// file gets.
+class TeeReporter : public benchmark::BenchmarkReporter {
+ public:
+  TeeReporter(benchmark::BenchmarkReporter* display, benchmark::BenchmarkReporter* file)
+      : display_(display), file_(file) {}
+  bool ReportContext(const Context& context) override {
+    const bool go_on = display_->ReportContext(context);
+    return file_->ReportContext(context) && go_on;
+  }
+  void ReportRuns(const std::vector<Run>& runs) override {
+    display_->ReportRuns(runs);
+    file_->ReportRuns(runs);
+  }
+  void Finalize() override {
+    display_->Finalize();
+    file_->Finalize();
+  }
+
+ private:
+  benchmark::BenchmarkReporter* display_;
+  benchmark::BenchmarkReporter* file_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -68,13 +97,34 @@ int main(int argc, char** argv) {
   std::string reset_name = "duration";
   constexpr std::string_view kResetFlag = "--modalbench_reset=";
   constexpr std::string_view kInterleaveFlag = "--benchmark_enable_random_interleaving";
+  // --benchmark_out and its format are ours too: Google Benchmark writes the
+  // file without checking a single write (a full disk left a truncated JSON
+  // and exit 0); modalbench-bench writes it whole or not at all.
+  constexpr std::string_view kOutFlag = "--benchmark_out=";
+  constexpr std::string_view kOutFormatFlag = "--benchmark_out_format=";
+  std::string out_path, out_format = "json";
   bool interleave_given = false;
   std::vector<char*> args(argv, argv + argc);
   int kept = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
     interleave_given = interleave_given || arg.starts_with(kInterleaveFlag);
-    if (arg.starts_with(kResetFlag)) {
+    if (arg.starts_with(kOutFlag)) {
+      out_path = std::string(arg.substr(kOutFlag.size()));
+      if (out_path.empty()) {
+        std::fprintf(stderr, "modalbench-bench: --benchmark_out='': give the file to write\n");
+        return 2;
+      }
+    } else if (arg.starts_with(kOutFormatFlag)) {
+      out_format = std::string(arg.substr(kOutFormatFlag.size()));
+      if (out_format != "json" && out_format != "console") {
+        std::fprintf(stderr,
+                     "modalbench-bench: --benchmark_out_format: '%s' is not a format; allowed: "
+                     "json, console (Google Benchmark deprecates its csv)\n",
+                     out_format.c_str());
+        return 2;
+      }
+    } else if (arg.starts_with(kResetFlag)) {
       reset_name = std::string(arg.substr(kResetFlag.size()));
       if (reset_name == "never") {
         reset = Reset::kNever;
@@ -113,7 +163,35 @@ int main(int argc, char** argv) {
 
   modalbench::timing::register_step_benchmarks(default_sweep_dts(), reset);
   modalbench::timing::register_floor_check_benchmarks();
-  benchmark::RunSpecifiedBenchmarks();
+  if (out_path.empty()) {
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+  }
+  try {
+    // Opened first, so that a file that cannot be written stops the run
+    // before it starts, not after.
+    modalbench::OutputFile out(out_path, "--benchmark_out");
+    std::ostringstream text;
+    std::unique_ptr<benchmark::BenchmarkReporter> file;
+    if (out_format == "json") file = std::make_unique<benchmark::JSONReporter>();
+    if (out_format == "console") {
+      file = std::make_unique<benchmark::ConsoleReporter>(benchmark::ConsoleReporter::OO_None);
+    }
+    file->SetOutputStream(&text);
+    file->SetErrorStream(&std::cerr);
+    TeeReporter tee(benchmark::CreateDefaultDisplayReporter(), file.get());
+    benchmark::RunSpecifiedBenchmarks(&tee);
+    out.write(text.str());
+    out.commit();
+  } catch (const modalbench::InputError& e) {
+    std::fprintf(stderr, "modalbench-bench: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "modalbench-bench: error: %s (nothing written to %s)\n", e.what(),
+                 out_path.c_str());
+    return 1;
+  }
   benchmark::Shutdown();
   return 0;
 }
