@@ -19,6 +19,7 @@ option(MODALBENCH_WERROR "Treat compiler warnings as errors" OFF)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(ModalbenchWarnings)
 include(ModalbenchDependencies)
+include(ModalbenchEmbed)
 
 add_subdirectory(core)
 add_subdirectory(scenarios)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/report/report.h"
 #include "scenarios/scenario.h"
 
 namespace modalbench::cli {
@@ -82,12 +83,7 @@ struct WorkPrecisionOptions {
 };
 int run_workprecision(const WorkPrecisionOptions& options);
 
-struct ReportOptions {
-  std::string results;  ///< a sweep's results folder
-  std::string bench;    ///< modalbench-bench's JSON, or empty
-  std::string out;      ///< the report folder (replaced whole)
-  std::string gnuplot;  ///< gnuplot's path; empty: the one found at configuration
-};
+using ReportOptions = report::Options;
 int run_report(const ReportOptions& options);
 
 }  // namespace modalbench::cli

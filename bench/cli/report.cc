@@ -6,8 +6,7 @@
 namespace modalbench::cli {
 
 int run_report(const ReportOptions& o) {
-  report::write_report(
-      {.results = o.results, .bench = o.bench, .out = o.out, .gnuplot = o.gnuplot});
+  report::write_report(o);
   return 0;
 }
 

@@ -1,16 +1,8 @@
 # modalbench::report: a sweep's results folder (and timings) as a report.
 
 # docs/model.md, compiled in: every report carries the specification it cites.
-set(model_md ${PROJECT_SOURCE_DIR}/docs/model.md)
-set(model_md_cc ${CMAKE_CURRENT_BINARY_DIR}/model_specification.cc)
-add_custom_command(
-  OUTPUT ${model_md_cc}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${model_md} -DOUTPUT=${model_md_cc}
-          -DFUNCTION=modalbench::report::model_specification -DHEADER=bench/report/sections.h
-          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
-  DEPENDS ${model_md} ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
-  COMMENT "Embedding docs/model.md"
-  VERBATIM)
+modalbench_embed_text(model_md_cc ${PROJECT_SOURCE_DIR}/docs/model.md
+  modalbench::report::model_specification bench/report/sections.h)
 
 add_library(modalbench_report STATIC
   ${model_md_cc}

@@ -1,16 +1,8 @@
 # modalbench::sweep: the job matrix, its jobs, summaries, convergence, merge.
 
 # The default sweep, compiled in.
-set(default_sweep ${PROJECT_SOURCE_DIR}/scenarios/default-sweep.toml)
-set(default_sweep_cc ${CMAKE_CURRENT_BINARY_DIR}/default_sweep.cc)
-add_custom_command(
-  OUTPUT ${default_sweep_cc}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${default_sweep} -DOUTPUT=${default_sweep_cc}
-          -DFUNCTION=modalbench::sweep::default_sweep_toml -DHEADER=bench/sweep/spec.h
-          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
-  DEPENDS ${default_sweep} ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
-  COMMENT "Embedding the default sweep"
-  VERBATIM)
+modalbench_embed_text(default_sweep_cc ${PROJECT_SOURCE_DIR}/scenarios/default-sweep.toml
+  modalbench::sweep::default_sweep_toml bench/sweep/spec.h)
 
 add_library(modalbench_sweep STATIC
   ${default_sweep_cc}
