@@ -3,7 +3,6 @@
 // and the README's layout table names exactly the folders the tree has.
 #include <algorithm>
 #include <filesystem>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -77,13 +76,18 @@ std::set<std::string> readme_layout_folders() {
   const auto end = readme.find("\n## ", start + 1);
   std::istringstream in(readme.substr(start, end - start));
   std::set<std::string> folders;
-  const std::regex folder("`([^`]+)/`");
+  // (No std::regex: GCC 12 warns inside <regex> in the sanitizer build.)
   for (std::string line; std::getline(in, line);) {
     if (!line.starts_with("| `")) continue;
     const std::string first = line.substr(0, line.find('|', 1));
-    for (auto it = std::sregex_iterator(first.begin(), first.end(), folder);
-         it != std::sregex_iterator(); ++it) {
-      folders.insert((*it)[1].str());
+    for (auto open = first.find('`'); open != std::string::npos;) {
+      const auto close = first.find('`', open + 1);
+      if (close == std::string::npos) break;
+      const std::string quoted = first.substr(open + 1, close - open - 1);
+      if (quoted.size() > 1 && quoted.back() == '/') {
+        folders.insert(quoted.substr(0, quoted.size() - 1));
+      }
+      open = first.find('`', close + 1);
     }
   }
   return folders;
