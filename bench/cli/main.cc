@@ -12,11 +12,19 @@
 
 #include "bench/cli/commands.h"
 #include "core/error.h"
+#include "core/parse.h"
 #include "scenarios/scenario.h"
 
 namespace {
 
 using modalbench::cli::ScenarioOptions;
+
+// An error message as the one line the README promises: a line break or
+// other control character in it (from a value, a path, an engine's own
+// message) is spelled out rather than printed.
+std::string one_line(const char* message) {
+  return modalbench::printable(message, std::string::npos);
+}
 
 void add_scenario_options(CLI::App* cmd, ScenarioOptions& options) {
   cmd->add_option("--scenario", options.scenario,
@@ -185,6 +193,20 @@ int main(int argc, char** argv) {
   report->add_option("--gnuplot", report_options.gnuplot, "gnuplot to draw the figures with")
       ->type_name("PATH");
 
+  // An option given an empty value ('--out ""', '--engine ""') is an error,
+  // never a default or a no-op: every option and argument that takes a value.
+  for (CLI::App* sub : app.get_subcommands({})) {
+    for (CLI::Option* opt : sub->get_options()) {
+      if (opt->get_type_size() == 0) continue;  // a flag
+      opt->check(CLI::Validator(
+          [what = opt->get_type_name()](const std::string& value) {
+            if (!value.empty()) return std::string();
+            return fmt::format("'' is empty; give {}", what == "TEXT" ? "a value" : what);
+          },
+          "", "non-empty"));
+    }
+  }
+
   // An unknown first word is a mistyped command: say so, with the nearest
   // one, rather than CLI11's "a subcommand is required".
   if (argc > 1 && argv[1][0] != '-') {
@@ -194,9 +216,9 @@ int main(int argc, char** argv) {
       const std::string near = modalbench::closest_match(argv[1], names);
       std::string all;
       for (const std::string& n : names) all += (all.empty() ? "" : ", ") + n;
-      std::fprintf(stderr, "modalbench: unknown command '%s'%s (commands: %s)\n", argv[1],
-                   near.empty() ? "" : fmt::format("; did you mean '{}'?", near).c_str(),
-                   all.c_str());
+      std::fprintf(
+          stderr, "modalbench: unknown command '%s'%s (commands: %s)\n", one_line(argv[1]).c_str(),
+          near.empty() ? "" : fmt::format("; did you mean '{}'?", near).c_str(), all.c_str());
       return 2;
     }
   }
@@ -205,7 +227,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::fprintf(stderr, "modalbench: %s (see 'modalbench --help')\n", e.what());
+    std::fprintf(stderr, "modalbench: %s (see 'modalbench --help')\n", one_line(e.what()).c_str());
     return 2;
   }
 
@@ -221,10 +243,10 @@ int main(int argc, char** argv) {
     if (*report) return modalbench::cli::run_report(report_options);
     return 2;  // unreachable: require_subcommand(1, 1)
   } catch (const modalbench::InputError& e) {
-    std::fprintf(stderr, "modalbench: %s\n", e.what());
+    std::fprintf(stderr, "modalbench: %s\n", one_line(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "modalbench: error: %s\n", e.what());
+    std::fprintf(stderr, "modalbench: error: %s\n", one_line(e.what()).c_str());
     return 1;
   }
 }
