@@ -1,5 +1,9 @@
 #include "scenarios/scenario.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -7,7 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -24,47 +28,61 @@ namespace modalbench {
 
 namespace {
 
-enum class Rule { kFinite, kPositive, kNonNegative, kMode };
+enum class Kind { kNumber, kMode };
 
-/// One field of a scenario file, where it lives and what it accepts.
+/// One field of a scenario file, where it lives and what it accepts:
+/// [min, max] (and 0 as well when `zero_too`); the rules between fields
+/// (a <= L, bob_radius < L, dt <= duration, the step count, the reference's
+/// work) are checked after every field.
 struct Field {
   std::string_view section;
   std::string_view key;
-  Rule rule;
+  Kind kind;
+  double min;
+  double max;
+  bool zero_too;
   bool required;
   std::string_view meaning;
+  std::string_view unit;
   double& (*ref)(Scenario&, double& scratch);
 };
 
 #define MODALBENCH_FIELD(expr) [](Scenario& s, double&) -> double& { return s.expr; }
 
+using namespace limits;
+
 const std::array<Field, 14> kFields = {{
-    {"parameters", "m1", Rule::kPositive, true, "bob mass, kg", MODALBENCH_FIELD(parameters.m1)},
-    {"parameters", "m2", Rule::kPositive, true, "cart mass, kg", MODALBENCH_FIELD(parameters.m2)},
-    {"parameters", "k", Rule::kNonNegative, true, "spring stiffness, N/m",
+    {"parameters", "m1", Kind::kNumber, kMinMass, kMaxMass, false, true, "bob mass", "kg",
+     MODALBENCH_FIELD(parameters.m1)},
+    {"parameters", "m2", Kind::kNumber, kMinMass, kMaxMass, false, true, "cart mass", "kg",
+     MODALBENCH_FIELD(parameters.m2)},
+    {"parameters", "k", Kind::kNumber, 0.0, kMaxStiffness, false, true, "spring stiffness", "N/m",
      MODALBENCH_FIELD(parameters.k)},
-    {"parameters", "L", Rule::kPositive, true, "pendulum length, m",
+    {"parameters", "L", Kind::kNumber, kMinLength, kMaxLength, false, true, "pendulum length", "m",
      MODALBENCH_FIELD(parameters.L)},
-    {"parameters", "a", Rule::kPositive, true, "pivot to spring attachment, m, at most L",
-     MODALBENCH_FIELD(parameters.a)},
-    {"parameters", "g", Rule::kNonNegative, true, "gravity, m/s^2", MODALBENCH_FIELD(parameters.g)},
-    {"parameters", "bob_radius", Rule::kNonNegative, true, "bob sphere radius, m",
+    {"parameters", "a", Kind::kNumber, kMinLength, kMaxLength, false, true,
+     "pivot to spring attachment, at most L", "m", MODALBENCH_FIELD(parameters.a)},
+    {"parameters", "g", Kind::kNumber, 0.0, kMaxGravity, false, true, "gravity", "m/s^2",
+     MODALBENCH_FIELD(parameters.g)},
+    {"parameters", "bob_radius", Kind::kNumber, kMinBobRadius, kMaxLength, true, true,
+     "bob sphere radius, 0 for a point mass, less than L", "m",
      MODALBENCH_FIELD(parameters.bob_radius)},
-    {"initial", "theta0_deg", Rule::kFinite, true, "initial angle, degrees",
-     MODALBENCH_FIELD(initial.theta0_deg)},
-    {"initial", "x0", Rule::kFinite, false, "initial cart displacement, m",
-     MODALBENCH_FIELD(initial.x0)},
-    {"initial", "thetadot0", Rule::kFinite, false, "initial angular velocity, rad/s",
-     MODALBENCH_FIELD(initial.thetadot0)},
-    {"initial", "xdot0", Rule::kFinite, false, "initial cart velocity, m/s",
-     MODALBENCH_FIELD(initial.xdot0)},
+    {"initial", "theta0_deg", Kind::kNumber, -kMaxAngleDeg, kMaxAngleDeg, false, true,
+     "initial angle", "degrees", MODALBENCH_FIELD(initial.theta0_deg)},
+    {"initial", "x0", Kind::kNumber, -kMaxDisplacement, kMaxDisplacement, false, false,
+     "initial cart displacement", "m", MODALBENCH_FIELD(initial.x0)},
+    {"initial", "thetadot0", Kind::kNumber, -kMaxAngularVelocity, kMaxAngularVelocity, false, false,
+     "initial angular velocity", "rad/s", MODALBENCH_FIELD(initial.thetadot0)},
+    {"initial", "xdot0", Kind::kNumber, -kMaxVelocity, kMaxVelocity, false, false,
+     "initial cart velocity", "m/s", MODALBENCH_FIELD(initial.xdot0)},
     // excite_mode is an int in the scenario: it goes through a scratch double.
-    {"initial", "excite_mode", Rule::kMode, false, "mode to excite alone: 0 (none), 1 or 2",
+    {"initial", "excite_mode", Kind::kMode, 0.0, 2.0, false, false,
+     "mode to excite alone: 0 (none), 1 or 2", "",
      [](Scenario&, double& scratch) -> double& { return scratch; }},
-    {"simulation", "duration", Rule::kPositive, true, "simulated time, s",
-     MODALBENCH_FIELD(duration)},
-    {"simulation", "dt", Rule::kPositive, true, "time step, s, at most the duration",
-     MODALBENCH_FIELD(dt)},
+    {"simulation", "duration", Kind::kNumber, kMinDt, kMaxDuration, false, true, "simulated time",
+     "s", MODALBENCH_FIELD(duration)},
+    {"simulation", "dt", Kind::kNumber, kMinDt, kMaxDt, false, true,
+     "time step, at most the duration", "s", MODALBENCH_FIELD(dt)},
 }};
 
 #undef MODALBENCH_FIELD
@@ -93,27 +111,113 @@ std::string suggestion(std::string_view word, std::span<const std::string> candi
 
 std::string format_value(double v) { return fmt::format("{}", v); }
 
-/// A field's value and where it came from ("file.toml: [parameters] k").
+/// A limit as docs/model.md writes it: 0.001, 100, 1e4, 1e-7.
+std::string limit_text(double v) {
+  std::string text = fmt::format("{:.4g}", v);
+  const auto e = text.find('e');
+  if (e == std::string::npos) return text;
+  std::string mantissa = text.substr(0, e);
+  std::string exponent = text.substr(e + 1);
+  const bool negative = exponent[0] == '-';
+  exponent.erase(0, 1);  // the sign
+  exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
+  return fmt::format("{}e{}{}", mantissa, negative ? "-" : "", exponent);
+}
+
+/// "from 0.001 to 10000 kg" (or "0 or from ...").
+std::string range_text(const Field& f) {
+  if (f.kind == Kind::kMode) return "0, 1 or 2";
+  const std::string unit = f.unit.empty() ? "" : fmt::format(" {}", f.unit);
+  return fmt::format("{}from {} to {}{}", f.zero_too ? "0 or " : "", limit_text(f.min),
+                     limit_text(f.max), unit);
+}
+
+/// A field's value, as the user wrote it, and where it came from
+/// ("file.toml: [parameters] k").
 struct Value {
   double number;
+  std::string text;
   std::string origin;
 };
 
 void check_rule(const Field& f, const Value& v) {
   const double x = v.number;
-  const char* problem = nullptr;
-  if (!std::isfinite(x)) {
-    problem = "must be a finite number";
-  } else if (f.rule == Rule::kPositive && !(x > 0.0)) {
-    problem = "must be > 0";
-  } else if (f.rule == Rule::kNonNegative && !(x >= 0.0)) {
-    problem = "must be >= 0";
-  } else if (f.rule == Rule::kMode && !(x == 0.0 || x == 1.0 || x == 2.0)) {
-    problem = "must be 0, 1 or 2";
+  const bool in_range = std::isfinite(x) && ((x >= f.min && x <= f.max) || (f.zero_too && x == 0));
+  const bool whole = f.kind != Kind::kMode || x == std::floor(x);
+  if (!in_range || !whole) {
+    throw InputError(fmt::format("{} = {}: must be {}{} ({})", v.origin, v.text,
+                                 std::isfinite(x) ? "" : "a finite number ", range_text(f),
+                                 f.meaning));
   }
-  if (problem != nullptr) {
-    throw InputError(
-        fmt::format("{} = {}: {} ({})", v.origin, format_value(x), problem, f.meaning));
+}
+
+/// The text of a TOML value, for a message: one line, at most 80 bytes (a
+/// table written as an inline one).
+std::string node_text(const toml::node& node) {
+  std::ostringstream out;
+  if (const auto* table = node.as_table(); table != nullptr && !table->is_inline()) {
+    toml::table copy = *table;
+    copy.is_inline(true);
+    out << copy;
+  } else {
+    node.visit([&out](const auto& n) { out << n; });
+  }
+  return printable(out.str(), 80);
+}
+
+/// A value as the file spells it (1e300, not 1.0000000000000001e+300),
+/// from its source region; node_text() for one that spans lines or a table
+/// given by a header.
+std::string given_text(std::string_view toml_text, const toml::node& node) {
+  const toml::source_region& r = node.source();
+  const auto* table = node.as_table();
+  if ((table != nullptr && !table->is_inline()) || r.begin.line == 0 ||
+      r.begin.line != r.end.line || r.end.column <= r.begin.column) {
+    return node_text(node);
+  }
+  std::size_t at = 0;
+  for (toml::source_index line = 1; line < r.begin.line; ++line) {
+    at = toml_text.find('\n', at);
+    if (at == std::string_view::npos) return node_text(node);
+    ++at;
+  }
+  // Columns count code points: step over UTF-8 continuation bytes.
+  auto advance = [&](std::size_t from, toml::source_index points) {
+    while (points > 0 && from < toml_text.size()) {
+      ++from;
+      while (from < toml_text.size() &&
+             (static_cast<unsigned char>(toml_text[from]) & 0xC0) == 0x80)
+        ++from;
+      --points;
+    }
+    return from;
+  };
+  const std::size_t begin = advance(at, r.begin.column - 1);
+  const std::size_t end = advance(begin, r.end.column - r.begin.column);
+  if (begin >= toml_text.size()) return node_text(node);
+  return printable(toml_text.substr(begin, end - begin), 80);
+}
+
+std::string type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a floating-point number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+    case toml::node_type::time:
+    case toml::node_type::date_time:
+      return "a date or time";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "not a value";
   }
 }
 
@@ -123,19 +227,31 @@ bool valid_name(std::string_view name) {
   });
 }
 
-std::string node_text(const toml::node& node) {
-  std::ostringstream out;
-  node.visit([&out](const auto& n) { out << n; });
-  return out.str();
-}
-
 std::string join(std::span<const std::string> items) {
   std::string out;
   for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
   return out;
 }
 
+/// The number a TOML value holds, or nullopt if it holds none: integers are
+/// converted as they are (value<double>() refuses one a double does not hold
+/// exactly, which would read as "not a number").
+std::optional<double> number_of(const toml::node& node) {
+  if (const auto* f = node.as_floating_point()) return f->get();
+  if (const auto* i = node.as_integer()) return static_cast<double>(i->get());
+  return std::nullopt;
+}
+
 }  // namespace
+
+double rate_bound(const Parameters& p, const State& s0) {
+  const double inertia = pivot_inertia(p);
+  const double e = energy(p, s0);  // >= 0: every term of T and U is
+  const double e_max = p.k > 0.0 ? std::sqrt(2.0 * e / p.k) : 0.0;
+  const double pendulum = (p.m1 * p.g * p.L + p.k * p.a * (2.0 * p.a + e_max)) / inertia;
+  const double cart = 2.0 * p.k / p.m2;
+  return std::max({std::sqrt(pendulum), std::sqrt(cart), std::sqrt(2.0 * e / inertia)});
+}
 
 State Scenario::initial_state() const {
   return {initial.theta0_deg * std::numbers::pi / 180.0, initial.x0, initial.thetadot0,
@@ -143,35 +259,44 @@ State Scenario::initial_state() const {
 }
 
 std::int64_t Scenario::steps(double step) const {
+  // 2^63 is exactly a double; any ratio at or above it does not fit.
+  constexpr double kTooMany = 9223372036854775808.0;
+  constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+  if (!(step > 0.0)) return kMax;  // 0, negative or not a number: no step at all
   const double ratio = duration / step;
+  if (std::isnan(ratio) || ratio >= kTooMany) return kMax;
+  if (ratio <= 0.0) return 0;
   const double nearest = std::round(ratio);
   const double whole =
       std::abs(ratio - nearest) <= 1e-9 * std::max(1.0, ratio) ? nearest : std::floor(ratio);
-  return static_cast<std::int64_t>(whole);
+  return whole >= kTooMany ? kMax : static_cast<std::int64_t>(whole);  // in range: checked
 }
 
 Override parse_override(std::string_view text) {
   const auto eq = text.find('=');
   if (eq == std::string_view::npos || eq == 0 || eq + 1 == text.size()) {
-    throw InputError(fmt::format("--set {}: expected name=value, e.g. --set k=200", text));
+    throw InputError(
+        fmt::format("--set {}: expected name=value, e.g. --set k=200", printable(text)));
   }
   return {std::string(text.substr(0, eq)), std::string(text.substr(eq + 1))};
 }
 
-Scenario parse_scenario(std::string_view toml_text, std::string_view source,
+Scenario parse_scenario(std::string_view toml_text, std::string_view source_text,
                         std::span<const Override> overrides) {
+  const std::string source = printable(source_text);
   toml::table table;
   try {
-    table = toml::parse(toml_text, source);
+    table = toml::parse(toml_text, source_text);
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
     throw InputError(fmt::format("{}:{}:{}: invalid TOML: {}", source, where.line, where.column,
-                                 e.description()));
+                                 printable(e.description())));
   }
 
   Scenario s;
-  s.source = std::string(source);
+  s.source = std::string(source_text);
   std::map<std::string_view, Value> values;  // keyed by field key
+  bool name_given = false;
 
   std::vector<std::string> top_level(kTopLevelStrings.begin(), kTopLevelStrings.end());
   for (std::string_view section : {"parameters", "initial", "simulation"}) {
@@ -183,67 +308,95 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source,
     if (key == "name" || key == "description") {
       const auto* str = node.as_string();
       if (str == nullptr) {
-        throw InputError(
-            fmt::format("{}: {} = {}: must be a string", source, key, node_text(node)));
+        throw InputError(fmt::format("{}: {} = {}: must be a string, not {}", source, key,
+                                     given_text(toml_text, node), type_name(node)));
       }
-      (key == "name" ? s.name : s.description) = str->get();
+      const std::string& text = str->get();
+      if (key == "description") {
+        if (std::any_of(text.begin(), text.end(),
+                        [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
+          throw InputError(
+              fmt::format("{}: description = \"{}\": must be one line, without control characters",
+                          source, printable(text, 80)));
+        }
+        if (text.size() > kMaxDescriptionLength) {
+          throw InputError(
+              fmt::format("{}: description = \"{}\": must be at most {} bytes (it "
+                          "is {})",
+                          source, printable(text, 80), kMaxDescriptionLength, text.size()));
+        }
+      }
+      (key == "name" ? s.name : s.description) = text;
+      name_given = name_given || key == "name";
       continue;
     }
     if (key == "parameters" || key == "initial" || key == "simulation") {
       const auto* section = node.as_table();
       if (section == nullptr) {
-        throw InputError(fmt::format("{}: '{}' must be a table ([{}])", source, key, key));
+        throw InputError(fmt::format("{}: {} = {}: must be a table ([{}]), not {}", source, key,
+                                     node_text(node), key, type_name(node)));
       }
       for (const auto& [field_key, value_node] : *section) {
         const Field* f = find_field(key, field_key.str());
         if (f == nullptr) {
           const auto allowed = keys_of(key);
+          const Field* elsewhere = find_field("", field_key.str());
+          if (elsewhere != nullptr) {
+            throw InputError(fmt::format("{}: [{}] {}: belongs in the [{}] table", source, key,
+                                         elsewhere->key, elsewhere->section));
+          }
           throw InputError(fmt::format("{}: unknown key '{}' in [{}]{} (allowed: {})", source,
-                                       field_key.str(), key, suggestion(field_key.str(), allowed),
-                                       join(allowed)));
+                                       printable(field_key.str(), 80), key,
+                                       suggestion(field_key.str(), allowed), join(allowed)));
         }
         std::string origin = fmt::format("{}: [{}] {}", source, key, f->key);
-        std::optional<double> number;
-        if (value_node.is_floating_point() || value_node.is_integer()) {
-          number = value_node.value<double>();
-        }
+        const std::optional<double> number = number_of(value_node);
         if (!number) {
-          throw InputError(fmt::format("{} = {}: must be a number ({})", origin,
-                                       node_text(value_node), f->meaning));
+          throw InputError(fmt::format("{} = {}: must be a number, not {} ({}: {})", origin,
+                                       given_text(toml_text, value_node), type_name(value_node),
+                                       f->meaning, range_text(*f)));
         }
-        values[f->key] = {*number, std::move(origin)};
+        if (f->kind == Kind::kMode && !value_node.is_integer()) {
+          throw InputError(fmt::format("{} = {}: must be an integer, not {} ({})", origin,
+                                       given_text(toml_text, value_node), type_name(value_node),
+                                       f->meaning));
+        }
+        values[f->key] = {*number, given_text(toml_text, value_node), std::move(origin)};
       }
       continue;
     }
     if (const Field* f = find_field("", key)) {
       throw InputError(fmt::format("{}: '{}' belongs in the [{}] table", source, key, f->section));
     }
-    throw InputError(fmt::format("{}: unknown key '{}'{} (allowed: {})", source, key,
+    throw InputError(fmt::format("{}: unknown key '{}'{} (allowed: {})", source, printable(key, 80),
                                  suggestion(key, top_level), join(top_level)));
   }
 
   for (const Override& o : overrides) {
     std::string_view name = o.name;
     std::string_view section;
+    bool bad_section = false;
     if (const auto dot = name.find('.'); dot != std::string_view::npos) {
       section = name.substr(0, dot);
       name = name.substr(dot + 1);
+      bad_section = section.empty();  // ".k": a table name is missing
     }
-    const Field* f = find_field(section, name);
+    const Field* f = bad_section ? nullptr : find_field(section, name);
     if (f == nullptr) {
       std::vector<std::string> bare;
       for (const Field& field : kFields) bare.emplace_back(field.key);
-      throw InputError(fmt::format("--set {}={}: unknown field '{}'{} (allowed: {})", o.name,
-                                   o.value, o.name, suggestion(o.name, bare), join(bare)));
+      throw InputError(fmt::format("--set {}={}: unknown field '{}'{} (allowed: {})",
+                                   printable(o.name, 80), printable(o.value, 80),
+                                   printable(o.name, 80), suggestion(o.name, bare), join(bare)));
     }
     const std::string given = o.option == "--set" ? fmt::format("--set {}", f->key) : o.option;
-    const std::string text = o.value;
-    const std::optional<double> number = parse_number(text);
+    const std::optional<double> number = parse_number(o.value);
     if (!number) {
-      throw InputError(
-          fmt::format("{} with {} = {}: not a number ({})", source, given, text, f->meaning));
+      throw InputError(fmt::format("{} with {} = {}: not a number within a double's range ({}: {})",
+                                   source, given, printable(o.value, 80), f->meaning,
+                                   range_text(*f)));
     }
-    values[f->key] = {*number, fmt::format("{} with {}", source, given)};
+    values[f->key] = {*number, printable(o.value, 80), fmt::format("{} with {}", source, given)};
   }
 
   // Every field: present if required, and within its range.
@@ -252,8 +405,8 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source,
     const auto it = values.find(f.key);
     if (it == values.end()) {
       if (f.required) {
-        throw InputError(
-            fmt::format("{}: missing [{}] {} ({})", source, f.section, f.key, f.meaning));
+        throw InputError(fmt::format("{}: missing [{}] {} ({}: {})", source, f.section, f.key,
+                                     f.meaning, range_text(f)));
       }
       continue;
     }
@@ -265,31 +418,63 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source,
   // Rules between fields.
   const Parameters& p = s.parameters;
   if (p.a > p.L) {
-    throw InputError(fmt::format("{} = {}: must satisfy 0 < a <= L (L = {} m)",
-                                 values.at("a").origin, format_value(p.a), format_value(p.L)));
+    throw InputError(fmt::format("{} = {}: must satisfy a <= L (L = {} m)", values.at("a").origin,
+                                 values.at("a").text, format_value(p.L)));
+  }
+  if (!(p.bob_radius < p.L)) {
+    throw InputError(fmt::format(
+        "{} = {}: must be less than L (L = {} m), or the bob holds the "
+        "pivot",
+        values.at("bob_radius").origin, values.at("bob_radius").text, format_value(p.L)));
   }
   if (s.dt > s.duration) {
-    throw InputError(fmt::format("{} = {}: must satisfy 0 < dt <= duration (duration = {} s)",
-                                 values.at("dt").origin, format_value(s.dt),
+    throw InputError(fmt::format("{} = {}: must satisfy dt <= duration (duration = {} s)",
+                                 values.at("dt").origin, values.at("dt").text,
                                  format_value(s.duration)));
+  }
+  // The step count: the ratio as a double, compared with the limit before
+  // any conversion to an integer (steps() rounds a ratio within 1e-9 of a
+  // whole number, so a ratio just below kMaxSteps + 1 may round up to it).
+  if (const double ratio = s.duration / s.dt;
+      !(ratio < static_cast<double>(kMaxSteps) + 1.0) || s.steps(s.dt) > kMaxSteps) {
+    throw InputError(fmt::format(
+        "{} = {}: duration / dt = {} s / {} s = {:.4g} steps, more than the {} a run keeps in "
+        "memory (the trajectory and both references at every step); use a larger dt or a "
+        "shorter duration",
+        values.at("dt").origin, values.at("dt").text, format_value(s.duration), format_value(s.dt),
+        ratio, kMaxSteps));
   }
   if (s.initial.excite_mode != 0) {
     for (std::string_view derived : {"x0", "xdot0"}) {
       if (const auto it = values.find(derived); it != values.end()) {
         throw InputError(fmt::format(
             "{} = {}: not allowed with excite_mode = {}, which derives it from the mode shape",
-            it->second.origin, format_value(it->second.number), s.initial.excite_mode));
+            it->second.origin, it->second.text, s.initial.excite_mode));
       }
     }
     const ModalSolution modes = solve_modes(p);
     const int i = s.initial.excite_mode - 1;
-    if (modes.shapes(0, i) == 0.0) {
+    const std::string& origin = values.at("excite_mode").origin;
+    if (modes.shapes(0, i) == 0.0 || !std::isfinite(modes.ratio(i))) {
       throw InputError(fmt::format(
-          "{} = {}: mode {} does not move the pendulum (k = 0), so theta0 cannot set it",
-          values.at("excite_mode").origin, s.initial.excite_mode, s.initial.excite_mode));
+          "{} = {}: mode {} does not move the pendulum (k = {} N/m), so theta0 cannot set it",
+          origin, s.initial.excite_mode, s.initial.excite_mode, format_value(p.k)));
     }
     s.initial.x0 = modes.ratio(i) * s.initial.theta0_deg * std::numbers::pi / 180.0;
     s.initial.xdot0 = modes.ratio(i) * s.initial.thetadot0;
+    // The derived values obey the limits the given ones would.
+    for (std::string_view derived : {"x0", "xdot0"}) {
+      const Field& f = *find_field("initial", derived);
+      const double v = derived == "x0" ? s.initial.x0 : s.initial.xdot0;
+      if (!(v >= f.min && v <= f.max)) {
+        throw InputError(fmt::format(
+            "{} = {}: derives {} = {} {} (mode {}'s x/theta = {} m/rad times {}), outside {} "
+            "{}; use a smaller {}",
+            origin, s.initial.excite_mode, derived, format_value(v), f.unit, s.initial.excite_mode,
+            format_value(modes.ratio(i)), derived == "x0" ? "theta0" : "thetadot0", f.meaning,
+            range_text(f), derived == "x0" ? "theta0_deg" : "thetadot0"));
+      }
+    }
   }
   if (values.find("x0") == values.end() && s.initial.excite_mode == 0) {
     throw InputError(
@@ -297,46 +482,109 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source,
                     "excite_mode = 1 or 2 to derive it)",
                     source));
   }
+  // The nonlinear reference's work, which grows with how fast the system can
+  // move times how long it is followed.
+  const double rate = rate_bound(p, s.initial_state());
+  if (const double radians = rate * s.duration; !(radians <= kMaxReferenceRadians)) {
+    throw InputError(fmt::format(
+        "{} = {}: the nonlinear reference would follow {:.3g} rad of the fastest motion (its "
+        "rate bound is {:.4g} rad/s with these parameters and initial state, docs/model.md), "
+        "more than the {} it is allowed; use a duration of at most {:.4g} s",
+        values.at("duration").origin, values.at("duration").text, radians, rate,
+        limit_text(kMaxReferenceRadians), kMaxReferenceRadians / rate));
+  }
 
+  if (name_given && s.name.empty()) {
+    throw InputError(fmt::format(
+        "{}: name = \"\": must not be empty (leave it out to use the file name)", source));
+  }
   if (s.name.empty()) {
-    s.name = std::filesystem::path(std::string(source)).stem().string();
+    s.name = std::filesystem::path(std::string(source_text)).stem().string();
   }
   if (!valid_name(s.name)) {
     throw InputError(fmt::format(
         "{}: name = \"{}\": must be letters, digits, '.', '_' or '-' (it names result folders)",
-        source, s.name));
+        source, printable(s.name, 80)));
+  }
+  if (s.name.size() > kMaxNameLength) {
+    throw InputError(fmt::format(
+        "{}: name = \"{}\": must be at most {} characters (it names result folders; it is {})",
+        source, printable(s.name, 80), kMaxNameLength, s.name.size()));
   }
   return s;
 }
 
 Scenario load_scenario_file(const std::string& path, std::span<const Override> overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InputError(fmt::format("{}: cannot read scenario file ({})", path, std::strerror(errno)));
+  const std::string shown = printable(path);
+  // What the path is, from stat alone: a FIFO is never opened (it would
+  // block), a folder or a device never read (they hang or never end).
+  if (const std::string kind = non_regular_file_kind(path); !kind.empty()) {
+    throw InputError(
+        fmt::format("{}: is {}, not a scenario file (a regular .toml file)", shown, kind));
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scenario(text.str(), path, overrides);
+  // O_NONBLOCK: should the path have become a FIFO since, open does not wait.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) {
+    throw InputError(
+        fmt::format("{}: cannot read scenario file ({})", shown, std::strerror(errno)));
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    throw InputError(fmt::format("{}: is not a regular file, not a scenario file", shown));
+  }
+  if (static_cast<std::uintmax_t>(st.st_size) > kMaxFileBytes) {
+    throw InputError(fmt::format("{}: is {} bytes, more than the {} a scenario file may hold",
+                                 shown, st.st_size, kMaxFileBytes));
+  }
+  // Read at most one byte past the limit (a file that grows, or one whose
+  // size stat does not tell, such as those of /proc).
+  std::string text;
+  char buffer[1 << 14];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(
+          fmt::format("{}: cannot read scenario file ({})", shown, std::strerror(errno)));
+    }
+    if (n == 0) break;
+    text.append(buffer, static_cast<std::size_t>(n));
+    if (text.size() > kMaxFileBytes) {
+      throw InputError(fmt::format("{}: holds more than the {} bytes a scenario file may hold",
+                                   shown, kMaxFileBytes));
+    }
+  }
+  return parse_scenario(text, path, overrides);
 }
 
 Scenario find_scenario(const std::string& name_or_path, std::span<const Override> overrides) {
   std::vector<std::string> names;
+  for (const BuiltinScenario& b : builtin_scenarios()) names.emplace_back(b.name);
+  if (name_or_path.empty()) {
+    throw InputError(
+        fmt::format("--scenario '': empty; give a built-in scenario ({}) or a path to a .toml file",
+                    join(names)));
+  }
   for (const BuiltinScenario& b : builtin_scenarios()) {
     if (b.name == name_or_path) {
       Scenario s = parse_scenario(b.toml, fmt::format("built-in scenario '{}'", b.name), overrides);
       s.source = "built-in";
       return s;
     }
-    names.emplace_back(b.name);
   }
+  std::error_code ec;  // a path too long to look up is not an error here
   const bool looks_like_path = name_or_path.find('/') != std::string::npos ||
                                name_or_path.ends_with(".toml") ||
-                               std::filesystem::exists(name_or_path);
+                               std::filesystem::exists(name_or_path, ec);
   if (looks_like_path) return load_scenario_file(name_or_path, overrides);
   throw InputError(
       fmt::format("--scenario {}: unknown scenario{} (built-in: {}; or a path to a "
                   ".toml file)",
-                  name_or_path, suggestion(name_or_path, names), join(names)));
+                  printable(name_or_path), suggestion(name_or_path, names), join(names)));
 }
 
 std::vector<std::string> scenario_field_names() {

@@ -5,6 +5,7 @@
 // compiled into the binary.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -14,6 +15,43 @@
 #include "core/model.h"
 
 namespace modalbench {
+
+/// The limits of every input (docs/model.md, section 2, "Input limits"); a
+/// scenario outside them is an input error before anything is built.
+namespace limits {
+inline constexpr double kMinMass = 1e-3;               ///< m1, m2, kg
+inline constexpr double kMaxMass = 1e4;                ///< m1, m2, kg
+inline constexpr double kMaxStiffness = 1e6;           ///< k, N/m (0 allowed)
+inline constexpr double kMinLength = 1e-3;             ///< L and a, m
+inline constexpr double kMaxLength = 1e2;              ///< L (and so a), m
+inline constexpr double kMaxGravity = 1e3;             ///< g, m/s^2 (0 allowed)
+inline constexpr double kMinBobRadius = 1e-4;          ///< bob_radius when not 0, m; also < L
+inline constexpr double kMaxAngleDeg = 180.0;          ///< |theta0_deg|
+inline constexpr double kMaxDisplacement = 1e2;        ///< |x0|, m
+inline constexpr double kMaxAngularVelocity = 1e3;     ///< |thetadot0|, rad/s
+inline constexpr double kMaxVelocity = 1e3;            ///< |xdot0|, m/s
+inline constexpr double kMinDt = 1e-7;                 ///< dt, s
+inline constexpr double kMaxDt = 1.0;                  ///< dt, s (and dt <= duration)
+inline constexpr double kMaxDuration = 1e5;            ///< duration, s
+inline constexpr std::int64_t kMaxSteps = 25'000'000;  ///< duration / dt (engines/run.h)
+/// How far the fastest motion may go: rate_bound() times the duration, rad.
+/// The nonlinear reference takes up to 7 integrator steps per radian
+/// (measured), so at most about 7e5 steps (under a second, ~60 MB);
+/// simbody:rkm-adaptive, whose steps follow the motion too, 0.5 to 1 ms per
+/// radian, so at most about 100 s.
+inline constexpr double kMaxReferenceRadians = 1e5;
+inline constexpr std::size_t kMaxNameLength = 64;          ///< name, bytes
+inline constexpr std::size_t kMaxDescriptionLength = 200;  ///< description, bytes
+inline constexpr std::size_t kMaxFileBytes = 1 << 20;      ///< a scenario file
+}  // namespace limits
+
+/// An upper bound on how fast the system can move from `s0`, rad/s: the
+/// largest of sqrt((m1 g L + k a (2 a + e_max)) / I), sqrt(2 k / m2) and
+/// sqrt(2 E / I), E the energy of s0 and e_max = sqrt(2 E / k) the largest
+/// spring elongation it allows (docs/model.md). It bounds both natural
+/// frequencies, the nonlinear system's local ones and the pendulum's
+/// angular velocity; the nonlinear reference's step count grows with it.
+double rate_bound(const Parameters& p, const State& s0);
 
 /// Initial conditions as a scenario states them (theta in degrees).
 struct InitialConditions {
@@ -38,8 +76,12 @@ struct Scenario {
   /// The initial state in generalised coordinates (theta in rad).
   State initial_state() const;
 
-  /// Number of whole steps of dt in the duration (a step that would pass
-  /// the duration by more than round-off is not taken).
+  /// Number of whole steps of `step` in the duration (a step that would
+  /// pass the duration by more than round-off is not taken). Computed as a
+  /// double first: a ratio beyond what int64 holds, or a step that is not
+  /// positive (0, negative, NaN), gives INT64_MAX, so that a caller's
+  /// comparison with a limit refuses it; never the case for the scenario's
+  /// own dt, which the loader keeps within limits::kMaxSteps.
   std::int64_t steps(double step) const;
 };
 

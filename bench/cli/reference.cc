@@ -1,5 +1,6 @@
 // modalbench reference: the nonlinear reference and the eigen-solution
-// sampled every dt, as CSV.
+// sampled every dt, as CSV: at most limits::kMaxSteps + 1 rows (about
+// 200 bytes each), the scenario loader's limit.
 #include <algorithm>
 #include <cstdint>
 #include <iterator>
@@ -8,16 +9,33 @@
 
 #include "bench/cli/commands.h"
 #include "bench/common/output_file.h"
+#include "core/error.h"
 #include "core/modal.h"
+#include "core/parse.h"
 #include "core/reference.h"
 
 namespace modalbench::cli {
 
 int run_reference(const ReferenceOptions& options) {
+  if (options.out.empty()) {
+    throw InputError("--out '': empty; give the CSV file to write, e.g. --out reference.csv");
+  }
+  // Only a regular file (or none yet) is replaced: renaming the CSV onto a
+  // device, a FIFO or a folder would replace that instead.
+  if (const std::string kind = non_regular_file_kind(options.out); !kind.empty()) {
+    throw InputError(fmt::format("--out {}: is {}, not a file to write the CSV to",
+                                 printable(options.out), kind));
+  }
   const Scenario s = options.scenario.resolve();
+  // The loader keeps the scenario's step count within limits::kMaxSteps;
+  // a sample per step and one at 0.
+  const std::int64_t samples = s.steps(s.dt);
+  if (samples < 1 || samples > limits::kMaxSteps) {
+    throw InputError(fmt::format("--dt {}: {} s / {} s gives {} samples, outside 2 to {}", s.dt,
+                                 s.duration, s.dt, samples, limits::kMaxSteps + 1));
+  }
   OutputFile out(options.out);  // checks the destination before the work
 
-  const std::int64_t samples = s.steps(s.dt);
   // The last sample may pass the duration by round-off: cover it.
   const double t_end = std::max(s.duration, static_cast<double>(samples) * s.dt);
   const State s0 = s.initial_state();

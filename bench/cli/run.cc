@@ -3,6 +3,8 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -10,6 +12,7 @@
 #include "bench/common/json.h"
 #include "bench/common/run_files.h"
 #include "core/error.h"
+#include "core/parse.h"
 #include "engines/registry.h"
 #include "engines/run.h"
 
@@ -48,9 +51,44 @@ void print_summary(const RunResult& r) {
   }
 }
 
+// The folders --out makes, removed again (if still empty) when the run
+// stops with an error: a refused or failed run leaves nothing behind.
+class NewFolders {
+ public:
+  NewFolders() = default;
+  NewFolders(const NewFolders&) = delete;
+  NewFolders& operator=(const NewFolders&) = delete;
+  ~NewFolders() {
+    std::error_code ec;
+    for (const std::filesystem::path& p : made_) std::filesystem::remove(p, ec);  // if empty
+  }
+  /// Notes the folders of `path` that do not exist yet, innermost first.
+  void note(const std::filesystem::path& path) {
+    std::error_code ec;
+    for (std::filesystem::path p = std::filesystem::absolute(path, ec); !ec && !p.empty();
+         p = p.parent_path()) {
+      if (std::filesystem::exists(p, ec) || ec) break;
+      made_.push_back(p);
+      if (p == p.parent_path()) break;
+    }
+  }
+  void keep() { made_.clear(); }
+
+ private:
+  std::vector<std::filesystem::path> made_;
+};
+
 }  // namespace
 
+// One limit for the scenario loader and the run (which checks it again).
+static_assert(limits::kMaxSteps == kMaxSteps);
+
 int run_run(const RunOptions& options) {
+  if (options.engine.empty()) {
+    throw InputError(
+        "--engine '': empty; give engine:variant, e.g. --engine mujoco:rk4 (see "
+        "'modalbench list')");
+  }
   const EngineVariant ev = find_variant(options.engine);
   inject_test_fault(ev);
   const Scenario s = options.scenario.resolve();
@@ -63,11 +101,18 @@ int run_run(const RunOptions& options) {
         fmt::format("--output-every {}: must be >= 1 (or 0: automatic)", options.output_every));
   }
   std::string folder;
+  NewFolders made;
   if (!options.out.empty()) {
     std::error_code ec;
+    if (std::filesystem::exists(options.out, ec) && !std::filesystem::is_directory(options.out)) {
+      const std::string kind = non_regular_file_kind(options.out);
+      throw InputError(fmt::format("--out {}: cannot make this folder ({} is in the way)",
+                                   printable(options.out), kind.empty() ? "a file" : kind));
+    }
+    made.note(options.out);
     std::filesystem::create_directories(options.out, ec);
     if (ec || !std::filesystem::is_directory(options.out)) {
-      throw InputError(fmt::format("--out {}: cannot make this folder ({})", options.out,
+      throw InputError(fmt::format("--out {}: cannot make this folder ({})", printable(options.out),
                                    ec ? ec.message() : "a file is in the way"));
     }
     folder = options.out;
@@ -88,6 +133,7 @@ int run_run(const RunOptions& options) {
                                    : std::max<std::int64_t>(1, (r.steps + 9999) / 10000);
     write_run_files(r, metrics, folder, every, options.trajectory_digits);
   }
+  made.keep();
   if (options.json) {
     fmt::print("{}\n", metrics.dump(2));
   } else {
