@@ -284,8 +284,6 @@ TEST_F(CliTest, HelpExitsZero) {
 // stdout and one line on stderr naming the option or file, the field and the
 // value, and leaves the folder as it was (no output, no .tmp, no folder).
 
-int g_cli_cases = 0;  // the cases tried, printed by the last test
-
 // Every path under `dir` but the captured stdout and stderr.
 std::set<std::string> contents(const fs::path& dir) {
   std::set<std::string> paths;
@@ -307,7 +305,6 @@ class CliLimitsTest : public CliTest {
   }
 
   void refused(const std::string& args, std::initializer_list<std::string> fragments) {
-    ++g_cli_cases;
     const std::set<std::string> before = contents(dir_);
     const Result r = run_limited(args);
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
@@ -626,18 +623,11 @@ TEST_F(CliLimitsTest, EveryVariantBuildsAndStepsAtEveryEdge) {
     ::close(fds[0]);
     int status = 0;
     ::waitpid(pid, &status, 0);
-    g_cli_cases += static_cast<int>(edges.size());
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
         << ev.full_name()
         << (WIFSIGNALED(status) ? fmt::format(" died of signal {}", WTERMSIG(status)) : "") << "\n"
         << report;
   }
-}
-
-// Last: the number of adversarial cases tried above.
-TEST_F(CliLimitsTest, ZCasesTried) {
-  std::printf("adversarial command-line cases tried: %d\n", g_cli_cases);
-  EXPECT_GT(g_cli_cases, 0);
 }
 
 }  // namespace

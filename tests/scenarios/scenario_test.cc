@@ -292,14 +292,11 @@ TEST(ScenarioTest, ClosestMatchIgnoresFarWords) {
 // ---------------------------------------------------------------------------
 // Adversarial input: every case asserts the message is one line, starts with
 // the source, names the field and the value as given, and says what is
-// allowed. `g_cases` counts the cases tried (printed at the end).
-
-int g_cases = 0;
+// allowed.
 
 // An error of one line that holds every fragment.
 void expect_error(const std::string& message, std::initializer_list<std::string> fragments,
                   const std::string& what) {
-  ++g_cases;
   ASSERT_FALSE(message.empty()) << what << " was accepted";
   EXPECT_EQ(message.find_first_of("\n\r"), std::string::npos) << what << ": " << message;
   for (const std::string& f : fragments) {
@@ -494,10 +491,8 @@ TEST(ScenarioLimitsTest, EveryEdgeIsAccepted) {
   for (const Set& set : edges) {
     std::string what;
     for (const Override& o : set) what += o.name + "=" + o.value + " ";
-    ++g_cases;
     EXPECT_EQ(error_of([&] { find_scenario("paper", set); }), "") << what;
   }
-  ++g_cases;
   const Override both[] = {{"dt", "1e-7"}, {"duration", "2.5"}};
   EXPECT_EQ(find_scenario("paper", both).steps(1e-7), limits::kMaxSteps);
 }
@@ -510,12 +505,9 @@ TEST(ScenarioLimitsTest, StepsNeverOverflow) {
   for (const double step :
        {1e-300, 1e-19, 1e-18, 5e-324, 0.0, -0.0, -1.0, -1e-300, std::nan(""), std::ldexp(1.0, -60),
         std::numeric_limits<double>::min(), -std::numeric_limits<double>::infinity()}) {
-    ++g_cases;
     EXPECT_EQ(s.steps(step), kMax) << step;
   }
-  ++g_cases;
   EXPECT_EQ(s.steps(std::numeric_limits<double>::infinity()), 0);
-  ++g_cases;
   EXPECT_EQ(s.steps(std::ldexp(1.0, -59)), 10 * (std::int64_t{1} << 59));  // fits, exactly
 }
 
@@ -570,7 +562,6 @@ TEST(ScenarioLimitsTest, ReferenceWorkPastTheLimitIsRefusedNamingTheLongestDurat
     std::string what = c.scenario;
     for (const Override& o : c.set) what += " " + o.name + "=" + o.value;
     if (c.accepted) {
-      ++g_cases;
       EXPECT_EQ(message, "") << what;
     } else {
       expect_error(message, {"duration = ", "the nonlinear reference would follow", "at most"},
@@ -582,7 +573,6 @@ TEST(ScenarioLimitsTest, ReferenceWorkPastTheLimitIsRefusedNamingTheLongestDurat
 TEST(ScenarioLimitsTest, RateBoundHoldsTheNaturalFrequencies) {
   for (const BuiltinScenario& b : builtin_scenarios()) {
     const Scenario s = find_scenario(std::string(b.name));
-    ++g_cases;
     EXPECT_GE(rate_bound(s.parameters, s.initial_state()), solve_modes(s.parameters).omega(1))
         << b.name;
   }
@@ -695,7 +685,6 @@ TEST(ScenarioTypesTest, NameAndDescriptionMustBeStringsOfOneLine) {
   expect_error(error_with(name_line, "name = \"" + std::string(65, 'n') + "\""),
                {"my.toml: name = \"nnn", "must be at most 64 characters"}, "long name");
   EXPECT_EQ(error_with(name_line, "name = \"" + std::string(64, 'n') + "\""), "");
-  ++g_cases;
   for (const char* d : {"\"a\\nb\"", "\"a\\rb\"", "\"\"\"\nfirst\nsecond\"\"\"", "\"a\\tb\"",
                         "\"red \\u001b[31m\""}) {
     expect_error(error_with(description_line, std::string("description = ") + d),
@@ -849,7 +838,6 @@ TEST_F(ScenarioFileTest, MissingEmptyHugeAndDanglingFilesSayWhat) {
   std::ofstream(real) << builtin_text("paper");
   const fs::path link = dir_ / "link.toml";
   fs::create_symlink(real, link);
-  ++g_cases;
   EXPECT_EQ(find_scenario(link.string()).name, "paper");
   // A name too long for the file system is a path that cannot be read.
   expect_error(error_of([&] { find_scenario(std::string(5000, 'p')); }),
@@ -864,10 +852,6 @@ TEST(ScenarioEmptyTest, EmptyScenarioNameIsAnError) {
 }
 
 // Last in the file: the number of adversarial cases tried above.
-TEST(ScenarioZCountTest, CasesTried) {
-  std::printf("adversarial scenario cases tried: %d\n", g_cases);
-  EXPECT_GT(g_cases, 0);
-}
 
 }  // namespace
 }  // namespace modalbench
