@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/parse.h"
 
 namespace modalbench {
 
@@ -24,6 +25,11 @@ OutputFile::OutputFile(std::string path, std::string option) : path_(std::move(p
   }
   if (fs::is_directory(target, ec)) {
     throw InputError(fmt::format("{} {}: is a folder; give a file name", option, path_));
+  }
+  // A FIFO or a device would be replaced by the rename.
+  if (const std::string kind = non_regular_file_kind(path_); !kind.empty()) {
+    throw InputError(
+        fmt::format("{} {}: is {}, not a file: give a file name", option, path_, kind));
   }
   temp_ = fmt::format("{}.tmp-{}", path_, ::getpid());
   file_ = std::fopen(temp_.c_str(), "wb");

@@ -6,6 +6,7 @@
 // nothing half-written is left, and that nothing finished is lost.
 #include <signal.h>
 #include <sys/mount.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -471,6 +472,18 @@ TEST_F(ContractTest, OnAFullDiskEveryWriterFailsWholeAndLeavesNothing) {
   EXPECT_FALSE(fs::exists(merged));
   EXPECT_TRUE(leftovers(dir_ / "disk").empty());
 }
+
+#ifdef MODALBENCH_BENCH
+TEST_F(ContractTest, AnOutputThatIsNotAFileIsRefusedNotReplaced) {
+  const fs::path fifo = dir_ / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  const CommandResult r = modalbench::testing::run_command(
+      MODALBENCH_BENCH, fmt::format("--benchmark_filter=none --benchmark_out='{}'", fifo.string()),
+      dir_);
+  expect_refusal(r, {"--benchmark_out", fifo.string(), "FIFO"});
+  EXPECT_TRUE(fs::is_fifo(fifo));
+}
+#endif
 
 // ---- leftovers ----------------------------------------------------------------------
 
