@@ -15,6 +15,7 @@
 #include "bench/sweep/spec.h"
 #include "bench/sweep/summary.h"
 #include "core/error.h"
+#include "core/parse.h"
 
 namespace modalbench::cli {
 
@@ -31,6 +32,11 @@ sweep::Spec sweep_spec(const SweepOptions& o) {
     sweep::read_sweep_file(sweep::default_sweep_toml(), "scenarios/default-sweep.toml (built in)",
                            spec, engine_patterns);
   } else {
+    // A folder, a FIFO or a device is refused before it is opened (a FIFO
+    // would block, a device never end).
+    if (const std::string kind = non_regular_file_kind(o.config); !kind.empty()) {
+      throw InputError(fmt::format("--config {}: is {}, not a sweep file", o.config, kind));
+    }
     std::ifstream in(o.config);
     if (!in) {
       throw InputError(

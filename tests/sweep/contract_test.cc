@@ -178,6 +178,17 @@ TEST_F(ContractTest, SweepFileSettingsOfTheWrongTypeOrRangeAreErrors) {
                  {file, "duration"});
 }
 
+TEST_F(ContractTest, ASweepFileThatIsNotAFileIsRefusedNotRead) {
+  const fs::path fifo = dir_ / "pipe.toml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  for (const auto& [path, what] : std::vector<std::pair<std::string, std::string>>{
+           {dir_.string(), "folder"}, {fifo.string(), "FIFO"}, {"/dev/zero", "device"}}) {
+    SCOPED_TRACE(path);
+    expect_refusal(cli(fmt::format("sweep --config '{}' --out '{}'", path, (dir_ / "x").string())),
+                   {"--config", path, what});
+  }
+}
+
 TEST_F(ContractTest, EmptyOptionsAreErrorsNotTheDefaultMatrix) {
   const fs::path out = dir_ / "never";
   const std::vector<std::pair<std::string, std::string>> cases = {
