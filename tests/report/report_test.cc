@@ -4,6 +4,8 @@
 // loaded; README.md says the same; bad, partial and corrupt results folders
 // give a clear message or a report that lists what is missing; text from
 // the results is escaped.
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -41,22 +43,42 @@ void write_text(const fs::path& path, const std::string& text) {
 
 class ReportTest : public ::testing::Test {
  protected:
-  // The sweep, once per test program: a few seconds.
+  // The fixture sweep, a few seconds (ten under the sanitizers), shared by
+  // the test processes of one build (ctest runs each test in a process of its
+  // own): made once under a lock, and again whenever modalbench is rebuilt.
+  // The tests only read it, or copy it to damage the copy.
   static void SetUpTestSuite() {
     root_ = fs::temp_directory_path() / fmt::format("modalbench-report-test-{}", ::getpid());
     fs::remove_all(root_);
     fs::create_directories(root_);
-    const std::string command = fmt::format(
-        "'{}' sweep --engines 'mujoco:*,ode:step' --scenarios paper --dt 1e-2,3e-3,1e-3 --duration "
-        "2 "
-        "--jobs 2 --out '{}' >/dev/null 2>'{}' </dev/null",
-        MODALBENCH_CLI, (root_ / "sweep").string(), (root_ / "sweep.log").string());
-    sweep_ok_ = std::system(command.c_str()) == 0;
+    const fs::path shared = fs::path(MODALBENCH_TEST_ARTIFACTS) / "report-test-sweep";
+    fs::create_directories(MODALBENCH_TEST_ARTIFACTS);
+    sweep_ = shared / "sweep";
+    sweep_log_ = shared / "sweep.log";
+    const int lock =
+        ::open((shared.string() + ".lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (lock >= 0) ::flock(lock, LOCK_EX);
+    const std::string stamp =
+        fmt::format("{} {}", fs::file_size(MODALBENCH_CLI),
+                    fs::last_write_time(MODALBENCH_CLI).time_since_epoch().count());
+    if (read_text(shared / "stamp") == stamp && fs::exists(sweep_ / "summary.json")) {
+      sweep_ok_ = true;
+    } else {
+      fs::remove_all(shared);
+      fs::create_directories(shared);
+      const std::string command = fmt::format(
+          "'{}' sweep --engines 'mujoco:*,ode:step' --scenarios paper --dt 1e-2,3e-3,1e-3 "
+          "--duration 2 --jobs 2 --out '{}' >/dev/null 2>'{}' </dev/null",
+          MODALBENCH_CLI, sweep_.string(), sweep_log_.string());
+      sweep_ok_ = std::system(command.c_str()) == 0;
+      if (sweep_ok_) write_text(shared / "stamp", stamp);
+    }
+    if (lock >= 0) ::close(lock);  // and the lock with it
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
 
   void SetUp() override {
-    ASSERT_TRUE(sweep_ok_) << read_text(root_ / "sweep.log");
+    ASSERT_TRUE(sweep_ok_) << read_text(sweep_log_);
     dir_ = root_ / ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::create_directories(dir_);
   }
@@ -64,7 +86,7 @@ class ReportTest : public ::testing::Test {
   // A copy of the sweep to damage.
   fs::path copy_of_sweep() const {
     const fs::path to = dir_ / "sweep";
-    fs::copy(root_ / "sweep", to, fs::copy_options::recursive);
+    fs::copy(sweep_, to, fs::copy_options::recursive);
     return to;
   }
 
@@ -83,7 +105,9 @@ class ReportTest : public ::testing::Test {
                            out.string()));
   }
 
-  static inline fs::path root_;
+  static inline fs::path root_;   // this process's test folders
+  static inline fs::path sweep_;  // the shared fixture sweep
+  static inline fs::path sweep_log_;
   static inline bool sweep_ok_ = false;
   fs::path dir_;
 };
@@ -116,7 +140,7 @@ void expect_one_line_error(const Result& r, const std::string& fragment) {
 
 TEST_F(ReportTest, PageRendersInChromiumWithEveryFigureLoaded) {
   const fs::path out = dir_ / "report";
-  const Result r = report(root_ / "sweep", out);
+  const Result r = report(sweep_, out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json manifest = Json::parse(read_text(out / "report.json"));
 
@@ -217,7 +241,7 @@ window.addEventListener('load', () => {
 
 TEST_F(ReportTest, ReadmeHasTheSameFiguresAndTables) {
   const fs::path out = dir_ / "report";
-  ASSERT_EQ(report(root_ / "sweep", out).exit_code, 0);
+  ASSERT_EQ(report(sweep_, out).exit_code, 0);
   const std::string md = read_text(out / "README.md");
   const Json manifest = Json::parse(read_text(out / "report.json"));
   for (const Json& f : manifest["figures"]) {
@@ -233,7 +257,7 @@ TEST_F(ReportTest, ReadmeHasTheSameFiguresAndTables) {
 
 TEST_F(ReportTest, CopiedAnywhereTheFolderSaysWhatTheSystemIs) {
   const fs::path out = dir_ / "report";
-  ASSERT_EQ(report(root_ / "sweep", out).exit_code, 0);
+  ASSERT_EQ(report(sweep_, out).exit_code, 0);
   const fs::path copy = dir_ / "elsewhere";
   fs::copy(out, copy, fs::copy_options::recursive);
   fs::remove_all(out);
@@ -262,7 +286,7 @@ TEST_F(ReportTest, CopiedAnywhereTheFolderSaysWhatTheSystemIs) {
 
 TEST_F(ReportTest, ConclusionsComeFromTheRun) {
   const fs::path out = dir_ / "report";
-  ASSERT_EQ(report(root_ / "sweep", out).exit_code, 0);
+  ASSERT_EQ(report(sweep_, out).exit_code, 0);
   const std::string html = read_text(out / "index.html");
   // MuJoCo's RK4 is fourth order here, its Euler first order.
   const auto findings = html.find("Converge at their nominal order");
@@ -279,7 +303,7 @@ TEST_F(ReportTest, ConclusionsComeFromTheRun) {
 
 TEST_F(ReportTest, WithoutTimingsTheReportSaysWhatIsMissing) {
   const fs::path out = dir_ / "report";
-  const Result r = report(root_ / "sweep", out, false);
+  const Result r = report(sweep_, out, false);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json manifest = Json::parse(read_text(out / "report.json"));
   EXPECT_NE(manifest["missing"].dump().find("No timing benchmark was given"), std::string::npos);
@@ -301,14 +325,13 @@ TEST_F(ReportTest, BadInputIsNamed) {
   expect_one_line_error(report(bad, dir_ / "r"), "row 1: 'variant' must be a string");
   // A benchmark file that is not one.
   write_text(dir_ / "bench.json", "[1, 2");
-  expect_one_line_error(
-      run(fmt::format("report '{}' --bench '{}' --out '{}'", (root_ / "sweep").string(),
-                      (dir_ / "bench.json").string(), (dir_ / "r").string())),
-      "bench.json");
+  expect_one_line_error(run(fmt::format("report '{}' --bench '{}' --out '{}'", sweep_.string(),
+                                        (dir_ / "bench.json").string(), (dir_ / "r").string())),
+                        "bench.json");
   // An --out that holds something else is left alone.
   fs::create_directories(dir_ / "mine");
   write_text(dir_ / "mine" / "notes.txt", "keep");
-  expect_one_line_error(report(root_ / "sweep", dir_ / "mine"), "no report.json");
+  expect_one_line_error(report(sweep_, dir_ / "mine"), "no report.json");
   EXPECT_EQ(read_text(dir_ / "mine" / "notes.txt"), "keep");
   EXPECT_FALSE(fs::exists(dir_ / "r"));
 }
@@ -369,9 +392,9 @@ TEST_F(ReportTest, TextFromTheResultsIsEscaped) {
 
 TEST_F(ReportTest, AReportReplacesTheOldOneWhole) {
   const fs::path out = dir_ / "report";
-  ASSERT_EQ(report(root_ / "sweep", out).exit_code, 0);
+  ASSERT_EQ(report(sweep_, out).exit_code, 0);
   write_text(out / "figures" / "stale.png", "old");
-  ASSERT_EQ(report(root_ / "sweep", out, false).exit_code, 0);
+  ASSERT_EQ(report(sweep_, out, false).exit_code, 0);
   EXPECT_FALSE(fs::exists(out / "figures" / "stale.png"));
   EXPECT_FALSE(fs::exists(out / "figures" / "work_precision.png"));  // no timings this time
   // Nothing left beside it.
