@@ -48,11 +48,9 @@ std::int64_t checked_steps(const Scenario& scenario, double dt) {
 // diverged at once).
 double reference_end(double last_time, double dt) { return std::max(last_time, dt); }
 
-}  // namespace
-
-std::shared_ptr<const References> References::at(const Parameters& p, const State& s0, double dt,
-                                                 std::vector<double> times) {
-  NonlinearReference reference(p, s0, reference_end(times.back(), dt));
+std::shared_ptr<const References> references_at(const Parameters& p, const State& s0, double dt,
+                                                std::vector<double> times, double t_end) {
+  NonlinearReference reference(p, s0, t_end);
   ModalResponse linear = linear_response(p, s0);
   Trajectory reference_samples = sample(times, [&](double t) { return reference.state(t); });
   Trajectory linear_samples = sample(times, [&](double t) { return linear.state(t); });
@@ -62,11 +60,28 @@ std::shared_ptr<const References> References::at(const Parameters& p, const Stat
                  std::move(reference_samples), std::move(linear_samples), std::move(fit)});
 }
 
+}  // namespace
+
+std::shared_ptr<const References> References::at(const Parameters& p, const State& s0, double dt,
+                                                 std::vector<double> times) {
+  const double t_end = reference_end(times.back(), dt);
+  return references_at(p, s0, dt, std::move(times), t_end);
+}
+
 std::shared_ptr<const References> References::make(const Scenario& scenario, double dt) {
   const std::int64_t steps = checked_steps(scenario, dt);
   std::vector<double> times(static_cast<std::size_t>(steps) + 1);
   for (std::size_t k = 0; k < times.size(); ++k) times[k] = static_cast<double>(k) * dt;
-  return at(scenario.parameters, scenario.initial_state(), dt, std::move(times));
+  const double t_end = static_cast<double>(steps + 1) * dt;
+  return references_at(scenario.parameters, scenario.initial_state(), dt, std::move(times), t_end);
+}
+
+std::shared_ptr<const References> References::resampled(std::vector<double> at_times) const {
+  Trajectory nonlinear = sample(at_times, [&](double t) { return reference.state(t); });
+  Trajectory eigen = sample(at_times, [&](double t) { return linear.state(t); });
+  return std::make_shared<const References>(References{parameters, initial, dt, std::move(at_times),
+                                                       reference, linear, std::move(nonlinear),
+                                                       std::move(eigen), reference_fit});
 }
 
 std::string capture_output(const std::function<void()>& f) {
@@ -186,21 +201,28 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
   r.engine_statistics = sim.statistics();
   r.steps = static_cast<std::int64_t>(tr.t.size()) - 1 + (r.diverged ? 1 : 0);
 
-  // The references at the engine's own step times (the engine's clock may
-  // differ from k dt by round-off; the reference covers it). Shared ones
-  // serve when the engine's times are their nominal times.
-  const std::shared_ptr<const References>& shared = settings.references;
-  const bool use_shared = shared && shared->parameters == scenario.parameters &&
-                          shared->initial == s0 && shared->dt == r.dt && shared->times == tr.t;
-  const std::shared_ptr<const References> refs =
-      use_shared ? shared : References::at(scenario.parameters, s0, r.dt, tr.t);
-  r.reference_energy_error = refs->reference.max_relative_energy_error();
-  r.modes = refs->linear.modes;
-  r.reference = refs->reference_samples;
-  r.linear = refs->linear_samples;
-  r.reference_fit = refs->reference_fit;
-  r.vs_nonlinear = trajectory_errors(tr, r.reference);
-  r.vs_linear = trajectory_errors(tr, r.linear);
+  // The references at the engine's own step times. The shared ones (or the
+  // same ones built here) serve when the engine's times are k dt; an engine
+  // clock that sums dt drifts from k dt by round-off, and is compared with
+  // the same reference sampled at its own times. A run that diverged is
+  // compared over its own span, with a reference and fit of that span.
+  const auto covers = [&](const References& refs) {
+    return refs.parameters == scenario.parameters && refs.initial == s0 && refs.dt == r.dt &&
+           refs.times.size() == tr.t.size() && tr.t.back() <= refs.reference.t_end();
+  };
+  std::shared_ptr<const References> nominal = settings.references;
+  if (!nominal && !r.diverged) nominal = References::make(scenario, r.dt);
+  if (nominal && covers(*nominal)) {
+    r.references = nominal->times == tr.t ? nominal : nominal->resampled(tr.t);
+  } else {
+    r.references = References::at(scenario.parameters, s0, r.dt, tr.t);
+  }
+  const References& refs = *r.references;
+  r.reference_energy_error = refs.reference.max_relative_energy_error();
+  r.modes = refs.linear.modes;
+  r.reference_fit = refs.reference_fit;
+  r.vs_nonlinear = trajectory_errors(tr, r.reference());
+  r.vs_linear = trajectory_errors(tr, r.linear());
   r.energy = energy_drift(scenario.parameters, tr);
   r.measured = fit_modes(r.modes, tr);
   return r;

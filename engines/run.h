@@ -28,27 +28,36 @@ class RefusedError : public InputError {
 };
 
 /// What a run compares with, for one scenario and step, sampled at the
-/// nominal step times t_k = k dt (k = 0..N) or at an engine's own: the nonlinear reference, the
-/// eigen-solution and the reference's modal fit. Every variant run on the
-/// same scenario and dt shares them (a sweep builds them once); a run whose
-/// engine reports other times computes its own, with the same functions, so
-/// that sharing never changes a result.
+/// nominal step times t_k = k dt (k = 0..N) or at an engine's own: the
+/// nonlinear reference, the eigen-solution and the reference's modal fit.
+/// Every variant run on the same scenario and dt shares them (a sweep builds
+/// them once); `run` builds the same ones when it is given none, so that
+/// sharing never changes a result.
 struct References {
   Parameters parameters;
   State initial;
   double dt = 0.0;
-  std::vector<double> times;  ///< k dt, k = 0..N
-  NonlinearReference reference;
+  std::vector<double> times;     ///< k dt, k = 0..N, or an engine's own step times
+  NonlinearReference reference;  ///< covers `times`, and one step beyond k dt's
   ModalResponse linear;
   Trajectory reference_samples;  ///< at `times`
   Trajectory linear_samples;     ///< at `times`
-  ModalFit reference_fit;        ///< fit_modes of reference_samples
+  ModalFit reference_fit;        ///< fit_modes of the reference at k dt
 
-  /// Builds them for `scenario` at `dt`. Throws InputError for a run too long.
+  /// Builds them for `scenario` at `dt`, at t_k = k dt. The reference reaches
+  /// (N + 1) dt, so that an engine clock that sums dt N times, and so drifts
+  /// from N dt by round-off, is still covered. Throws InputError for a run
+  /// too long.
   static std::shared_ptr<const References> make(const Scenario& scenario, double dt);
-  /// Builds them at any `times` (an engine's own), from s0 at time 0.
+  /// Builds them at any `times` (an engine's own, from s0 at time 0), the
+  /// reference integrated to the last of them.
   static std::shared_ptr<const References> at(const Parameters& p, const State& s0, double dt,
                                               std::vector<double> times);
+  /// The same reference, eigen-solution and fit, sampled at `times` (as many
+  /// as this has, each within the reference's span): what an engine whose
+  /// clock drifts from k dt by round-off is compared with. Nothing is
+  /// integrated again.
+  std::shared_ptr<const References> resampled(std::vector<double> times) const;
 };
 
 struct RunSettings {
@@ -78,8 +87,10 @@ struct RunResult {
   double diverged_at = 0.0;  ///< simulated time of the first divergent state, s
   EngineInfo engine_info;
   Trajectory trajectory;  ///< every step, starting with the initial state
-  Trajectory reference;   ///< the nonlinear reference at the same times
-  Trajectory linear;      ///< the eigen-solution at the same times
+  /// What the trajectory was compared with, at its times (shared, not copied).
+  std::shared_ptr<const References> references;
+  const Trajectory& reference() const { return references->reference_samples; }
+  const Trajectory& linear() const { return references->linear_samples; }
   ErrorStats vs_nonlinear;
   ErrorStats vs_linear;
   EnergyDrift energy;

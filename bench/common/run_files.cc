@@ -33,8 +33,8 @@ void write_trajectory(const RunResult& r, const std::string& path, std::int64_t 
   for (std::size_t k = 0; k < n; ++k) {
     if (k % stride != 0 && k + 1 != n) continue;  // always keep the last step
     const State& q = r.trajectory.q[k];
-    const State& e = r.reference.q[k];
-    const State& l = r.linear.q[k];
+    const State& e = r.reference().q[k];
+    const State& l = r.linear().q[k];
     const double row[13] = {
         r.trajectory.t[k], q.theta, q.x,     q.thetadot, q.xdot,     e.theta, e.x,
         e.thetadot,        e.xdot,  l.theta, l.x,        l.thetadot, l.xdot};

@@ -118,6 +118,10 @@ std::string make_mjcf(const Scenario& s, std::string_view variant, double dt) {
   return fmt::format(
       R"(<mujoco model="modalbench {name}">
   <compiler angle="radian" inertiafromgeom="false"/>
+  <!-- Trap (default sizes, README): no constraint rows and no contacts. The
+       defaults (njmax 500, nconmax 100) make mj_makeData allocate and clear
+       about 13 MB, 10 ms per model here. -->
+  <size njmax="0" nconmax="0"/>
   <option timestep="{dt:.17g}" gravity="0 0 {minus_g:.17g}" integrator="{integrator}">
     <flag contact="disable"/>
   </option>

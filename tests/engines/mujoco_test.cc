@@ -2,8 +2,10 @@
 // at every stage, its implicit integrator, its process-wide passive-force
 // callback, and its state reset on bad numbers.
 #include <cmath>
+#include <cstdlib>
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include "core/integrators.h"
 #include "engines/registry.h"
@@ -96,6 +98,32 @@ TEST(MujocoTest, StepAndReadBackAllocateNothing) {
     EXPECT_EQ(testing::allocations() - before, 0) << variant;
     EXPECT_TRUE(std::isfinite(sum));
   }
+}
+
+// Trap (default sizes, README): MuJoCo's default njmax and nconmax size
+// mjData for 500 constraint rows and 100 contacts (about 13 MB, allocated
+// and cleared for every model); this model has neither. Counted through
+// MuJoCo's own allocation hooks.
+std::size_t g_mujoco_bytes = 0;
+void* counting_malloc(std::size_t size) {
+  g_mujoco_bytes += size;
+  return std::aligned_alloc(64, (size + 63) / 64 * 64);
+}
+void counting_free(void* p) { std::free(p); }
+
+TEST(MujocoTest, AModelAllocatesWhatTwoBodiesNeed) {
+  mju_user_malloc = &counting_malloc;
+  mju_user_free = &counting_free;
+  g_mujoco_bytes = 0;
+  {
+    const auto sim = build("rk4", find_scenario("paper"));
+    ASSERT_TRUE(sim);
+    sim->step();
+  }
+  mju_user_malloc = nullptr;
+  mju_user_free = nullptr;
+  EXPECT_GT(g_mujoco_bytes, 0U);
+  EXPECT_LT(g_mujoco_bytes, std::size_t{1} << 20) << "bytes MuJoCo allocated for one model";
 }
 
 TEST(MujocoTest, RefusesTheZeroInertiaBobBeforeCallingMujoco) {
