@@ -1,7 +1,8 @@
 // Fixed-step integrators written directly on the 4-state system: the
 // cross-check for engine adapters (docs/adding-an-engine.md: every first-order
-// engine integrator here is one semi-implicit Euler step) and the cost floor of
-// the problem.
+// engine integrator here is one semi-implicit Euler step, with the damping
+// explicit or implicit) and the cost floor of the problem. `t` is the time
+// at the step's start; it matters only to a forced system.
 #pragma once
 
 #include "core/model.h"
@@ -9,24 +10,45 @@
 namespace modalbench {
 
 /// One semi-implicit (symplectic) Euler step: the velocities from the
-/// accelerations at the start, then the positions from the new velocities.
-inline State semi_implicit_euler_step(const Parameters& p, const State& s, double dt) {
-  const Accelerations a = accelerations(p, s.theta, s.x);
+/// accelerations at the start (the damping of the starting velocities, the
+/// forcing at t), then the positions from the new velocities.
+inline State semi_implicit_euler_step(const Parameters& p, const State& s, double dt,
+                                      double t = 0.0) {
+  const Accelerations a = accelerations(p, s, t);
   const double thetadot = s.thetadot + dt * a.theta;
   const double xdot = s.xdot + dt * a.x;
   return {s.theta + dt * thetadot, s.x + dt * xdot, thetadot, xdot};
 }
 
-/// One classical fourth-order Runge-Kutta step.
-inline State rk4_step(const Parameters& p, const State& s, double dt) {
+/// One semi-implicit Euler step with the damping implicit: the damping
+/// force of the new velocities, v' = (M v + h f) / (M + h C), f the spring's,
+/// gravity's and the forcing's generalised forces at the start (C and M are
+/// diagonal); then the positions from v'. Without damping it is
+/// semi_implicit_euler_step, bit for bit.
+inline State semi_implicit_euler_implicit_damping_step(const Parameters& p, const State& s,
+                                                       double dt, double t = 0.0) {
+  if (!is_damped(p)) return semi_implicit_euler_step(p, s, dt, t);
+  const Accelerations a = accelerations(p, s.theta, s.x);
+  const Accelerations f = forcing(p, t);
+  const double inertia = pivot_inertia(p);
+  const double thetadot =
+      (inertia * s.thetadot + dt * (inertia * a.theta + f.theta)) / (inertia + dt * p.c_theta);
+  const double xdot = (p.m2 * s.xdot + dt * (p.m2 * a.x + f.x)) / (p.m2 + dt * p.c_x);
+  return {s.theta + dt * thetadot, s.x + dt * xdot, thetadot, xdot};
+}
+
+/// One classical fourth-order Runge-Kutta step, each stage at its own time
+/// (t, t + dt/2, t + dt/2, t + dt).
+inline State rk4_step(const Parameters& p, const State& s, double dt, double t = 0.0) {
   auto add = [](const State& a, const State& b, double h) {
     return State{a.theta + h * b.theta, a.x + h * b.x, a.thetadot + h * b.thetadot,
                  a.xdot + h * b.xdot};
   };
-  const State k1 = derivative(p, s);
-  const State k2 = derivative(p, add(s, k1, 0.5 * dt));
-  const State k3 = derivative(p, add(s, k2, 0.5 * dt));
-  const State k4 = derivative(p, add(s, k3, dt));
+  const double half = t + 0.5 * dt;
+  const State k1 = derivative(p, s, t);
+  const State k2 = derivative(p, add(s, k1, 0.5 * dt), half);
+  const State k3 = derivative(p, add(s, k2, 0.5 * dt), half);
+  const State k4 = derivative(p, add(s, k3, dt), t + dt);
   const double w = dt / 6.0;
   return {s.theta + w * (k1.theta + 2 * k2.theta + 2 * k3.theta + k4.theta),
           s.x + w * (k1.x + 2 * k2.x + 2 * k3.x + k4.x),

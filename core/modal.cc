@@ -5,8 +5,11 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <fmt/format.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+
+#include "core/error.h"
 
 namespace modalbench {
 
@@ -125,6 +128,34 @@ ModalResponse::Terms ModalResponse::terms() const {
     }
   }
   return t;
+}
+
+Eigen::Matrix2cd receptance(const Parameters& p, double omega) {
+  using C = std::complex<double>;
+  const Eigen::Matrix2cd dynamic =
+      (stiffness_matrix(p) - omega * omega * mass_matrix(p)).cast<C>() +
+      C(0.0, omega) * damping_matrix(p).cast<C>();
+  const C det = dynamic.determinant();
+  const double scale = dynamic.cwiseAbs().maxCoeff();
+  if (!(std::abs(det) > 1e-14 * scale * scale)) {
+    throw InputError(fmt::format(
+        "the linearised system has no steady state at Omega = {} rad/s: it is undamped and "
+        "forced at a natural frequency",
+        omega));
+  }
+  return dynamic.inverse();
+}
+
+SteadyState steady_state(const Parameters& p, double omega) {
+  const Eigen::Vector2cd response =
+      receptance(p, omega) * forcing_amplitudes(p).cast<std::complex<double>>();
+  // Im(z e^(i w t)) = |z| sin(w t + arg z). (+ 0.0 turns a phase of -0 into 0.)
+  auto harmonic = [](std::complex<double> z) {
+    if (std::abs(z) == 0.0) return Harmonic{0.0, 0.0};
+    const double phase = std::arg(z);  // in [-pi, pi]
+    return Harmonic{std::abs(z), phase <= -std::numbers::pi ? std::numbers::pi : phase + 0.0};
+  };
+  return {harmonic(response(0)), harmonic(response(1))};
 }
 
 }  // namespace modalbench

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <complex>
 
 #include <Eigen/Core>
 
@@ -65,5 +66,26 @@ ModalResponse linear_response(const Parameters& p, const State& s0);
 
 /// Modal coordinates eta = Phi^-1 q of a configuration (theta, x).
 Eigen::Vector2d modal_coordinates(const ModalSolution& modes, double theta, double x);
+
+/// The receptance (frequency response function) of the linearised system,
+/// H(omega) = (K - omega^2 M + i omega C)^-1 (docs/model.md, section 8).
+/// Throws InputError where it does not exist (an undamped system forced at a
+/// natural frequency).
+Eigen::Matrix2cd receptance(const Parameters& p, double omega);
+
+/// One coordinate's steady-state response to f sin(Omega t):
+/// amplitude sin(Omega t + phase).
+struct Harmonic {
+  double amplitude = 0.0;  ///< rad or m, >= 0
+  double phase = 0.0;      ///< rad, in (-pi, pi], relative to sin(Omega t)
+};
+
+/// The steady state of the linearised system under the forcing f sin(omega
+/// t), f = (T0, F0) of `p`: q_ss(t) = Im(H(omega) f e^(i omega t)).
+struct SteadyState {
+  Harmonic theta;
+  Harmonic x;
+};
+SteadyState steady_state(const Parameters& p, double omega);
 
 }  // namespace modalbench

@@ -4,7 +4,7 @@
 
 namespace modalbench {
 
-Accelerations jerk(const Parameters& p, const State& st) {
+Accelerations jerk(const Parameters& p, const State& st, double t) {
   const double s = std::sin(st.theta);
   const double c = std::cos(st.theta);
   const double e = st.x - p.a * s;
@@ -13,7 +13,14 @@ Accelerations jerk(const Parameters& p, const State& st) {
   const double theta3 =
       (-p.m1 * p.g * p.L * c * st.thetadot + p.k * p.a * (c * edot - s * st.thetadot * e)) /
       pivot_inertia(p);
-  return {theta3, -p.k * edot / p.m2};
+  const double x3 = -p.k * edot / p.m2;
+  if (!is_damped(p) && !is_forced(p)) return {theta3, x3};
+  // The damping's rate -c qddot, with the whole acceleration; the forcing's
+  // f Omega cos(Omega t).
+  const Accelerations acc = accelerations(p, st, t);
+  const double wave = is_forced(p) ? p.Omega * std::cos(p.Omega * t) : 0.0;
+  return {theta3 + (p.T0 * wave - p.c_theta * acc.theta) / pivot_inertia(p),
+          x3 + (p.F0 * wave - p.c_x * acc.x) / p.m2};
 }
 
 double kinetic_energy(const Parameters& p, const State& s) {
@@ -43,5 +50,13 @@ Eigen::Matrix2d stiffness_matrix(const Parameters& p) {
   k << p.m1 * p.g * p.L + p.k * p.a * p.a, -p.k * p.a, -p.k * p.a, p.k;
   return k;
 }
+
+Eigen::Matrix2d damping_matrix(const Parameters& p) {
+  Eigen::Matrix2d c;
+  c << p.c_theta, 0.0, 0.0, p.c_x;
+  return c;
+}
+
+Eigen::Vector2d forcing_amplitudes(const Parameters& p) { return {p.T0, p.F0}; }
 
 }  // namespace modalbench

@@ -1,5 +1,6 @@
 // The pendulum-spring-cart of docs/model.md: parameters, state, the
-// nonlinear equations of motion, the linearised matrices and the energy.
+// nonlinear equations of motion (with the viscous damping and the harmonic
+// forcing of its section 8), the linearised matrices and the energy.
 // Names and units are those of docs/model.md (SI, theta in radians).
 #pragma once
 
@@ -18,6 +19,12 @@ struct Parameters {
   double a = 0.2;           ///< pivot to spring attachment, m
   double g = 9.81;          ///< gravity, m/s^2
   double bob_radius = 0.0;  ///< bob sphere radius r, m (0: point mass)
+  // Damping and forcing (docs/model.md, section 8); all 0: the paper's system.
+  double c_theta = 0.0;  ///< hinge damping: generalised force -c_theta thetadot, N m s/rad
+  double c_x = 0.0;      ///< cart damping: force -c_x xdot, N s/m
+  double F0 = 0.0;       ///< force on the cart along +x, F0 sin(Omega t), N
+  double T0 = 0.0;       ///< torque on the pendulum, +theta sense, T0 sin(Omega t), N m
+  double Omega = 0.0;    ///< the forcing's angular frequency, rad/s
 
   friend bool operator==(const Parameters&, const Parameters&) = default;
 };
@@ -57,7 +64,8 @@ inline double spring_elongation(const Parameters& p, double theta, double x) {
   return x - p.a * std::sin(theta);
 }
 
-/// The nonlinear equations of motion solved for (thetaddot, xddot).
+/// The spring's and gravity's part of the accelerations (thetaddot, xddot):
+/// the paper's equations, without damping or forcing.
 inline Accelerations accelerations(const Parameters& p, double theta, double x) {
   const double s = std::sin(theta);
   const double c = std::cos(theta);
@@ -65,14 +73,53 @@ inline Accelerations accelerations(const Parameters& p, double theta, double x) 
   return {(-p.m1 * p.g * p.L * s + p.k * p.a * c * e) / pivot_inertia(p), -p.k * e / p.m2};
 }
 
-/// Time derivative of the accelerations along the motion (thetadddot,
-/// xdddot); used for high-order Hermite interpolation of the reference.
-Accelerations jerk(const Parameters& p, const State& s);
+/// True when the system has damping (c_theta or c_x not 0).
+inline bool is_damped(const Parameters& p) { return p.c_theta != 0.0 || p.c_x != 0.0; }
 
-/// Time derivative of the 4-state: (thetadot, xdot, thetaddot, xddot).
-inline State derivative(const Parameters& p, const State& s) {
-  const Accelerations acc = accelerations(p, s.theta, s.x);
+/// True when the system is forced (F0 or T0 not 0).
+inline bool is_forced(const Parameters& p) { return p.F0 != 0.0 || p.T0 != 0.0; }
+
+/// The forcing's generalised forces at time t, (T0 sin(Omega t), F0
+/// sin(Omega t)) in (N m, N); (0, 0) for an unforced system.
+inline Accelerations forcing(const Parameters& p, double t) {
+  if (!is_forced(p)) return {0.0, 0.0};
+  const double s = std::sin(p.Omega * t);
+  return {p.T0 * s, p.F0 * s};
+}
+
+/// The nonlinear equations of motion solved for (thetaddot, xddot) at time
+/// t: the spring and gravity, the damping of the state's velocities and the
+/// forcing at t. Without damping and forcing it is accelerations(p, theta,
+/// x), bit for bit.
+inline Accelerations accelerations(const Parameters& p, const State& s, double t) {
+  const Accelerations a = accelerations(p, s.theta, s.x);
+  if (!is_damped(p) && !is_forced(p)) return a;
+  const Accelerations f = forcing(p, t);
+  return {a.theta + (f.theta - p.c_theta * s.thetadot) / pivot_inertia(p),
+          a.x + (f.x - p.c_x * s.xdot) / p.m2};
+}
+
+/// Time derivative of the accelerations along the motion (thetadddot,
+/// xdddot) at time t, damping and forcing included; used for high-order
+/// Hermite interpolation of the reference.
+Accelerations jerk(const Parameters& p, const State& s, double t);
+
+/// Time derivative of the 4-state at time t: (thetadot, xdot, thetaddot, xddot).
+inline State derivative(const Parameters& p, const State& s, double t) {
+  const Accelerations acc = accelerations(p, s, t);
   return {s.thetadot, s.xdot, acc.theta, acc.x};
+}
+
+/// The power the damping takes out, -c_theta thetadot^2 - c_x xdot^2, W (<= 0).
+inline double damping_power(const Parameters& p, const State& s) {
+  return -p.c_theta * s.thetadot * s.thetadot - p.c_x * s.xdot * s.xdot;
+}
+
+/// The power the forcing puts in at time t, T0 sin(Omega t) thetadot + F0
+/// sin(Omega t) xdot, W.
+inline double forcing_power(const Parameters& p, const State& s, double t) {
+  const Accelerations f = forcing(p, t);
+  return f.theta * s.thetadot + f.x * s.xdot;
 }
 
 /// Kinetic energy T = 1/2 I thetadot^2 + 1/2 m2 xdot^2, J.
@@ -89,5 +136,12 @@ Eigen::Matrix2d mass_matrix(const Parameters& p);
 
 /// Linearised stiffness matrix K = [[m1 g L + k a^2, -k a], [-k a, k]].
 Eigen::Matrix2d stiffness_matrix(const Parameters& p);
+
+/// Damping matrix C = diag(c_theta, c_x).
+Eigen::Matrix2d damping_matrix(const Parameters& p);
+
+/// The forcing's amplitudes f = (T0, F0): the linearised system is
+/// M q'' + C q' + K q = f sin(Omega t).
+Eigen::Vector2d forcing_amplitudes(const Parameters& p);
 
 }  // namespace modalbench

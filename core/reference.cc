@@ -7,6 +7,7 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <boost/math/quadrature/gauss.hpp>
 #include <boost/numeric/odeint.hpp>
 
 namespace modalbench {
@@ -47,7 +48,29 @@ NonlinearReference::NonlinearReference(const Parameters& p, double t_end, Nodes&
       max_energy_error_(n.max_energy_error),
       theta_(std::vector<double>(n.t), std::move(n.th), std::move(n.th1), std::move(n.th2),
              std::move(n.th3)),
-      x_(std::move(n.t), std::move(n.x), std::move(n.x1), std::move(n.x2), std::move(n.x3)) {}
+      x_(std::vector<double>(n.t), std::move(n.x), std::move(n.x1), std::move(n.x2),
+         std::move(n.x3)) {
+  if (is_damped(p) || is_forced(p)) max_energy_error_ = energy_balance_error(n.t);
+}
+
+double NonlinearReference::energy_balance_error(const std::vector<double>& nodes) const {
+  // The work of the damping and the forcing, by 8-point Gauss-Legendre on
+  // each step of the dense output (its error is far below the reference's).
+  const State s0 = state(0.0);
+  const double e0 = energy(p_, s0);
+  const double scale = e0 > 0.0 ? e0 : 1.0;
+  const auto power = [&](double t) {
+    const State s = state(t);
+    return damping_power(p_, s) + forcing_power(p_, s, t);
+  };
+  double work = 0.0;
+  double worst = 0.0;
+  for (std::size_t i = 1; i < nodes.size(); ++i) {
+    work += boost::math::quadrature::gauss<double, 8>::integrate(power, nodes[i - 1], nodes[i]);
+    worst = std::max(worst, std::abs(energy(p_, state(nodes[i])) - e0 - work) / scale);
+  }
+  return worst;
+}
 
 NonlinearReference::Nodes NonlinearReference::integrate(const Parameters& p, const State& s0,
                                                         double t_end, ReferenceOptions options) {
@@ -57,8 +80,8 @@ NonlinearReference::Nodes NonlinearReference::integrate(const Parameters& p, con
 
   auto record = [&](const Vector4& y, double t) {
     const State s = to_state(y);
-    const Accelerations acc = accelerations(p, s.theta, s.x);
-    const Accelerations j = jerk(p, s);
+    const Accelerations acc = accelerations(p, s, t);
+    const Accelerations j = jerk(p, s, t);
     n.t.push_back(t);
     n.th.push_back(s.theta);
     n.th1.push_back(s.thetadot);
@@ -70,8 +93,8 @@ NonlinearReference::Nodes NonlinearReference::integrate(const Parameters& p, con
     n.x3.push_back(j.x);
     n.max_energy_error = std::max(n.max_energy_error, std::abs(energy(p, s) - e0) / e_scale);
   };
-  auto system = [&p](const Vector4& y, Vector4& dydt, double /*t*/) {
-    const State d = derivative(p, to_state(y));
+  auto system = [&p](const Vector4& y, Vector4& dydt, double t) {
+    const State d = derivative(p, to_state(y), t);
     dydt = {d.theta, d.x, d.thetadot, d.xdot};
   };
 

@@ -1,5 +1,5 @@
-// The nonlinear reference: the equations of motion of docs/model.md
-// integrated by a high-order adaptive method to a tolerance far below any
+// The nonlinear reference: the equations of motion of docs/model.md (with
+// its damping and forcing) integrated by a high-order adaptive method to a tolerance far below any
 // engine's error, with dense output so that it can be evaluated at any time
 // (engines are compared with it at their own step times).
 #pragma once
@@ -37,8 +37,9 @@ class NonlinearReference {
   /// Number of accepted integrator steps.
   std::size_t steps() const { return steps_; }
 
-  /// Largest |E(t) - E(0)| / E(0) over the integrator's nodes (|E(t) - E(0)|
-  /// in joules when E(0) = 0, the system at rest).
+  /// Largest |E(t) - E(0) - W(t)| / E(0) over the integrator's nodes, W(t)
+  /// the work of the damping and the forcing since 0 (0 without them; in
+  /// joules when E(0) = 0, the system at rest).
   double max_relative_energy_error() const { return max_energy_error_; }
 
  private:
@@ -48,6 +49,7 @@ class NonlinearReference {
   static Nodes integrate(const Parameters& p, const State& s0, double t_end,
                          ReferenceOptions options);
   NonlinearReference(const Parameters& p, double t_end, Nodes&& nodes);
+  double energy_balance_error(const std::vector<double>& nodes) const;
 
   Parameters p_;
   double t_end_;

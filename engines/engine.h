@@ -84,6 +84,14 @@ enum class Scheme {
   kOther,
 };
 
+/// How a first-order variant integrates viscous damping: core's
+/// semi_implicit_euler_step (explicit) or
+/// semi_implicit_euler_implicit_damping_step (implicit).
+enum class DampingScheme {
+  kExplicit,
+  kImplicit,
+};
+
 struct Variant {
   std::string_view name;         ///< "rk4"; the full name is "engine:variant"
   std::string_view description;  ///< one line
@@ -102,6 +110,10 @@ struct Variant {
   /// iterations): part of its error is the solver's and does not follow
   /// dt^order.
   bool unconverged_solver = false;
+  /// For kSemiImplicitEuler: how the step treats the damping of a damped
+  /// scenario (docs/model.md, section 8), as the conformance suite shows:
+  /// the force of the step's starting velocities, or of its new ones.
+  DampingScheme damping = DampingScheme::kExplicit;
 };
 
 /// An engine adapter: what it is, its variants, and its factory.

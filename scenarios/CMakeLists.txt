@@ -7,6 +7,9 @@ set(MODALBENCH_BUILTIN_SCENARIOS
   mode1
   mode2
   stiff
+  damped
+  forced
+  resonance
 )
 set(scenario_files "")
 foreach(name IN LISTS MODALBENCH_BUILTIN_SCENARIOS)

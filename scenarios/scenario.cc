@@ -51,7 +51,7 @@ struct Field {
 
 using namespace limits;
 
-const std::array<Field, 14> kFields = {{
+const std::array<Field, 19> kFields = {{
     {"parameters", "m1", Kind::kNumber, kMinMass, kMaxMass, false, true, "bob mass", "kg",
      MODALBENCH_FIELD(parameters.m1)},
     {"parameters", "m2", Kind::kNumber, kMinMass, kMaxMass, false, true, "cart mass", "kg",
@@ -67,6 +67,18 @@ const std::array<Field, 14> kFields = {{
     {"parameters", "bob_radius", Kind::kNumber, kMinBobRadius, kMaxLength, true, true,
      "bob sphere radius, 0 for a point mass, less than L", "m",
      MODALBENCH_FIELD(parameters.bob_radius)},
+    // Damping and forcing (docs/model.md, section 8): 0 unless given.
+    {"parameters", "c_theta", Kind::kNumber, 0.0, kMaxDamping, false, false,
+     "hinge damping, -c_theta thetadot", "N m s/rad", MODALBENCH_FIELD(parameters.c_theta)},
+    {"parameters", "c_x", Kind::kNumber, 0.0, kMaxDamping, false, false, "cart damping, -c_x xdot",
+     "N s/m", MODALBENCH_FIELD(parameters.c_x)},
+    {"parameters", "F0", Kind::kNumber, -kMaxForcing, kMaxForcing, false, false,
+     "force on the cart, F0 sin(Omega t)", "N", MODALBENCH_FIELD(parameters.F0)},
+    {"parameters", "T0", Kind::kNumber, -kMaxForcing, kMaxForcing, false, false,
+     "torque on the pendulum, T0 sin(Omega t)", "N m", MODALBENCH_FIELD(parameters.T0)},
+    {"parameters", "Omega", Kind::kNumber, kMinForcingFrequency, kMaxForcingFrequency, true, false,
+     "forcing frequency, more than 0 when F0 or T0 is not 0", "rad/s",
+     MODALBENCH_FIELD(parameters.Omega)},
     {"initial", "theta0_deg", Kind::kNumber, -kMaxAngleDeg, kMaxAngleDeg, false, true,
      "initial angle", "degrees", MODALBENCH_FIELD(initial.theta0_deg)},
     {"initial", "x0", Kind::kNumber, -kMaxDisplacement, kMaxDisplacement, false, false,
@@ -250,7 +262,12 @@ double rate_bound(const Parameters& p, const State& s0) {
   const double e_max = p.k > 0.0 ? std::sqrt(2.0 * e / p.k) : 0.0;
   const double pendulum = (p.m1 * p.g * p.L + p.k * p.a * (2.0 * p.a + e_max)) / inertia;
   const double cart = 2.0 * p.k / p.m2;
-  return std::max({std::sqrt(pendulum), std::sqrt(cart), std::sqrt(2.0 * e / inertia)});
+  // Damping decays at up to c / m per second, and the forcing drives the
+  // motion at Omega.
+  const double decay = std::max(p.c_theta / inertia, p.c_x / p.m2);
+  const double drive = is_forced(p) ? p.Omega : 0.0;
+  return std::max(
+      {std::sqrt(pendulum), std::sqrt(cart), std::sqrt(2.0 * e / inertia), decay, drive});
 }
 
 State Scenario::initial_state() const {
@@ -426,6 +443,19 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source_text
         "{} = {}: must be less than L (L = {} m), or the bob holds the "
         "pivot",
         values.at("bob_radius").origin, values.at("bob_radius").text, format_value(p.L)));
+  }
+  if (is_forced(p) && !(p.Omega > 0.0)) {
+    const std::string force = p.F0 != 0.0 ? "F0" : "T0";
+    if (const auto it = values.find("Omega"); it != values.end()) {
+      throw InputError(fmt::format(
+          "{} = {}: must be more than 0 when {} is not 0 (forcing frequency: from {} to {} rad/s)",
+          it->second.origin, it->second.text, force, limit_text(kMinForcingFrequency),
+          limit_text(kMaxForcingFrequency)));
+    }
+    throw InputError(fmt::format(
+        "{} = {}: needs [parameters] Omega, the forcing frequency (from {} to {} rad/s)",
+        values.at(force).origin, values.at(force).text, limit_text(kMinForcingFrequency),
+        limit_text(kMaxForcingFrequency)));
   }
   if (s.dt > s.duration) {
     throw InputError(fmt::format("{} = {}: must satisfy dt <= duration (duration = {} s)",

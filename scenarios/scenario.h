@@ -30,6 +30,10 @@ inline constexpr double kMaxAngleDeg = 180.0;          ///< |theta0_deg|
 inline constexpr double kMaxDisplacement = 1e2;        ///< |x0|, m
 inline constexpr double kMaxAngularVelocity = 1e3;     ///< |thetadot0|, rad/s
 inline constexpr double kMaxVelocity = 1e3;            ///< |xdot0|, m/s
+inline constexpr double kMaxDamping = 1e6;             ///< c_theta, c_x (N m s/rad, N s/m)
+inline constexpr double kMaxForcing = 1e6;             ///< |F0| N, |T0| N m
+inline constexpr double kMinForcingFrequency = 1e-3;   ///< Omega when not 0, rad/s
+inline constexpr double kMaxForcingFrequency = 1e4;    ///< Omega, rad/s
 inline constexpr double kMinDt = 1e-7;                 ///< dt, s
 inline constexpr double kMaxDt = 1.0;                  ///< dt, s (and dt <= duration)
 inline constexpr double kMaxDuration = 1e5;            ///< duration, s
@@ -46,9 +50,10 @@ inline constexpr std::size_t kMaxFileBytes = 1 << 20;      ///< a scenario file
 }  // namespace limits
 
 /// An upper bound on how fast the system can move from `s0`, rad/s: the
-/// largest of sqrt((m1 g L + k a (2 a + e_max)) / I), sqrt(2 k / m2) and
-/// sqrt(2 E / I), E the energy of s0 and e_max = sqrt(2 E / k) the largest
-/// spring elongation it allows (docs/model.md). It bounds both natural
+/// largest of sqrt((m1 g L + k a (2 a + e_max)) / I), sqrt(2 k / m2),
+/// sqrt(2 E / I), c_theta / I, c_x / m2 and (when forced) Omega, E the energy
+/// of s0 and e_max = sqrt(2 E / k) the largest spring elongation it allows
+/// (docs/model.md). It bounds both natural
 /// frequencies, the nonlinear system's local ones and the pendulum's
 /// angular velocity; the nonlinear reference's step count grows with it.
 double rate_bound(const Parameters& p, const State& s0);

@@ -32,15 +32,16 @@ inline Parameters paper_with_bob() {
   return p;
 }
 
-/// Steps `sim` and `step(parameters, state, dt)` side by side through the
-/// scenario from its initial state; returns the largest |theta| difference.
+/// Steps `sim` and `step(parameters, state, dt, t)` side by side through the
+/// scenario from its initial state (t the step's start, k dt); returns the
+/// largest |theta| difference.
 template <typename Step>
 double max_theta_difference(Simulation& sim, const Scenario& s, Step step) {
   State q = s.initial_state();
   double worst = 0.0;
   for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
     sim.step();
-    q = step(s.parameters, q, s.dt);
+    q = step(s.parameters, q, s.dt, static_cast<double>(i) * s.dt);
     worst = std::max(worst, std::abs(sim.state().theta - q.theta));
   }
   return worst;

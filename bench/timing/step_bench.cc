@@ -250,7 +250,7 @@ void run_overhead_case(benchmark::State& state, const EngineVariant& ev, Reset r
 
 // The cost floor: the same equations, stepped by core's integrators with no
 // engine at all; reset as the engines are.
-template <State (*kStep)(const Parameters&, const State&, double)>
+template <State (*kStep)(const Parameters&, const State&, double, double)>
 void run_floor_case(benchmark::State& state, const std::string& scenario, Reset reset_policy) {
   const Scenario sc = find_scenario(scenario);
   const Parameters& p = sc.parameters;
@@ -271,7 +271,7 @@ void run_floor_case(benchmark::State& state, const std::string& scenario, Reset 
       state.ResumeTiming();
       if (left) break;
     }
-    s = kStep(p, s, dt);
+    s = kStep(p, s, dt, static_cast<double>(since_reset) * dt);
     benchmark::DoNotOptimize(s);
     ++since_reset;
   }

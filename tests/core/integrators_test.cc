@@ -21,7 +21,7 @@ double final_theta_error(Step step, double dt, double span, const NonlinearRefer
   const Parameters& p = ref.parameters();
   State s = ref.state(0.0);
   const auto n = std::lround(span / dt);
-  for (long i = 0; i < n; ++i) s = step(p, s, dt);
+  for (long i = 0; i < n; ++i) s = step(p, s, dt, static_cast<double>(i) * dt);
   return std::abs(s.theta - ref.state(static_cast<double>(n) * dt).theta);
 }
 

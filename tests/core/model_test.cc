@@ -65,7 +65,7 @@ TEST(ModelTest, SignConventionOfTheSpring) {
 TEST(ModelTest, EnergyIsConservedByTheEquationsOfMotion) {
   const Parameters p = paper_with_bob();
   for (const State& s : kStates) {
-    const State f = derivative(p, s);
+    const State f = derivative(p, s, 0.0);
     const double h = 1e-6;
     auto shifted = [&](double sign) {
       return State{s.theta + sign * h * f.theta, s.x + sign * h * f.x,
@@ -79,11 +79,11 @@ TEST(ModelTest, EnergyIsConservedByTheEquationsOfMotion) {
 TEST(ModelTest, JerkIsTheTimeDerivativeOfTheAccelerations) {
   const Parameters p = paper_with_bob();
   for (const State& s : kStates) {
-    const State f = derivative(p, s);
+    const State f = derivative(p, s, 0.0);
     const double h = 1e-6;
     const Accelerations plus = accelerations(p, s.theta + h * f.theta, s.x + h * f.x);
     const Accelerations minus = accelerations(p, s.theta - h * f.theta, s.x - h * f.x);
-    const Accelerations j = jerk(p, s);
+    const Accelerations j = jerk(p, s, 0.0);
     EXPECT_NEAR(j.theta, (plus.theta - minus.theta) / (2 * h), 1e-6);
     EXPECT_NEAR(j.x, (plus.x - minus.x) / (2 * h), 1e-6);
   }

@@ -78,8 +78,8 @@ TEST(ReferenceTest, DenseOutputMatchesAnIndependentIntegration) {
   std::vector<double> times;
   for (int i = 0; i <= 997; ++i) times.push_back(10.0 * i / 997.0);
   std::vector<State> independent;
-  auto system = [&p](const V& y, V& dydt, double) {
-    const State d = derivative(p, {y[0], y[1], y[2], y[3]});
+  auto system = [&p](const V& y, V& dydt, double t) {
+    const State d = derivative(p, {y[0], y[1], y[2], y[3]}, t);
     dydt = {d.theta, d.x, d.thetadot, d.xdot};
   };
   V y = {s0.theta, s0.x, s0.thetadot, s0.xdot};

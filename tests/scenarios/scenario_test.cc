@@ -57,7 +57,11 @@ std::string replace(std::string text, const std::string& from, const std::string
 }
 
 TEST(ScenarioTest, BuiltinsAreTheFilesOfTheScenariosFolder) {
-  ASSERT_EQ(builtin_scenarios().size(), 6u);
+  std::vector<std::string> names;
+  for (const BuiltinScenario& b : builtin_scenarios()) names.emplace_back(b.name);
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"paper", "paper-point-mass", "large-amplitude", "mode1",
+                                      "mode2", "stiff", "damped", "forced", "resonance"}));
   for (const BuiltinScenario& b : builtin_scenarios()) {
     const std::string path =
         std::string(MODALBENCH_SOURCE_DIR) + "/scenarios/" + std::string(b.name) + ".toml";
