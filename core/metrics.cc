@@ -254,6 +254,26 @@ EnergyDrift energy_drift(const Parameters& p, const Trajectory& tr) {
   return d;
 }
 
+EnergyDrift energy_error(const Parameters& p, const Trajectory& tr, const Trajectory& reference) {
+  EnergyDrift d;
+  if (tr.q.empty() || reference.q.size() != tr.q.size()) return d;
+  double scale = energy(p, tr.q.front());
+  if (!(scale > 0.0)) {
+    for (const State& s : reference.q) scale = std::max(scale, energy(p, s));
+  }
+  if (!(scale > 0.0)) scale = 1.0;
+  for (std::size_t k = 0; k < tr.q.size(); ++k) {
+    d.max_abs =
+        std::max(d.max_abs, std::abs(energy(p, tr.q[k]) - energy(p, reference.q[k])) / scale);
+  }
+  d.final_value = (energy(p, tr.q.back()) - energy(p, reference.q.back())) / scale;
+  return d;
+}
+
+Eigen::Vector2d damping_ratio(const ModalFit& fit) {
+  return -fit.growth_rate.cwiseQuotient(fit.omega);
+}
+
 ModalFit fit_modes(const ModalSolution& modes, const Trajectory& tr, std::size_t max_samples) {
   ModalFit fit;
   fit.omega = Eigen::Vector2d::Constant(kNaN);

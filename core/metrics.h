@@ -40,13 +40,20 @@ struct ErrorStats {
 ErrorStats trajectory_errors(const Trajectory& trajectory, const Trajectory& reference);
 
 struct EnergyDrift {
-  double final_value = 0.0;  ///< (E(t_end) - E(0)) / E(0)
-  double max_abs = 0.0;      ///< max |E(t) - E(0)| / E(0)
+  double final_value = 0.0;  ///< (E(t_end) - E(0)) / E(0), or against the reference's E
+  double max_abs = 0.0;      ///< max |E(t) - E(0)| / E(0), or against the reference's E
 };
 
 /// Relative energy drift of the trajectory, E = T + U on its own states
 /// (absolute, in J, when E(0) = 0).
 EnergyDrift energy_drift(const Parameters& p, const Trajectory& trajectory);
+
+/// The energy error of a damped or forced system, whose energy is not
+/// conserved: E of the trajectory minus E of `reference` at the same times,
+/// over E(0) (over the reference's largest E when E(0) = 0, a system started
+/// at rest; in J if that is 0 too).
+EnergyDrift energy_error(const Parameters& p, const Trajectory& trajectory,
+                         const Trajectory& reference);
 
 /// Frequencies, amplitudes and growth rates of the modal coordinates.
 struct ModalFit {
@@ -56,6 +63,10 @@ struct ModalFit {
   /// damping, positive: numerical excitation); NaN where not measurable.
   Eigen::Vector2d growth_rate;
 };
+
+/// Each mode's damping ratio as the fit measures it, -growth_rate / omega
+/// (NaN where the fit has none).
+Eigen::Vector2d damping_ratio(const ModalFit& fit);
 
 /// Projects the trajectory onto the modal coordinates (eta = Phi^-1 q) and
 /// fits each with sinusoids at both modes' frequencies: least squares at a

@@ -223,7 +223,11 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
   r.reference_fit = refs.reference_fit;
   r.vs_nonlinear = trajectory_errors(tr, r.reference());
   r.vs_linear = trajectory_errors(tr, r.linear());
-  r.energy = energy_drift(scenario.parameters, tr);
+  // A damped or forced system's energy is not conserved: its error is
+  // against the reference's energy at the same times.
+  r.energy = is_damped(scenario.parameters) || is_forced(scenario.parameters)
+                 ? energy_error(scenario.parameters, tr, r.reference())
+                 : energy_drift(scenario.parameters, tr);
   r.measured = fit_modes(r.modes, tr);
   return r;
 }

@@ -90,6 +90,8 @@ Json metrics_json(const RunResult& r) {
       {"modal_damping", pair_json(r.measured.growth_rate)},
       {"reference_modal_damping", pair_json(r.reference_fit.growth_rate)},
       {"modal_amplitudes", pair_json(r.measured.amplitude)},
+      {"measured_damping_ratio", pair_json(damping_ratio(r.measured))},
+      {"reference_damping_ratio", pair_json(damping_ratio(r.reference_fit))},
       {"reference",
        {{"method",
          "Boost.Odeint Runge-Kutta-Fehlberg 7(8), tolerance 1e-13, septic Hermite "

@@ -38,6 +38,12 @@ const std::vector<std::string> kSummaryColumns = {"engine",
                                                   "measured_omega_2",
                                                   "reference_omega_1",
                                                   "reference_omega_2",
+                                                  "exact_zeta_1",
+                                                  "exact_zeta_2",
+                                                  "measured_zeta_1",
+                                                  "measured_zeta_2",
+                                                  "reference_zeta_1",
+                                                  "reference_zeta_2",
                                                   "diverged_at",
                                                   "signal",
                                                   "message",
@@ -58,6 +64,11 @@ struct JobFiles {
   std::string problem;         ///< what is missing or damaged, naming the file
 };
 
+// Element i of the pair `key`, or null where an older metrics.json has none.
+Json pair_element(const JsonField& m, const char* key, std::size_t i) {
+  return m.has(key) ? m[key].element(i).number_or_null() : Json(nullptr);
+}
+
 // The summary's fields of a metrics.json (throws InputError naming the field).
 Json metrics_row(const JsonField& m) {
   const JsonField n = m["errors"]["vs_nonlinear"];
@@ -75,6 +86,12 @@ Json metrics_row(const JsonField& m) {
           {"measured_omega_2", m["measured_omega_rad_s"].element(1).number_or_null()},
           {"reference_omega_1", m["reference_omega_rad_s"].element(0).number_or_null()},
           {"reference_omega_2", m["reference_omega_rad_s"].element(1).number_or_null()},
+          {"exact_zeta_1", pair_element(m, "damping_ratio", 0)},
+          {"exact_zeta_2", pair_element(m, "damping_ratio", 1)},
+          {"measured_zeta_1", pair_element(m, "measured_damping_ratio", 0)},
+          {"measured_zeta_2", pair_element(m, "measured_damping_ratio", 1)},
+          {"reference_zeta_1", pair_element(m, "reference_damping_ratio", 0)},
+          {"reference_zeta_2", pair_element(m, "reference_damping_ratio", 1)},
           {"engine_version", m["engine_info"].has("engine_version")
                                  ? m["engine_info"]["engine_version"].string()
                                  : std::string()}};
