@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The main job, after the build: the default sweep (every engine variant on
-# every scenario of scenarios/default-sweep.toml, at its five time steps),
+# The main job, after the build: the main sweep (every engine variant on
+# every scenario of scenarios/main-sweep.toml, at its own duration and four
+# time steps: the default sweep without dt = 1e-4),
 # the timing benchmark of the steps the report plots, and the report of
 # both. Prints where the report is and how long each part took.
 #
@@ -35,7 +36,7 @@ start=$(now_ms)
 
 # 1. The accuracy sweep: each job a `modalbench run` of its own.
 t=$(now_ms)
-"$bin/modalbench" sweep --out "$out/sweep" --jobs "$jobs"
+"$bin/modalbench" sweep --config scenarios/main-sweep.toml --out "$out/sweep" --jobs "$jobs"
 sweep_s=$(seconds_since "$t")
 
 # 2. Time per step, alone on the machine: the step of every variant on
