@@ -16,6 +16,7 @@ add_library(modalbench_report STATIC
   results.cc
   sections.cc
   sections_findings.cc
+  sections_damping.cc
   system.cc
 )
 add_library(modalbench::report ALIAS modalbench_report)

@@ -140,6 +140,8 @@ void write_report(const Options& o) {
   for (const EngineData& e : r.engines) doc.figure(convergence_figure(plot, r, e));
   order_table(doc, r);
 
+  damping_section(doc, r, plot);
+
   doc.heading(2, "Cost", "cost");
   if (r.bench) {
     doc.figure(time_figure(plot, r));

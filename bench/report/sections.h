@@ -50,4 +50,10 @@ void ranking_section(Document& doc, const Report& r, const Ranking& k);
 /// Every job that did not run to the end normally.
 void jobs_section(Document& doc, const Report& r);
 
+class Plotter;
+/// The damping section (sections_damping.cc): numerical damping on
+/// `damped`, per variant and dt, with a figure and findings; the error on
+/// `resonance`.
+void damping_section(Document& doc, const Report& r, Plotter& plot);
+
 }  // namespace modalbench::report

@@ -1,0 +1,175 @@
+// The report's damping section: on the `damped` scenario, each variant's
+// measured damping ratio per mode beside the nonlinear reference's (the same
+// estimator, docs/model.md section 7) and the exact one, the numerical
+// damping (their difference) at every dt, a figure of it, and findings
+// computed from it; and the `resonance` scenario's error against the
+// reference as the response grows.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "bench/report/plot.h"
+#include "bench/report/sections.h"
+
+namespace modalbench::report {
+
+namespace {
+
+constexpr const char* kDamped = "damped";
+constexpr const char* kResonance = "resonance";
+
+// The summary rows of `scenario` for a variant, by dt.
+std::map<double, const Json*> rows_of(const Report& r, const VariantData& v,
+                                      const std::string& scenario) {
+  std::map<double, const Json*> out;
+  for (const Json& row : r.results.summary) {
+    if (str(row, "engine") == v.engine && str(row, "variant") == v.variant &&
+        str(row, "scenario") == scenario) {
+      out[num(row, "dt")] = &row;
+    }
+  }
+  return out;
+}
+
+// Numerical damping of mode i (1 or 2): measured minus the reference's.
+double numerical_damping(const Json& row, int mode) {
+  if (str(row, "status") != "ok") return kNaN;
+  const std::string m = std::to_string(mode);
+  return num(row, ("measured_zeta_" + m).c_str()) - num(row, ("reference_zeta_" + m).c_str());
+}
+
+bool has_scenario(const Report& r, const std::string& scenario) {
+  return std::find(r.scenarios.begin(), r.scenarios.end(), scenario) != r.scenarios.end();
+}
+
+}  // namespace
+
+void damping_section(Document& doc, const Report& r, Plotter& plot) {
+  doc.heading(2, "Damping", "damping");
+  if (!has_scenario(r, kDamped)) {
+    doc.paragraph(
+        "The sweep has no job on the damped scenario, so nothing here measures the engines' "
+        "damping: run a sweep that includes it (the default sweep does).");
+    return;
+  }
+  // The exact and the reference's damping ratios, from any ok job.
+  double exact[2] = {kNaN, kNaN}, reference[2] = {kNaN, kNaN};
+  for (const Json& row : r.results.summary) {
+    if (str(row, "scenario") != kDamped || str(row, "status") != "ok") continue;
+    for (int i = 0; i < 2; ++i) {
+      const std::string m = std::to_string(i + 1);
+      if (!std::isfinite(exact[i])) exact[i] = num(row, ("exact_zeta_" + m).c_str());
+      if (!std::isfinite(reference[i])) reference[i] = num(row, ("reference_zeta_" + m).c_str());
+    }
+  }
+  doc.paragraph(fmt::format(
+      "On damped (free decay with hinge and cart damping): each mode's damping ratio as the "
+      "modal fit measures it, zeta = -sigma / omega from the fitted decay rate sigma, for the "
+      "engine and, with the same estimator, for the nonlinear reference; their difference is "
+      "the numerical damping the variant adds (positive) or removes (negative). The exact "
+      "damping ratios of the linearised system are {} and {}; the estimator gives {} and {} "
+      "on the nonlinear reference (the difference is the estimator's own, on a nonlinear "
+      "response with complex modes, and cancels in the numerical damping).",
+      sig(exact[0], 6), sig(exact[1], 6), sig(reference[0], 6), sig(reference[1], 6)));
+
+  Table t{{"variant"}, {}};
+  for (double dt : r.dts) t.header.push_back(fmt::format("dt {} s: mode 1, mode 2", dt_str(dt)));
+  std::ostringstream csv;
+  csv << "variant,dt,numerical_damping_1,numerical_damping_2\n";
+  struct Worst {
+    double value = 0.0;
+    std::string variant;
+  };
+  std::map<double, Worst> most;  // by dt: the largest |numerical damping| of mode 1
+  std::vector<std::string> negative;
+  for (const VariantData& v : r.variants) {
+    const auto rows = rows_of(r, v, kDamped);
+    std::vector<Cell> row = {v.full};
+    for (double dt : r.dts) {
+      const auto it = rows.find(dt);
+      if (it == rows.end()) {
+        row.push_back("-");
+        continue;
+      }
+      if (str(*it->second, "status") != "ok") {
+        row.push_back(Cell(status_text(*it->second), Cell::Tone::kBad));
+        continue;
+      }
+      const double d1 = numerical_damping(*it->second, 1);
+      const double d2 = numerical_damping(*it->second, 2);
+      row.push_back(number(fmt::format("{}, {}", sci(d1), sci(d2))));
+      csv << v.full << ',' << csv_number(dt) << ',' << csv_number(d1) << ',' << csv_number(d2)
+          << '\n';
+      if (std::isfinite(d1) && std::abs(d1) > std::abs(most[dt].value)) most[dt] = {d1, v.full};
+      if (dt == r.dt && d1 < 0.0) negative.push_back(fmt::format("{} ({})", v.full, sci(d1)));
+    }
+    t.rows.push_back(std::move(row));
+  }
+  doc.table("Numerical damping on damped: measured minus reference damping ratio, per mode",
+            std::move(t));
+
+  const std::string data = plot.data("numerical_damping.csv", csv.str());
+  std::string body = fmt::format(
+      "set logscale xy\nset format x '10^{{%L}}'\nset format y '10^{{%L}}'\n"
+      "set xlabel 'dt (s)'\nset ylabel '|numerical damping ratio| of mode 1'\n"
+      "set key outside right noenhanced\nplot ");
+  std::vector<std::string> curves;
+  for (const VariantData& v : r.variants) {
+    curves.push_back(fmt::format(
+        "'{}' using (stringcolumn(1) eq {} ? $2 : NaN):(abs($3)) with linespoints title {}", data,
+        gp_quote(v.full), gp_quote(v.full)));
+  }
+  body += fmt::format("{}\n", fmt::join(curves, ", \\\n     "));
+  doc.figure(plot.figure(
+      "numerical-damping", 1100, 600, "Numerical damping against the step, on damped",
+      "Each variant's |measured minus reference damping ratio| of mode 1 on damped, at every "
+      "dt of the sweep (log axes; the table above has the sign and mode 2).",
+      body, {data}));
+
+  std::vector<std::string> items;
+  for (const auto& [dt, w] : most) {
+    if (w.variant.empty()) continue;
+    items.push_back(
+        fmt::format("At dt = {} s the largest numerical damping of mode 1 in size is "
+                    "{}'s: {} ({} of the exact damping ratio).",
+                    dt_str(dt), w.variant, sci(w.value), sci(w.value / exact[0])));
+  }
+  if (!negative.empty()) {
+    items.push_back(fmt::format(
+        "At dt = {} s these variants damp mode 1 less than the system does (negative numerical "
+        "damping, energy the scheme adds): {}.",
+        dt_str(r.dt), fmt::join(negative, ", ")));
+  }
+  if (!items.empty()) doc.list(items);
+
+  if (!has_scenario(r, kResonance)) return;
+  doc.heading(3, "Resonance", "resonance");
+  doc.paragraph(
+      "On resonance (driven from rest at the first natural frequency; the response grows "
+      "towards the resonant steady state): each variant's RMS theta error against the "
+      "nonlinear reference, relative to the reference's peak, at every dt. A variant that "
+      "adds numerical damping grows too slowly, one that removes it too fast.");
+  Table g{{"variant"}, {}};
+  for (double dt : r.dts) g.header.push_back(fmt::format("dt {} s", dt_str(dt)));
+  for (const VariantData& v : r.variants) {
+    const auto rows = rows_of(r, v, kResonance);
+    std::vector<Cell> row = {v.full};
+    for (double dt : r.dts) {
+      const auto it = rows.find(dt);
+      if (it == rows.end()) {
+        row.push_back("-");
+      } else if (str(*it->second, "status") != "ok") {
+        row.push_back(Cell(status_text(*it->second), Cell::Tone::kBad));
+      } else {
+        row.push_back(number(sci(num(*it->second, "rms_theta_vs_nonlinear_normalized"))));
+      }
+    }
+    g.rows.push_back(std::move(row));
+  }
+  doc.table("RMS theta error on resonance, relative to the reference's peak", std::move(g));
+}
+
+}  // namespace modalbench::report
