@@ -67,7 +67,7 @@ class ReportTest : public ::testing::Test {
       fs::remove_all(shared);
       fs::create_directories(shared);
       const std::string command = fmt::format(
-          "'{}' sweep --engines 'mujoco:*,ode:step' --scenarios paper --dt 1e-2,3e-3,1e-3 "
+          "'{}' sweep --engines 'mujoco:*,ode:step' --scenarios paper,damped --dt 1e-2,3e-3,1e-3 "
           "--duration 2 --jobs 2 --out '{}' >/dev/null 2>'{}' </dev/null",
           MODALBENCH_CLI, sweep_.string(), sweep_log_.string());
       sweep_ok_ = std::system(command.c_str()) == 0;
@@ -299,6 +299,48 @@ TEST_F(ReportTest, ConclusionsComeFromTheRun) {
       << orders;
   // The fixture's cheapest step is mujoco:euler's 900 ns.
   EXPECT_NE(html.find("Cheapest step: mujoco:euler, 900 ns"), std::string::npos);
+}
+
+// The damping section's numbers are the sweep's: each variant's measured
+// minus reference damping ratio, per mode and dt; without a damped job it
+// says so.
+TEST_F(ReportTest, TheDampingSectionIsComputedFromTheDampedJobs) {
+  const fs::path out = dir_ / "report";
+  ASSERT_EQ(report(sweep_, out).exit_code, 0);
+  const std::string md = read_text(out / "README.md");
+  const auto section = md.find("## Damping");
+  ASSERT_NE(section, std::string::npos);
+  const std::string damping = md.substr(section, md.find("\n## ", section + 4) - section);
+  const Json summary = Json::parse(read_text(sweep_ / "summary.json"));
+  int checked = 0;
+  for (const Json& row : summary) {
+    if (row["scenario"] != "damped" || row["status"] != "ok") continue;
+    const std::string variant = fmt::format("| {}:{} |", row["engine"].get<std::string>(),
+                                            row["variant"].get<std::string>());
+    const auto line_at = damping.find(variant);
+    ASSERT_NE(line_at, std::string::npos) << variant;
+    const std::string line = damping.substr(line_at, damping.find('\n', line_at) - line_at);
+    const std::string cell =
+        fmt::format("{:.3e}, {:.3e}",
+                    row["measured_zeta_1"].get<double>() - row["reference_zeta_1"].get<double>(),
+                    row["measured_zeta_2"].get<double>() - row["reference_zeta_2"].get<double>());
+    EXPECT_NE(line.find(cell), std::string::npos) << line << " lacks " << cell;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 12);  // four variants at three steps
+  EXPECT_NE(damping.find("figures/numerical-damping.png"), std::string::npos);
+
+  // The same sweep without its damped jobs.
+  const fs::path sweep = copy_of_sweep();
+  Json kept = Json::array();
+  for (const Json& row : summary) {
+    if (row["scenario"] != "damped") kept.push_back(row);
+  }
+  write_text(sweep / "summary.json", kept.dump(2));
+  const fs::path out2 = dir_ / "report2";
+  ASSERT_EQ(report(sweep, out2).exit_code, 0);
+  EXPECT_NE(read_text(out2 / "README.md").find("The sweep has no job on the damped scenario"),
+            std::string::npos);
 }
 
 TEST_F(ReportTest, WithoutTimingsTheReportSaysWhatIsMissing) {
