@@ -47,6 +47,34 @@ double max_theta_difference(Simulation& sim, const Scenario& s, Step step) {
   return worst;
 }
 
+/// The largest |theta| differences of `sim` from two core schemes stepped
+/// beside it through the scenario from its initial state (t = k dt).
+struct ThetaDifferences {
+  double first = 0.0;
+  double second = 0.0;
+};
+
+/// Steps `sim`, `first(parameters, state, dt, t)` and `second(...)` side by
+/// side through the scenario from its initial state (t the step's start,
+/// k dt); returns the largest |theta| difference of `sim` from each.
+template <typename First, typename Second>
+ThetaDifferences max_theta_differences(Simulation& sim, const Scenario& s, First first,
+                                       Second second) {
+  State a = s.initial_state();
+  State b = a;
+  ThetaDifferences worst;
+  for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
+    const double t = static_cast<double>(i) * s.dt;
+    sim.step();
+    a = first(s.parameters, a, s.dt, t);
+    b = second(s.parameters, b, s.dt, t);
+    const double theta = sim.state().theta;
+    worst.first = std::max(worst.first, std::abs(theta - a.theta));
+    worst.second = std::max(worst.second, std::abs(theta - b.theta));
+  }
+  return worst;
+}
+
 /// The value of `key` in an adapter's info, or "<missing>".
 inline std::string info_value(const EngineInfo& info, const std::string& key) {
   for (const auto& [k, v] : info) {

@@ -124,6 +124,7 @@ class MultibodySimulation final : public Simulation {
   MultibodySimulation(const Scenario& s, double dt)
       : p_(s.parameters),
         dt_(dt),
+        damped_or_forced_(is_damped(s.parameters) || is_forced(s.parameters)),
         collision_(std::make_unique<Collision>()),
         solver_(std::make_unique<btMultiBodyConstraintSolver>()),
         world_(std::make_unique<btMultiBodyDynamicsWorld>(&collision_->dispatcher,
@@ -197,12 +198,13 @@ class MultibodySimulation final : public Simulation {
   }
 
   void step() override {
-    bullet_steps_ += spring_and_step();
+    bullet_steps_ += spring_and_step(time());
     ++steps_;
   }
 
+  // The forcing's time counted on from the last step() or set_state().
   void engine_steps(std::int64_t n) override {
-    for (std::int64_t i = 0; i < n; ++i) spring_and_step();
+    for (std::int64_t i = 0; i < n; ++i) spring_and_step(static_cast<double>(steps_ + i) * dt_);
   }
 
   State state() const override {
@@ -221,8 +223,9 @@ class MultibodySimulation final : public Simulation {
   static constexpr int kPendulum = 0;
   static constexpr int kCart = 1;
 
-  // One step of the world, returning Bullet's count of the steps it took.
-  int spring_and_step() {
+  // One step of the world from time t, returning Bullet's count of the
+  // steps it took.
+  int spring_and_step(double t) {
     // The spring: a joint torque on theta and a joint force on x, from the
     // state at the start of the step.
     // Trap (forces cleared or kept by the step, docs/adding-an-engine.md):
@@ -235,7 +238,22 @@ class MultibodySimulation final : public Simulation {
     const double elongation = spring_elongation(p_, theta, body_->getJointPos(kCart));
     body_->addJointTorque(kPendulum, p_.k * p_.a * std::cos(theta) * elongation);
     body_->addJointTorque(kCart, -p_.k * elongation);
+    if (damped_or_forced_) add_damping_and_forcing(t);
     return step_once(*world_, dt_);
+  }
+
+  // The damping and the forcing (docs/model.md). Trap (joint damping unused,
+  // README): btMultibodyLink::m_jointDamping is not used by Bullet 3.24 (its
+  // header: "User can apply manual damping"), so the generalised forces
+  // -c_theta thetadot + T0 sin(Omega t) and -c_x xdot + F0 sin(Omega t) are
+  // joint torques, from the joint velocities at the start of the step and the
+  // step's starting time t, held through Bullet's one Euler step like the
+  // spring: explicit damping (Variant::damping). Not added for a system with
+  // neither, which then steps bit for bit as before.
+  void add_damping_and_forcing(double t) {
+    const Accelerations f = forcing(p_, t);
+    body_->addJointTorque(kPendulum, f.theta - p_.c_theta * body_->getJointVel(kPendulum));
+    body_->addJointTorque(kCart, f.x - p_.c_x * body_->getJointVel(kCart));
   }
 
   // Trap (sign, docs/adding-an-engine.md): on a test pose, the bob's centre
@@ -257,6 +275,7 @@ class MultibodySimulation final : public Simulation {
 
   Parameters p_;
   double dt_;
+  bool damped_or_forced_;
   std::int64_t steps_ = 0;
   std::int64_t bullet_steps_ = 0;
   // Destroyed in reverse order: the multibody (after the destructor has
@@ -281,6 +300,7 @@ class RigidbodySimulation final : public Simulation {
   RigidbodySimulation(const Scenario& s, double dt, const RigidbodySettings& settings)
       : p_(s.parameters),
         dt_(dt),
+        damped_or_forced_(is_damped(s.parameters) || is_forced(s.parameters)),
         collision_(std::make_unique<Collision>()),
         solver_(std::make_unique<btSequentialImpulseConstraintSolver>()),
         world_(std::make_unique<btDiscreteDynamicsWorld>(&collision_->dispatcher,
@@ -369,12 +389,13 @@ class RigidbodySimulation final : public Simulation {
   }
 
   void step() override {
-    bullet_steps_ += spring_and_step();
+    bullet_steps_ += spring_and_step(time());
     ++steps_;
   }
 
+  // The forcing's time counted on from the last step() or set_state().
   void engine_steps(std::int64_t n) override {
-    for (std::int64_t i = 0; i < n; ++i) spring_and_step();
+    for (std::int64_t i = 0; i < n; ++i) spring_and_step(static_cast<double>(steps_ + i) * dt_);
   }
 
   State state() const override {
@@ -400,8 +421,9 @@ class RigidbodySimulation final : public Simulation {
   }
 
  private:
-  // One step of the world, returning Bullet's count of the steps it took.
-  int spring_and_step() {
+  // One step of the world from time t, returning Bullet's count of the
+  // steps it took.
+  int spring_and_step(double t) {
     // The spring, between its attachment points: P on the bob, a from the
     // pivot along the rod (L - a above the bob's centre, in the bob's own
     // frame), and the cart's centre; horizontal, so its elongation is the
@@ -420,7 +442,26 @@ class RigidbodySimulation final : public Simulation {
     const double force = p_.k * elongation;
     bob_->applyForce(btVector3(force, 0, 0), bob_to_p);
     cart_->applyCentralForce(btVector3(-force, 0, 0));
+    if (damped_or_forced_) add_damping_and_forcing(t);
     return step_once(*world_, dt_);
+  }
+
+  // The damping and the forcing (docs/model.md) as the body loads whose
+  // virtual work is that of the generalised forces Q_theta = -c_theta
+  // thetadot + T0 sin(Omega t) and Q_x = -c_x xdot + F0 sin(Omega t): a
+  // torque Q_theta about the hinge's axis (0, -1, 0) on the bob (the bob
+  // turns by theta about it; Trap (sign, docs/adding-an-engine.md)), and a
+  // force Q_x along x at the cart's centre. thetadot and xdot are those of
+  // the step's start, read as state() reads them, t the step's starting
+  // time; Bullet holds them through its one Euler step like the spring:
+  // explicit damping (Variant::damping). Not added for a system with
+  // neither, which then steps bit for bit as before.
+  void add_damping_and_forcing(double t) {
+    const Accelerations f = forcing(p_, t);
+    const double thetadot = -bob_->getAngularVelocity().y();
+    const double xdot = cart_->getLinearVelocity().x();
+    bob_->applyTorque(btVector3(0, -(f.theta - p_.c_theta * thetadot), 0));
+    cart_->applyCentralForce(btVector3(f.x - p_.c_x * xdot, 0, 0));
   }
 
   std::unique_ptr<btRigidBody> make_body(double mass, const btVector3& inertia,
@@ -485,6 +526,7 @@ class RigidbodySimulation final : public Simulation {
 
   Parameters p_;
   double dt_;
+  bool damped_or_forced_;
   std::int64_t steps_ = 0;
   std::int64_t bullet_steps_ = 0;
   // Destroyed in reverse order, after the destructor has emptied the world:
@@ -528,6 +570,11 @@ BuildResult build_multibody(const Scenario& s, double dt, const EngineOptions& o
                   {"max_coordinate_velocity", "inf (no cap)"},
                   {"sleeping", "disabled"},
               });
+  if (is_damped(s.parameters) || is_forced(s.parameters)) {
+    info.emplace_back("joint_damping_and_forcing",
+                      "addJointTorque before each step, from the joints' starting velocities and "
+                      "the step's starting time (explicit)");
+  }
   return {std::move(sim), "", std::move(info)};
 }
 
@@ -560,6 +607,12 @@ BuildResult build_rigidbody(const Scenario& s, double dt, const EngineOptions& o
           {"spring", "forces at the attachment points, of the step's starting state"},
           {"sleeping", "disabled (DISABLE_DEACTIVATION)"},
       });
+  if (is_damped(s.parameters) || is_forced(s.parameters)) {
+    info.emplace_back("joint_damping_and_forcing",
+                      "applyTorque on the bob about (0, -1, 0) and applyCentralForce on the cart "
+                      "before each step, from the starting velocities and the step's starting "
+                      "time (explicit)");
+  }
   return {std::move(sim), "", std::move(info)};
 }
 
@@ -575,7 +628,10 @@ constexpr Variant kVariants[] = {
     // 4.4e-16 rad (3.0e-15 on large-amplitude): round-off.
     {"multibody",
      "btMultiBody (Featherstone, reduced coordinates): fixed base, revolute and prismatic links", 1,
-     Scheme::kSemiImplicitEuler, 1e-13},
+     // Damping explicit (joint torques of the step's start): over 20 s of
+     // `damped` at dt 1e-3, 1.2e-16 rad from core's step with explicit
+     // damping, 1.5e-4 from the one with implicit damping.
+     Scheme::kSemiImplicitEuler, 1e-13, 0.0, false, DampingScheme::kExplicit},
     // Trap (ERP position correction, README). Against core's semi-implicit
     // Euler over 10 s of `paper` at dt 1e-3: 3.9e-7 rad. Each step moves the
     // bob's centre along the tangent, off the circle by L (thetadot dt)^2 / 2;
@@ -587,7 +643,10 @@ constexpr Variant kVariants[] = {
     // more.
     {"rigidbody",
      "btRigidBody's held by a btHingeConstraint and a btSliderConstraint (sequential impulses)", 1,
-     Scheme::kSemiImplicitEuler, 1e-6},
+     // Damping explicit (body loads of the step's start): over 20 s of
+     // `damped` at dt 1e-3, 9.7e-8 rad from core's step with explicit
+     // damping (the ERP correction), 1.5e-4 from the one with implicit damping.
+     Scheme::kSemiImplicitEuler, 1e-6, 0.0, false, DampingScheme::kExplicit},
 };
 
 }  // namespace

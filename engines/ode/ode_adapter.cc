@@ -96,6 +96,7 @@ class OdeSimulation final : public Simulation {
   OdeSimulation(const Scenario& s, const Variant& variant, double dt, const EngineOptions& options)
       : p_(s.parameters),
         dt_(dt),
+        damped_or_forced_(is_damped(s.parameters) || is_forced(s.parameters)),
         quickstep_(is_quickstep(variant)),
         threading_(dThreadingAllocateSelfThreadedImplementation()),
         world_(dWorldCreate()) {
@@ -206,10 +207,10 @@ class OdeSimulation final : public Simulation {
     if (quickstep_) {
       const std::lock_guard<std::mutex> lock(random_generator_mutex());
       dRandSetSeed(random_state_);
-      spring_and_step();
+      spring_and_step(time());
       random_state_ = dRandGetSeed();
     } else {
-      spring_and_step();
+      spring_and_step(time());
     }
     ++steps_;
   }
@@ -224,11 +225,13 @@ class OdeSimulation final : public Simulation {
     return state_;
   }
 
-  // ODE's stepper with the spring forces alone; QuickStep draws from the
-  // global generator unseeded, as a direct user of ODE would leave it.
+  // ODE's stepper with the spring, damping and forcing forces alone (the
+  // forcing's time counted on from the last step() or set_state()); QuickStep
+  // draws from the global generator unseeded, as a direct user of ODE would
+  // leave it.
   void engine_steps(std::int64_t n) override {
     prepare_thread();
-    for (std::int64_t i = 0; i < n; ++i) spring_and_step();
+    for (std::int64_t i = 0; i < n; ++i) spring_and_step(static_cast<double>(steps_ + i) * dt_);
   }
 
   // Multiplied, not accumulated: no round-off grows with the step count.
@@ -294,9 +297,31 @@ class OdeSimulation final : public Simulation {
     dBodyAddForceAtPos(pendulum_, force, 0.0, 0.0, attachment[0], attachment[1], attachment[2]);
   }
 
-  // One step of the world with the spring.
-  void spring_and_step() {
+  // The damping and the forcing (docs/model.md): ODE has no joint damper and
+  // no time-dependent force, so the generalised forces -c_theta thetadot +
+  // T0 sin(Omega t) on the hinge and -c_x xdot + F0 sin(Omega t) on the
+  // slider are added as a joint torque and a joint force, from the joints'
+  // own rates at the start of the step and from the step's starting time t,
+  // and held through the step like the spring: explicit damping (Variant::
+  // damping). Trap (sign, docs/adding-an-engine.md): dJointAddHingeTorque
+  // turns body 1 (the pendulum) about the hinge's axis, (0, -1, 0), which is
+  // the +theta sense, and dJointAddSliderForce pushes body 1 (the cart)
+  // along the slider's axis, +x; the hinge's and the slider's rates are
+  // thetadot and xdot (check_geometry() verifies both). Trap (forces
+  // consumed by the step, README): added afresh before every step. Not
+  // called for a system with neither, which then steps bit for bit as
+  // before.
+  void add_damping_and_forcing(double t) {
+    const Accelerations f = forcing(p_, t);
+    dJointAddHingeTorque(hinge_, f.theta - p_.c_theta * dJointGetHingeAngleRate(hinge_));
+    dJointAddSliderForce(slider_, f.x - p_.c_x * dJointGetSliderPositionRate(slider_));
+  }
+
+  // One step of the world from time t with the spring, the damping and the
+  // forcing.
+  void spring_and_step(double t) {
     add_spring_forces();
+    if (damped_or_forced_) add_damping_and_forcing(t);
     const int ok = quickstep_ ? dWorldQuickStep(world_.get(), dt_) : dWorldStep(world_.get(), dt_);
     // ODE returns 0 only when it cannot allocate its working memory.
     if (ok == 0) throw std::runtime_error("ODE: the step could not allocate its working memory");
@@ -365,6 +390,7 @@ class OdeSimulation final : public Simulation {
 
   Parameters p_;
   double dt_;
+  bool damped_or_forced_;
   bool quickstep_;
   Settings settings_;
   // Declared before the world, so destroyed after it.
@@ -425,6 +451,11 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
   }
   info.emplace_back("spring", "dBodyAddForceAtPos before each step, from its starting state");
   info.emplace_back("damping", "0 (linear and angular)");
+  if (is_damped(s.parameters) || is_forced(s.parameters)) {
+    info.emplace_back("joint_damping_and_forcing",
+                      "dJointAddHingeTorque and dJointAddSliderForce before each step, from the "
+                      "joints' starting rates and the step's starting time (explicit)");
+  }
   info.emplace_back("auto_disable", "off");
   info.emplace_back("collision", "none (no geometry, no space)");
   return {std::move(sim), "", std::move(info)};
@@ -438,8 +469,12 @@ constexpr Variant kVariants[] = {
     // back only 0.2 of that per step, so the bob runs at up to 1.7e-7 m beyond
     // L (erp=1 gives 6.5e-8 rad, erp=0 2.7e-5 rad). An adapter bug (sign,
     // inertia, force timing, accumulated forces) shows as 1e-4 rad or more.
+    // Damping (explicit, as the joint torque and force of the step's start):
+    // over 20 s of `damped` at dt 1e-3, 9.7e-8 rad from core's step with
+    // explicit damping, 1.5e-4 from the one with implicit damping; on
+    // `forced` 3.2e-8 and 6.5e-5.
     {"step", "ODE's dWorldStep: the joints solved exactly (Dantzig LCP)", 1,
-     Scheme::kSemiImplicitEuler, 1e-6},
+     Scheme::kSemiImplicitEuler, 1e-6, 0.0, false, DampingScheme::kExplicit},
     // Trap (QuickStep unconverged, README). QuickStep is that scheme only with
     // its iterations converged: at ODE's default 20 it is 1.7e-3 rad from
     // core's semi-implicit Euler over 10 s of `paper` at dt 1e-3 (1.3e-4 at 50
@@ -447,7 +482,8 @@ constexpr Variant kVariants[] = {
     // defaults it is not one semi-implicit Euler step, so it does not claim the
     // scheme.
     {"quickstep", "ODE's dWorldQuickStep: the joints solved iteratively (SOR; 20 iterations)", 1,
-     Scheme::kOther, 0.0, 0.0, /*unconverged_solver=*/true},
+     // Its damping is explicit too (shown with its iterations converged).
+     Scheme::kOther, 0.0, 0.0, /*unconverged_solver=*/true, DampingScheme::kExplicit},
 };
 
 }  // namespace

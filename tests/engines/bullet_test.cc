@@ -48,6 +48,40 @@ State semi_implicit_euler(const Parameters& p, State s0, double dt, std::int64_t
   return s0;
 }
 
+// Damping and forcing (README, Damping and forcing): the forcing's time is
+// the step count times dt in engine_steps too, carrying on from the steps
+// taken with step(): 1000 steps, then 1000 more of engine_steps, end where
+// 2000 steps end, bit for bit, on `forced`.
+TEST(BulletTest, EngineStepsCarryTheForcingsClockOn) {
+  const Scenario s = scenario("forced");
+  for (const char* variant : kVariants) {
+    auto a = build_or_fail(variant, s, s.dt);
+    auto e = build_or_fail(variant, s, s.dt);
+    ASSERT_TRUE(a && e);
+    for (int i = 0; i < 2000; ++i) a->step();
+    for (int i = 0; i < 1000; ++i) e->step();
+    e->engine_steps(1000);
+    EXPECT_EQ(e->state(), a->state()) << variant;
+    EXPECT_GT(std::abs(a->state().x), 1e-3) << variant;
+  }
+}
+
+// The info says how damping and forcing are applied, and only when there is
+// some: an undamped, unforced run's info is what it always was.
+TEST(BulletTest, InfoSaysHowDampingAndForcingAreApplied) {
+  for (const char* variant : kVariants) {
+    EXPECT_EQ(info_value(build(variant, scenario("paper"), 1e-3).info, "joint_damping_and_forcing"),
+              "<missing>")
+        << variant;
+    for (const char* name : {"damped", "forced"}) {
+      EXPECT_NE(info_value(build(variant, scenario(name), 1e-3).info, "joint_damping_and_forcing")
+                    .find("before each step"),
+                std::string::npos)
+          << variant << " " << name;
+    }
+  }
+}
+
 // The headers and the linked library are Bullet's double build; a float
 // build is invisible at dt 1e-3 but shows at 1e-4.
 TEST(BulletTest, InfoSaysBullet324InDoublePrecision) {

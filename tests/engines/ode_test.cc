@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <ode/ode.h>
 
@@ -136,6 +137,63 @@ TEST(OdeTest, StepFollowsSemiImplicitEulerSoForcesAreNotAccumulated) {
     ASSERT_TRUE(b.simulation);
     const double worst = testing::max_theta_difference(*b.simulation, s, semi_implicit_euler_step);
     EXPECT_LT(worst, std::string(name) == "paper" ? 1e-8 : 2e-5) << name;
+  }
+}
+
+// Damping and forcing (README, Damping and forcing). QuickStep is not
+// declared the semi-implicit Euler scheme at its default 20 iterations, so
+// the conformance suite does not test its damping: with its iterations
+// converged (1000) it is dWorldStep, and treats the damping explicitly, the
+// torque and force of the step's start. Measured over 20 s of `damped` at
+// dt 1e-3: 9.7e-8 rad from core's explicit-damping step (dWorldStep's ERP
+// difference), 1.5e-4 from the implicit one. At its default 20 iterations
+// it is neither: 3.7e-4 rad from the explicit step and 2.7e-4 from the
+// implicit one, the unconverged hinge's own error (1.7e-3 on `paper`, where
+// nothing damps it).
+TEST(OdeTest, QuickStepConvergedTreatsDampingExplicitly) {
+  const Scenario s = find_scenario("damped");
+  const BuildResult b = build("quickstep", s, {{"iterations", "1000"}});
+  ASSERT_TRUE(b.simulation);
+  const testing::ThetaDifferences d = testing::max_theta_differences(
+      *b.simulation, s, semi_implicit_euler_step, semi_implicit_euler_implicit_damping_step);
+  RecordProperty("explicit", fmt::format("{:.3e}", d.first));
+  RecordProperty("implicit", fmt::format("{:.3e}", d.second));
+  EXPECT_LT(d.first, 1e-6);
+  EXPECT_GT(d.second, 1e-5);
+  const BuildResult twenty = build("quickstep", s);
+  ASSERT_TRUE(twenty.simulation);
+  const testing::ThetaDifferences u = testing::max_theta_differences(
+      *twenty.simulation, s, semi_implicit_euler_step, semi_implicit_euler_implicit_damping_step);
+  RecordProperty("explicit_20_iterations", fmt::format("{:.3e}", u.first));
+  RecordProperty("implicit_20_iterations", fmt::format("{:.3e}", u.second));
+  EXPECT_GT(u.first, 1e-4);  // unconverged: neither scheme
+}
+
+// The forcing's time is the step count times dt in engine_steps too,
+// carrying on from the steps taken with step(): 1000 steps, then 1000 more of
+// engine_steps, end where 2000 steps end, bit for bit, on `forced`.
+TEST(OdeTest, EngineStepsCarryTheForcingsClockOn) {
+  const Scenario s = find_scenario("forced");
+  const BuildResult a = build("step", s);
+  const BuildResult e = build("step", s);
+  ASSERT_TRUE(a.simulation && e.simulation);
+  for (int i = 0; i < 2000; ++i) a.simulation->step();
+  for (int i = 0; i < 1000; ++i) e.simulation->step();
+  e.simulation->engine_steps(1000);
+  EXPECT_EQ(e.simulation->state(), a.simulation->state());
+  EXPECT_GT(std::abs(a.simulation->state().x), 1e-3);
+}
+
+// The info says how damping and forcing are applied, and only when there is
+// some: an undamped, unforced run's info is what it always was.
+TEST(OdeTest, InfoSaysHowDampingAndForcingAreApplied) {
+  EXPECT_EQ(info_value(build("step", find_scenario("paper")).info, "joint_damping_and_forcing"),
+            "<missing>");
+  for (const char* name : {"damped", "forced"}) {
+    EXPECT_NE(info_value(build("step", find_scenario(name)).info, "joint_damping_and_forcing")
+                  .find("dJointAddHingeTorque"),
+              std::string::npos)
+        << name;
   }
 }
 
