@@ -1,7 +1,9 @@
 // modalbench analyze: the eigen-solution of a scenario, laid out like the
 // paper's section 4, with the paper's printed values and errata beside it
-// when the scenario is the paper's configuration.
+// when the scenario is the paper's configuration; for a damped or forced
+// scenario also the state-space solution of docs/model.md's section 8.
 #include <cmath>
+#include <complex>
 #include <string>
 #include <vector>
 
@@ -21,8 +23,15 @@ Json matrix_json(const Eigen::Matrix2d& m) {
   return Json::array({Json::array({m(0, 0), m(0, 1)}), Json::array({m(1, 0), m(1, 1)})});
 }
 
+// The state-space modes: of the damped, forced response when there is one,
+// else of the undamped system (zeta 0, omega_d = omega).
+DampedModes state_space_modes(const Scenario& s, const ModalResponse& r) {
+  return r.damped ? r.damped->modes : solve_damped_modes(s.parameters);
+}
+
 Json analysis_json(const Scenario& s, const ModalResponse& r) {
   const ModalSolution& m = r.modes;
+  const DampedModes d = state_space_modes(s, r);
   Json shapes = Json::array();
   for (int i = 0; i < 2; ++i) shapes.push_back(Json::array({m.shapes(0, i), m.shapes(1, i)}));
   const ModalResponse::Terms terms = r.terms();
@@ -54,7 +63,40 @@ Json analysis_json(const Scenario& s, const ModalResponse& r) {
       {"modal_coefficients",
        {{"cos", pair_json(r.cos_coefficient)}, {"sin", pair_json(r.sin_coefficient)}}},
       {"response", response},
+      {"damping_matrix", matrix_json(d.damping)},
+      {"damping_ratio", pair_json(d.damping_ratio)},  // NaN (omega = 0) -> null
+      {"damped_omega_rad_s", pair_json(d.damped_omega)},
+      {"natural_omega_rad_s", pair_json(d.omega)},
   };
+  Json eigenvalues = Json::array();
+  for (int k = 0; k < 4; ++k) {
+    eigenvalues.push_back(Json::array({d.eigenvalues(k).real(), d.eigenvalues(k).imag()}));
+  }
+  out["state_eigenvalues"] = eigenvalues;
+  const Parameters& p = s.parameters;
+  if (is_damped(p) || is_forced(p)) {
+    Json& params = out["parameters"];
+    params["c_theta"] = p.c_theta;
+    params["c_x"] = p.c_x;
+    params["F0"] = p.F0;
+    params["T0"] = p.T0;
+    params["Omega"] = p.Omega;
+    Json shapes_c = Json::array();
+    for (int i = 0; i < 2; ++i) {
+      shapes_c.push_back(
+          Json::array({Json::array({d.shapes(0, i).real(), d.shapes(0, i).imag()}),
+                       Json::array({d.shapes(1, i).real(), d.shapes(1, i).imag()})}));
+    }
+    out["complex_mode_shapes"] = shapes_c;
+  }
+  if (is_forced(p)) {
+    const SteadyState ss = steady_state(p, p.Omega);
+    out["steady_state"] = {{"omega_rad_s", p.Omega},
+                           {"theta_amp", ss.theta.amplitude},
+                           {"theta_phase", ss.theta.phase},
+                           {"x_amp", ss.x.amplitude},
+                           {"x_phase", ss.x.phase}};
+  }
   if (is_paper_configuration(s.parameters, s.initial_state())) {
     Json rows = Json::array();
     for (const PrintedValue& v : compare_with_paper(r)) {
@@ -85,6 +127,91 @@ std::string term(double coefficient, const char* function, double omega, bool fi
     return fmt::format("{}{:.6g}{}", sign, std::abs(coefficient), function[0] == 's' ? " t" : "");
   }
   return fmt::format("{}{:.6g} {}({:.6g} t)", sign, std::abs(coefficient), function, omega);
+}
+
+// "e^(-0.0822 t) (0.01 cos(3.36 t) - 0.02 sin(3.36 t))" for mode j's part of
+// the transient in row `row` of z; "" when it is 0.
+std::string transient_term(const DampedResponse& d, int row, int j) {
+  const DampedModes& m = d.modes;
+  const std::complex<double> la = m.eigenvalues(2 * j);
+  if (m.overdamped.at(static_cast<std::size_t>(j))) {
+    const std::complex<double> lb = m.eigenvalues(2 * j + 1);
+    const double ca = d.transient(row, 2 * j).real();
+    const double cb = d.transient(row, 2 * j + 1).real();
+    if (ca == 0.0 && cb == 0.0) return "";
+    return fmt::format("({:.6g} e^({:.6g} t) + {:.6g} e^({:.6g} t))", ca, la.real(), cb, lb.real());
+  }
+  const std::complex<double> w = 2.0 * d.transient(row, 2 * j);
+  if (w == 0.0) return "";
+  std::string inner =
+      term(w.real(), "cos", la.imag(), true) + term(-w.imag(), "sin", la.imag(), w.real() == 0.0);
+  return fmt::format("e^({:.6g} t) ({})", la.real(), inner);
+}
+
+void print_damped(const Scenario& s, const ModalResponse& r) {
+  const Parameters& p = s.parameters;
+  const DampedModes d = state_space_modes(s, r);
+  fmt::print(
+      "\nDamping and forcing (docs/model.md, section 8): M q'' + C q' + K q = f sin(Omega t)\n");
+  fmt::print("  C = [ {:>10.6g} {:>10.6g} ]    f = (T0, F0) = ({} N m, {} N), Omega = {} rad/s\n",
+             d.damping(0, 0), d.damping(0, 1), p.T0, p.F0, p.Omega);
+  fmt::print("      [ {:>10.6g} {:>10.6g} ]\n\n", d.damping(1, 0), d.damping(1, 1));
+  fmt::print("State-space eigenvalues of A = [[0, I], [-M^-1 K, -M^-1 C]]\n");
+  fmt::print(
+      "  mode  lambda (1/s)                          omega = |lambda| (rad/s)  zeta          "
+      "omega_d (rad/s)\n");
+  for (int j = 0; j < 2; ++j) {
+    const std::complex<double> la = d.eigenvalues(2 * j);
+    const std::complex<double> lb = d.eigenvalues(2 * j + 1);
+    const std::string lambda =
+        d.overdamped.at(static_cast<std::size_t>(j))
+            ? fmt::format("{:.10g}, {:.10g} (overdamped)", la.real(), lb.real())
+            : fmt::format("{:.10g} +- {:.10g} i", la.real(), la.imag());
+    fmt::print("  {:<4}  {:<36}  {:<24.10g}  {:<12.8g}  {:.10g}\n", j + 1, lambda, d.omega(j),
+               d.damping_ratio(j), d.damped_omega(j));
+  }
+  fmt::print("Complex mode shapes: phi_j = (1, x/theta)\n");
+  for (int j = 0; j < 2; ++j) {
+    const std::complex<double> ratio = d.shapes(1, j);
+    if (d.shapes(0, j) == 0.0) {
+      fmt::print("  mode {}: the cart alone, theta = 0\n", j + 1);
+    } else {
+      fmt::print(
+          "  mode {}: x/theta = {:.8g} {} {:.8g} i (m/rad; |.| = {:.8g}, arg = {:.8g} rad)\n",
+          j + 1, ratio.real(), ratio.imag() < 0 ? '-' : '+', std::abs(ratio.imag()),
+          std::abs(ratio), std::arg(ratio));
+    }
+  }
+  if (is_forced(p)) {
+    const SteadyState ss = steady_state(p, p.Omega);
+    fmt::print("\nSteady state at Omega = {} rad/s (amplitude sin(Omega t + phase))\n", p.Omega);
+    fmt::print("  theta: amplitude {:.10g} rad, phase {:.10g} rad\n", ss.theta.amplitude,
+               ss.theta.phase);
+    fmt::print("  x:     amplitude {:.10g} m, phase {:.10g} rad\n", ss.x.amplitude, ss.x.phase);
+  }
+  if (!r.damped) return;
+  fmt::print("\nResponse: z(t) = exp(A t) (z0 - z_ss(0)) + z_ss(t)\n");
+  if (!d.diagonalisable) {
+    fmt::print("  A has a repeated eigenvalue without a basis of eigenvectors: exp(A t) itself\n");
+    return;
+  }
+  const SteadyState ss = is_forced(p) ? steady_state(p, p.Omega) : SteadyState{};
+  for (int row = 0; row < 2; ++row) {
+    std::string line;
+    for (int j = 0; j < 2; ++j) {
+      const std::string t = transient_term(*r.damped, row, j);
+      if (t.empty()) continue;
+      line += (line.empty() ? "" : " + ") + t;
+    }
+    const Harmonic& h = row == 0 ? ss.theta : ss.x;
+    if (h.amplitude != 0.0) {
+      line += fmt::format("{}{:.6g} sin({:.6g} t {} {:.6g})", line.empty() ? "" : " + ",
+                          h.amplitude, p.Omega, h.phase < 0 ? '-' : '+', std::abs(h.phase));
+    }
+    fmt::print("  {:<8} = {} {}\n",
+               fmt::format("{}(t)", kCoordinateNames[static_cast<std::size_t>(row)]),
+               line.empty() ? "0" : line, kUnits[row]);
+  }
 }
 
 void print_text(const Scenario& s, const ModalResponse& r) {
@@ -146,7 +273,11 @@ void print_text(const Scenario& s, const ModalResponse& r) {
     }
   }
 
-  fmt::print("\nResponse (eq. 16, with correct coefficients)\n");
+  if (r.damped) {
+    fmt::print("\nResponse of the undamped, unforced system (eq. 16, with correct coefficients)\n");
+  } else {
+    fmt::print("\nResponse (eq. 16, with correct coefficients)\n");
+  }
   const ModalResponse::Terms terms = r.terms();
   for (int row = 0; row < 4; ++row) {
     std::string line;
@@ -158,6 +289,8 @@ void print_text(const Scenario& s, const ModalResponse& r) {
                fmt::format("{}(t)", kCoordinateNames[static_cast<std::size_t>(row)]),
                line.empty() ? "0" : line, kUnits[row]);
   }
+
+  if (is_damped(p) || is_forced(p)) print_damped(s, r);
 
   if (!is_paper_configuration(p, s0)) return;
   fmt::print("\nAgainst the paper's printed values{}\n",
