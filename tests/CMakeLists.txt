@@ -33,7 +33,7 @@ function(modalbench_cli_test name)
   add_dependencies(${name} modalbench)
 endfunction()
 
-modalbench_cli_test(cli_test cli/cli_test.cc)
+modalbench_cli_test(cli_test cli/cli_test.cc cli/analyze_damped_test.cc)
 # The sweep, and the results contract of sweep, merge and the timing binary.
 modalbench_cli_test(sweep_test sweep/sweep_test.cc sweep/contract_test.cc)
 if(MODALBENCH_BUILD_BENCHMARKS)
