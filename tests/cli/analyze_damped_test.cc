@@ -115,12 +115,12 @@ TEST_F(AnalyzeDampedTest, TextNamesTheDampedQuantities) {
 }
 
 // An undamped scenario: every field the JSON had before damping existed is
-// there with the same value (tests/cli/data holds that JSON, written by the
+// there with the same value (tests/cli holds that JSON, written by the
 // build before this change), and the new ones say "undamped".
 TEST_F(AnalyzeDampedTest, UndampedJsonKeepsEveryExistingField) {
   for (const char* scenario : {"paper", "paper-point-mass", "stiff"}) {
     const nlohmann::json before = nlohmann::json::parse(
-        read_text(fs::path(MODALBENCH_SOURCE_DIR) / "tests/cli/data" /
+        read_text(fs::path(MODALBENCH_SOURCE_DIR) / "tests/cli" /
                   (std::string("analyze-") + scenario + "-before-damping.json")));
     ASSERT_FALSE(before.empty()) << scenario;
     const nlohmann::json now = analyze_json(std::string("--scenario ") + scenario);
