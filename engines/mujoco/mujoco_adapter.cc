@@ -1,5 +1,6 @@
 // The MuJoCo adapter: the scenario as MJCF, loaded from memory; the spring
-// as a passive force evaluated at every integrator stage.
+// and the forcing as a passive force evaluated at every integrator stage, the
+// damping as the joints' own (native) dof damping.
 #include "engines/mujoco/mujoco_adapter.h"
 
 #include <array>
@@ -21,13 +22,15 @@ namespace modalbench::engines::mujoco {
 
 namespace {
 
-// The spring's parameters travel inside each model, as the custom numeric
-// field below, so that one process-wide callback serves every model. Its
-// numbers: k, a, and a tag that tag_spring() writes once the model is
-// compiled: the model's own address, so that the callback recognises
-// modalbench's models by one comparison, with no name looked up per call.
+// The spring's and the forcing's parameters travel inside each model, as the
+// custom numeric field below, so that one process-wide callback serves every
+// model. Its numbers: k, a, T0, F0, Omega, and a tag that tag_spring() writes
+// once the model is compiled: the model's own address, so that the callback
+// recognises modalbench's models by one comparison, with no name looked up
+// per call.
 constexpr const char* kSpringField = "modalbench_spring";
-constexpr int kSpringSize = 3;  // k, a, tag
+constexpr int kSpringSize = 6;  // k, a, T0, F0, Omega, tag
+constexpr int kTag = kSpringSize - 1;
 static_assert(sizeof(mjtNum) == sizeof(std::uint64_t) &&
                   sizeof(std::uintptr_t) <= sizeof(std::uint64_t),
               "the spring's tag is a model address held in one mjtNum");
@@ -53,7 +56,7 @@ std::uint64_t address_of(const mjModel* m) {
 void spring_passive_force(const mjModel* m, mjData* d) {
   if (m->nnumeric < 1 || m->numeric_size[0] != kSpringSize) return;
   const mjtNum* spring = m->numeric_data + m->numeric_adr[0];
-  if (std::bit_cast<std::uint64_t>(spring[2]) != address_of(m)) return;
+  if (std::bit_cast<std::uint64_t>(spring[kTag]) != address_of(m)) return;
   const mjtNum k = spring[0];
   const mjtNum a = spring[1];
   // Joint 0 is the hinge (theta), joint 1 the slide (x), each with one qpos
@@ -63,6 +66,18 @@ void spring_passive_force(const mjModel* m, mjData* d) {
   const mjtNum elongation = d->qpos[1] - a * std::sin(theta);
   d->qfrc_passive[0] += k * a * std::cos(theta) * elongation;
   d->qfrc_passive[1] -= k * elongation;
+  // Trap (forcing at the stage's time, README): the forcing T0 sin(Omega t)
+  // on theta and F0 sin(Omega t) on x (docs/model.md), from d->time, which
+  // RK4 sets to each stage's own time before the stage's mj_forward (the
+  // step's start under Euler and implicit). Skipped when unforced, so that
+  // the paper's system is bit for bit what it was.
+  const mjtNum torque = spring[2];
+  const mjtNum force = spring[3];
+  if (torque != 0.0 || force != 0.0) {
+    const mjtNum s = std::sin(spring[4] * d->time);
+    d->qfrc_passive[0] += torque * s;
+    d->qfrc_passive[1] += force * s;
+  }
 }
 
 // Resolves the spring once per model, after it is compiled: checks that the
@@ -78,7 +93,7 @@ void tag_spring(mjModel* m) {
   if (!ok)
     throw std::logic_error(
         "MuJoCo adapter: the compiled model is not laid out as make_mjcf writes it");
-  m->numeric_data[m->numeric_adr[0] + 2] = std::bit_cast<mjtNum>(address_of(m));
+  m->numeric_data[m->numeric_adr[0] + kTag] = std::bit_cast<mjtNum>(address_of(m));
 }
 
 // Trap (warnings on stdout, README): MuJoCo's default warning handler prints
@@ -111,7 +126,9 @@ const char* integrator_name(std::string_view variant) {
 // default is 9.81. Trap (geoms cost every step, README): no geom at all:
 // nothing collides and nothing is drawn, and mj_step would still place every
 // geom at every stage (measured: two geoms cost 2 to 3 % of the step); the
-// inertial elements give the bodies their mass, not geoms.
+// inertial elements give the bodies their mass, not geoms. The damping is the
+// joints' own `damping` attribute (0, MuJoCo's default, when undamped: the
+// model is then the one without it).
 std::string make_mjcf(const Scenario& s, std::string_view variant, double dt) {
   const Parameters& p = s.parameters;
   const double icm = bob_inertia_cm(p);
@@ -126,14 +143,15 @@ std::string make_mjcf(const Scenario& s, std::string_view variant, double dt) {
     <flag contact="disable"/>
   </option>
   <custom>
-    <!-- k, a, and the tag that tag_spring() writes after compiling. -->
-    <numeric name="{field}" data="{k:.17g} {a:.17g} 0"/>
+    <!-- k, a, T0, F0, Omega, and the tag that tag_spring() writes after
+         compiling. -->
+    <numeric name="{field}" data="{k:.17g} {a:.17g} {T0:.17g} {F0:.17g} {Omega:.17g} 0"/>
   </custom>
   <worldbody>
     <body name="pendulum">
       <!-- Trap (sign, docs/adding-an-engine.md): a hinge about +y swings the
            bob towards -x; about -y, positive theta swings it towards +x. -->
-      <joint name="theta" type="hinge" axis="0 -1 0"/>
+      <joint name="theta" type="hinge" axis="0 -1 0" damping="{c_theta:.17g}"/>
       <!-- Trap (inertia, docs/adding-an-engine.md): the bob's inertia about
            its own centre, which sits at L below the pivot; MuJoCo adds m1 L^2
            itself. The rod is massless. -->
@@ -141,7 +159,7 @@ std::string make_mjcf(const Scenario& s, std::string_view variant, double dt) {
     </body>
     <!-- The cart on its rail at z = -a; its rotational inertia plays no part. -->
     <body name="cart" pos="0 0 {minus_a:.17g}">
-      <joint name="x" type="slide" axis="1 0 0"/>
+      <joint name="x" type="slide" axis="1 0 0" damping="{c_x:.17g}"/>
       <inertial pos="0 0 0" mass="{m2:.17g}" diaginertia="1 1 1"/>
     </body>
   </worldbody>
@@ -150,7 +168,9 @@ std::string make_mjcf(const Scenario& s, std::string_view variant, double dt) {
       fmt::arg("name", s.name), fmt::arg("dt", dt), fmt::arg("minus_g", -p.g),
       fmt::arg("integrator", integrator_name(variant)), fmt::arg("field", kSpringField),
       fmt::arg("k", p.k), fmt::arg("a", p.a), fmt::arg("minus_L", -p.L), fmt::arg("m1", p.m1),
-      fmt::arg("icm", icm), fmt::arg("minus_a", -p.a), fmt::arg("m2", p.m2));
+      fmt::arg("icm", icm), fmt::arg("minus_a", -p.a), fmt::arg("m2", p.m2), fmt::arg("T0", p.T0),
+      fmt::arg("F0", p.F0), fmt::arg("Omega", p.Omega), fmt::arg("c_theta", p.c_theta),
+      fmt::arg("c_x", p.c_x));
 }
 
 struct ModelDeleter {
@@ -285,7 +305,12 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
       {"timestep", fmt::format("{}", dt)},
       {"spring", "mjcb_passive, every integrator stage"},
       {"contacts", "disabled"},
-      {"joint_damping", "0"},
+      {"joint_damping", is_damped(s.parameters)
+                            ? fmt::format("hinge {}, slide {} (the joints' damping attribute)",
+                                          s.parameters.c_theta, s.parameters.c_x)
+                            : "0"},
+      {"forcing",
+       is_forced(s.parameters) ? "mjcb_passive from d->time, every integrator stage" : "none"},
       {"armature", "0"},
   };
   return {std::move(sim), "", std::move(info)};
@@ -295,10 +320,11 @@ constexpr Variant kVariants[] = {
     // Against core's semi-implicit Euler over 10 s of `paper`: 4e-16 rad (euler) and
     // 9e-17 rad (implicit): round-off. Trap (implicit is Euler here, README):
     // without damping, implicit equals Euler.
-    {"euler", "MuJoCo's semi-implicit Euler (mjINT_EULER)", 1, Scheme::kSemiImplicitEuler, 1e-14},
+    {"euler", "MuJoCo's semi-implicit Euler (mjINT_EULER)", 1, Scheme::kSemiImplicitEuler, 1e-14,
+     0.0, false, DampingScheme::kImplicit},
     {"rk4", "MuJoCo's classical fourth-order Runge-Kutta (mjINT_RK4)", 4},
-    {"implicit", "MuJoCo's implicit-in-velocity Euler (mjINT_IMPLICIT); no damping here", 1,
-     Scheme::kSemiImplicitEuler, 1e-14},
+    {"implicit", "MuJoCo's implicit-in-velocity Euler (mjINT_IMPLICIT)", 1,
+     Scheme::kSemiImplicitEuler, 1e-14, 0.0, false, DampingScheme::kImplicit},
 };
 
 }  // namespace

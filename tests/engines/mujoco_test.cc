@@ -1,8 +1,14 @@
 // Tests where MuJoCo differs from the other engines: its RK4 with the spring
 // at every stage, its implicit integrator, its process-wide passive-force
-// callback, and its state reset on bad numbers.
+// callback, its state reset on bad numbers, and how each integrator treats
+// the joints' damping and the forcing.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <initializer_list>
+#include <span>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -21,6 +27,10 @@ std::unique_ptr<Simulation> build(const std::string& variant, const Scenario& s)
   BuildResult b = ev.engine->build(s, *ev.variant, s.dt, {});
   EXPECT_TRUE(b.simulation) << b.refusal;
   return std::move(b.simulation);
+}
+
+Scenario scenario(const std::string& name, std::initializer_list<Override> overrides = {}) {
+  return find_scenario(name, std::span<const Override>(overrides.begin(), overrides.size()));
 }
 
 // MuJoCo's RK4 is the classical scheme on (q, qdot): with the spring
@@ -152,6 +162,183 @@ TEST(MujocoTest, InfoNamesVersionPrecisionAndIntegrator) {
   }
   EXPECT_EQ(b.info[0].second.rfind("2.", 0), 0u) << b.info[0].second;
   EXPECT_EQ(b.info[1].second.rfind("double", 0), 0u) << b.info[1].second;
+}
+
+// ---------------------------------------------------------------------------
+// Damping and forcing
+// ---------------------------------------------------------------------------
+
+// `forced` with a torque on the pendulum as well, at a step large enough
+// (1e-2 s) that the explicit and the implicit damping differ far above
+// round-off: both forcings, both dampers.
+Scenario forced_both_ways() { return scenario("forced", {{"T0", "0.3"}, {"dt", "0.01"}}); }
+
+// Steps `sim` and `step(parameters, state, dt, t)` side by side through the
+// scenario from its initial state, t the engine's own time at the step's
+// start (MuJoCo's clock adds dt at every step, and the forcing is evaluated
+// at it, as the harness evaluates the references); returns the largest
+// |theta| difference.
+template <typename Step>
+double max_theta_difference_at_engine_time(Simulation& sim, const Scenario& s, Step step) {
+  State q = s.initial_state();
+  double worst = 0.0;
+  for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
+    q = step(s.parameters, q, s.dt, sim.time());
+    sim.step();
+    worst = std::max(worst, std::abs(sim.state().theta - q.theta));
+  }
+  return worst;
+}
+
+// A moving state away from rest, so that both dampers act.
+constexpr State kMoving{0.1, 0.02, 0.5, -0.3};
+
+// Steps `sim` `n` times from kMoving; at each step compares the engine's new
+// state with `expected` and `other` (core steps) taken from the engine's own
+// state before it, at its time. Returns the largest differences (any
+// coordinate) from each.
+template <typename Expected, typename Other>
+std::pair<double, double> one_step_differences(Simulation& sim, const Parameters& p, double dt,
+                                               int n, Expected expected, Other other) {
+  sim.set_state(kMoving);
+  double from_expected = 0.0;
+  double from_other = 0.0;
+  auto worst = [](const State& a, const State& b) {
+    return std::max({std::abs(a.theta - b.theta), std::abs(a.x - b.x),
+                     std::abs(a.thetadot - b.thetadot), std::abs(a.xdot - b.xdot)});
+  };
+  for (int i = 0; i < n; ++i) {
+    const State before = sim.state();
+    const double t = sim.time();
+    sim.step();
+    from_expected = std::max(from_expected, worst(sim.state(), expected(p, before, dt, t)));
+    from_other = std::max(from_other, worst(sim.state(), other(p, before, dt, t)));
+  }
+  return {from_expected, from_other};
+}
+
+// MuJoCo 2.2's Euler integrates dof damping implicitly: it factorises
+// M + h D and solves for the accelerations, so the new velocities are
+// (M v + h f) / (M + h C), core's semi_implicit_euler_implicit_damping_step;
+// the forcing is that of the step's start (d->time there). `implicit` does
+// the same here: the damping is this model's only velocity-dependent force.
+// The explicit-damping step differs by 5e-5 at this step.
+TEST(MujocoTest, EulerAndImplicitIntegrateTheDampingImplicitly) {
+  const Scenario s = forced_both_ways();
+  for (const char* variant : {"euler", "implicit"}) {
+    const auto sim = build(variant, s);
+    ASSERT_TRUE(sim);
+    const auto [implicit, explicit_] =
+        one_step_differences(*sim, s.parameters, s.dt, 5, semi_implicit_euler_implicit_damping_step,
+                             semi_implicit_euler_step);
+    EXPECT_LT(implicit, 1e-15) << variant;  // measured: 0, bit for bit
+    EXPECT_GT(explicit_, 1e-6) << variant;  // measured: 5.2e-5
+    EXPECT_EQ(find_variant(std::string("mujoco:") + variant).variant->damping,
+              DampingScheme::kImplicit);
+  }
+}
+
+// Over `damped` and `forced` (shortened to 5 s), Euler and implicit follow
+// core's implicit-damping step within their scheme tolerance, and not the
+// explicit-damping one. Measured: 2.8e-15 (damped) and 2.3e-15 rad (forced)
+// from the implicit step, 1.0e-4 and 4.8e-5 rad from the explicit one.
+TEST(MujocoTest, EulerAndImplicitFollowTheImplicitDampingStepOnDampedAndForced) {
+  for (const char* name : {"damped", "forced"}) {
+    const Scenario s = scenario(name, {{"duration", "5"}});
+    for (const char* variant : {"euler", "implicit"}) {
+      const EngineVariant ev = find_variant(std::string("mujoco:") + variant);
+      const auto implicit = build(variant, s);
+      const auto explicit_ = build(variant, s);
+      ASSERT_TRUE(implicit && explicit_);
+      const double to_implicit = max_theta_difference_at_engine_time(
+          *implicit, s, semi_implicit_euler_implicit_damping_step);
+      const double to_explicit =
+          max_theta_difference_at_engine_time(*explicit_, s, semi_implicit_euler_step);
+      EXPECT_LT(to_implicit, ev.variant->scheme_tolerance) << name << " " << variant;
+      EXPECT_GT(to_explicit, 100 * ev.variant->scheme_tolerance) << name << " " << variant;
+    }
+  }
+}
+
+// The times the passive-force callback sees: the adapter's callback wrapped
+// by one that records d->time. One RK4 step of h from t = 0 evaluates the
+// forces at 0 (mj_step's mj_forward, RK4's first stage), h/2, h/2 and h.
+std::vector<double> g_callback_times;
+mjfGeneric g_adapter_callback = nullptr;
+void recording_callback(const mjModel* m, mjData* d) {
+  g_callback_times.push_back(d->time);
+  g_adapter_callback(m, d);
+}
+
+TEST(MujocoTest, Rk4EvaluatesTheForcingAtEachStagesTime) {
+  const Scenario s = forced_both_ways();
+  const auto sim = build("rk4", s);
+  ASSERT_TRUE(sim);
+  ASSERT_NE(mjcb_passive, nullptr);
+  g_adapter_callback = mjcb_passive;
+  g_callback_times.clear();
+  g_callback_times.reserve(16);
+  mjcb_passive = &recording_callback;
+  sim->step();
+  const double t1 = sim->time();
+  sim->step();
+  mjcb_passive = g_adapter_callback;
+  const double h = s.dt;
+  EXPECT_EQ(g_callback_times, (std::vector<double>{0.0, 0.5 * h, 0.5 * h, h, t1, t1 + 0.5 * h,
+                                                   t1 + 0.5 * h, t1 + h}));
+  EXPECT_EQ(t1, h);
+}
+
+// MuJoCo's RK4 with dof damping and the forcing in the callback is core's
+// rk4_step with each stage at its own time (damping at every stage): to
+// round-off over 5 s of `forced` with both forcings. Its observed order on
+// `forced` against the nonlinear reference, between dt 4e-3 and 2e-3, is 4.
+TEST(MujocoTest, Rk4KeepsDampingAndForcingAtEveryStage) {
+  const Scenario s = scenario("forced", {{"T0", "0.3"}, {"duration", "5"}});
+  const auto sim = build("rk4", s);
+  ASSERT_TRUE(sim);
+  EXPECT_LT(max_theta_difference_at_engine_time(*sim, s, rk4_step), 1e-13);  // measured: 1.9e-16
+
+  const EngineVariant ev = find_variant("mujoco:rk4");
+  RunSettings coarse;
+  coarse.dt = 4e-3;
+  RunSettings fine;
+  fine.dt = 2e-3;
+  const Scenario forced = scenario("forced");
+  const double order = std::log2(run(ev, forced, coarse).vs_nonlinear.rms[0] /
+                                 run(ev, forced, fine).vs_nonlinear.rms[0]);
+  EXPECT_NEAR(order, 4.0, 0.3);  // measured: 4.002
+}
+
+// MuJoCo's clock adds dt at every step (3.4e-12 s short of 20 s after 2e4
+// steps of 1e-3) and the forcing is evaluated at it. Against core's step at
+// the engine's own time Euler is round-off over the whole of `forced`;
+// against core's at k dt, the clock's drift shows (measured: 3.7e-15 and
+// 6.4e-13 rad). The harness evaluates the references at the engine's time,
+// so the drift costs no accuracy.
+TEST(MujocoTest, ForcingIsEvaluatedAtMujocosOwnClock) {
+  const Scenario s = scenario("forced");
+  const auto at_engine_time = build("euler", s);
+  const auto at_k_dt = build("euler", s);
+  ASSERT_TRUE(at_engine_time && at_k_dt);
+  EXPECT_LT(max_theta_difference_at_engine_time(*at_engine_time, s,
+                                                semi_implicit_euler_implicit_damping_step),
+            1e-14);
+  EXPECT_GT(testing::max_theta_difference(*at_k_dt, s, semi_implicit_euler_implicit_damping_step),
+            1e-13);
+  EXPECT_NE(at_k_dt->time(), static_cast<double>(s.steps(s.dt)) * s.dt);
+}
+
+TEST(MujocoTest, InfoSaysHowDampingAndForcingAreBuilt) {
+  const EngineVariant ev = find_variant("mujoco:euler");
+  const BuildResult damped = ev.engine->build(scenario("forced"), *ev.variant, 1e-3, {});
+  ASSERT_TRUE(damped.simulation);
+  EXPECT_EQ(testing::info_value(damped.info, "joint_damping"),
+            "hinge 0.1, slide 1 (the joints' damping attribute)");
+  EXPECT_NE(testing::info_value(damped.info, "forcing").find("d->time"), std::string::npos);
+  const BuildResult paper = ev.engine->build(scenario("paper"), *ev.variant, 1e-3, {});
+  EXPECT_EQ(testing::info_value(paper.info, "joint_damping"), "0");
+  EXPECT_EQ(testing::info_value(paper.info, "forcing"), "none");
 }
 
 }  // namespace
