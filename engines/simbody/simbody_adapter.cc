@@ -32,9 +32,12 @@ constexpr VariantSpec kSpecs[] = {
     // one semi-implicit Euler step of the equations of motion. Against core's
     // over 10 s of `paper` at dt 1e-3: 2.9e-13 rad, the round-off of Simbody's
     // own arithmetic (an adapter bug in a sign, an inertia or a force shows as
-    // 1e-4 rad or more).
+    // 1e-4 rad or more). Trap (damping at the step's start, README): the
+    // damper's force is that of the starting velocities, the forcing that of
+    // the starting time: core's explicit-damping step (6.5e-14 rad over 5 s
+    // of `forced`).
     {{"semi-explicit-euler", "semi-explicit (symplectic) Euler at a fixed step", 1,
-      Scheme::kSemiImplicitEuler, 1e-12},
+      Scheme::kSemiImplicitEuler, 1e-12, 0.0, false, DampingScheme::kExplicit},
      Method::kSemiExplicitEuler},
     {{"semi-explicit-euler2", "semi-explicit Euler with step doubling at a fixed step", 1},
      Method::kSemiExplicitEuler2},
@@ -87,7 +90,8 @@ class SimbodySimulation final : public Simulation {
 
  private:
   static ModelParameters parameters(const Parameters& p) {
-    return {p.m1, p.m2, p.k, p.L, p.a, p.g, bob_inertia_cm(p)};
+    return {p.m1,      p.m2,  p.k,  p.L,  p.a,    p.g, bob_inertia_cm(p),
+            p.c_theta, p.c_x, p.T0, p.F0, p.Omega};
   }
 
   Model model_;
@@ -106,6 +110,13 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
                                  kAdaptiveAccuracy, dt)
                    : fmt::format("fixed, {} s", dt)},
       {"spring", "Force::Custom, every integrator stage"},
+      {"damping", is_damped(s.parameters)
+                      ? fmt::format("Force::MobilityLinearDamper, hinge {}, slider {}",
+                                    s.parameters.c_theta, s.parameters.c_x)
+                      : "none"},
+      {"forcing", is_forced(s.parameters)
+                      ? "Force::Custom from the state's time, every integrator stage"
+                      : "none"},
       {"gravity", "Force::UniformGravity"},
       {"contacts", "none (no contact geometry)"},
   };

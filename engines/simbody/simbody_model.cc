@@ -47,6 +47,41 @@ class Spring : public SimTK::Force::Custom::Implementation {
   double a_;
 };
 
+// The harmonic forcing of docs/model.md, T0 sin(Omega t) on theta and F0
+// sin(Omega t) on x, as generalised forces on the two mobilisers. Trap
+// (forcing from the state's time, README): t is the time of the state
+// calcForce is given, which each integrator stage sets to its own
+// (Force::MobilityDiscreteForce would hold one value through the step).
+class Forcing : public SimTK::Force::Custom::Implementation {
+ public:
+  Forcing(const SimTK::MobilizedBody::Pin& pin, const SimTK::MobilizedBody::Slider& cart,
+          double torque, double force, double omega)
+      : pin_(pin), cart_(cart), torque_(torque), force_(force), omega_(omega) {}
+
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& /*body_forces*/,
+                 SimTK::Vector_<SimTK::Vec3>& /*particle_forces*/,
+                 SimTK::Vector& mobility_forces) const override {
+    const double t = s.getTime();
+    if (times_ != nullptr) times_->push_back(t);
+    const double sine = std::sin(omega_ * t);
+    pin_.applyOneMobilityForce(s, 0, torque_ * sine, mobility_forces);
+    cart_.applyOneMobilityForce(s, 0, force_ * sine, mobility_forces);
+  }
+
+  // Work done from outside: no potential energy.
+  SimTK::Real calcPotentialEnergy(const SimTK::State& /*s*/) const override { return 0.0; }
+
+  void record_times(std::vector<double>* times) { times_ = times; }
+
+ private:
+  const SimTK::MobilizedBody::Pin& pin_;
+  const SimTK::MobilizedBody::Slider& cart_;
+  double torque_;
+  double force_;
+  double omega_;
+  std::vector<double>* times_ = nullptr;
+};
+
 // Trap (sign, docs/adding-an-engine.md): a Pin turns about the common z axis
 // of its frames. Turned by +90 deg about x, that axis is world -y, about which
 // positive theta swings the bob towards +x.
@@ -129,6 +164,17 @@ struct Model::Impl {
         cart(matter.Ground(), SimTK::Transform(SimTK::Vec3(0, 0, -p.a)), cart_body(p),
              SimTK::Transform()),
         spring(forces, new Spring(pin, cart, p.k, p.a)) {
+    // The damping: Simbody's own linear damper on each mobility (-c u, of
+    // the state's velocity at every stage). Trap (only what the scenario
+    // has, README): a damper or forcing element is added only when its
+    // coefficient is not 0, so that the paper's system is the same force
+    // elements as before, bit for bit.
+    if (p.c_theta != 0.0) SimTK::Force::MobilityLinearDamper(forces, pin, 0, p.c_theta);
+    if (p.c_x != 0.0) SimTK::Force::MobilityLinearDamper(forces, cart, 0, p.c_x);
+    if (p.T0 != 0.0 || p.F0 != 0.0) {
+      forcing = new Forcing(pin, cart, p.T0, p.F0, p.Omega);
+      SimTK::Force::Custom(forces, forcing);  // the subsystem owns it
+    }
     default_state = system.realizeTopology();
     integrator = make_integrator(m, system, step);
   }
@@ -146,6 +192,7 @@ struct Model::Impl {
   SimTK::MobilizedBody::Pin pin;
   SimTK::MobilizedBody::Slider cart;
   SimTK::Force::Custom spring;
+  Forcing* forcing = nullptr;  // owned by `forces`; null when unforced
   SimTK::State default_state;
   std::unique_ptr<SimTK::Integrator> integrator;
 };
@@ -243,6 +290,10 @@ std::vector<std::pair<std::string, double>> Model::statistics() const {
           {"integrator_steps_attempted", i.getNumStepsAttempted()},
           {"error_test_failures", i.getNumErrorTestFailures()},
           {"realizations", i.getNumRealizations()}};
+}
+
+void Model::record_forcing_times(std::vector<double>* times) {
+  if (impl_->forcing != nullptr) impl_->forcing->record_times(times);
 }
 
 std::string Model::version() {

@@ -32,6 +32,13 @@ inline constexpr double kAdaptiveAccuracy = 1e-8;
 struct ModelParameters {
   double m1, m2, k, L, a, g;
   double bob_inertia_cm;  ///< 2/5 m1 r^2
+  // Damping and forcing (docs/model.md); all 0: the paper's system, built
+  // without them.
+  double c_theta = 0.0;  ///< hinge damping, N m s/rad
+  double c_x = 0.0;      ///< cart damping, N s/m
+  double T0 = 0.0;       ///< torque on the pendulum, T0 sin(Omega t), N m
+  double F0 = 0.0;       ///< force on the cart, F0 sin(Omega t), N
+  double Omega = 0.0;    ///< rad/s
 };
 
 struct ModelState {
@@ -60,6 +67,11 @@ class Model {
   double time() const;
   bool diverged() const;
   std::vector<std::pair<std::string, double>> statistics() const;
+
+  /// For tests: while `times` is not null, the forcing's calcForce appends
+  /// the time of every state it is evaluated at (every integrator stage);
+  /// nothing when the system is unforced (it has no forcing element).
+  void record_forcing_times(std::vector<double>* times);
 
   /// "major.minor.build" of the Simbody library.
   static std::string version();

@@ -1,12 +1,22 @@
 // Tests where Simbody differs from the other engines: the first stepTo()
 // that takes no step, its clock, the accuracy-controlled variant's own step
-// counts, and which of its integrators conserve energy.
+// counts, which of its integrators conserve energy, and what each integrator
+// does with the damping and the forcing.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <initializer_list>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "core/integrators.h"
 #include "engines/registry.h"
 #include "engines/run.h"
+#include "engines/simbody/simbody_model.h"
 
 namespace modalbench {
 namespace {
@@ -79,6 +89,193 @@ TEST(SimbodyTest, ExplicitEulerGainsEnergyWhereSymplecticSchemesDoNot) {
 TEST(SimbodyTest, BuildsTheZeroInertiaBob) {
   const auto sim = build("rkm", find_scenario("paper-point-mass"), 1e-3);
   EXPECT_TRUE(sim);
+}
+
+// ---------------------------------------------------------------------------
+// Damping and forcing
+// ---------------------------------------------------------------------------
+
+Scenario scenario(const std::string& name, std::initializer_list<Override> overrides = {}) {
+  return find_scenario(name, std::span<const Override>(overrides.begin(), overrides.size()));
+}
+
+// `forced` with a torque on the pendulum as well, at a step large enough
+// (1e-2 s) that the schemes differ far above round-off.
+Scenario forced_both_ways() { return scenario("forced", {{"T0", "0.3"}, {"dt", "0.01"}}); }
+
+// Two semi-implicit Euler half steps with the damping explicit:
+// Simbody's semi-explicit Euler 2 (its step-doubling estimate keeps the two
+// half steps and does not extrapolate).
+State two_half_steps(const Parameters& p, const State& s, double dt, double t) {
+  return semi_implicit_euler_step(p, semi_implicit_euler_step(p, s, 0.5 * dt, t), 0.5 * dt,
+                                  t + 0.5 * dt);
+}
+
+// One forward (explicit) Euler step of the whole state.
+State forward_euler_step(const Parameters& p, const State& s, double dt, double t) {
+  const State d = derivative(p, s, t);
+  return {s.theta + dt * d.theta, s.x + dt * d.x, s.thetadot + dt * d.thetadot,
+          s.xdot + dt * d.xdot};
+}
+
+double max_difference(const State& a, const State& b) {
+  return std::max({std::abs(a.theta - b.theta), std::abs(a.x - b.x),
+                   std::abs(a.thetadot - b.thetadot), std::abs(a.xdot - b.xdot)});
+}
+
+// Steps `sim` `n` times from a moving state; at each step compares the
+// engine's new state with `step` (a core scheme) taken from the engine's own
+// state before it, at its time. Returns the largest difference.
+template <typename Step>
+double one_step_difference(Simulation& sim, const Parameters& p, double dt, int n, Step step) {
+  sim.set_state({0.1, 0.02, 0.5, -0.3});
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const State before = sim.state();
+    const double t = sim.time();
+    sim.step();
+    worst = std::max(worst, max_difference(sim.state(), step(p, before, dt, t)));
+  }
+  return worst;
+}
+
+// Steps `sim` and `step` side by side from the scenario's initial state, t
+// the engine's own time at the step's start (Simbody's clock adds dt at
+// every step, and the forcing is evaluated at it, as the harness evaluates
+// the references); returns the largest |theta| difference.
+template <typename Step>
+double max_theta_difference_at_engine_time(Simulation& sim, const Scenario& s, Step step) {
+  State q = s.initial_state();
+  double worst = 0.0;
+  for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
+    q = step(s.parameters, q, s.dt, sim.time());
+    sim.step();
+    worst = std::max(worst, std::abs(sim.state().theta - q.theta));
+  }
+  return worst;
+}
+
+// Simbody's first-order integrators evaluate the damper and the forcing at
+// the state the step starts from: semi-explicit Euler is core's semi-implicit
+// Euler with the damping explicit (the force of the starting velocities);
+// semi-explicit Euler 2 is two such half steps; explicit Euler is forward
+// Euler. Five steps of 1e-2 s from a moving state with both dampers and both
+// forcings, each against the core scheme from the engine's own state.
+TEST(SimbodyTest, FirstOrderIntegratorsTakeTheDampingOfTheStartingVelocities) {
+  const Scenario s = forced_both_ways();
+  const Parameters& p = s.parameters;
+  const auto semi = build("semi-explicit-euler", s, s.dt);
+  const auto semi2 = build("semi-explicit-euler2", s, s.dt);
+  const auto forward = build("explicit-euler", s, s.dt);
+  ASSERT_TRUE(semi && semi2 && forward);
+  const double semi_explicit = one_step_difference(*semi, p, s.dt, 5, semi_implicit_euler_step);
+  const double semi_implicit =
+      one_step_difference(*semi, p, s.dt, 5, semi_implicit_euler_implicit_damping_step);
+  const double semi2_halves = one_step_difference(*semi2, p, s.dt, 5, two_half_steps);
+  const double semi2_whole = one_step_difference(*semi2, p, s.dt, 5, semi_implicit_euler_step);
+  const double forward_euler = one_step_difference(*forward, p, s.dt, 5, forward_euler_step);
+  const double forward_semi = one_step_difference(*forward, p, s.dt, 5, semi_implicit_euler_step);
+  EXPECT_LT(semi_explicit, 1e-14);  // measured: 1.4e-17
+  EXPECT_GT(semi_implicit, 1e-6);   // measured: 5.2e-5
+  EXPECT_LT(semi2_halves, 1e-14);   // measured: 5.6e-17
+  EXPECT_GT(semi2_whole, 1e-6);     // measured: 5.4e-4
+  EXPECT_LT(forward_euler, 1e-14);  // measured: 5.6e-17
+  EXPECT_GT(forward_semi, 1e-6);    // measured: 3.4e-4
+  EXPECT_EQ(find_variant("simbody:semi-explicit-euler").variant->damping, DampingScheme::kExplicit);
+}
+
+// Over `damped` and `forced` (shortened to 5 s), semi-explicit Euler
+// follows core's explicit-damping step within its scheme tolerance, and not
+// the implicit-damping one; semi-explicit Euler 2 and explicit Euler follow
+// their own schemes as closely. Measured: 5.3e-14, 5.2e-14 and 5.6e-14 rad
+// on `damped`, 6.5e-14, 6.5e-14 and 6.6e-14 on `forced` (Simbody's own
+// arithmetic); 1.0e-4 and 4.8e-5 rad from the implicit-damping step.
+TEST(SimbodyTest, FirstOrderIntegratorsFollowTheirSchemesOnDampedAndForced) {
+  const EngineVariant semi = find_variant("simbody:semi-explicit-euler");
+  const double tolerance = semi.variant->scheme_tolerance;
+  for (const char* name : {"damped", "forced"}) {
+    const Scenario s = scenario(name, {{"duration", "5"}});
+    const auto explicit_ = build("semi-explicit-euler", s, s.dt);
+    const auto implicit = build("semi-explicit-euler", s, s.dt);
+    const auto semi2 = build("semi-explicit-euler2", s, s.dt);
+    const auto forward = build("explicit-euler", s, s.dt);
+    ASSERT_TRUE(explicit_ && implicit && semi2 && forward);
+    const double a = max_theta_difference_at_engine_time(*explicit_, s, semi_implicit_euler_step);
+    const double b = max_theta_difference_at_engine_time(*implicit, s,
+                                                         semi_implicit_euler_implicit_damping_step);
+    const double c = max_theta_difference_at_engine_time(*semi2, s, two_half_steps);
+    const double d = max_theta_difference_at_engine_time(*forward, s, forward_euler_step);
+    EXPECT_LT(a, tolerance) << name;
+    EXPECT_GT(b, 100 * tolerance) << name;
+    EXPECT_LT(c, tolerance) << name;
+    EXPECT_LT(d, tolerance) << name;
+  }
+}
+
+// The times the forcing is evaluated at in the second fixed step of h from
+// t = 0 (from h to 2 h), in units of h: every Runge-Kutta integrator
+// evaluates the forces at the step's start (the accepted state of the step
+// before) and then at each of its stages' own times.
+TEST(SimbodyTest, ForcingIsEvaluatedAtEachStagesTime) {
+  const Parameters p = forced_both_ways().parameters;
+  const engines::simbody::ModelParameters mp{
+      p.m1, p.m2, p.k, p.L, p.a, p.g, bob_inertia_cm(p), p.c_theta, p.c_x, p.T0, p.F0, p.Omega};
+  using engines::simbody::Method;
+  const double h = 0.01;
+  struct Expected {
+    Method method;
+    std::vector<double> stages;  // c_i of the stages after the first
+  };
+  const Expected cases[] = {
+      {Method::kMerson, {1.0 / 3, 1.0 / 3, 0.5, 1.0}},
+      {Method::kFeldberg, {0.25, 0.375, 12.0 / 13, 1.0, 0.5}},
+      {Method::kRk3, {0.5, 1.0}},
+      {Method::kRk2, {1.0}},
+  };
+  for (const Expected& e : cases) {
+    engines::simbody::Model model(mp, e.method, h);
+    model.set_state({0.1, 0.02, 0.5, -0.3});
+    model.step();
+    std::vector<double> times;
+    model.record_forcing_times(&times);
+    model.step();
+    model.record_forcing_times(nullptr);
+    std::vector<double> expected = {1.0};
+    for (const double c : e.stages) expected.push_back(1.0 + c);
+    ASSERT_EQ(times.size(), expected.size())
+        << static_cast<int>(e.method) << ": " << ::testing::PrintToString(times);
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      EXPECT_NEAR(times[i] / h, expected[i], 1e-12) << static_cast<int>(e.method) << " " << i;
+    }
+  }
+  // Verlet: its functional iteration of the implicit trapezoid rule, all at
+  // the step's end.
+  engines::simbody::Model verlet(mp, Method::kVerlet, h);
+  verlet.set_state({0.1, 0.02, 0.5, -0.3});
+  std::vector<double> times;
+  verlet.record_forcing_times(&times);
+  verlet.step();
+  verlet.record_forcing_times(nullptr);
+  ASSERT_FALSE(times.empty());
+  for (const double t : times) EXPECT_NEAR(t, h, 1e-15);
+}
+
+// The Runge-Kutta integrators and Verlet keep their order with the damper
+// and the forcing at every stage: on `forced` against the nonlinear
+// reference, between dt 4e-3 and 2e-3 over 10 s. Measured: 4.02 (rkm),
+// 3.98 (rkf), 3.000 (rk3), 2.000 (rk2), 2.003 (verlet) over 20 s.
+TEST(SimbodyTest, RungeKuttaAndVerletKeepTheirOrderOnForced) {
+  const Scenario forced = scenario("forced", {{"duration", "10"}});
+  RunSettings coarse;
+  coarse.dt = 4e-3;
+  RunSettings fine;
+  fine.dt = 2e-3;
+  for (const char* variant : {"rkm", "rkf", "rk3", "rk2", "verlet"}) {
+    const EngineVariant ev = find_variant(std::string("simbody:") + variant);
+    const double order = std::log2(run(ev, forced, coarse).vs_nonlinear.rms[0] /
+                                   run(ev, forced, fine).vs_nonlinear.rms[0]);
+    EXPECT_NEAR(order, ev.variant->order, 0.3) << variant;
+  }
 }
 
 }  // namespace
