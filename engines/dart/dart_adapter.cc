@@ -100,17 +100,21 @@ class Model {
     cart_->setName(std::string("cart"));
 
     // DART's joint defaults, set explicitly so that they are said: no joint
-    // spring, damping or Coulomb friction, no position limit
-    // enforced, the force actuator (the spring's generalised forces are
-    // applied as they are).
+    // spring or Coulomb friction, no position limit enforced, the force
+    // actuator (the spring's generalised forces are applied as they are).
+    // The damping is DART's own joint damping (native): c_theta on the
+    // revolute joint, c_x on the prismatic (0, DART's default, when
+    // undamped). Trap (implicit joint damping, README): DART integrates it
+    // implicitly, the force of the step's new velocities.
     for (dd::Joint* j :
          {static_cast<dd::Joint*>(pendulum_joint_), static_cast<dd::Joint*>(cart_joint_)}) {
       j->setSpringStiffness(0, 0.0);
-      j->setDampingCoefficient(0, 0.0);
       j->setCoulombFriction(0, 0.0);
       j->setLimitEnforcement(false);
       j->setActuatorType(dd::Joint::FORCE);
     }
+    pendulum_joint_->setDampingCoefficient(0, p_.c_theta);
+    cart_joint_->setDampingCoefficient(0, p_.c_x);
     // No collision shapes at all: nothing here can collide, with anything
     // or itself (self-collision checking is off, DART's default, too).
     skeleton_->setSelfCollisionCheck(false);
@@ -143,12 +147,22 @@ class Model {
 
   // The spring (docs/model.md): horizontal, elongation e = x - a sin(theta); its
   // generalised forces k a cos(theta) e on theta and -k e on x, set (not
-  // added) from the skeleton's current positions.
-  void set_spring_forces() {
+  // added) from the skeleton's current positions; with the forcing at time
+  // t, the step's start (T0 sin(Omega t) on theta, F0 sin(Omega t) on x),
+  // when the scenario is forced. Trap (forcing at the step's start, README):
+  // DART has no stages, so the forcing of the step's start is the scheme's.
+  void set_spring_forces(double t) {
     const double theta = pendulum_joint_->getPosition(0);
     const double elongation = spring_elongation(p_, theta, cart_joint_->getPosition(0));
-    pendulum_joint_->setForce(0, p_.k * p_.a * std::cos(theta) * elongation);
-    cart_joint_->setForce(0, -p_.k * elongation);
+    double torque = p_.k * p_.a * std::cos(theta) * elongation;
+    double force = -p_.k * elongation;
+    if (is_forced(p_)) {
+      const Accelerations f = forcing(p_, t);
+      torque += f.theta;
+      force += f.x;
+    }
+    pendulum_joint_->setForce(0, torque);
+    cart_joint_->setForce(0, force);
   }
 
   // Trap (sign, docs/adding-an-engine.md): on a test pose, the bob's centre
@@ -218,12 +232,14 @@ class WorldSimulation final : public Simulation {
   }
 
   void step() override {
-    spring_and_step();
+    spring_and_step(time());
     ++steps_;
   }
 
+  // The forcing at DART's own clock here (time() is not kept up by
+  // engine_steps); the same to round-off.
   void engine_steps(std::int64_t n) override {
-    for (std::int64_t i = 0; i < n; ++i) spring_and_step();
+    for (std::int64_t i = 0; i < n; ++i) spring_and_step(world_->getTime());
   }
 
   State state() const override { return model_.state(); }
@@ -253,8 +269,8 @@ class WorldSimulation final : public Simulation {
   // step(false) would keep them, and a force set once would be held stale
   // through every later step. They are set fresh before every step, from its
   // starting state.
-  void spring_and_step() {
-    model_.set_spring_forces();
+  void spring_and_step(double t) {
+    model_.set_spring_forces(t);
     world_->step();
   }
 
@@ -282,7 +298,15 @@ BuildResult build(const Scenario& s, const Variant& /*variant*/, double dt,
       {"constraint_solver", "BoxedLcpConstraintSolver, Dantzig (DART's default; nothing to solve)"},
       {"spring", "joint forces (Joint::setForce) of the step's starting state"},
       {"contacts", "none (no collision shapes)"},
-      {"joint_damping", "0 (joint spring stiffness, damping and friction: 0)"},
+      {"joint_damping",
+       is_damped(s.parameters)
+           ? fmt::format("revolute {}, prismatic {} (Joint::setDampingCoefficient; implicit); "
+                         "joint spring stiffness and friction: 0",
+                         s.parameters.c_theta, s.parameters.c_x)
+           : "0 (joint spring stiffness, damping and friction: 0)"},
+      {"forcing", is_forced(s.parameters)
+                      ? "joint forces (Joint::setForce) at the step's start time, steps * dt"
+                      : "none"},
   };
   return {std::move(sim), "", std::move(info)};
 }
@@ -294,7 +318,7 @@ constexpr Variant kVariants[] = {
     // An adapter bug (sign, inertia, gravity, force timing) gives 1e-4 rad
     // or more.
     {"step", "World::step: DART's own stepping, semi-implicit Euler", 1, Scheme::kSemiImplicitEuler,
-     1e-13},
+     1e-13, 0.0, false, DampingScheme::kImplicit},
 };
 
 }  // namespace

@@ -2,8 +2,11 @@
 // the scenario's gravity (DART's default is 9.81 whatever the scenario says),
 // joint forces set fresh before every World::step (which clears them), the
 // zero-inertia bob, no contacts, one DART step per step() and time as
-// steps * dt, and no allocation while stepping.
+// steps * dt, no allocation while stepping, and its implicit joint damping
+// and the forcing.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <initializer_list>
 #include <memory>
 #include <span>
@@ -130,6 +133,80 @@ TEST(DartTest, StepAndReadBackAllocateNothing) {
   sim->engine_steps(1000);
   EXPECT_EQ(testing::allocations() - before, 0);
   EXPECT_TRUE(std::isfinite(sum));
+}
+
+// ---------------------------------------------------------------------------
+// Damping and forcing
+// ---------------------------------------------------------------------------
+
+double max_difference(const State& a, const State& b) {
+  return std::max({std::abs(a.theta - b.theta), std::abs(a.x - b.x),
+                   std::abs(a.thetadot - b.thetadot), std::abs(a.xdot - b.xdot)});
+}
+
+// Steps `sim` `n` times from a moving state; at each step compares the
+// engine's new state with `step` (a core scheme) taken from the engine's own
+// state before it, at its time (steps * dt). Returns the largest difference.
+template <typename Step>
+double one_step_difference(Simulation& sim, const Parameters& p, double dt, int n, Step step) {
+  sim.set_state({0.1, 0.02, 0.5, -0.3});
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const State before = sim.state();
+    const double t = sim.time();
+    sim.step();
+    worst = std::max(worst, max_difference(sim.state(), step(p, before, dt, t)));
+  }
+  return worst;
+}
+
+// DART folds joint damping into its articulated-body recursion implicitly
+// (h c added to the projected articulated inertia, the damping force -c v of
+// the starting velocity): the new velocities are (M v + h f) / (M + h C),
+// core's semi_implicit_euler_implicit_damping_step; the forcing is that of
+// the step's start, set with the spring before World::step. Five steps of
+// 1e-2 s from a moving state with both dampers and both forcings.
+TEST(DartTest, JointDampingIsImplicitAndTheForcingThatOfTheStepsStart) {
+  const Scenario s = scenario("forced", {{"T0", "0.3"}, {"dt", "0.01"}});
+  const auto sim = build_or_fail(s, s.dt);
+  ASSERT_TRUE(sim);
+  const double implicit =
+      one_step_difference(*sim, s.parameters, s.dt, 5, semi_implicit_euler_implicit_damping_step);
+  const double explicit_ =
+      one_step_difference(*sim, s.parameters, s.dt, 5, semi_implicit_euler_step);
+  EXPECT_LT(implicit, 1e-14);  // measured: 0, bit for bit
+  EXPECT_GT(explicit_, 1e-6);  // measured: 5.2e-5
+  EXPECT_EQ(find_variant("dart:step").variant->damping, DampingScheme::kImplicit);
+}
+
+// Over `damped` and `forced` (shortened to 5 s), DART follows core's
+// implicit-damping step within its scheme tolerance, and not the
+// explicit-damping one. (Its time is steps * dt, so core's step at k dt is
+// at the engine's own time.) Measured: 2.8e-15 rad on both from the
+// implicit step; 1.0e-4 and 4.8e-5 rad from the explicit one.
+TEST(DartTest, FollowsTheImplicitDampingStepOnDampedAndForced) {
+  const double tolerance = find_variant("dart:step").variant->scheme_tolerance;
+  for (const char* name : {"damped", "forced"}) {
+    const Scenario s = scenario(name, {{"duration", "5"}});
+    const auto implicit = build_or_fail(s, s.dt);
+    const auto explicit_ = build_or_fail(s, s.dt);
+    ASSERT_TRUE(implicit && explicit_);
+    const double a =
+        testing::max_theta_difference(*implicit, s, semi_implicit_euler_implicit_damping_step);
+    const double b = testing::max_theta_difference(*explicit_, s, semi_implicit_euler_step);
+    EXPECT_LT(a, tolerance) << name;
+    EXPECT_GT(b, 100 * tolerance) << name;
+  }
+}
+
+TEST(DartTest, InfoSaysHowDampingAndForcingAreBuilt) {
+  const BuildResult forced = build(scenario("forced"), 1e-3);
+  ASSERT_TRUE(forced.simulation) << forced.refusal;
+  EXPECT_EQ(info_value(forced.info, "joint_damping").rfind("revolute 0.1, prismatic 1", 0), 0u)
+      << info_value(forced.info, "joint_damping");
+  EXPECT_NE(info_value(forced.info, "forcing").find("step's start"), std::string::npos);
+  const BuildResult paper = build(scenario("paper"), 1e-3);
+  EXPECT_EQ(info_value(paper.info, "forcing"), "none");
 }
 
 }  // namespace
