@@ -33,30 +33,32 @@ inline Parameters paper_with_bob() {
 }
 
 /// Steps `sim` and `step(parameters, state, dt, t)` side by side through the
-/// scenario from its initial state (t the step's start, k dt); returns the
+/// scenario from its initial state (t the step's start on the engine's own clock); returns the
 /// largest |theta| difference.
 template <typename Step>
 double max_theta_difference(Simulation& sim, const Scenario& s, Step step) {
   State q = s.initial_state();
   double worst = 0.0;
   for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
+    const double t = sim.time();  // the engine's clock: a forcing is seen at its time
     sim.step();
-    q = step(s.parameters, q, s.dt, static_cast<double>(i) * s.dt);
+    q = step(s.parameters, q, s.dt, t);
     worst = std::max(worst, std::abs(sim.state().theta - q.theta));
   }
   return worst;
 }
 
 /// The largest |theta| differences of `sim` from two core schemes stepped
-/// beside it through the scenario from its initial state (t = k dt).
+/// beside it through the scenario from its initial state.
 struct ThetaDifferences {
   double first = 0.0;
   double second = 0.0;
 };
 
 /// Steps `sim`, `first(parameters, state, dt, t)` and `second(...)` side by
-/// side through the scenario from its initial state (t the step's start,
-/// k dt); returns the largest |theta| difference of `sim` from each.
+/// side through the scenario from its initial state (t the step's start on
+/// the engine's own clock, which drifts from k dt by round-off where the
+/// engine sums dt); returns the largest |theta| difference of `sim` from each.
 template <typename First, typename Second>
 ThetaDifferences max_theta_differences(Simulation& sim, const Scenario& s, First first,
                                        Second second) {
@@ -64,7 +66,7 @@ ThetaDifferences max_theta_differences(Simulation& sim, const Scenario& s, First
   State b = a;
   ThetaDifferences worst;
   for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
-    const double t = static_cast<double>(i) * s.dt;
+    const double t = sim.time();  // the engine's clock: a forcing is seen at its time
     sim.step();
     a = first(s.parameters, a, s.dt, t);
     b = second(s.parameters, b, s.dt, t);

@@ -90,6 +90,7 @@ Json metrics_json(const RunResult& r) {
       {"modal_damping", pair_json(r.measured.growth_rate)},
       {"reference_modal_damping", pair_json(r.reference_fit.growth_rate)},
       {"modal_amplitudes", pair_json(r.measured.amplitude)},
+      {"damping_ratio", pair_json(solve_damped_modes(r.scenario.parameters).damping_ratio)},
       {"measured_damping_ratio", pair_json(damping_ratio(r.measured))},
       {"reference_damping_ratio", pair_json(damping_ratio(r.reference_fit))},
       {"reference",

@@ -204,6 +204,15 @@ Parameters metrics_parameters(const Json& m) {
   out.a = p["a"];
   out.g = p["g"];
   out.bob_radius = p["bob_radius"];
+  // Damping and forcing: absent from the metrics of runs made before them.
+  auto optional = [&](const char* key, double& to) {
+    if (is_number(p, key)) to = p[key];
+  };
+  optional("c_theta", out.c_theta);
+  optional("c_x", out.c_x);
+  optional("F0", out.F0);
+  optional("T0", out.T0);
+  optional("Omega", out.Omega);
   return out;
 }
 

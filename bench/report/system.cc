@@ -65,6 +65,13 @@ void system_section(Document& doc, const Report& r) {
     row("a", p.a, "m", "pivot to the spring's attachment");
     row("g", p.g, "m/s^2", "gravity");
     row("bob_radius", p.bob_radius, "m", "the bob's radius r (0: a point mass)");
+    if (is_damped(p) || is_forced(p)) {
+      row("c_theta", p.c_theta, "N m s/rad", "hinge damping");
+      row("c_x", p.c_x, "N s/m", "cart damping");
+      row("F0", p.F0, "N", "force on the cart, F0 sin(Omega t)");
+      row("T0", p.T0, "N m", "torque on the pendulum, T0 sin(Omega t)");
+      row("Omega", p.Omega, "rad/s", "forcing frequency");
+    }
     row("theta0", s.theta * 180.0 / std::numbers::pi, "deg", "initial angle");
     row("x0", s.x, "m", "initial cart displacement");
     row("thetadot0", s.thetadot, "rad/s", "initial angular velocity");

@@ -126,7 +126,15 @@ TEST_F(AnalyzeDampedTest, UndampedJsonKeepsEveryExistingField) {
     const nlohmann::json now = analyze_json(std::string("--scenario ") + scenario);
     std::set<std::string> added;
     for (const auto& [key, value] : now.items()) {
-      if (before.contains(key)) {
+      if (key == "parameters") {
+        // The five of damping and forcing are recorded too, as 0.
+        nlohmann::json old_ones = value;
+        for (const char* added_key : {"c_theta", "c_x", "F0", "T0", "Omega"}) {
+          EXPECT_EQ(value.value(added_key, -1.0), 0.0) << scenario << ": " << added_key;
+          old_ones.erase(added_key);
+        }
+        EXPECT_EQ(old_ones, before[key]) << scenario << ": " << key;
+      } else if (before.contains(key)) {
         EXPECT_EQ(value, before[key]) << scenario << ": " << key;
       } else {
         added.insert(key);

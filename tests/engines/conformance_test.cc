@@ -254,7 +254,8 @@ TEST_P(ConformanceTest, SemiImplicitEulerVariantsMatchCoresStep) {
 // the damping of `damped` and `forced` as its Variant::damping declares, the
 // force of the step's starting velocities (core's semi_implicit_euler_step)
 // or of its new ones (semi_implicit_euler_implicit_damping_step), and takes
-// the forcing at the step's starting time, k dt. Its theta stays within its
+// the forcing at the step's starting time on the engine's own clock (k dt, or
+// the sum of the steps where the engine keeps it so). Its theta stays within its
 // scheme tolerance of the declared scheme over each scenario's full 20 s at
 // dt 1e-3, and is farther than that from the other scheme, so the test
 // identifies the scheme rather than merely allowing it. Measured: the

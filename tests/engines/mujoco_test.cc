@@ -174,16 +174,14 @@ TEST(MujocoTest, InfoNamesVersionPrecisionAndIntegrator) {
 Scenario forced_both_ways() { return scenario("forced", {{"T0", "0.3"}, {"dt", "0.01"}}); }
 
 // Steps `sim` and `step(parameters, state, dt, t)` side by side through the
-// scenario from its initial state, t the engine's own time at the step's
-// start (MuJoCo's clock adds dt at every step, and the forcing is evaluated
-// at it, as the harness evaluates the references); returns the largest
-// |theta| difference.
+// scenario from its initial state, t = k dt rather than the engine's clock
+// (testing::max_theta_difference steps core at the engine's own time).
 template <typename Step>
-double max_theta_difference_at_engine_time(Simulation& sim, const Scenario& s, Step step) {
+double max_theta_difference_at_k_dt(Simulation& sim, const Scenario& s, Step step) {
   State q = s.initial_state();
   double worst = 0.0;
   for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
-    q = step(s.parameters, q, s.dt, sim.time());
+    q = step(s.parameters, q, s.dt, static_cast<double>(i) * s.dt);
     sim.step();
     worst = std::max(worst, std::abs(sim.state().theta - q.theta));
   }
@@ -250,10 +248,10 @@ TEST(MujocoTest, EulerAndImplicitFollowTheImplicitDampingStepOnDampedAndForced) 
       const auto implicit = build(variant, s);
       const auto explicit_ = build(variant, s);
       ASSERT_TRUE(implicit && explicit_);
-      const double to_implicit = max_theta_difference_at_engine_time(
-          *implicit, s, semi_implicit_euler_implicit_damping_step);
+      const double to_implicit =
+          testing::max_theta_difference(*implicit, s, semi_implicit_euler_implicit_damping_step);
       const double to_explicit =
-          max_theta_difference_at_engine_time(*explicit_, s, semi_implicit_euler_step);
+          testing::max_theta_difference(*explicit_, s, semi_implicit_euler_step);
       EXPECT_LT(to_implicit, ev.variant->scheme_tolerance) << name << " " << variant;
       EXPECT_GT(to_explicit, 100 * ev.variant->scheme_tolerance) << name << " " << variant;
     }
@@ -297,7 +295,7 @@ TEST(MujocoTest, Rk4KeepsDampingAndForcingAtEveryStage) {
   const Scenario s = scenario("forced", {{"T0", "0.3"}, {"duration", "5"}});
   const auto sim = build("rk4", s);
   ASSERT_TRUE(sim);
-  EXPECT_LT(max_theta_difference_at_engine_time(*sim, s, rk4_step), 1e-13);  // measured: 1.9e-16
+  EXPECT_LT(testing::max_theta_difference(*sim, s, rk4_step), 1e-13);  // measured: 1.9e-16
 
   const EngineVariant ev = find_variant("mujoco:rk4");
   RunSettings coarse;
@@ -321,10 +319,10 @@ TEST(MujocoTest, ForcingIsEvaluatedAtMujocosOwnClock) {
   const auto at_engine_time = build("euler", s);
   const auto at_k_dt = build("euler", s);
   ASSERT_TRUE(at_engine_time && at_k_dt);
-  EXPECT_LT(max_theta_difference_at_engine_time(*at_engine_time, s,
-                                                semi_implicit_euler_implicit_damping_step),
-            1e-14);
-  EXPECT_GT(testing::max_theta_difference(*at_k_dt, s, semi_implicit_euler_implicit_damping_step),
+  EXPECT_LT(
+      testing::max_theta_difference(*at_engine_time, s, semi_implicit_euler_implicit_damping_step),
+      1e-14);
+  EXPECT_GT(max_theta_difference_at_k_dt(*at_k_dt, s, semi_implicit_euler_implicit_damping_step),
             1e-13);
   EXPECT_NE(at_k_dt->time(), static_cast<double>(s.steps(s.dt)) * s.dt);
 }

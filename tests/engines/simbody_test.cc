@@ -17,6 +17,7 @@
 #include "engines/registry.h"
 #include "engines/run.h"
 #include "engines/simbody/simbody_model.h"
+#include "tests/support.h"
 
 namespace modalbench {
 namespace {
@@ -139,22 +140,6 @@ double one_step_difference(Simulation& sim, const Parameters& p, double dt, int 
   return worst;
 }
 
-// Steps `sim` and `step` side by side from the scenario's initial state, t
-// the engine's own time at the step's start (Simbody's clock adds dt at
-// every step, and the forcing is evaluated at it, as the harness evaluates
-// the references); returns the largest |theta| difference.
-template <typename Step>
-double max_theta_difference_at_engine_time(Simulation& sim, const Scenario& s, Step step) {
-  State q = s.initial_state();
-  double worst = 0.0;
-  for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
-    q = step(s.parameters, q, s.dt, sim.time());
-    sim.step();
-    worst = std::max(worst, std::abs(sim.state().theta - q.theta));
-  }
-  return worst;
-}
-
 // Simbody's first-order integrators evaluate the damper and the forcing at
 // the state the step starts from: semi-explicit Euler is core's semi-implicit
 // Euler with the damping explicit (the force of the starting velocities);
@@ -200,11 +185,11 @@ TEST(SimbodyTest, FirstOrderIntegratorsFollowTheirSchemesOnDampedAndForced) {
     const auto semi2 = build("semi-explicit-euler2", s, s.dt);
     const auto forward = build("explicit-euler", s, s.dt);
     ASSERT_TRUE(explicit_ && implicit && semi2 && forward);
-    const double a = max_theta_difference_at_engine_time(*explicit_, s, semi_implicit_euler_step);
-    const double b = max_theta_difference_at_engine_time(*implicit, s,
-                                                         semi_implicit_euler_implicit_damping_step);
-    const double c = max_theta_difference_at_engine_time(*semi2, s, two_half_steps);
-    const double d = max_theta_difference_at_engine_time(*forward, s, forward_euler_step);
+    const double a = testing::max_theta_difference(*explicit_, s, semi_implicit_euler_step);
+    const double b =
+        testing::max_theta_difference(*implicit, s, semi_implicit_euler_implicit_damping_step);
+    const double c = testing::max_theta_difference(*semi2, s, two_half_steps);
+    const double d = testing::max_theta_difference(*forward, s, forward_euler_step);
     EXPECT_LT(a, tolerance) << name;
     EXPECT_GT(b, 100 * tolerance) << name;
     EXPECT_LT(c, tolerance) << name;
