@@ -4,12 +4,14 @@
 #            of modalbench-bench's JSON
 #   sweep/   the job matrix, its jobs as child processes, summaries,
 #            convergence orders, merging shards
+#   frf/     the frequency response: grid, spans, harmonic fit, peaks, points
 #   report/  reading a results folder, the document and its figures, the
 #            ranking, the report folder
 #   cli/     `modalbench`: main and one thin file per command
 #   timing/  `modalbench-bench`, the Google Benchmark timing binary
 add_subdirectory(common)
 add_subdirectory(sweep)
+add_subdirectory(frf)
 add_subdirectory(report)
 add_subdirectory(cli)
 if(MODALBENCH_BUILD_BENCHMARKS)

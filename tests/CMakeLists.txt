@@ -42,6 +42,10 @@ if(MODALBENCH_BUILD_BENCHMARKS)
 endif()
 find_package(Git REQUIRED)
 target_compile_definitions(sweep_test PRIVATE MODALBENCH_GIT="${GIT_EXECUTABLE}")
+# The frequency response: its library directly and the command through the binary.
+modalbench_cli_test(frf_test frf/frf_test.cc frf/frf_cli_test.cc)
+target_link_libraries(frf_test PRIVATE modalbench::frf)
+
 # The report, through the command and its document and plotting pieces on
 # their own.
 modalbench_cli_test(report_test report/report_test.cc report/document_test.cc)

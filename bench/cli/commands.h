@@ -83,6 +83,15 @@ struct WorkPrecisionOptions {
 };
 int run_workprecision(const WorkPrecisionOptions& options);
 
+struct FrfOptions {
+  std::string engine;                ///< "engine:variant"
+  ScenarioOptions scenario;          ///< main.cc makes `forced` its default
+  std::optional<std::string> omega;  ///< comma-separated rad/s; default: the default grid
+  int jobs = 0;                      ///< points at a time; 0: the number of cores
+  std::string out;
+};
+int run_frf(const FrfOptions& options);
+
 using ReportOptions = report::Options;
 int run_report(const ReportOptions& options);
 

@@ -176,6 +176,24 @@ int main(int argc, char** argv) {
       ->required()
       ->type_name("FILE");
 
+  modalbench::cli::FrfOptions frf_options;
+  frf_options.scenario.scenario = "forced";
+  CLI::App* frf = app.add_subcommand(
+      "frf", "The frequency response of an engine variant beside the receptance and the reference");
+  frf->add_option("--engine", frf_options.engine, "Engine variant, engine:variant (see 'list')")
+      ->required()
+      ->type_name("ENGINE:VARIANT");
+  add_scenario_options(frf, frf_options.scenario);
+  add_override_flag(frf, frf_options.scenario, "dt", "Time step (default: the scenario's dt)");
+  frf->add_option("--omega", frf_options.omega,
+                  "Forcing frequencies, rad/s, comma-separated (default: around both modes)")
+      ->type_name("LIST");
+  frf->add_option("--jobs", frf_options.jobs, "Points at a time (default: the number of cores)")
+      ->type_name("N");
+  frf->add_option("--out", frf_options.out, "Results folder, new or empty")
+      ->required()
+      ->type_name("DIR");
+
   modalbench::cli::ReportOptions report_options;
   CLI::App* report = app.add_subcommand(
       "report",
@@ -240,6 +258,7 @@ int main(int argc, char** argv) {
     if (*reference) return modalbench::cli::run_reference(reference_options);
     if (*timing) return modalbench::cli::run_timing(timing_options);
     if (*workprecision) return modalbench::cli::run_workprecision(wp_options);
+    if (*frf) return modalbench::cli::run_frf(frf_options);
     if (*report) return modalbench::cli::run_report(report_options);
     return 2;  // unreachable: require_subcommand(1, 1)
   } catch (const modalbench::InputError& e) {

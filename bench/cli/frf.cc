@@ -1,0 +1,34 @@
+// modalbench frf: the frequency response of an engine variant (bench/frf/
+// does the work).
+#include <algorithm>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "bench/cli/commands.h"
+#include "bench/frf/frf.h"
+#include "core/error.h"
+#include "engines/registry.h"
+
+namespace modalbench::cli {
+
+int run_frf(const FrfOptions& o) {
+  frf::Settings s;
+  s.engine = find_variant(o.engine);
+  s.scenario = o.scenario.resolve();
+  if (o.jobs < 0) throw InputError(fmt::format("--jobs {}: must be >= 1", o.jobs));
+  if (o.omega) {
+    s.omega = frf::parse_omega_list(*o.omega);
+    s.default_grid = false;
+  }
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  s.jobs = o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores;
+  s.out = o.out;
+  // The default grid needs the modes, so the damping is checked first.
+  if (!o.omega && is_damped(s.scenario.parameters) && is_forced(s.scenario.parameters)) {
+    s.omega = frf::default_grid(s.scenario.parameters);
+  }
+  return frf::run(s);
+}
+
+}  // namespace modalbench::cli

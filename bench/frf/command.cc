@@ -1,0 +1,465 @@
+// `modalbench frf`: the points in child processes, and the results folder.
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <map>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "bench/common/json.h"
+#include "bench/common/output_file.h"
+#include "bench/frf/frf.h"
+#include "core/error.h"
+#include "core/modal.h"
+#include "core/parse.h"
+#include "engines/run.h"
+
+namespace modalbench::frf {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// What a point's process sends back through its pipe: small enough (below
+// PIPE_BUF) to be written at once without blocking.
+struct Wire {
+  int status = 0;  // Status
+  int exit_code = 0;
+  std::int64_t steps = 0;
+  double values[12] = {};  // engine theta amp, phase, x amp, phase; reference the same; offsets
+  char message[512] = {};
+};
+static_assert(sizeof(Wire) < PIPE_BUF);
+
+Wire to_wire(const Point& p) {
+  Wire w;
+  w.status = static_cast<int>(p.status);
+  w.steps = p.steps;
+  const double v[12] = {
+      p.engine.theta.amplitude, p.engine.theta.phase,        p.engine.x.amplitude,
+      p.engine.x.phase,         p.reference.theta.amplitude, p.reference.theta.phase,
+      p.reference.x.amplitude,  p.reference.x.phase,         p.engine.theta.offset,
+      p.engine.x.offset,        p.reference.theta.offset,    p.reference.x.offset};
+  std::copy(std::begin(v), std::end(v), w.values);
+  std::snprintf(w.message, sizeof w.message, "%s", p.message.c_str());
+  return w;
+}
+
+Point from_wire(double omega, const Wire& w) {
+  Point p;
+  p.omega = omega;
+  p.status = static_cast<Status>(w.status);
+  p.steps = w.steps;
+  p.engine = {{w.values[8], w.values[0], w.values[1]}, {w.values[9], w.values[2], w.values[3]}};
+  p.reference = {{w.values[10], w.values[4], w.values[5]},
+                 {w.values[11], w.values[6], w.values[7]}};
+  p.message = w.message;
+  return p;
+}
+
+// The point's process: its result on the pipe, its exit code that of
+// `modalbench run` (2 refused or bad input, 1 failed).
+[[noreturn]] void child(const Settings& s, double omega, int pipe_fd) {
+  Wire w;
+  try {
+    const Point p = run_point(s.engine, s.scenario, omega, s.scenario.dt);
+    w = to_wire(p);
+  } catch (const InputError& e) {
+    w.status = static_cast<int>(Status::kFailed);
+    w.exit_code = 2;
+    std::snprintf(w.message, sizeof w.message, "%s", e.what());
+  } catch (const std::exception& e) {
+    w.status = static_cast<int>(Status::kFailed);
+    w.exit_code = 1;
+    std::snprintf(w.message, sizeof w.message, "error: %s", e.what());
+  }
+  if (::write(pipe_fd, &w, sizeof w) != static_cast<ssize_t>(sizeof w)) ::_exit(3);
+  ::_exit(0);
+}
+
+struct Running {
+  std::size_t index;
+  int pipe_fd;
+  std::chrono::steady_clock::time_point start;
+  bool timed_out = false;
+};
+
+pid_t spawn(const Settings& s, std::size_t index, const fs::path& log, int& pipe_read) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) {
+    throw std::runtime_error(fmt::format("cannot start a point: pipe: {}", std::strerror(errno)));
+  }
+  const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (log_fd < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw std::runtime_error(
+        fmt::format("cannot write {}: {}", log.string(), std::strerror(errno)));
+  }
+  std::fflush(nullptr);
+  std::cout.flush();
+  std::cerr.flush();
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    ::close(log_fd);
+    throw std::runtime_error(fmt::format("cannot start a point: fork: {}", std::strerror(errno)));
+  }
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(1);
+    const int null = ::open("/dev/null", O_RDONLY);
+    ::dup2(null, STDIN_FILENO);
+    ::dup2(log_fd, STDOUT_FILENO);
+    ::dup2(log_fd, STDERR_FILENO);
+    child(s, s.omega[index], fds[1]);
+  }
+  ::close(fds[1]);
+  ::close(log_fd);
+  ::setpgid(pid, pid);
+  pipe_read = fds[0];
+  return pid;
+}
+
+std::string last_line(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  return printable(last);
+}
+
+// How a point's process ended, with what it sent.
+Point finish(const Settings& s, const Running& r, int status, const fs::path& log) {
+  const double omega = s.omega[r.index];
+  Wire w;
+  const ssize_t n = ::read(r.pipe_fd, &w, sizeof w);
+  ::close(r.pipe_fd);
+  Point p;
+  p.omega = omega;
+  if (r.timed_out) {
+    p.status = Status::kTimedOut;
+    p.message = fmt::format("stopped after {} s", s.timeout);
+  } else if (WIFSIGNALED(status)) {
+    p.status = Status::kCrashed;
+    const std::string line = last_line(log);
+    p.message = fmt::format("{}{}", strsignal(WTERMSIG(status)), line.empty() ? "" : ": " + line);
+  } else if (n != static_cast<ssize_t>(sizeof w) || !WIFEXITED(status) ||
+             WEXITSTATUS(status) != 0) {
+    p.status = Status::kFailed;
+    p.message = fmt::format("the point's process exited with {} and no result",
+                            WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+  } else {
+    p = from_wire(omega, w);
+    if (w.exit_code == 2) throw InputError(w.message);  // the same for every point
+  }
+  return p;
+}
+
+std::vector<Point> run_points(const Settings& s, const fs::path& logs) {
+  sigset_t chld, old_mask;
+  sigemptyset(&chld);
+  sigaddset(&chld, SIGCHLD);
+  sigprocmask(SIG_BLOCK, &chld, &old_mask);
+  std::vector<Point> points(s.omega.size());
+  std::map<pid_t, Running> running;
+  std::size_t next = 0, done = 0;
+  const auto start = std::chrono::steady_clock::now();
+  auto log_of = [&](std::size_t i) { return logs / fmt::format("point-{}.log", i); };
+  try {
+    while (next < s.omega.size() || !running.empty()) {
+      while (running.size() < s.jobs && next < s.omega.size()) {
+        int fd = -1;
+        const pid_t pid = spawn(s, next, log_of(next), fd);
+        running[pid] = {next, fd, std::chrono::steady_clock::now()};
+        ++next;
+      }
+      int status = 0;
+      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+      if (pid > 0) {
+        const auto it = running.find(pid);
+        if (it == running.end()) continue;
+        const Running r = it->second;
+        running.erase(it);
+        Point p = finish(s, r, status, log_of(r.index));
+        ++done;
+        fmt::print(stderr, "frf: [{}/{}] Omega {:.6g} rad/s: {}{} ({:.1f} s elapsed)\n", done,
+                   s.omega.size(), p.omega, status_name(p.status),
+                   p.message.empty() ? "" : ": " + p.message,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        points[r.index] = std::move(p);
+        continue;
+      }
+      const auto now = std::chrono::steady_clock::now();
+      for (auto& [c, r] : running) {
+        if (!r.timed_out && std::chrono::duration<double>(now - r.start).count() > s.timeout) {
+          r.timed_out = true;
+          ::kill(-c, SIGKILL);
+        }
+      }
+      const timespec wait = {0, 20'000'000};
+      sigtimedwait(&chld, nullptr, &wait);
+    }
+  } catch (...) {
+    for (const auto& [c, r] : running) ::kill(-c, SIGKILL);
+    for (const auto& [c, r] : running) {
+      ::waitpid(c, nullptr, 0);
+      ::close(r.pipe_fd);
+    }
+    sigprocmask(SIG_SETMASK, &old_mask, nullptr);
+    throw;
+  }
+  sigprocmask(SIG_SETMASK, &old_mask, nullptr);
+  return points;
+}
+
+// The results folder, built beside --out and renamed onto it.
+class Staging {
+ public:
+  explicit Staging(const fs::path& out) : out_(out) {
+    const fs::path parent = out_.has_parent_path() ? out_.parent_path() : fs::path(".");
+    if (!fs::is_directory(parent)) {
+      throw InputError(fmt::format("--out {}: its folder {} does not exist",
+                                   printable(out_.string()), printable(parent.string())));
+    }
+    remove_stale_staging(out_, "partial");
+    temp_ = staging_path(out_, "partial");
+    fs::remove_all(temp_);
+    fs::create_directories(temp_ / "logs");
+  }
+  ~Staging() {
+    std::error_code ec;
+    if (!committed_) fs::remove_all(temp_, ec);
+  }
+  Staging(const Staging&) = delete;
+  Staging& operator=(const Staging&) = delete;
+  const fs::path& path() const { return temp_; }
+  void commit() {
+    fs::remove_all(temp_ / "logs");
+    std::error_code ec;
+    fs::remove(out_, ec);  // an empty folder given as --out
+    fs::rename(temp_, out_);
+    committed_ = true;
+  }
+
+ private:
+  fs::path out_, temp_;
+  bool committed_ = false;
+};
+
+std::string number(double v) {
+  if (!std::isfinite(v)) return "nan";
+  return fmt::format("{:.17g}", v);
+}
+
+Json json_number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json peak_json(const Peak& p) {
+  if (!p.found) return {{"found", false}, {"omega", nullptr}, {"height", nullptr}};
+  return {{"found", true}, {"omega", p.omega}, {"height", p.height}};
+}
+
+// (sampled - exact) / exact of the peak's frequency and height, or nulls.
+Json peak_errors(const Peak& sampled, const Peak& exact) {
+  if (!sampled.found || !exact.found) return {{"shift", nullptr}, {"height_error", nullptr}};
+  return {{"shift", (sampled.omega - exact.omega) / exact.omega},
+          {"height_error", (sampled.height - exact.height) / exact.height}};
+}
+
+void check_out(const std::string& out) {
+  if (out.empty()) throw InputError("--out '': give the results folder");
+  std::error_code ec;
+  const fs::file_status st = fs::status(out, ec);
+  if (!fs::exists(st)) return;
+  if (!fs::is_directory(st)) {
+    throw InputError(fmt::format("--out {}: exists and is not a folder; give a new or empty folder",
+                                 printable(out)));
+  }
+  if (fs::directory_iterator(out, ec) != fs::directory_iterator() || ec) {
+    throw InputError(fmt::format(
+        "--out {}: is a folder that is not empty; give a new or empty folder", printable(out)));
+  }
+}
+
+}  // namespace
+
+int run(const Settings& s) {
+  const Parameters& p = s.scenario.parameters;
+  const std::string& name = s.scenario.name;
+  if (!is_damped(p)) {
+    throw InputError(fmt::format(
+        "scenario {}: a frequency response needs damping: set c_theta or c_x (e.g. --set c_x=1)",
+        name));
+  }
+  if (!is_forced(p)) {
+    throw InputError(fmt::format(
+        "scenario {}: a frequency response needs forcing: set F0 or T0 (e.g. --set F0=1)", name));
+  }
+  const double tau = slowest_decay_time(p);
+  if (!std::isfinite(tau)) {
+    throw InputError(fmt::format(
+        "scenario {}: a mode does not decay (its decay rate is 0), so no steady state is reached; "
+        "give both modes damping and stiffness",
+        name));
+  }
+  if (s.omega.empty()) throw InputError("--omega: no frequencies");
+  for (double w : s.omega) {
+    const Parameters pw = at_omega(s.scenario, w).parameters;
+    const std::int64_t steps = point_steps(pw, w, s.scenario.dt);
+    if (steps >= limits::kMaxSteps) {
+      throw InputError(fmt::format(
+          "--dt {}: the point at Omega = {} rad/s ({:.4g} s settle and fit) would take more than "
+          "{} steps; give a larger --dt",
+          s.scenario.dt, w, (spans(pw, w).settle + spans(pw, w).fit), limits::kMaxSteps));
+    }
+    const Spans sp = spans(pw, w);
+    const double radians = rate_bound(pw, steady_initial_state(pw, w)) * (sp.settle + sp.fit);
+    if (radians > limits::kMaxReferenceRadians) {
+      throw InputError(fmt::format(
+          "--omega {}: the point would run {:.4g} s at rates up to {:.4g} rad/s, beyond the "
+          "nonlinear reference's {} radians; give lower frequencies",
+          w, sp.settle + sp.fit, rate_bound(pw, steady_initial_state(pw, w)),
+          limits::kMaxReferenceRadians));
+    }
+  }
+  check_out(s.out);
+  // The engine refuses the scenario here, once, rather than in every point.
+  {
+    BuildResult built;
+    const Scenario first = at_omega(s.scenario, s.omega.front());
+    const std::string chatter = capture_output(
+        [&] { built = s.engine.engine->build(first, *s.engine.variant, s.scenario.dt, {}); });
+    if (!built.simulation) {
+      throw RefusedError(
+          fmt::format("{} refuses scenario {}: {}", s.engine.full_name(), name, built.refusal));
+    }
+    if (const std::string line = one_line_summary(chatter); !line.empty()) {
+      fmt::print(stderr, "frf: {} says: {}\n", s.engine.full_name(), line);
+    }
+  }
+
+  const fs::path out(s.out);
+  Staging staging(out.filename().empty() && out.has_parent_path() ? out.parent_path() : out);
+  fmt::print(stderr, "frf: {} on {}, dt {} s: {} points, {} at a time, into {}\n",
+             s.engine.full_name(), name, s.scenario.dt, s.omega.size(), s.jobs, s.out);
+  const std::vector<Point> points = run_points(s, staging.path() / "logs");
+
+  // frf.csv
+  {
+    OutputFile csv((staging.path() / "frf.csv").string());
+    std::string text =
+        "omega,theta_amp,theta_phase,x_amp,x_phase,theta_amp_lin,theta_phase_lin,x_amp_lin,"
+        "x_phase_lin,theta_amp_ref,theta_phase_ref,x_amp_ref,x_phase_ref,status\n";
+    for (const Point& pt : points) {
+      const SteadyState lin = steady_state(at_omega(s.scenario, pt.omega).parameters, pt.omega);
+      const bool ok = pt.status == Status::kOk;
+      const double nan = std::nan("");
+      auto e = [&](double v) { return number(ok ? v : nan); };
+      text +=
+          fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", number(pt.omega),
+                      e(pt.engine.theta.amplitude), e(pt.engine.theta.phase),
+                      e(pt.engine.x.amplitude), e(pt.engine.x.phase), number(lin.theta.amplitude),
+                      number(lin.theta.phase), number(lin.x.amplitude), number(lin.x.phase),
+                      e(pt.reference.theta.amplitude), e(pt.reference.theta.phase),
+                      e(pt.reference.x.amplitude), e(pt.reference.x.phase), status_name(pt.status));
+    }
+    csv.write(text);
+    csv.commit();
+  }
+
+  // frf.json
+  std::vector<double> eng_amp, ref_amp, lin_amp;
+  for (const Point& pt : points) {
+    const bool ok = pt.status == Status::kOk;
+    eng_amp.push_back(ok ? pt.engine.theta.amplitude : std::nan(""));
+    ref_amp.push_back(ok ? pt.reference.theta.amplitude : std::nan(""));
+    lin_amp.push_back(
+        steady_state(at_omega(s.scenario, pt.omega).parameters, pt.omega).theta.amplitude);
+  }
+  const auto exact = exact_peaks(p);
+  const auto eng_peaks = sampled_peaks(p, s.omega, eng_amp);
+  const auto ref_peaks = sampled_peaks(p, s.omega, ref_amp);
+  // The exact H sampled on the same grid and refined the same way: the
+  // grid's own resolution of a peak, below which a sampled peak's shift and
+  // height error say nothing of the engine.
+  const auto grid_peaks = sampled_peaks(p, s.omega, lin_amp);
+  const auto modes = damped_modes(p);
+  const ModalSolution undamped = solve_modes(p);
+  Json j;
+  j["engine"] = std::string(s.engine.engine->name);
+  j["variant"] = std::string(s.engine.variant->name);
+  j["scenario"] = name;
+  j["scenario_source"] = s.scenario.source;
+  j["dt"] = s.scenario.dt;
+  j["parameters"] = parameters_json(s.scenario);
+  j["grid"] = {{"source", s.default_grid ? "default" : "--omega"}, {"omega", s.omega}};
+  j["spans"] = {{"slowest_decay_time", tau},
+                {"settle", fmt::format("max({} slowest decay times, {} forcing periods)",
+                                       kSettleDecayTimes, kSettlePeriods)},
+                {"fit", fmt::format("the fewest whole forcing periods covering max({} slowest "
+                                    "decay times, {} periods), ending at the last step",
+                                    kFitDecayTimes, kFitPeriods)},
+                {"initial_state", "the exact linear steady state at t = 0"}};
+  Json pts = Json::array();
+  for (const Point& pt : points) {
+    const Spans sp = spans(at_omega(s.scenario, pt.omega).parameters, pt.omega);
+    pts.push_back({{"omega", pt.omega},
+                   {"status", status_name(pt.status)},
+                   {"message", pt.message},
+                   {"settle_seconds", sp.settle},
+                   {"fit_periods", sp.fit_periods},
+                   {"fit_seconds", sp.fit},
+                   {"steps", pt.steps}});
+  }
+  j["points"] = pts;
+  j["peak_of"] = p.F0 != 0.0 ? "|theta| / F0 (rad/N)" : "|theta| / T0 (rad/(N m))";
+  Json peaks = Json::array();
+  for (std::size_t m = 0; m < 2; ++m) {
+    Json e = peak_errors(eng_peaks[m], exact[m]);
+    Json r = peak_errors(ref_peaks[m], exact[m]);
+    Json g = peak_errors(grid_peaks[m], exact[m]);
+    peaks.push_back({{"mode", m + 1},
+                     {"natural_frequency", undamped.omega(static_cast<Eigen::Index>(m))},
+                     {"damped_omega", modes[m].omega},
+                     {"zeta", json_number(modes[m].zeta)},
+                     {"exact", peak_json(exact[m])},
+                     {"engine", peak_json(eng_peaks[m])},
+                     {"reference", peak_json(ref_peaks[m])},
+                     {"exact_sampled", peak_json(grid_peaks[m])},
+                     {"engine_shift", e["shift"]},
+                     {"engine_height_error", e["height_error"]},
+                     {"reference_shift", r["shift"]},
+                     {"reference_height_error", r["height_error"]},
+                     {"grid_shift", g["shift"]},
+                     {"grid_height_error", g["height_error"]}});
+  }
+  j["peaks"] = peaks;
+  write_json((staging.path() / "frf.json").string(), j);
+  staging.commit();
+
+  std::size_t not_ok = 0;
+  for (const Point& pt : points) not_ok += pt.status != Status::kOk;
+  fmt::print(stderr, "frf: wrote {}/frf.csv and frf.json ({} points, {} not ok)\n", s.out,
+             points.size(), not_ok);
+  return 0;
+}
+
+}  // namespace modalbench::frf
