@@ -43,7 +43,7 @@ double slowest_decay_time(const Parameters& p);
 /// plus points spaced evenly within +-3 half-power bandwidths 2 zeta omega of
 /// each mode (within the grid's range).
 std::vector<double> default_grid(const Parameters& p);
-inline constexpr int kLogPoints = 30;   ///< log-spaced points of the default grid
+inline constexpr int kLogPoints = 20;   ///< log-spaced points of the default grid
 inline constexpr int kModePoints = 13;  ///< extra points around each mode
 
 /// The `--omega` list: comma-separated numbers, each finite and within
@@ -60,7 +60,7 @@ struct Spans {
 };
 inline constexpr double kSettleDecayTimes = 3.0;  ///< settle >= this many slowest decay times
 inline constexpr double kSettlePeriods = 5.0;     ///< settle >= this many forcing periods
-inline constexpr double kFitDecayTimes = 1.0;     ///< fit >= this many slowest decay times
+inline constexpr double kFitDecayTimes = 0.5;     ///< fit >= this many slowest decay times
 inline constexpr int kFitPeriods = 10;            ///< fit >= this many forcing periods
 
 /// The spans at forcing frequency `omega` for the damped system `p`:
