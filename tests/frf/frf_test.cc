@@ -295,8 +295,9 @@ TEST(FrfPeakTest, APeakAtTheGridsEdgeOrBesideAMissingPointIsNotRefined) {
 
 // The parabola in (omega, log amplitude) through the default grid's samples
 // of the exact H: how far it is from Brent's maximum is the sampled peaks'
-// own error, the same for every engine (measured: 1e-4 and 3e-4 relative in
-// frequency, 3e-4 and 6e-4 in height; bounded here at twice that).
+// own error, the same for every engine (measured, modes 1 and 2: 8.9e-4 and
+// 2.4e-4 relative in frequency, 5.7e-4 and 3.5e-4 in height; bounded here
+// at about twice the largest).
 TEST(FrfPeakTest, SampledPeaksOfTheExactReceptanceOnTheDefaultGrid) {
   const Parameters p = small_forced().parameters;
   const std::vector<double> g = default_grid(p);
@@ -338,7 +339,7 @@ TEST(FrfPointTest, CoreRk4AndTheReferenceMatchTheReceptance) {
   }
 }
 
-// At F0 = 1 N near the first resonance theta reaches 0.18 rad: the
+// At F0 = 1 N near the first resonance theta reaches 0.38 rad: the
 // reference's response leaves H by the nonlinearity (a softening spring and
 // pendulum), which the fit resolves: far more than at 1e-3 N, and of the
 // order of theta^2.
