@@ -125,6 +125,9 @@ pid_t spawn(const Settings& s, std::size_t index, const fs::path& log, int& pipe
     ::setpgid(0, 0);
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(1);
+    sigset_t none;  // the command blocks SIGCHLD to wait for its points
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
     const int null = ::open("/dev/null", O_RDONLY);
     ::dup2(null, STDIN_FILENO);
     ::dup2(log_fd, STDOUT_FILENO);
@@ -410,6 +413,13 @@ int run(const Settings& s) {
   j["scenario_source"] = s.scenario.source;
   j["dt"] = s.scenario.dt;
   j["parameters"] = parameters_json(s.scenario);
+  // The damping and forcing (parameters_json may not name them yet); each
+  // point's Omega is its frequency of the grid, not the scenario's.
+  j["parameters"]["c_theta"] = p.c_theta;
+  j["parameters"]["c_x"] = p.c_x;
+  j["parameters"]["F0"] = p.F0;
+  j["parameters"]["T0"] = p.T0;
+  j["parameters"]["Omega"] = nullptr;
   j["grid"] = {{"source", s.default_grid ? "default" : "--omega"}, {"omega", s.omega}};
   j["spans"] = {{"slowest_decay_time", tau},
                 {"settle", fmt::format("max({} slowest decay times, {} forcing periods)",

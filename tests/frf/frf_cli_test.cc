@@ -98,6 +98,9 @@ TEST_F(FrfCliTest, WritesTheSameFilesAtAnyJobs) {
   EXPECT_EQ(j["variant"], "euler");
   EXPECT_EQ(j["scenario"], "forced");
   EXPECT_EQ(j["dt"], 1e-2);
+  EXPECT_EQ(j["parameters"]["F0"], 1.0);
+  EXPECT_EQ(j["parameters"]["c_x"], 1.0);
+  EXPECT_TRUE(j["parameters"]["Omega"].is_null());
   EXPECT_EQ(j["grid"]["source"], "--omega");
   EXPECT_EQ(j["grid"]["omega"].size(), 3u);
   EXPECT_EQ(j["points"].size(), 3u);
