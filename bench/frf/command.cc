@@ -329,9 +329,9 @@ int run(const Settings& s) {
     const std::int64_t steps = point_steps(pw, w, s.scenario.dt);
     if (steps >= limits::kMaxSteps) {
       throw InputError(fmt::format(
-          "--dt {}: the point at Omega = {} rad/s ({:.4g} s settle and fit) would take more than "
-          "{} steps; give a larger --dt",
-          s.scenario.dt, w, (spans(pw, w).settle + spans(pw, w).fit), limits::kMaxSteps));
+          "--dt {}: the point at Omega = {} rad/s ({:.4g} s to settle and fit; the slowest mode "
+          "decays in {:.4g} s) would take more than {} steps; give a larger --dt or more damping",
+          s.scenario.dt, w, (spans(pw, w).settle + spans(pw, w).fit), tau, limits::kMaxSteps));
     }
     const Spans sp = spans(pw, w);
     const double radians = rate_bound(pw, steady_initial_state(pw, w)) * (sp.settle + sp.fit);
