@@ -8,7 +8,8 @@
 #   scripts/report.sh [OUT_DIR]     (default: results/<UTC date and time>)
 #
 # OUT_DIR gets sweep/ (the results folder), bench.json (modalbench-bench's
-# JSON) and report/ (index.html, README.md, figures/, plots/, data/).
+# JSON), frf/ (the frequency responses, one folder per variant) and report/
+# (index.html, README.md, figures/, plots/, data/).
 # MODALBENCH_BIN (default build/bin) is where the binaries are;
 # MODALBENCH_JOBS (default: every core) how many sweep jobs run at a time.
 set -euo pipefail
@@ -53,11 +54,26 @@ t=$(now_ms)
   --benchmark_out="$out/bench.json" --benchmark_out_format=json >"$out/bench.txt"
 bench_s=$(seconds_since "$t")
 
-# 3. The report.
+# 3. The frequency response of one variant of every engine (the cheapest of
+#    each) on `forced` at dt 1e-3, the forcing lowered to F0 = 0.05 N so that
+#    the nonlinearity moves the resonance peaks less than the engines do.
 t=$(now_ms)
-"$bin/modalbench" report "$out/sweep" --bench "$out/bench.json" --out "$out/report"
+frf_dirs=()
+for ev in mujoco:euler ode:step bullet:multibody dart:step simbody:semi-explicit-euler; do
+  dir="$out/frf/${ev/:/-}"
+  "$bin/modalbench" frf --engine "$ev" --scenario forced --set F0=0.05 --jobs "$jobs" \
+    --out "$dir" 2>>"$out/frf.log"
+  frf_dirs+=("$dir")
+done
+frf_s=$(seconds_since "$t")
+
+# 4. The report.
+t=$(now_ms)
+"$bin/modalbench" report "$out/sweep" --bench "$out/bench.json" --frf "${frf_dirs[@]}" \
+  --out "$out/report"
 report_s=$(seconds_since "$t")
 
-echo "report.sh: sweep ${sweep_s} s, benchmark ${bench_s} s, report ${report_s} s;" \
+echo "report.sh: sweep ${sweep_s} s, benchmark ${bench_s} s, frequency response ${frf_s} s," \
+  "report ${report_s} s;" \
   "$(seconds_since "$start") s in all"
 echo "report.sh: the report is $out/report/index.html (and README.md beside it)"

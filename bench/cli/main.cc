@@ -210,6 +210,10 @@ int main(int argc, char** argv) {
       ->type_name("REPORT_DIR");
   report->add_option("--gnuplot", report_options.gnuplot, "gnuplot to draw the figures with")
       ->type_name("PATH");
+  report
+      ->add_option("--frf", report_options.frf,
+                   "modalbench frf results folders, for the Bode plots and resonance peaks")
+      ->type_name("DIR...");
 
   // An option given an empty value ('--out ""', '--engine ""') is an error,
   // never a default or a no-op: every option and argument that takes a value.

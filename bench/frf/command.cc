@@ -413,12 +413,7 @@ int run(const Settings& s) {
   j["scenario_source"] = s.scenario.source;
   j["dt"] = s.scenario.dt;
   j["parameters"] = parameters_json(s.scenario);
-  // The damping and forcing (parameters_json may not name them yet); each
-  // point's Omega is its frequency of the grid, not the scenario's.
-  j["parameters"]["c_theta"] = p.c_theta;
-  j["parameters"]["c_x"] = p.c_x;
-  j["parameters"]["F0"] = p.F0;
-  j["parameters"]["T0"] = p.T0;
+  // Each point's Omega is its frequency of the grid, not the scenario's.
   j["parameters"]["Omega"] = nullptr;
   j["grid"] = {{"source", s.default_grid ? "default" : "--omega"}, {"omega", s.omega}};
   j["spans"] = {{"slowest_decay_time", tau},

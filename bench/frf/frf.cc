@@ -21,41 +21,19 @@
 namespace modalbench::frf {
 
 std::array<DampedMode, 2> damped_modes(const Parameters& p) {
-  const Eigen::Matrix2d m_inv = mass_matrix(p).inverse();
-  Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
-  a.topRightCorner<2, 2>() = Eigen::Matrix2d::Identity();
-  a.bottomLeftCorner<2, 2>() = -m_inv * stiffness_matrix(p);
-  a.bottomRightCorner<2, 2>() = -m_inv * damping_matrix(p);
-  const Eigen::Vector4cd lambda = Eigen::EigenSolver<Eigen::Matrix4d>(a, false).eigenvalues();
-
-  std::vector<DampedMode> modes;
-  std::vector<double> reals;
-  for (const std::complex<double>& l : lambda) {
-    if (l.imag() > 0.0) {
-      const double omega = std::abs(l);
-      // An undamped system's eigenvalues are imaginary; round-off leaves a
-      // real part of order 1e-16 omega, which is no decay.
-      const double rate = is_damped(p) ? -l.real() : 0.0;
-      modes.push_back({omega, rate / omega, rate});
-    } else if (l.imag() == 0.0) {
-      reals.push_back(l.real());
-    }
+  const DampedModes d = solve_damped_modes(p);
+  std::array<DampedMode, 2> out;
+  for (int j = 0; j < 2; ++j) {
+    const double omega = d.omega(j);
+    // An overdamped mode decays at its slower root's rate; an undamped one
+    // (zeta exactly 0 from core) not at all.
+    const double rate =
+        d.overdamped[static_cast<std::size_t>(j)]
+            ? std::min(-d.eigenvalues(2 * j).real(), -d.eigenvalues(2 * j + 1).real())
+            : -d.eigenvalues(2 * j).real();
+    out[static_cast<std::size_t>(j)] = {omega, d.damping_ratio(j), is_damped(p) ? rate : 0.0};
   }
-  // An overdamped mode: two real eigenvalues r1, r2 (the pair nearest in
-  // magnitude), omega = sqrt(r1 r2), zeta = -(r1 + r2) / (2 omega).
-  std::sort(reals.begin(), reals.end(),
-            [](double l, double r) { return std::abs(l) < std::abs(r); });
-  for (std::size_t i = 0; i + 1 < reals.size(); i += 2) {
-    const double r1 = reals[i], r2 = reals[i + 1];
-    const double omega = std::sqrt(r1 * r2);
-    modes.push_back({omega, omega > 0.0 ? -(r1 + r2) / (2.0 * omega) : 0.0, std::min(-r1, -r2)});
-  }
-  if (modes.size() != 2) {
-    throw std::runtime_error("the state-space matrix does not have two modes");
-  }
-  std::sort(modes.begin(), modes.end(),
-            [](const DampedMode& l, const DampedMode& r) { return l.omega < r.omega; });
-  return {modes[0], modes[1]};
+  return out;
 }
 
 double slowest_decay_time(const Parameters& p) {

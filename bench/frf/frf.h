@@ -28,10 +28,10 @@ struct DampedMode {
   double decay_rate = 0.0;
 };
 
-/// The two damped modes, ascending in omega. (Kept in this one function so
-/// that it can call core/modal's damped eigen-solution once there is one.)
-/// An overdamped pair of real eigenvalues gives a mode with zeta >= 1 whose
-/// decay rate is the slower of the two.
+/// The two damped modes, ascending in omega, from core/modal's damped
+/// eigen-solution (solve_damped_modes). An overdamped pair of real
+/// eigenvalues gives a mode with zeta >= 1 whose decay rate is the slower of
+/// the two.
 std::array<DampedMode, 2> damped_modes(const Parameters& p);
 
 /// 1 / min(zeta_j omega_j): the slowest decay time of the damped modes, s;

@@ -17,6 +17,7 @@ add_library(modalbench_report STATIC
   sections.cc
   sections_findings.cc
   sections_damping.cc
+  sections_frf.cc
   system.cc
 )
 add_library(modalbench::report ALIAS modalbench_report)

@@ -69,6 +69,8 @@ void write_report(const Options& o) {
   }
   std::optional<BenchmarkResults> bench;
   if (!o.bench.empty()) bench = read_benchmark_results(o.bench);
+  std::vector<FrfResult> frfs;
+  for (const std::string& f : o.frf) frfs.push_back(read_frf(f));
   const std::string gnuplot = find_gnuplot(o.gnuplot);
   const Report r = collect(std::move(results), std::move(bench));
 
@@ -141,6 +143,7 @@ void write_report(const Options& o) {
   order_table(doc, r);
 
   damping_section(doc, r, plot);
+  frf_section(doc, frfs, plot);
 
   doc.heading(2, "Cost", "cost");
   if (r.bench) {

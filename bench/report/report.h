@@ -6,14 +6,16 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace modalbench::report {
 
 struct Options {
-  std::string results;  ///< a sweep's results folder
-  std::string bench;    ///< modalbench-bench's JSON, or empty
-  std::string out;      ///< the report folder (replaced whole)
-  std::string gnuplot;  ///< gnuplot's path; empty: the one found at configuration
+  std::string results;           ///< a sweep's results folder
+  std::string bench;             ///< modalbench-bench's JSON, or empty
+  std::string out;               ///< the report folder (replaced whole)
+  std::string gnuplot;           ///< gnuplot's path; empty: the one found at configuration
+  std::vector<std::string> frf;  ///< `modalbench frf` results folders, for the Bode plots
 };
 
 /// Writes the report. Throws InputError for unusable inputs (nothing to

@@ -56,4 +56,19 @@ class Plotter;
 /// `resonance`.
 void damping_section(Document& doc, const Report& r, Plotter& plot);
 
+/// One `modalbench frf` results folder, read whole (sections_frf.cc).
+struct FrfResult {
+  std::string folder;
+  Json info;  ///< frf.json
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;  ///< frf.csv's numeric columns (NaN where not a number)
+  std::string variant() const;            ///< engine:variant
+};
+/// Reads `folder`/frf.json and frf.csv. Throws InputError naming the file.
+FrfResult read_frf(const std::string& folder);
+/// The frequency response section: Bode plots (|theta| / F0 and its phase
+/// against Omega, each variant beside the exact receptance and the nonlinear
+/// reference) and the resonance peaks' shifts; a note when there is none.
+void frf_section(Document& doc, const std::vector<FrfResult>& frfs, Plotter& plot);
+
 }  // namespace modalbench::report

@@ -343,6 +343,40 @@ TEST_F(ReportTest, TheDampingSectionIsComputedFromTheDampedJobs) {
             std::string::npos);
 }
 
+// --frf adds the Bode plots and the peaks of each frequency response given;
+// a folder that is not one is refused, naming its file.
+TEST_F(ReportTest, FrequencyResponsesGetBodePlotsAndTheirPeaks) {
+  const fs::path frf = dir_ / "frf";
+  const Result made = run(fmt::format(
+      "frf --engine ode:step --omega 3,3.3,3.36,3.42,4.5,5.9,6.0,6.1 --out '{}'", frf.string()));
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const fs::path out = dir_ / "report";
+  const Result r = run(fmt::format("report '{}' --frf '{}' --out '{}'", sweep_.string(),
+                                   frf.string(), out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string md = read_text(out / "README.md");
+  EXPECT_NE(md.find("figures/bode-magnitude.png"), std::string::npos);
+  EXPECT_NE(md.find("figures/bode-phase.png"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "figures" / "bode-magnitude.png"));
+  const Json peaks = Json::parse(read_text(frf / "frf.json"))["peaks"];
+  ASSERT_EQ(peaks.size(), 2u);
+  for (const Json& p : peaks) {
+    EXPECT_NE(
+        md.find(fmt::format("| ode:step | 0.001 | {} | {:.8g} | {:.3e} |", p["mode"].get<int>(),
+                            p["exact"]["omega"].get<double>(), p["engine_shift"].get<double>())),
+        std::string::npos)
+        << md.substr(md.find("## Frequency response"), 3000);
+  }
+
+  const fs::path not_frf = dir_ / "not-frf";
+  fs::create_directories(not_frf);
+  const Result bad = run(fmt::format("report '{}' --frf '{}' --out '{}'", sweep_.string(),
+                                     not_frf.string(), (dir_ / "report2").string()));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find((not_frf / "frf.json").string()), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "report2"));
+}
+
 TEST_F(ReportTest, WithoutTimingsTheReportSaysWhatIsMissing) {
   const fs::path out = dir_ / "report";
   const Result r = report(sweep_, out, false);
