@@ -59,6 +59,7 @@ bench_s=$(seconds_since "$t")
 #    the nonlinearity moves the resonance peaks less than the engines do.
 t=$(now_ms)
 frf_dirs=()
+mkdir -p "$out/frf"
 for ev in mujoco:euler ode:step bullet:multibody dart:step simbody:semi-explicit-euler; do
   dir="$out/frf/${ev/:/-}"
   "$bin/modalbench" frf --engine "$ev" --scenario forced --set F0=0.05 --jobs "$jobs" \
