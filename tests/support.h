@@ -77,6 +77,29 @@ ThetaDifferences max_theta_differences(Simulation& sim, const Scenario& s, First
   return worst;
 }
 
+/// The largest difference of any coordinate of two states.
+inline double max_difference(const State& a, const State& b) {
+  return std::max({std::abs(a.theta - b.theta), std::abs(a.x - b.x),
+                   std::abs(a.thetadot - b.thetadot), std::abs(a.xdot - b.xdot)});
+}
+
+/// Steps `sim` `n` times from a moving state (both dampers act); at each
+/// step compares the engine's new state with `step` (a core scheme) taken
+/// from the engine's own state before it, at the engine's time. Returns the
+/// largest difference of any coordinate.
+template <typename Step>
+double one_step_difference(Simulation& sim, const Parameters& p, double dt, int n, Step step) {
+  sim.set_state({0.1, 0.02, 0.5, -0.3});
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const State before = sim.state();
+    const double t = sim.time();
+    sim.step();
+    worst = std::max(worst, max_difference(sim.state(), step(p, before, dt, t)));
+  }
+  return worst;
+}
+
 /// The value of `key` in an adapter's info, or "<missing>".
 inline std::string info_value(const EngineInfo& info, const std::string& key) {
   for (const auto& [k, v] : info) {

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 #include <signal.h>
@@ -85,6 +86,26 @@ void remove_stale_staging(const std::filesystem::path& target, std::string_view 
       fs::remove_all(entry.path(), ec);
     }
   }
+}
+
+StagingFolder::StagingFolder(std::filesystem::path target, std::string_view kind)
+    : target_(std::move(target)) {
+  remove_stale_staging(target_, kind);
+  temp_ = staging_path(target_, kind);
+  std::filesystem::remove_all(temp_);
+  std::filesystem::create_directories(temp_);
+}
+
+StagingFolder::~StagingFolder() {
+  std::error_code ec;
+  if (!committed_) std::filesystem::remove_all(temp_, ec);
+}
+
+void StagingFolder::commit() {
+  std::error_code ec;
+  std::filesystem::remove(target_, ec);  // an empty folder given as the target
+  std::filesystem::rename(temp_, target_);
+  committed_ = true;
 }
 
 }  // namespace modalbench

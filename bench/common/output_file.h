@@ -42,4 +42,25 @@ std::filesystem::path staging_path(const std::filesystem::path& target, std::str
 /// ".<name>.<kind>-<pid>" whose process is gone (a live one is another run's).
 void remove_stale_staging(const std::filesystem::path& target, std::string_view kind);
 
+/// A folder built beside its destination `target` (staging_path) and
+/// renamed onto it by commit(), so that a command that fails leaves nothing
+/// half-written and can simply be run again; removed if never committed.
+/// Stale folders of killed runs are removed first. The parent of `target`
+/// must exist.
+class StagingFolder {
+ public:
+  StagingFolder(std::filesystem::path target, std::string_view kind);
+  ~StagingFolder();
+  StagingFolder(const StagingFolder&) = delete;
+  StagingFolder& operator=(const StagingFolder&) = delete;
+
+  const std::filesystem::path& path() const { return temp_; }
+  /// Renames the folder onto `target` (which may be an empty folder).
+  void commit();
+
+ private:
+  std::filesystem::path target_, temp_;
+  bool committed_ = false;
+};
+
 }  // namespace modalbench

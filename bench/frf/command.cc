@@ -234,40 +234,6 @@ std::vector<Point> run_points(const Settings& s, const fs::path& logs) {
   return points;
 }
 
-// The results folder, built beside --out and renamed onto it.
-class Staging {
- public:
-  explicit Staging(const fs::path& out) : out_(out) {
-    const fs::path parent = out_.has_parent_path() ? out_.parent_path() : fs::path(".");
-    if (!fs::is_directory(parent)) {
-      throw InputError(fmt::format("--out {}: its folder {} does not exist",
-                                   printable(out_.string()), printable(parent.string())));
-    }
-    remove_stale_staging(out_, "partial");
-    temp_ = staging_path(out_, "partial");
-    fs::remove_all(temp_);
-    fs::create_directories(temp_ / "logs");
-  }
-  ~Staging() {
-    std::error_code ec;
-    if (!committed_) fs::remove_all(temp_, ec);
-  }
-  Staging(const Staging&) = delete;
-  Staging& operator=(const Staging&) = delete;
-  const fs::path& path() const { return temp_; }
-  void commit() {
-    fs::remove_all(temp_ / "logs");
-    std::error_code ec;
-    fs::remove(out_, ec);  // an empty folder given as --out
-    fs::rename(temp_, out_);
-    committed_ = true;
-  }
-
- private:
-  fs::path out_, temp_;
-  bool committed_ = false;
-};
-
 std::string number(double v) {
   if (!std::isfinite(v)) return "nan";
   return fmt::format("{:.17g}", v);
@@ -360,7 +326,14 @@ int run(const Settings& s) {
   }
 
   const fs::path out(s.out);
-  Staging staging(out.filename().empty() && out.has_parent_path() ? out.parent_path() : out);
+  const fs::path target = out.filename().empty() && out.has_parent_path() ? out.parent_path() : out;
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent)) {
+    throw InputError(fmt::format("--out {}: its folder {} does not exist",
+                                 printable(target.string()), printable(parent.string())));
+  }
+  StagingFolder staging(target, "partial");
+  fs::create_directories(staging.path() / "logs");
   fmt::print(stderr, "frf: {} on {}, dt {} s: {} points, {} at a time, into {}\n",
              s.engine.full_name(), name, s.scenario.dt, s.omega.size(), s.jobs, s.out);
   const std::vector<Point> points = run_points(s, staging.path() / "logs");
@@ -458,6 +431,7 @@ int run(const Settings& s) {
   }
   j["peaks"] = peaks;
   write_json((staging.path() / "frf.json").string(), j);
+  fs::remove_all(staging.path() / "logs");
   staging.commit();
 
   std::size_t not_ok = 0;

@@ -19,40 +19,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A folder built beside its destination and renamed onto it at the end, so
-// that a merge that fails (a full disk, a damaged shard) leaves nothing to
-// clean up and can simply be run again.
-class StagingFolder {
- public:
-  explicit StagingFolder(const fs::path& out) : out_(out) {
-    const fs::path parent = out_.has_parent_path() ? out_.parent_path() : fs::path(".");
-    fs::create_directories(parent);
-    remove_stale_staging(out_, "merging");  // what a killed merge left
-    temp_ = staging_path(out_, "merging");
-    fs::remove_all(temp_);
-    fs::create_directories(temp_);
-  }
-  ~StagingFolder() {
-    std::error_code ec;
-    if (!committed_) fs::remove_all(temp_, ec);
-  }
-  StagingFolder(const StagingFolder&) = delete;
-  StagingFolder& operator=(const StagingFolder&) = delete;
-
-  const fs::path& path() const { return temp_; }
-
-  void commit() {
-    std::error_code ec;
-    fs::remove(out_, ec);  // an empty folder given as --out
-    fs::rename(temp_, out_);
-    committed_ = true;
-  }
-
- private:
-  fs::path out_, temp_;
-  bool committed_ = false;
-};
-
 // What each shard's results depend on, kept in the merged manifest: the
 // shards' own values where they agree, else "mixed" (each shard's is under
 // "shards").
@@ -87,7 +53,10 @@ void merge(const std::vector<std::string>& inputs, const std::string& out_dir) {
     }
   }
 
-  StagingFolder staging(out);
+  // Built beside --out and renamed onto it at the end: a merge that fails
+  // (a full disk, a damaged shard) leaves nothing and can be run again.
+  fs::create_directories(out.has_parent_path() ? out.parent_path() : fs::path("."));
+  StagingFolder staging(out, "merging");
   const Spec& spec = shards.front().spec;
   const std::vector<Job> jobs = job_matrix(spec);
   std::vector<std::string> damaged;

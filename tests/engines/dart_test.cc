@@ -139,27 +139,6 @@ TEST(DartTest, StepAndReadBackAllocateNothing) {
 // Damping and forcing
 // ---------------------------------------------------------------------------
 
-double max_difference(const State& a, const State& b) {
-  return std::max({std::abs(a.theta - b.theta), std::abs(a.x - b.x),
-                   std::abs(a.thetadot - b.thetadot), std::abs(a.xdot - b.xdot)});
-}
-
-// Steps `sim` `n` times from a moving state; at each step compares the
-// engine's new state with `step` (a core scheme) taken from the engine's own
-// state before it, at its time (steps * dt). Returns the largest difference.
-template <typename Step>
-double one_step_difference(Simulation& sim, const Parameters& p, double dt, int n, Step step) {
-  sim.set_state({0.1, 0.02, 0.5, -0.3});
-  double worst = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const State before = sim.state();
-    const double t = sim.time();
-    sim.step();
-    worst = std::max(worst, max_difference(sim.state(), step(p, before, dt, t)));
-  }
-  return worst;
-}
-
 // DART folds joint damping into its articulated-body recursion implicitly
 // (h c added to the projected articulated inertia, the damping force -c v of
 // the starting velocity): the new velocities are (M v + h f) / (M + h C),
@@ -170,10 +149,10 @@ TEST(DartTest, JointDampingIsImplicitAndTheForcingThatOfTheStepsStart) {
   const Scenario s = scenario("forced", {{"T0", "0.3"}, {"dt", "0.01"}});
   const auto sim = build_or_fail(s, s.dt);
   ASSERT_TRUE(sim);
-  const double implicit =
-      one_step_difference(*sim, s.parameters, s.dt, 5, semi_implicit_euler_implicit_damping_step);
+  const double implicit = testing::one_step_difference(*sim, s.parameters, s.dt, 5,
+                                                       semi_implicit_euler_implicit_damping_step);
   const double explicit_ =
-      one_step_difference(*sim, s.parameters, s.dt, 5, semi_implicit_euler_step);
+      testing::one_step_difference(*sim, s.parameters, s.dt, 5, semi_implicit_euler_step);
   EXPECT_LT(implicit, 1e-14);  // measured: 0, bit for bit
   EXPECT_GT(explicit_, 1e-6);  // measured: 5.2e-5
   EXPECT_EQ(find_variant("dart:step").variant->damping, DampingScheme::kImplicit);

@@ -119,27 +119,6 @@ State forward_euler_step(const Parameters& p, const State& s, double dt, double 
           s.xdot + dt * d.xdot};
 }
 
-double max_difference(const State& a, const State& b) {
-  return std::max({std::abs(a.theta - b.theta), std::abs(a.x - b.x),
-                   std::abs(a.thetadot - b.thetadot), std::abs(a.xdot - b.xdot)});
-}
-
-// Steps `sim` `n` times from a moving state; at each step compares the
-// engine's new state with `step` (a core scheme) taken from the engine's own
-// state before it, at its time. Returns the largest difference.
-template <typename Step>
-double one_step_difference(Simulation& sim, const Parameters& p, double dt, int n, Step step) {
-  sim.set_state({0.1, 0.02, 0.5, -0.3});
-  double worst = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const State before = sim.state();
-    const double t = sim.time();
-    sim.step();
-    worst = std::max(worst, max_difference(sim.state(), step(p, before, dt, t)));
-  }
-  return worst;
-}
-
 // Simbody's first-order integrators evaluate the damper and the forcing at
 // the state the step starts from: semi-explicit Euler is core's semi-implicit
 // Euler with the damping explicit (the force of the starting velocities);
@@ -153,13 +132,17 @@ TEST(SimbodyTest, FirstOrderIntegratorsTakeTheDampingOfTheStartingVelocities) {
   const auto semi2 = build("semi-explicit-euler2", s, s.dt);
   const auto forward = build("explicit-euler", s, s.dt);
   ASSERT_TRUE(semi && semi2 && forward);
-  const double semi_explicit = one_step_difference(*semi, p, s.dt, 5, semi_implicit_euler_step);
+  const double semi_explicit =
+      testing::one_step_difference(*semi, p, s.dt, 5, semi_implicit_euler_step);
   const double semi_implicit =
-      one_step_difference(*semi, p, s.dt, 5, semi_implicit_euler_implicit_damping_step);
-  const double semi2_halves = one_step_difference(*semi2, p, s.dt, 5, two_half_steps);
-  const double semi2_whole = one_step_difference(*semi2, p, s.dt, 5, semi_implicit_euler_step);
-  const double forward_euler = one_step_difference(*forward, p, s.dt, 5, forward_euler_step);
-  const double forward_semi = one_step_difference(*forward, p, s.dt, 5, semi_implicit_euler_step);
+      testing::one_step_difference(*semi, p, s.dt, 5, semi_implicit_euler_implicit_damping_step);
+  const double semi2_halves = testing::one_step_difference(*semi2, p, s.dt, 5, two_half_steps);
+  const double semi2_whole =
+      testing::one_step_difference(*semi2, p, s.dt, 5, semi_implicit_euler_step);
+  const double forward_euler =
+      testing::one_step_difference(*forward, p, s.dt, 5, forward_euler_step);
+  const double forward_semi =
+      testing::one_step_difference(*forward, p, s.dt, 5, semi_implicit_euler_step);
   EXPECT_LT(semi_explicit, 1e-14);  // measured: 1.4e-17
   EXPECT_GT(semi_implicit, 1e-6);   // measured: 5.2e-5
   EXPECT_LT(semi2_halves, 1e-14);   // measured: 5.6e-17
