@@ -223,6 +223,54 @@ TEST(ScenarioTest, NumberBeyondADoubleIsRejected) {
             std::string::npos);
 }
 
+// Damping and forcing (docs/model.md, section 8): 0 unless given; each
+// field's range, and Omega required when the system is forced.
+TEST(ScenarioTest, DampingAndForcingAreZeroUnlessGivenAndValidated) {
+  const Parameters paper = find_scenario("paper").parameters;
+  EXPECT_EQ(paper.c_theta, 0.0);
+  EXPECT_EQ(paper.c_x, 0.0);
+  EXPECT_EQ(paper.F0, 0.0);
+  EXPECT_EQ(paper.T0, 0.0);
+  EXPECT_EQ(paper.Omega, 0.0);
+  const Parameters forced = find_scenario("forced").parameters;
+  EXPECT_EQ(forced.c_theta, 0.1);
+  EXPECT_EQ(forced.c_x, 1.0);
+  EXPECT_EQ(forced.F0, 1.0);
+  EXPECT_EQ(forced.Omega, 4.5);
+
+  auto error = [](std::initializer_list<Override> set, const char* scenario = "paper") {
+    const std::vector<Override> v(set);
+    return error_of([&] { find_scenario(scenario, v); });
+  };
+  EXPECT_EQ(error({{"c_theta", "-0.1"}}),
+            "built-in scenario 'paper' with --set c_theta = -0.1: must be from 0 to 1e6 N m s/rad "
+            "(hinge damping, -c_theta thetadot)");
+  EXPECT_EQ(error({{"c_x", "2e6"}}),
+            "built-in scenario 'paper' with --set c_x = 2e6: must be from 0 to 1e6 N s/m (cart "
+            "damping, -c_x xdot)");
+  EXPECT_NE(error({{"c_x", "nan"}}).find("--set c_x = nan"), std::string::npos);
+  EXPECT_NE(error({{"F0", "-2e6"}}).find("must be from -1e6 to 1e6 N"), std::string::npos);
+  EXPECT_NE(error({{"T0", "inf"}}).find("--set T0 = inf"), std::string::npos);
+  EXPECT_NE(error({{"Omega", "1e-4"}}).find("must be 0 or from 0.001 to 1e4 rad/s"),
+            std::string::npos);
+  // Forced without a forcing frequency, or with Omega = 0.
+  EXPECT_EQ(error({{"F0", "1"}}),
+            "built-in scenario 'paper' with --set F0 = 1: needs [parameters] Omega, the forcing "
+            "frequency (from 0.001 to 1e4 rad/s)");
+  EXPECT_EQ(error({{"Omega", "0"}}, "forced"),
+            "built-in scenario 'forced' with --set Omega = 0: must be more than 0 when F0 is not 0 "
+            "(forcing frequency: from 0.001 to 1e4 rad/s)");
+  EXPECT_NE(error({{"T0", "0.5"}}).find("T0 = 0.5: needs [parameters] Omega"), std::string::npos);
+  // In a file: the file and the key are named.
+  const std::string text =
+      replace(builtin_text("paper"), "bob_radius = 0.01", "bob_radius = 0.01\nc_theta = -1");
+  EXPECT_NE(error_of([&] { parse_scenario(text, "my.toml"); }).find("my.toml"), std::string::npos);
+  EXPECT_NE(error_of([&] { parse_scenario(text, "my.toml"); }).find("c_theta = -1"),
+            std::string::npos);
+  // Omega alone (no forcing) is allowed and changes nothing.
+  EXPECT_EQ(error({{"Omega", "3"}}), "");
+}
+
 TEST(ScenarioTest, ExciteModeMustBeZeroOneOrTwo) {
   const Override set[] = {{"excite_mode", "3"}};
   EXPECT_NE(error_of([&] { find_scenario("mode1", set); }).find("must be 0, 1 or 2"),
