@@ -90,7 +90,11 @@ Json metrics_json(const RunResult& r) {
       {"modal_damping", pair_json(r.measured.growth_rate)},
       {"reference_modal_damping", pair_json(r.reference_fit.growth_rate)},
       {"modal_amplitudes", pair_json(r.measured.amplitude)},
-      {"damping_ratio", pair_json(solve_damped_modes(r.scenario.parameters).damping_ratio)},
+      // The exact damping ratios: the damped linear response's, built with the
+      // references; an undamped system's are 0.
+      {"damping_ratio", pair_json(r.references->linear.damped
+                                      ? r.references->linear.damped->modes.damping_ratio
+                                      : Eigen::Vector2d::Zero().eval())},
       {"measured_damping_ratio", pair_json(damping_ratio(r.measured))},
       {"reference_damping_ratio", pair_json(damping_ratio(r.reference_fit))},
       {"reference",
