@@ -92,9 +92,9 @@ Json metrics_json(const RunResult& r) {
       {"modal_amplitudes", pair_json(r.measured.amplitude)},
       // The exact damping ratios: the damped linear response's, built with the
       // references; an undamped system's are 0.
-      {"damping_ratio", pair_json(r.references->linear.damped
-                                      ? r.references->linear.damped->modes.damping_ratio
-                                      : Eigen::Vector2d::Zero().eval())},
+      {"damping_ratio",
+       pair_json(r.references->linear.damped ? r.references->linear.damped->modes.damping_ratio
+                                             : Eigen::Vector2d::Zero().eval())},
       {"measured_damping_ratio", pair_json(damping_ratio(r.measured))},
       {"reference_damping_ratio", pair_json(damping_ratio(r.reference_fit))},
       {"reference",
