@@ -13,6 +13,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -153,6 +154,57 @@ inline CommandResult run_command(const std::string& program, const std::string& 
       fmt::format("'{}' {} >'{}' 2>'{}' </dev/null", program, args, out.string(), err.string());
   const int status = std::system(command.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(out), read_text(err)};
+}
+
+/// The edges of the scenario limits (scenarios/scenario.h), each with what it
+/// needs beside it to be valid on `paper` (a <= L, bob_radius < L, Omega
+/// when forced, a duration the reference's work allows): every value at its
+/// limit is accepted. The scenario suite checks that each is; the CLI suite
+/// steps every variant at each.
+inline std::vector<std::vector<Override>> parameter_edges() {
+  return {
+      {{"m1", "1e-3"}},
+      {{"m1", "1e4"}},
+      {{"m2", "1e-3"}},
+      {{"m2", "1e4"}},
+      {{"k", "0"}},
+      {{"k", "1e6"}, {"duration", "1"}},
+      {{"L", "1e-3"}, {"a", "1e-3"}, {"bob_radius", "1e-4"}, {"duration", "1"}},
+      {{"L", "100"}},
+      {{"L", "100"}, {"a", "100"}, {"bob_radius", "99.99"}},
+      {{"a", "1e-3"}},
+      {{"a", "0.4"}},
+      {{"g", "0"}},
+      {{"g", "1e3"}},
+      {{"bob_radius", "0"}},
+      {{"bob_radius", "1e-4"}},
+      {{"bob_radius", "0.3999"}},
+      {{"theta0_deg", "180"}},
+      {{"theta0_deg", "-180"}},
+      {{"x0", "100"}},
+      {{"x0", "-100"}},
+      {{"thetadot0", "1e3"}},
+      {{"thetadot0", "-1e3"}},
+      {{"xdot0", "1e3"}},
+      {{"xdot0", "-1e3"}},
+      {{"k", "0"}, {"g", "0"}},
+      {{"c_theta", "0"}},
+      {{"c_theta", "1e6"}, {"duration", "0.05"}},
+      {{"c_x", "0"}},
+      {{"c_x", "1e6"}, {"duration", "0.05"}},
+      {{"F0", "1e6"}, {"Omega", "1e-3"}},
+      {{"F0", "-1e6"}, {"Omega", "1e4"}, {"duration", "1"}},
+      {{"T0", "1e6"}, {"Omega", "1e-3"}},
+      {{"T0", "-1e6"}, {"Omega", "1e4"}, {"duration", "1"}},
+      {{"Omega", "0"}},
+      {{"Omega", "1e4"}, {"duration", "1"}},
+      {{"c_theta", "1e6"},
+       {"c_x", "1e6"},
+       {"F0", "1e6"},
+       {"T0", "1e6"},
+       {"Omega", "1e4"},
+       {"duration", "0.05"}},
+  };
 }
 
 }  // namespace modalbench::testing

@@ -545,35 +545,9 @@ TEST_F(CliLimitsTest, EveryVariantBuildsAndStepsAtEveryEdge) {
                      {"a", "100"},         {"bob_radius", "99.99"}, {"k", "1e6"},
                      {"g", "1e3"},         {"theta0_deg", "-180"},  {"x0", "-100"},
                      {"thetadot0", "1e3"}, {"xdot0", "-1e3"}};
-  std::vector<Set> edges = {
-      {{"m1", "1e-3"}},
-      {{"m1", "1e4"}},
-      {{"m2", "1e-3"}},
-      {{"m2", "1e4"}},
-      {{"k", "0"}},
-      {{"k", "1e6"}},
-      {{"L", "1e-3"}, {"a", "1e-3"}, {"bob_radius", "1e-4"}},
-      {{"L", "100"}},
-      {{"L", "100"}, {"a", "100"}, {"bob_radius", "99.99"}},
-      {{"a", "1e-3"}},
-      {{"a", "0.4"}},
-      {{"g", "0"}},
-      {{"g", "1e3"}},
-      {{"bob_radius", "0"}},
-      {{"bob_radius", "1e-4"}},
-      {{"bob_radius", "0.3999"}},
-      {{"theta0_deg", "180"}},
-      {{"theta0_deg", "-180"}},
-      {{"x0", "100"}},
-      {{"x0", "-100"}},
-      {{"thetadot0", "1e3"}},
-      {{"thetadot0", "-1e3"}},
-      {{"xdot0", "1e3"}},
-      {{"xdot0", "-1e3"}},
-      {{"k", "0"}, {"g", "0"}},
-      small_and_stiff,
-      large,
-  };
+  std::vector<Set> edges = modalbench::testing::parameter_edges();
+  edges.push_back(small_and_stiff);
+  edges.push_back(large);
   for (Set& e : edges) e.push_back({"duration", "1e-2"});  // 10 steps of 1e-3 s
   edges.push_back({{"dt", "1e-7"}, {"duration", "1e-6"}});
   edges.push_back({{"dt", "1"}, {"duration", "2"}});

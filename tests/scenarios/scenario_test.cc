@@ -506,33 +506,11 @@ TEST(ScenarioLimitsTest, DedicatedFlagsRefuseAbsurdValuesNamingTheFlag) {
 
 TEST(ScenarioLimitsTest, EveryEdgeIsAccepted) {
   using Set = std::vector<Override>;
-  // The edges, each with what it needs beside it (a <= L, bob_radius < L,
-  // dt <= duration, the step count and the reference's work).
-  const std::vector<Set> edges = {
-      {{"m1", "1e-3"}},
-      {{"m1", "1e4"}},
-      {{"m2", "1e-3"}},
-      {{"m2", "1e4"}},
-      {{"k", "0"}},
-      {{"k", "1e6"}, {"duration", "1"}},
-      {{"L", "1e-3"}, {"a", "1e-3"}, {"bob_radius", "1e-4"}, {"duration", "1"}},
-      {{"L", "100"}},
-      {{"L", "100"}, {"a", "100"}, {"bob_radius", "99.99"}},
-      {{"a", "1e-3"}},
-      {{"a", "0.4"}},
-      {{"g", "0"}},
-      {{"g", "1e3"}},
-      {{"bob_radius", "0"}},
-      {{"bob_radius", "1e-4"}},
-      {{"bob_radius", "0.3999"}},
-      {{"theta0_deg", "180"}},
-      {{"theta0_deg", "-180"}},
-      {{"x0", "100"}},
-      {{"x0", "-100"}},
-      {{"thetadot0", "1e3"}},
-      {{"thetadot0", "-1e3"}},
-      {{"xdot0", "1e3"}},
-      {{"xdot0", "-1e3"}},
+  // The parameters' edges (tests/support.h) and the time step's, each with
+  // what it needs beside it (dt <= duration, the step count and the
+  // reference's work).
+  std::vector<Set> edges = testing::parameter_edges();
+  const std::vector<Set> steps = {
       {{"dt", "1e-7"}, {"duration", "1e-7"}},
       {{"dt", "1e-7"}, {"duration", "2.5"}},  // exactly 25,000,000 steps
       {{"dt", "1"}},
@@ -540,6 +518,7 @@ TEST(ScenarioLimitsTest, EveryEdgeIsAccepted) {
       {{"duration", "1e5"}, {"dt", "1"}, {"k", "0"}, {"g", "1e-2"}},
       {{"excite_mode", "0"}},
   };
+  edges.insert(edges.end(), steps.begin(), steps.end());
   for (const Set& set : edges) {
     std::string what;
     for (const Override& o : set) what += o.name + "=" + o.value + " ";
