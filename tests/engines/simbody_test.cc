@@ -152,31 +152,24 @@ TEST(SimbodyTest, FirstOrderIntegratorsTakeTheDampingOfTheStartingVelocities) {
   EXPECT_EQ(find_variant("simbody:semi-explicit-euler").variant->damping, DampingScheme::kExplicit);
 }
 
-// Over `damped` and `forced` (shortened to 5 s), semi-explicit Euler
-// follows core's explicit-damping step within its scheme tolerance, and not
-// the implicit-damping one; semi-explicit Euler 2 and explicit Euler follow
-// their own schemes as closely. Measured: 5.3e-14, 5.2e-14 and 5.6e-14 rad
-// on `damped`, 6.5e-14, 6.5e-14 and 6.6e-14 on `forced` (Simbody's own
-// arithmetic); 1.0e-4 and 4.8e-5 rad from the implicit-damping step.
+// Over `damped` and `forced` (shortened to 5 s), semi-explicit Euler 2 and
+// explicit Euler follow their own schemes (two half steps of semi-implicit
+// Euler, forward Euler) within semi-explicit Euler's scheme tolerance.
+// Measured: 5.2e-14 and 5.6e-14 rad on `damped`, 6.5e-14 and 6.6e-14 on
+// `forced` (Simbody's own arithmetic). Semi-explicit Euler itself is a
+// kSemiImplicitEuler variant: the conformance suite checks its explicit
+// damping over both scenarios (SemiImplicitEulerVariantsTreatDampingAsDeclared,
+// ...TakeTheForcingAtTheStepsStart), and the orders of the Runge-Kutta
+// integrators and Verlet on `forced` (ForcedErrorShrinksAtTheVariantsOrder).
 TEST(SimbodyTest, FirstOrderIntegratorsFollowTheirSchemesOnDampedAndForced) {
-  const EngineVariant semi = find_variant("simbody:semi-explicit-euler");
-  const double tolerance = semi.variant->scheme_tolerance;
+  const double tolerance = find_variant("simbody:semi-explicit-euler").variant->scheme_tolerance;
   for (const char* name : {"damped", "forced"}) {
     const Scenario s = scenario(name, {{"duration", "5"}});
-    const auto explicit_ = build("semi-explicit-euler", s, s.dt);
-    const auto implicit = build("semi-explicit-euler", s, s.dt);
     const auto semi2 = build("semi-explicit-euler2", s, s.dt);
     const auto forward = build("explicit-euler", s, s.dt);
-    ASSERT_TRUE(explicit_ && implicit && semi2 && forward);
-    const double a = testing::max_theta_difference(*explicit_, s, semi_implicit_euler_step);
-    const double b =
-        testing::max_theta_difference(*implicit, s, semi_implicit_euler_implicit_damping_step);
-    const double c = testing::max_theta_difference(*semi2, s, two_half_steps);
-    const double d = testing::max_theta_difference(*forward, s, forward_euler_step);
-    EXPECT_LT(a, tolerance) << name;
-    EXPECT_GT(b, 100 * tolerance) << name;
-    EXPECT_LT(c, tolerance) << name;
-    EXPECT_LT(d, tolerance) << name;
+    ASSERT_TRUE(semi2 && forward);
+    EXPECT_LT(testing::max_theta_difference(*semi2, s, two_half_steps), tolerance) << name;
+    EXPECT_LT(testing::max_theta_difference(*forward, s, forward_euler_step), tolerance) << name;
   }
 }
 
@@ -226,24 +219,6 @@ TEST(SimbodyTest, ForcingIsEvaluatedAtEachStagesTime) {
   verlet.record_forcing_times(nullptr);
   ASSERT_FALSE(times.empty());
   for (const double t : times) EXPECT_NEAR(t, h, 1e-15);
-}
-
-// The Runge-Kutta integrators and Verlet keep their order with the damper
-// and the forcing at every stage: on `forced` against the nonlinear
-// reference, between dt 4e-3 and 2e-3 over 10 s. Measured: 4.02 (rkm),
-// 3.98 (rkf), 3.000 (rk3), 2.000 (rk2), 2.003 (verlet) over 20 s.
-TEST(SimbodyTest, RungeKuttaAndVerletKeepTheirOrderOnForced) {
-  const Scenario forced = scenario("forced", {{"duration", "10"}});
-  RunSettings coarse;
-  coarse.dt = 4e-3;
-  RunSettings fine;
-  fine.dt = 2e-3;
-  for (const char* variant : {"rkm", "rkf", "rk3", "rk2", "verlet"}) {
-    const EngineVariant ev = find_variant(std::string("simbody:") + variant);
-    const double order = std::log2(run(ev, forced, coarse).vs_nonlinear.rms[0] /
-                                   run(ev, forced, fine).vs_nonlinear.rms[0]);
-    EXPECT_NEAR(order, ev.variant->order, 0.3) << variant;
-  }
 }
 
 }  // namespace
