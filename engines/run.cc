@@ -15,13 +15,13 @@
 
 namespace modalbench {
 
-namespace {
-
 bool divergent(const State& s) {
   return !(std::isfinite(s.theta) && std::isfinite(s.x) && std::isfinite(s.thetadot) &&
            std::isfinite(s.xdot)) ||
          std::abs(s.theta) > kDivergenceLimit || std::abs(s.x) > kDivergenceLimit;
 }
+
+namespace {
 
 Trajectory sample(const std::vector<double>& times, const auto& f) {
   Trajectory out;
@@ -147,6 +147,38 @@ std::string one_line_summary(const std::string& text) {
   return lines == 1 ? first : fmt::format("{} (and {} more lines)", first, lines - 1);
 }
 
+void measure(RunResult& r, const std::shared_ptr<const References>& nominal) {
+  const Scenario& scenario = r.scenario;
+  const Trajectory& tr = r.trajectory;
+  const State s0 = scenario.initial_state();
+  // The references at the trajectory's own times. `nominal` serves when
+  // those are its k dt; a clock that sums dt drifts from k dt by round-off,
+  // and is compared with the same reference sampled at its own times. Any
+  // other times (a run that diverged, a file sampled every Nth step) get a
+  // reference and fit of their own span.
+  const auto covers = [&](const References& refs) {
+    return refs.parameters == scenario.parameters && refs.initial == s0 && refs.dt == r.dt &&
+           refs.times.size() == tr.t.size() && tr.t.back() <= refs.reference.t_end();
+  };
+  if (nominal && covers(*nominal)) {
+    r.references = nominal->times == tr.t ? nominal : nominal->resampled(tr.t);
+  } else {
+    r.references = References::at(scenario.parameters, s0, r.dt, tr.t);
+  }
+  const References& refs = *r.references;
+  r.reference_energy_error = refs.reference.max_relative_energy_error();
+  r.modes = refs.linear.modes;
+  r.reference_fit = refs.reference_fit;
+  r.vs_nonlinear = trajectory_errors(tr, r.reference());
+  r.vs_linear = trajectory_errors(tr, r.linear());
+  // A damped or forced system's energy is not conserved: its error is
+  // against the reference's energy at the same times.
+  r.energy = is_damped(scenario.parameters) || is_forced(scenario.parameters)
+                 ? energy_error(scenario.parameters, tr, r.reference())
+                 : energy_drift(scenario.parameters, tr);
+  r.measured = fit_modes(r.modes, tr);
+}
+
 RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettings& settings) {
   RunResult r;
   r.engine = std::string(ev.engine->name);
@@ -201,34 +233,11 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
   r.engine_statistics = sim.statistics();
   r.steps = static_cast<std::int64_t>(tr.t.size()) - 1 + (r.diverged ? 1 : 0);
 
-  // The references at the engine's own step times. The shared ones (or the
-  // same ones built here) serve when the engine's times are k dt; an engine
-  // clock that sums dt drifts from k dt by round-off, and is compared with
-  // the same reference sampled at its own times. A run that diverged is
-  // compared over its own span, with a reference and fit of that span.
-  const auto covers = [&](const References& refs) {
-    return refs.parameters == scenario.parameters && refs.initial == s0 && refs.dt == r.dt &&
-           refs.times.size() == tr.t.size() && tr.t.back() <= refs.reference.t_end();
-  };
+  // The shared references (or the same ones built here) serve a run that
+  // reached the end; one that diverged is compared over its own span.
   std::shared_ptr<const References> nominal = settings.references;
   if (!nominal && !r.diverged) nominal = References::make(scenario, r.dt);
-  if (nominal && covers(*nominal)) {
-    r.references = nominal->times == tr.t ? nominal : nominal->resampled(tr.t);
-  } else {
-    r.references = References::at(scenario.parameters, s0, r.dt, tr.t);
-  }
-  const References& refs = *r.references;
-  r.reference_energy_error = refs.reference.max_relative_energy_error();
-  r.modes = refs.linear.modes;
-  r.reference_fit = refs.reference_fit;
-  r.vs_nonlinear = trajectory_errors(tr, r.reference());
-  r.vs_linear = trajectory_errors(tr, r.linear());
-  // A damped or forced system's energy is not conserved: its error is
-  // against the reference's energy at the same times.
-  r.energy = is_damped(scenario.parameters) || is_forced(scenario.parameters)
-                 ? energy_error(scenario.parameters, tr, r.reference())
-                 : energy_drift(scenario.parameters, tr);
-  r.measured = fit_modes(r.modes, tr);
+  measure(r, nominal);
   return r;
 }
 

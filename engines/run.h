@@ -75,6 +75,10 @@ inline constexpr std::int64_t kMaxSteps = 25'000'000;
 /// |theta| or |x| beyond this (rad, m), or a non-finite state, is divergence.
 inline constexpr double kDivergenceLimit = 1e3;
 
+/// Whether `s` is divergent: a value not finite, or |theta| or |x| beyond
+/// kDivergenceLimit.
+bool divergent(const State& s);
+
 struct RunResult {
   std::string engine;
   std::string variant;
@@ -115,6 +119,15 @@ std::string capture_output(const std::function<void()>& f);
 /// `text` (an engine's output) as one line: its first non-empty line, without
 /// terminal colour codes, and how many lines there were; "" if none.
 std::string one_line_summary(const std::string& text);
+
+/// Measures `r.trajectory` (its times and states, the initial state first,
+/// every state finite; `r.scenario`, `r.dt` set) against both references:
+/// fills in `references`, the errors, the energy drift and both modal fits,
+/// the metrics of docs/model.md section 7. `nominal`, when it covers exactly
+/// the trajectory's times (to round-off), is sampled; otherwise references
+/// are built at those times. What `run` does after stepping, and what
+/// `modalbench score` does with a trajectory another tool wrote.
+void measure(RunResult& r, const std::shared_ptr<const References>& nominal);
 
 /// Runs `variant` on `scenario`. Throws RefusedError when the engine refuses
 /// the scenario, InputError for bad settings.

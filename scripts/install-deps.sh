@@ -17,6 +17,7 @@ packages=(
   # tests and timing
   libgtest-dev libbenchmark-dev
   libbenchmark-tools python3-scipy  # Google Benchmark's compare.py, and what it imports
+  python3   # the worked example of docs/results-format.md (no other module), run by the tests
   # physics engines (adapters under engines/)
   libmujoco-dev libqhull-dev   # mujocoConfig.cmake needs libqhull-dev's headers
   libsimbody-dev

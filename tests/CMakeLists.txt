@@ -46,6 +46,14 @@ target_compile_definitions(sweep_test PRIVATE MODALBENCH_GIT="${GIT_EXECUTABLE}"
 modalbench_cli_test(frf_test frf/frf_test.cc frf/frf_cli_test.cc)
 target_link_libraries(frf_test PRIVATE modalbench::frf)
 
+# Scoring another tool's trajectory: the command, the Python worked example
+# (run with the machine's python3) against core's own schemes, and
+# docs/results-format.md against the files the code writes.
+find_program(MODALBENCH_PYTHON3 python3 REQUIRED)
+modalbench_cli_test(score_test score/score_test.cc score/results_format_test.cc)
+target_link_libraries(score_test PRIVATE modalbench::score)
+target_compile_definitions(score_test PRIVATE MODALBENCH_PYTHON3="${MODALBENCH_PYTHON3}")
+
 # The report, through the command and its document and plotting pieces on
 # their own.
 modalbench_cli_test(report_test report/report_test.cc report/document_test.cc)

@@ -92,6 +92,17 @@ struct FrfOptions {
 };
 int run_frf(const FrfOptions& options);
 
+struct ScoreOptions {
+  std::optional<std::string> scenario;  ///< --scenario; else the file's header's
+  std::vector<std::string> sets;        ///< "name=value" overrides
+  std::string trajectory;               ///< the trajectory file
+  std::optional<std::string> dt;        ///< --dt; else the header's, else the rows' interval
+  std::optional<std::string> name;      ///< TOOL:VARIANT; else the header's
+  std::string out;                      ///< folder, a sweep's results folder, or empty
+  bool json = false;
+};
+int run_score(const ScoreOptions& options);
+
 using ReportOptions = report::Options;
 int run_report(const ReportOptions& options);
 

@@ -194,6 +194,37 @@ int main(int argc, char** argv) {
       ->required()
       ->type_name("DIR");
 
+  modalbench::cli::ScoreOptions score_options;
+  CLI::App* score = app.add_subcommand(
+      "score", "Measure a trajectory another tool wrote like a run (docs/results-format.md)");
+  score
+      ->add_option("--scenario", score_options.scenario,
+                   "Built-in scenario name or .toml file (default: the file's '# scenario:')")
+      ->type_name("SCENARIO");
+  score
+      ->add_option("--set", score_options.sets,
+                   "Override one field, e.g. --set k=200 (repeatable)")
+      ->type_name("NAME=VALUE")
+      ->take_all()
+      ->allow_extra_args(false);
+  score->add_option("--trajectory", score_options.trajectory, "The trajectory file (CSV)")
+      ->required()
+      ->type_name("FILE");
+  score
+      ->add_option("--dt", score_options.dt,
+                   "The tool's time step (default: the file's '# dt:', else its rows' interval)")
+      ->type_name("SECONDS");
+  score
+      ->add_option("--name", score_options.name,
+                   "The tool and variant (default: the file's '# tool:' and '# variant:')")
+      ->type_name("TOOL:VARIANT");
+  score
+      ->add_option("--out", score_options.out,
+                   "Folder for metrics.json and trajectory.csv; a sweep's results folder takes "
+                   "an external job")
+      ->type_name("DIR");
+  score->add_flag("--json", score_options.json, "Print metrics.json instead of a summary");
+
   modalbench::cli::ReportOptions report_options;
   CLI::App* report = app.add_subcommand(
       "report",
@@ -263,6 +294,7 @@ int main(int argc, char** argv) {
     if (*timing) return modalbench::cli::run_timing(timing_options);
     if (*workprecision) return modalbench::cli::run_workprecision(wp_options);
     if (*frf) return modalbench::cli::run_frf(frf_options);
+    if (*score) return modalbench::cli::run_score(score_options);
     if (*report) return modalbench::cli::run_report(report_options);
     return 2;  // unreachable: require_subcommand(1, 1)
   } catch (const modalbench::InputError& e) {

@@ -65,6 +65,7 @@ Json metrics_json(const RunResult& r) {
   for (const auto& [name, value] : r.engine_statistics) statistics[name] = value;
   const double simulated = r.trajectory.t.back();
   return {
+      {"format_version", kResultsFormatVersion},
       {"engine", r.engine},
       {"variant", r.variant},
       {"scenario", r.scenario.name},

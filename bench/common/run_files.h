@@ -11,6 +11,12 @@
 
 namespace modalbench {
 
+/// The version of the results format (docs/results-format.md) that
+/// metrics.json, summary.csv/summary.json and manifest.json carry as
+/// `format_version`: raised when a field is renamed, removed or changes its
+/// meaning, not when one is added.
+inline constexpr int kResultsFormatVersion = 1;
+
 /// metrics.json of a run: its inputs, errors against both references,
 /// energy and constraint drift, measured frequencies and growth rates, the
 /// engine's info and statistics (docs/model.md, "Metrics").

@@ -54,6 +54,7 @@ std::string status_text(const Json& row) {
   if (s == "timed_out") return "timed out";
   if (s == "not_run") return "not run";
   if (s == "damaged") return "damaged files";
+  if (s == "truncated") return str(row, "message");
   return s;
 }
 
@@ -174,10 +175,15 @@ void collect_variants(Report& r) {
     }
   }
 
-  // Variants and engines in the summary's order.
+  // Variants and engines in the summary's order; an external tool's (scored
+  // from its trajectory file) is marked as such in its name.
+  const auto external = [](const Json& row) {
+    return row.contains("external") && row["external"].is_boolean() && row["external"].get<bool>();
+  };
   for (const Json& row : summary) {
-    const std::string full =
-        row["engine"].get<std::string>() + ":" + row["variant"].get<std::string>();
+    const std::string full = row["engine"].get<std::string>() + ":" +
+                             row["variant"].get<std::string>() +
+                             (external(row) ? " (external)" : "");
     auto it = std::find_if(r.variants.begin(), r.variants.end(),
                            [&](const VariantData& v) { return v.full == full; });
     if (it == r.variants.end()) {
@@ -185,6 +191,8 @@ void collect_variants(Report& r) {
       v.engine = row["engine"].get<std::string>();
       v.variant = row["variant"].get<std::string>();
       v.full = full;
+      v.external = external(row);
+      v.tool_version = str(row, "tool_version");
       v.id = fmt::format("v{:02}-{}", r.variants.size() + 1, file_id(v.engine + "-" + v.variant));
       try {
         v.info = *find_variant(full).variant;
@@ -198,11 +206,15 @@ void collect_variants(Report& r) {
   }
   for (std::size_t i = 0; i < r.variants.size(); ++i) {
     VariantData& v = r.variants[i];
+    const std::string engine_name =
+        v.external ? fmt::format("{} (external, version {})", v.engine,
+                                 v.tool_version.empty() ? "unknown" : v.tool_version)
+                   : v.engine;
     auto e = std::find_if(r.engines.begin(), r.engines.end(),
-                          [&](const EngineData& x) { return x.name == v.engine; });
+                          [&](const EngineData& x) { return x.name == engine_name; });
     if (e == r.engines.end()) {
       r.engines.push_back(
-          {v.engine, fmt::format("e{}-{}", r.engines.size() + 1, file_id(v.engine)), {}});
+          {engine_name, fmt::format("e{}-{}", r.engines.size() + 1, file_id(v.engine)), {}});
       e = r.engines.end() - 1;
     }
     v.index_in_engine = static_cast<int>(e->variants.size());
@@ -228,7 +240,7 @@ void collect_variants(Report& r) {
       continue;
     }
     v.status = str(*v.row, "status");
-    if (v.status != "ok" && v.status != "diverged") continue;
+    if (v.status != "ok" && v.status != "diverged" && v.status != "truncated") continue;
     v.metrics = read_job_metrics(r.results, *v.row, r.missing);
     const fs::path traj = fs::path(r.results.dir) / str(*v.row, "folder") / "trajectory.csv";
     try {
@@ -275,6 +287,7 @@ void note_missing_timings(Report& r) {
   std::vector<std::string> untimed;
   for (const Json& row : r.results.summary) {
     if (str(row, "scenario") != r.scenario || str(row, "status") != "ok") continue;
+    if (row.contains("external")) continue;  // another tool's: timed elsewhere, if at all
     const std::string full = str(row, "engine") + ":" + str(row, "variant");
     const BenchmarkTiming* t = r.bench->find("step", full, r.scenario, num(row, "dt"));
     if (t == nullptr || !std::isfinite(t->ns_per_step)) {

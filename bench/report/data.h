@@ -51,6 +51,8 @@ struct VariantData {
   std::optional<Json> metrics;
   std::optional<TrajectoryTable> trajectory;
   std::string status = "absent";
+  bool external = false;     // scored from another tool's trajectory file
+  std::string tool_version;  // an external tool's version, from its file
 };
 
 struct EngineData {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -44,6 +45,10 @@ JsonFile read_json_file(const fs::path& path) {
   }
 }
 
+std::string str_field(const Json& j, const char* key) {
+  return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : "";
+}
+
 // Checks summary.json's rows for the fields the report reads; returns the
 // first problem ("row 3: 'dt' must be a number"), or "".
 std::string check_summary(const Json& rows) {
@@ -69,6 +74,50 @@ std::string check_summary(const Json& rows) {
 }
 
 bool is_number(const Json& j, const char* key) { return j.contains(key) && j[key].is_number(); }
+
+// The external jobs `modalbench score --out` wrote into the results folder
+// (a status.json marked external, in a folder the summary does not list),
+// each added to the summary as a row of its own, marked external.
+void add_external_jobs(Results& r) {
+  std::vector<std::string> listed;
+  for (const Json& row : r.summary) listed.push_back(row["folder"].get<std::string>());
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(r.dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name[0] == '.' || !entry.is_directory(ec)) continue;
+    if (std::find(listed.begin(), listed.end(), name) != listed.end()) continue;
+    names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  for (const std::string& name : names) {
+    const fs::path status_path = fs::path(r.dir) / name / "status.json";
+    if (!fs::exists(status_path, ec)) continue;
+    JsonFile status = read_json_file(status_path);
+    if (!status.json || !status.json->is_object() || !status.json->value("external", false)) {
+      continue;  // not an external job
+    }
+    const Json& s = *status.json;
+    const std::string engine = str_field(s, "engine");
+    if (engine.find(':') == std::string::npos || str_field(s, "scenario").empty() ||
+        !is_number(s, "dt") || !(s["dt"].get<double>() > 0.0)) {
+      r.problems.push_back(fmt::format(
+          "{}: an external job's status needs 'engine' (tool:variant), 'scenario' and a positive "
+          "'dt': left out",
+          status_path.string()));
+      continue;
+    }
+    sweep::Job job;
+    job.engine = engine;
+    job.scenario_name = str_field(s, "scenario");
+    job.dt = s["dt"].get<double>();
+    job.folder = name;
+    Json row = sweep::summary_rows({job}, fs::path(r.dir))[0];
+    row["external"] = true;
+    row["tool_version"] = str_field(s, "tool_version");
+    r.summary.push_back(row);
+  }
+}
 
 }  // namespace
 
@@ -142,6 +191,7 @@ Results read_results(const std::string& dir) {
   if (summary.json) summary_problem = check_summary(*summary.json);
   if (summary_problem.empty()) {
     r.summary = *summary.json;
+    add_external_jobs(r);
     return r;
   }
   if (!manifest.json) {
@@ -162,6 +212,7 @@ Results read_results(const std::string& dir) {
       "{}: {}: the summary was rebuilt from manifest.json and the job folders (run 'modalbench "
       "sweep --resume' with the same inputs to finish the sweep)",
       summary_path.string(), summary_problem));
+  add_external_jobs(r);
   return r;
 }
 

@@ -37,7 +37,9 @@ struct Results {
   std::vector<std::string> problems;
 };
 
-/// Reads a results folder. Throws InputError when there is nothing to
+/// Reads a results folder, with the external jobs `modalbench score --out`
+/// wrote into it added to the summary (rows with "external": true and the
+/// tool's "tool_version"). Throws InputError when there is nothing to
 /// report: the folder does not exist, is empty, or holds neither a readable
 /// summary.json nor a manifest.json to rebuild one from.
 Results read_results(const std::string& dir);

@@ -9,6 +9,7 @@
 
 #include "bench/common/build_info.h"
 #include "bench/common/process.h"
+#include "bench/common/run_files.h"
 #include "bench/sweep/convergence.h"
 #include "core/error.h"
 #include "engines/registry.h"
@@ -47,15 +48,16 @@ const std::vector<std::string> kSummaryColumns = {"engine",
                                                   "diverged_at",
                                                   "signal",
                                                   "message",
-                                                  "folder"};
+                                                  "folder",
+                                                  "format_version"};
 
 }  // namespace
 
 namespace {
 
 // The statuses a job's status.json may hold.
-const std::vector<std::string> kStatuses = {"ok",     "diverged", "refused",
-                                            "failed", "crashed",  "timed_out"};
+const std::vector<std::string> kStatuses = {"ok",      "diverged",  "refused",  "failed",
+                                            "crashed", "timed_out", "truncated"};
 
 // A job's folder, read with every file's shape checked.
 struct JobFiles {
@@ -73,8 +75,8 @@ Json pair_element(const JsonField& m, const char* key, std::size_t i) {
 Json metrics_row(const JsonField& m) {
   const JsonField n = m["errors"]["vs_nonlinear"];
   return {{"steps", m["steps"].integer(0, kMaxSteps)},
-          {"wall_seconds", m["wall_seconds"].number()},
-          {"ns_per_step", m["ns_per_step"].number()},
+          {"wall_seconds", m["wall_seconds"].number_or_null()},  // null: a scored file's
+          {"ns_per_step", m["ns_per_step"].number_or_null()},
           {"diverged_at", m["diverged_at"].number_or_null()},
           {"rms_theta_vs_nonlinear", n["rms"]["theta"].number_or_null()},
           {"rms_theta_vs_nonlinear_normalized", n["rms_normalized"]["theta"].number_or_null()},
@@ -128,7 +130,7 @@ JobFiles read_job(const fs::path& dir) {
     s["message"].string();
     if (s.has("signal")) s["signal"].string();
     f.status = j;
-    if (status == "ok" || status == "diverged") {
+    if (status == "ok" || status == "diverged" || status == "truncated") {
       const fs::path metrics_path = dir / "metrics.json";
       const Json m = read_json_file(metrics_path.string());
       f.row = metrics_row(JsonField(m, metrics_path.string()));
@@ -166,7 +168,8 @@ Json summary_rows(const std::vector<Job>& jobs, const fs::path& out) {
                 {"variant", job.engine.substr(job.engine.find(':') + 1)},
                 {"scenario", job.scenario_name},
                 {"dt", job.dt},
-                {"folder", job.folder}};
+                {"folder", job.folder},
+                {"format_version", kResultsFormatVersion}};
     const JobFiles f = read_job(out / job.folder);
     if (!f.problem.empty()) {
       // Never a row marked ok without its results: the damage is the result
@@ -201,7 +204,8 @@ void write_summary(const std::vector<Job>& jobs, const fs::path& out) {
 }
 
 Json manifest(const Spec& spec, const std::string& shard, const Json& engines) {
-  return {{"modalbench_version", build_info::kModalbenchVersion},
+  return {{"format_version", kResultsFormatVersion},
+          {"modalbench_version", build_info::kModalbenchVersion},
           {"git_commit", build_info::kGitCommit},
           {"compiler", build_info::kCompiler},
           {"build_type", build_info::kBuildType},

@@ -1,0 +1,479 @@
+#include "bench/score/score.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "bench/common/output_file.h"
+#include "bench/common/run_files.h"
+#include "core/error.h"
+#include "core/parse.h"
+#include "engines/registry.h"
+
+namespace modalbench::score {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string::size_type start = 0;
+  for (;;) {
+    const auto comma = line.find(',', start);
+    out.push_back(trim(line.substr(start, comma - start)));
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
+bool valid_key(const std::string& key) {
+  return !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+  });
+}
+
+bool valid_name(const std::string& name) {
+  return !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+           c == '.' || c == '_' || c == '-';
+  });
+}
+
+// One state value as a cell names it.
+double coordinate(const State& s, std::size_t i) {
+  switch (i) {
+    case 0: return s.theta;
+    case 1: return s.x;
+    case 2: return s.thetadot;
+    default: return s.xdot;
+  }
+}
+
+constexpr const char* kUnits[4] = {"rad", "m", "rad/s", "m/s"};
+
+// Whether a value is within the tolerance of the scenario's initial state:
+// 1e-6 of its size plus 1e-12 (six significant digits).
+bool near_initial(double v, double v0) {
+  return std::abs(v - v0) <= 1e-6 * std::abs(v0) + 1e-12;
+}
+
+}  // namespace
+
+std::optional<std::string> TrajectoryFile::header_value(const std::string& key) const {
+  for (const auto& [k, v] : header) {
+    if (k == key) return v;
+  }
+  return std::nullopt;
+}
+
+std::size_t TrajectoryFile::header_line(const std::string& key) const {
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (header[i].first == key) return header_lines[i];
+  }
+  return 0;
+}
+
+TrajectoryFile read_trajectory_file(const std::string& path) {
+  const std::string where = printable(path);
+  if (const std::string kind = non_regular_file_kind(path); !kind.empty()) {
+    throw InputError(fmt::format("--trajectory {}: is {}, not a trajectory file", where, kind));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("--trajectory {}: cannot be read", where));
+  TrajectoryFile f;
+  f.path = path;
+  std::string line;
+  std::size_t number = 0;
+  // The header: `# key: value` lines (other # lines are comments), then the
+  // column names.
+  bool have_columns = false;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (trim(line).empty()) continue;
+    if (line[0] == '#') {
+      const std::string body = trim(line.substr(1));
+      const auto colon = body.find(':');
+      if (colon == std::string::npos) continue;  // a comment
+      const std::string key = trim(body.substr(0, colon));
+      const std::string value = trim(body.substr(colon + 1));
+      if (!valid_key(key)) continue;  // prose with a colon: a comment
+      if (f.header_value(key)) {
+        throw InputError(fmt::format("{}: line {}: header key '{}' given twice (first on line {})",
+                                     where, number, key, f.header_line(key)));
+      }
+      f.header.emplace_back(key, value);
+      f.header_lines.push_back(number);
+      continue;
+    }
+    f.columns = split(line);
+    have_columns = true;
+    break;
+  }
+  if (!have_columns) {
+    throw InputError(fmt::format("{}: no column header: the first line that is not a # line must "
+                                 "name the columns, {}",
+                                 where, fmt::join(kRequiredColumns, ",")));
+  }
+  const std::size_t header_number = number;
+  std::size_t index[5];
+  for (std::size_t c = 0; c < 5; ++c) {
+    const auto it = std::find(f.columns.begin(), f.columns.end(), kRequiredColumns[c]);
+    if (it == f.columns.end()) {
+      throw InputError(fmt::format("{}: line {}: missing column '{}' (the columns are {}; required {})",
+                                   where, header_number, kRequiredColumns[c],
+                                   printable(fmt::format("{}", fmt::join(f.columns, ","))),
+                                   fmt::join(kRequiredColumns, ",")));
+    }
+    index[c] = static_cast<std::size_t>(it - f.columns.begin());
+  }
+  for (std::size_t i = 0; i < f.columns.size(); ++i) {
+    if (std::find(f.columns.begin() + static_cast<std::ptrdiff_t>(i) + 1, f.columns.end(),
+                  f.columns[i]) != f.columns.end()) {
+      throw InputError(fmt::format("{}: line {}: column '{}' named twice", where, header_number,
+                                   printable(f.columns[i])));
+    }
+  }
+  if (const auto v = f.header_value("format_version"); v && *v != std::to_string(kTrajectoryFormatVersion)) {
+    throw InputError(fmt::format("{}: line {}: format_version '{}': this modalbench reads format {}",
+                                 where, f.header_line("format_version"), printable(*v),
+                                 kTrajectoryFormatVersion));
+  }
+
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (trim(line).empty()) continue;
+    const std::vector<std::string> fields = split(line);
+    if (fields.size() != f.columns.size()) {
+      throw InputError(fmt::format("{}: line {}: {} fields, the column header (line {}) has {}",
+                                   where, number, fields.size(), header_number, f.columns.size()));
+    }
+    double v[5];
+    for (std::size_t c = 0; c < 5; ++c) {
+      const std::string& text = fields[index[c]];
+      const std::optional<double> x = text.empty() ? std::nullopt : parse_number(text);
+      if (!x) {
+        throw InputError(fmt::format("{}: line {}, column {} '{}': '{}' is not a number", where,
+                                     number, index[c] + 1, kRequiredColumns[c],
+                                     printable(text, 40)));
+      }
+      v[c] = *x;
+    }
+    if (!std::isfinite(v[0])) {
+      throw InputError(fmt::format("{}: line {}, column {} 't': {} is not a finite time", where,
+                                   number, index[0] + 1, v[0]));
+    }
+    if (!f.t.empty() && !(v[0] > f.t.back())) {
+      throw InputError(fmt::format(
+          "{}: line {}, column {} 't': t = {} s does not increase (line {} has t = {} s): the "
+          "rows must be in time order, one per time",
+          where, number, index[0] + 1, v[0], f.lines.back(), f.t.back()));
+    }
+    f.t.push_back(v[0]);
+    f.q.push_back({v[1], v[2], v[3], v[4]});
+    f.lines.push_back(number);
+  }
+  if (f.t.empty()) {
+    throw InputError(fmt::format("{}: no rows after the column header (line {})", where,
+                                 header_number));
+  }
+  return f;
+}
+
+Scored score_file(const std::string& path, const ScoreSettings& settings) {
+  const TrajectoryFile f = read_trajectory_file(path);
+  const std::string where = printable(path);
+  Scored out;
+  out.file = path;
+  out.rows = f.t.size();
+  out.header = f.header;
+
+  // Tool and variant: --name, else the header's tool and variant.
+  std::string name_source = "--name";
+  if (settings.name) {
+    const auto colon = settings.name->find(':');
+    out.tool = settings.name->substr(0, colon);
+    out.variant = colon == std::string::npos ? "" : settings.name->substr(colon + 1);
+    if (colon == std::string::npos || !valid_name(out.tool) || !valid_name(out.variant)) {
+      throw InputError(fmt::format(
+          "--name {}: must be TOOL:VARIANT, each of [A-Za-z0-9._-], at most 64 characters",
+          printable(*settings.name)));
+    }
+  } else {
+    out.tool = f.header_value("tool").value_or("external");
+    out.variant = f.header_value("variant").value_or("default");
+    for (const char* key : {"tool", "variant"}) {
+      const std::string& v = std::string(key) == "tool" ? out.tool : out.variant;
+      if (!valid_name(v)) {
+        throw InputError(fmt::format("{}: line {}: header '{}' is '{}': must be of [A-Za-z0-9._-], "
+                                     "at most 64 characters (or give --name TOOL:VARIANT)",
+                                     where, f.header_line(key), key, printable(v)));
+      }
+    }
+    name_source = f.header_value("tool") ? fmt::format("{} line {}", where, f.header_line("tool"))
+                                         : "the default name";
+  }
+  for (const Engine* e : registered_engines()) {
+    if (e->name == out.tool) {
+      throw InputError(fmt::format(
+          "{}: tool '{}' is the name of an engine this modalbench runs itself: name the external "
+          "tool otherwise (e.g. '{}-{}' with its version), so that the report keeps them apart",
+          name_source, out.tool, out.tool, f.header_value("version").value_or("external")));
+    }
+  }
+  out.tool_version = f.header_value("version").value_or("unknown");
+
+  // The scenario: --scenario, else the header's.
+  const std::optional<std::string> header_scenario = f.header_value("scenario");
+  if (!settings.scenario && !header_scenario) {
+    throw InputError(fmt::format(
+        "{}: names no scenario (no '# scenario:' line): give --scenario", where));
+  }
+  // dt: --dt, else the header's, else the interval of the first two rows.
+  std::vector<Override> overrides = settings.overrides;
+  const std::optional<std::string> header_dt = f.header_value("dt");
+  if (settings.dt) {
+    overrides.push_back({"dt", *settings.dt, "--dt"});
+    if (header_dt) {
+      const auto a = parse_number(*settings.dt);
+      const auto b = parse_number(*header_dt);
+      if (a && b && std::abs(*a - *b) > 1e-12 * std::abs(*a)) {
+        throw InputError(fmt::format("{}: line {}: header dt {} s disagrees with --dt {} s", where,
+                                     f.header_line("dt"), printable(*header_dt), *settings.dt));
+      }
+    }
+  } else if (header_dt) {
+    overrides.push_back(
+        {"dt", *header_dt, fmt::format("dt ({} line {})", where, f.header_line("dt"))});
+  } else if (f.t.size() >= 2) {
+    overrides.push_back({"dt", fmt::format("{}", f.t[1] - f.t[0]),
+                         fmt::format("dt (the interval of {} lines {}-{})", where, f.lines[0],
+                                     f.lines[1])});
+  }
+  const Scenario s =
+      find_scenario(settings.scenario ? *settings.scenario : *header_scenario, overrides);
+  if (settings.scenario && header_scenario && *header_scenario != s.name &&
+      *header_scenario != *settings.scenario) {
+    throw InputError(fmt::format("{}: line {}: header scenario '{}' is not --scenario {} ('{}')",
+                                 where, f.header_line("scenario"), printable(*header_scenario),
+                                 printable(*settings.scenario), s.name));
+  }
+  const double dt = s.dt;
+  const std::int64_t planned = s.steps(dt);
+  if (planned > kMaxSteps) {
+    throw InputError(fmt::format("scenario '{}': {} s at dt {} s is {} steps, more than the {} a "
+                                 "score keeps in memory",
+                                 s.name, s.duration, dt, planned, kMaxSteps));
+  }
+
+  // The first row: the scenario's initial state at t = 0.
+  const State s0 = s.initial_state();
+  if (std::abs(f.t[0]) > 1e-9 * dt) {
+    throw InputError(fmt::format("{}: line {}, column 't': the first row is at t = {} s: it must "
+                                 "be the initial state, at t = 0",
+                                 where, f.lines[0], f.t[0]));
+  }
+  for (std::size_t c = 0; c < 4; ++c) {
+    const double v = coordinate(f.q[0], c);
+    const double v0 = coordinate(s0, c);
+    if (!near_initial(v, v0)) {
+      throw InputError(fmt::format(
+          "{}: line {}, column '{}': the first row's {} {} {} is not scenario '{}''s initial "
+          "state, {:.12g} {} (allowed: within 1e-6 of its size plus 1e-12)",
+          where, f.lines[0], kRequiredColumns[c + 1], kRequiredColumns[c + 1], v, kUnits[c], s.name,
+          v0, kUnits[c]));
+    }
+  }
+
+  // The sampling: every step of dt, or every Nth, the last row possibly at
+  // the scenario's end between two samples.
+  const double tol_abs = 1e-6 * dt;
+  auto step_index = [&](std::size_t k) {
+    const double j = std::round(f.t[k] / dt);
+    if (std::abs(f.t[k] - j * dt) > std::max(tol_abs, 1e-12 * f.t[k])) {
+      throw InputError(fmt::format(
+          "{}: line {}, column 't': t = {} s is not a whole number of steps of dt = {} s (nearest "
+          "{} steps, {} s): the rows must be every step or every Nth step of dt",
+          where, f.lines[k], f.t[k], dt, j, j * dt));
+    }
+    return static_cast<std::int64_t>(j);
+  };
+  std::int64_t every = 1;
+  std::int64_t last_step = 0;
+  if (f.t.size() >= 2) {
+    every = step_index(1);
+    if (every < 1) {
+      throw InputError(fmt::format("{}: line {}, column 't': t = {} s is less than one step of dt "
+                                   "= {} s after the first row",
+                                   where, f.lines[1], f.t[1], dt));
+    }
+    for (std::size_t k = 1; k < f.t.size(); ++k) {
+      const std::int64_t j = step_index(k);
+      const std::int64_t expected = static_cast<std::int64_t>(k) * every;
+      const bool last = k + 1 == f.t.size();
+      if (j > planned) {
+        throw InputError(fmt::format(
+            "{}: line {}, column 't': t = {} s is past scenario '{}''s duration, {} s ({} steps of "
+            "{} s): score a file against the scenario it ran (--set duration=...)",
+            where, f.lines[k], f.t[k], s.name, s.duration, planned, dt));
+      }
+      if (j != expected && !(last && j == planned && j > expected - every)) {
+        throw InputError(fmt::format(
+            "{}: line {}, column 't': t = {} s is step {} of dt = {} s where the rows so far are "
+            "every {} steps (step {} expected){}",
+            where, f.lines[k], f.t[k], j, dt, every, expected,
+            header_dt || settings.dt ? ": the times disagree with dt" : ""));
+      }
+      last_step = j;
+    }
+  }
+  out.sample_every = every;
+
+  // Divergence: the first divergent row ends the trajectory, as it ends a
+  // run. A value that is not finite must not be followed by finite rows: a
+  // damaged file, not a blow-up.
+  std::size_t end = f.t.size();
+  for (std::size_t k = 0; k < f.t.size(); ++k) {
+    if (!divergent(f.q[k])) continue;
+    for (std::size_t c = 0; c < 4; ++c) {
+      if (std::isfinite(coordinate(f.q[k], c))) continue;
+      for (std::size_t later = k + 1; later < f.t.size(); ++later) {
+        if (!divergent(f.q[later])) {
+          throw InputError(fmt::format(
+              "{}: line {}, column '{}': {} amid finite rows (line {} is finite again): a "
+              "trajectory that diverged stays divergent; a value that is not a number is a "
+              "damaged file",
+              where, f.lines[k], kRequiredColumns[c + 1], coordinate(f.q[k], c), f.lines[later]));
+        }
+      }
+    }
+    end = k;
+    break;
+  }
+
+  RunResult& r = out.result;
+  r.engine = out.tool;
+  r.variant = out.variant;
+  r.scenario = s;
+  r.dt = dt;
+  r.planned_steps = planned;
+  r.engine_info = {{"engine_version", out.tool_version}, {"source", "external trajectory file"}};
+  r.trajectory.t.assign(f.t.begin(), f.t.begin() + static_cast<std::ptrdiff_t>(end));
+  r.trajectory.q.assign(f.q.begin(), f.q.begin() + static_cast<std::ptrdiff_t>(end));
+  if (end < f.t.size()) {
+    r.diverged = true;
+    r.diverged_at = f.t[end];
+    r.steps = std::llround(f.t[end] / dt);
+    out.status = "diverged";
+    out.status_text = fmt::format("diverged at t = {} s (line {})", f.t[end], f.lines[end]);
+  } else {
+    r.steps = last_step;
+    out.truncated = last_step < planned;
+    out.status = out.truncated ? "truncated" : "ok";
+    out.status_text = out.truncated
+                          ? fmt::format("truncated: ends at t = {} s, before the scenario's {} s "
+                                        "({} of {} steps)",
+                                        f.t.back(), static_cast<double>(planned) * dt, last_step, planned)
+                          : "ok";
+  }
+  // Every step to the end at k dt: the references `run` would build, so
+  // that an every-step file scores exactly as a run of the same states.
+  std::shared_ptr<const References> nominal;
+  if (every == 1 && !r.diverged && !out.truncated) nominal = References::make(s, dt);
+  measure(r, nominal);
+  return out;
+}
+
+Json scored_metrics_json(const Scored& s) {
+  Json m = metrics_json(s.result);
+  m["wall_seconds"] = nullptr;
+  m["ns_per_step"] = nullptr;
+  m["truncated"] = s.truncated;
+  m["truncated_at"] = s.truncated ? Json(s.result.trajectory.t.back()) : Json(nullptr);
+  Json header = Json::object();
+  for (const auto& [k, v] : s.header) header[k] = v;
+  m["external"] = {{"tool", s.tool},
+                   {"variant", s.variant},
+                   {"tool_version", s.tool_version},
+                   {"file", s.file},
+                   {"rows", s.rows},
+                   {"sample_every", s.sample_every},
+                   {"header", header}};
+  return m;
+}
+
+std::string external_folder_name(const Scored& s) {
+  return fmt::format("external-{}-{}__{}__dt{}", s.tool, s.variant, s.result.scenario.name,
+                     s.result.dt);
+}
+
+std::string write_scored(const Scored& s, const Json& metrics, const std::string& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    throw InputError(fmt::format("--out {}: is not a folder", printable(dir)));
+  }
+  const std::int64_t rows = static_cast<std::int64_t>(s.result.trajectory.t.size());
+  if (!fs::exists(fs::path(dir) / "manifest.json", ec)) {
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir)) {
+      throw InputError(fmt::format("--out {}: cannot make this folder ({})", printable(dir),
+                                   ec ? ec.message() : "a file is in the way"));
+    }
+    write_run_files(s.result, metrics, dir, std::max<std::int64_t>(1, (rows + 9999) / 10000), 0);
+    return dir;
+  }
+  // A sweep's results folder: an external job beside the sweep's, with the
+  // sweep's trajectory rows and digits.
+  const Json manifest = read_json_file((fs::path(dir) / "manifest.json").string());
+  const JsonField inputs = JsonField(manifest, dir + "/manifest.json")["inputs"];
+  const std::int64_t target_rows =
+      inputs.has("trajectory_rows") ? inputs["trajectory_rows"].integer(2, kMaxSteps) : 1000;
+  const int digits =
+      inputs.has("trajectory_digits") ? static_cast<int>(inputs["trajectory_digits"].integer(0, 17))
+                                      : 10;
+  const fs::path target = fs::path(dir) / external_folder_name(s);
+  if (fs::exists(target, ec)) {
+    const auto status = read_json((target / "status.json").string());
+    if (!status || !status->is_object() || !status->value("external", false)) {
+      throw InputError(fmt::format(
+          "--out {}: {} exists and is not an external job: it is not replaced", printable(dir),
+          target.filename().string()));
+    }
+  }
+  StagingFolder staging(target, "scoring");
+  write_run_files(s.result, metrics, staging.path().string(),
+                  std::max<std::int64_t>(1, rows / (target_rows - 1)), digits);
+  const Json status = {{"engine", s.tool + ":" + s.variant},
+                       {"scenario", s.result.scenario.name},
+                       {"dt", s.result.dt},
+                       {"folder", target.filename().string()},
+                       {"wall_seconds", nullptr},
+                       {"exit_code", 0},
+                       {"signal", nullptr},
+                       {"message", s.status == "ok" ? "" : s.status_text},
+                       {"status", s.status},
+                       {"external", true},
+                       {"tool", s.tool},
+                       {"tool_version", s.tool_version},
+                       {"file", s.file}};
+  write_json((staging.path() / "status.json").string(), status);
+  if (fs::exists(target, ec)) fs::remove_all(target, ec);
+  staging.commit();
+  return target.string();
+}
+
+}  // namespace modalbench::score

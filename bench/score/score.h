@@ -1,0 +1,103 @@
+// Scoring a trajectory another tool wrote (docs/results-format.md): the
+// file read and checked against its scenario, then measured with the same
+// code as `modalbench run` (engines/run.h, measure), and written as a run's
+// files or as an external job of a sweep's results folder.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bench/common/json.h"
+#include "core/model.h"
+#include "engines/run.h"
+#include "scenarios/scenario.h"
+
+namespace modalbench::score {
+
+/// The version of the trajectory file format; a file's `# format_version:`
+/// line, when it has one, must name it.
+inline constexpr int kTrajectoryFormatVersion = 1;
+
+/// The columns a trajectory file must have (others are ignored).
+inline constexpr const char* kRequiredColumns[5] = {"t", "theta", "x", "thetadot", "xdot"};
+
+/// A trajectory file, read: its header lines and rows, every number parsed
+/// and the times finite and increasing; nothing yet checked against a
+/// scenario.
+struct TrajectoryFile {
+  std::string path;
+  /// The `# key: value` lines, in order.
+  std::vector<std::pair<std::string, std::string>> header;
+  std::vector<double> t;
+  std::vector<State> q;
+  std::vector<std::size_t> lines;  ///< the file's line of each row (from 1)
+  std::vector<std::string> columns;  ///< the column header's names, in order
+
+  /// The header's value of `key`, if it has the key.
+  std::optional<std::string> header_value(const std::string& key) const;
+  /// The line of the header's `key` (from 1), 0 if absent.
+  std::size_t header_line(const std::string& key) const;
+  std::vector<std::size_t> header_lines;  ///< the line of each header entry
+};
+
+/// Reads `path`. Throws InputError naming the file, the line and the column
+/// for: a file that cannot be read or is not a regular file, a malformed or
+/// repeated header key, a missing or repeated column, a row with another
+/// number of fields, a field that is not a number, a time that is not
+/// finite or does not increase, no rows.
+TrajectoryFile read_trajectory_file(const std::string& path);
+
+/// What the command line adds to the file.
+struct ScoreSettings {
+  std::optional<std::string> scenario;  ///< --scenario; else the header's
+  std::vector<Override> overrides;      ///< --set ...
+  std::optional<std::string> dt;        ///< --dt; else the header's; else the rows' interval
+  std::optional<std::string> name;      ///< --name TOOL:VARIANT; else the header's
+};
+
+/// A scored trajectory: the run's result (its metrics as `run` computes
+/// them) and what the file said about itself.
+struct Scored {
+  RunResult result;
+  std::string tool, variant, tool_version;
+  std::string file;                ///< the trajectory file, as given
+  std::size_t rows = 0;            ///< data rows in the file
+  std::int64_t sample_every = 1;   ///< steps of dt between rows
+  bool truncated = false;          ///< ends before the scenario's duration, not diverged
+  std::string status;              ///< "ok", "diverged" or "truncated"
+  std::string status_text;         ///< the status in words, with the time
+  std::vector<std::pair<std::string, std::string>> header;
+};
+
+/// Reads `path`, checks it against the scenario (resolved from `settings`
+/// and the file's header) and measures it. Throws InputError naming the
+/// file, line and column for every departure from docs/results-format.md:
+/// those of read_trajectory_file, a header scenario or dt that the command
+/// line contradicts, times that are not every step or every Nth step of dt
+/// (a last row at the scenario's end excepted), a first row that is not the
+/// scenario's initial state at t = 0, a row past the scenario's duration,
+/// a non-finite value followed by finite rows.
+Scored score_file(const std::string& path, const ScoreSettings& settings);
+
+/// metrics.json of a scored trajectory: `run`'s fields (wall_seconds and
+/// ns_per_step null: the tool's cost is not known) and `truncated`,
+/// `truncated_at` and `external`.
+Json scored_metrics_json(const Scored& s);
+
+/// The job folder a scored trajectory takes in a sweep's results folder:
+/// "external-<tool>-<variant>__<scenario>__dt<dt>".
+std::string external_folder_name(const Scored& s);
+
+/// Writes the scored trajectory into `dir`: into a sweep's results folder
+/// (one with a manifest.json) as an external job folder beside the sweep's
+/// own (trajectory.csv, metrics.json, status.json marked external), built
+/// beside it and renamed into place, replacing an earlier external job of
+/// the same name; into any other folder (made if missing) as `run --out`
+/// writes, metrics.json and trajectory.csv. Returns the folder written.
+std::string write_scored(const Scored& s, const Json& metrics, const std::string& dir);
+
+}  // namespace modalbench::score
