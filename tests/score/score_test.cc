@@ -317,6 +317,7 @@ modalbench::RunResult core_run(const modalbench::Scenario& s, bool rk4, std::int
   r.trajectory.t.push_back(0.0);
   r.trajectory.q.push_back(q);
   for (std::int64_t k = 0; k < r.planned_steps; ++k) {
+    r.steps = k + 1;  // a divergent step counts, as in a run
     const double t = static_cast<double>(k) * s.dt;
     q = rk4 ? modalbench::rk4_step(s.parameters, q, s.dt, t)
             : modalbench::semi_implicit_euler_step(s.parameters, q, s.dt, t);
@@ -330,7 +331,6 @@ modalbench::RunResult core_run(const modalbench::Scenario& s, bool rk4, std::int
       r.trajectory.q.push_back(q);
     }
   }
-  r.steps = static_cast<std::int64_t>(r.trajectory.t.size()) - 1;
   modalbench::measure(r, every == 1 && !r.diverged ? modalbench::References::make(s, s.dt)
                                                    : nullptr);
   return r;
@@ -342,7 +342,9 @@ modalbench::RunResult core_run(const modalbench::Scenario& s, bool rk4, std::int
 // rows diverged).
 double max_state_difference(const modalbench::score::TrajectoryFile& f,
                             const modalbench::Trajectory& tr, bool rows_beyond = false) {
-  if (!rows_beyond) EXPECT_EQ(f.t.size(), tr.t.size());
+  if (!rows_beyond) {
+    EXPECT_EQ(f.t.size(), tr.t.size());
+  }
   double worst = 0.0;
   for (std::size_t k = 0; k < std::min(f.t.size(), tr.t.size()); ++k) {
     EXPECT_EQ(f.t[k], tr.t[k]) << "row " << k;
@@ -355,7 +357,8 @@ double max_state_difference(const modalbench::score::TrajectoryFile& f,
 // largest difference (|rms(a - r) - rms(b - r)| <= max |a - b|), the rest
 // to round-off.
 void expect_same_metrics(const Json& scored, const modalbench::RunResult& core, double bound) {
-  const Json c = modalbench::metrics_json(core);
+  // As written: NaN becomes null.
+  const Json c = Json::parse(modalbench::metrics_json(core).dump());
   for (const char* ref : {"vs_nonlinear", "vs_linear"}) {
     for (const char* stat : {"rms", "max"}) {
       for (const char* coord : modalbench::kCoordinateNames) {
@@ -367,6 +370,9 @@ void expect_same_metrics(const Json& scored, const modalbench::RunResult& core, 
   }
   for (const char* key : {"measured_omega_rad_s", "modal_damping", "reference_omega_rad_s"}) {
     for (std::size_t i = 0; i < 2; ++i) {
+      // null (NaN) where a trajectory is too short to fit: then in both
+      ASSERT_EQ(scored[key][i].is_null(), c[key][i].is_null()) << key << "[" << i << "]";
+      if (c[key][i].is_null()) continue;
       const double a = scored[key][i].get<double>();
       const double b = c[key][i].get<double>();
       EXPECT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(b))) << key << "[" << i << "]";
@@ -383,6 +389,10 @@ struct ExampleCase {
   std::string scheme;
   int every;
 };
+
+void PrintTo(const ExampleCase& c, std::ostream* os) {
+  *os << c.scenario << " " << c.scheme << " every " << c.every;
+}
 
 class PythonExample : public ::testing::TestWithParam<ExampleCase> {};
 
@@ -422,9 +432,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(ExampleCase{"paper", "rk4", 1}, ExampleCase{"paper", "semi-implicit-euler", 1},
                       ExampleCase{"paper", "rk4", 7}, ExampleCase{"damped", "semi-implicit-euler", 10},
                       ExampleCase{"forced", "rk4", 1}),
-    [](const auto& info) {
-      std::string name = info.param.scenario + "_" + info.param.scheme + "_every" +
-                         std::to_string(info.param.every);
+    [](const auto& test) {
+      std::string name = test.param.scenario + "_" + test.param.scheme + "_every" +
+                         std::to_string(test.param.every);
       std::replace(name.begin(), name.end(), '-', '_');
       return name;
     });
