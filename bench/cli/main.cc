@@ -202,8 +202,7 @@ int main(int argc, char** argv) {
                    "Built-in scenario name or .toml file (default: the file's '# scenario:')")
       ->type_name("SCENARIO");
   score
-      ->add_option("--set", score_options.sets,
-                   "Override one field, e.g. --set k=200 (repeatable)")
+      ->add_option("--set", score_options.sets, "Override one field, e.g. --set k=200 (repeatable)")
       ->type_name("NAME=VALUE")
       ->take_all()
       ->allow_extra_args(false);

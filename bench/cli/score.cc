@@ -25,10 +25,11 @@ int run_score(const ScoreOptions& options) {
   }
   const RunResult& r = s.result;
   const ErrorStats& n = r.vs_nonlinear;
-  fmt::print("{}:{} (external, version {}) on '{}', dt {} s, {} rows every {} step(s), {} s "
-             "simulated: {}\n",
-             s.tool, s.variant, s.tool_version, r.scenario.name, r.dt, s.rows, s.sample_every,
-             r.trajectory.t.back(), s.status_text);
+  fmt::print(
+      "{}:{} (external, version {}) on '{}', dt {} s, {} rows every {} step(s), {} s "
+      "simulated: {}\n",
+      s.tool, s.variant, s.tool_version, r.scenario.name, r.dt, s.rows, s.sample_every,
+      r.trajectory.t.back(), s.status_text);
   fmt::print(
       "  theta error vs nonlinear reference: rms {:.3e} rad ({:.3e} of peak), max {:.3e} rad\n",
       n.rms[0], n.rms_normalized[0], n.max[0]);

@@ -1,8 +1,8 @@
 #include "bench/report/results.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <algorithm>
 #include <fstream>
 #include <numbers>
 #include <sstream>

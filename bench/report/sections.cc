@@ -210,10 +210,10 @@ void tables_section(Document& doc, const Report& r) {
     const bool has_cd = cd.is_object();
     // An external tool's file has states only: its joints' drift is unknown.
     const char* none = v.external ? "not in a trajectory file" : "none: reduced coordinates";
-    d.rows.push_back({v.full, status_cell(v), number(sci(num(ed, "final"))),
-                      number(sci(num(ed, "max_abs"))),
-                      has_cd ? number(sci(num(cd, "pivot_max_abs"))) : Cell(none, Cell::Tone::kNote),
-                      has_cd ? number(sci(num(cd, "rail_max_abs"))) : Cell(none, Cell::Tone::kNote)});
+    d.rows.push_back(
+        {v.full, status_cell(v), number(sci(num(ed, "final"))), number(sci(num(ed, "max_abs"))),
+         has_cd ? number(sci(num(cd, "pivot_max_abs"))) : Cell(none, Cell::Tone::kNote),
+         has_cd ? number(sci(num(cd, "rail_max_abs"))) : Cell(none, Cell::Tone::kNote)});
   }
   doc.table(
       fmt::format("Measured natural frequencies on {} at dt = {} s", r.scenario, dt_str(r.dt)),

@@ -47,18 +47,22 @@ bool valid_key(const std::string& key) {
 
 bool valid_name(const std::string& name) {
   return !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-           c == '.' || c == '_' || c == '-';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+           c == '_' || c == '-';
   });
 }
 
 // One state value as a cell names it.
 double coordinate(const State& s, std::size_t i) {
   switch (i) {
-    case 0: return s.theta;
-    case 1: return s.x;
-    case 2: return s.thetadot;
-    default: return s.xdot;
+    case 0:
+      return s.theta;
+    case 1:
+      return s.x;
+    case 2:
+      return s.thetadot;
+    default:
+      return s.xdot;
   }
 }
 
@@ -66,9 +70,7 @@ constexpr const char* kUnits[4] = {"rad", "m", "rad/s", "m/s"};
 
 // Whether a value is within the tolerance of the scenario's initial state:
 // 1e-6 of its size plus 1e-12 (six significant digits).
-bool near_initial(double v, double v0) {
-  return std::abs(v - v0) <= 1e-6 * std::abs(v0) + 1e-12;
-}
+bool near_initial(double v, double v0) { return std::abs(v - v0) <= 1e-6 * std::abs(v0) + 1e-12; }
 
 }  // namespace
 
@@ -124,19 +126,21 @@ TrajectoryFile read_trajectory_file(const std::string& path) {
     break;
   }
   if (!have_columns) {
-    throw InputError(fmt::format("{}: no column header: the first line that is not a # line must "
-                                 "name the columns, {}",
-                                 where, fmt::join(kRequiredColumns, ",")));
+    throw InputError(
+        fmt::format("{}: no column header: the first line that is not a # line must "
+                    "name the columns, {}",
+                    where, fmt::join(kRequiredColumns, ",")));
   }
   const std::size_t header_number = number;
   std::size_t index[5];
   for (std::size_t c = 0; c < 5; ++c) {
     const auto it = std::find(f.columns.begin(), f.columns.end(), kRequiredColumns[c]);
     if (it == f.columns.end()) {
-      throw InputError(fmt::format("{}: line {}: missing column '{}' (the columns are {}; required {})",
-                                   where, header_number, kRequiredColumns[c],
-                                   printable(fmt::format("{}", fmt::join(f.columns, ","))),
-                                   fmt::join(kRequiredColumns, ",")));
+      throw InputError(
+          fmt::format("{}: line {}: missing column '{}' (the columns are {}; required {})", where,
+                      header_number, kRequiredColumns[c],
+                      printable(fmt::format("{}", fmt::join(f.columns, ","))),
+                      fmt::join(kRequiredColumns, ",")));
     }
     index[c] = static_cast<std::size_t>(it - f.columns.begin());
   }
@@ -147,10 +151,11 @@ TrajectoryFile read_trajectory_file(const std::string& path) {
                                    printable(f.columns[i])));
     }
   }
-  if (const auto v = f.header_value("format_version"); v && *v != std::to_string(kTrajectoryFormatVersion)) {
-    throw InputError(fmt::format("{}: line {}: format_version '{}': this modalbench reads format {}",
-                                 where, f.header_line("format_version"), printable(*v),
-                                 kTrajectoryFormatVersion));
+  if (const auto v = f.header_value("format_version");
+      v && *v != std::to_string(kTrajectoryFormatVersion)) {
+    throw InputError(
+        fmt::format("{}: line {}: format_version '{}': this modalbench reads format {}", where,
+                    f.header_line("format_version"), printable(*v), kTrajectoryFormatVersion));
   }
 
   while (std::getline(in, line)) {
@@ -188,8 +193,8 @@ TrajectoryFile read_trajectory_file(const std::string& path) {
     f.lines.push_back(number);
   }
   if (f.t.empty()) {
-    throw InputError(fmt::format("{}: no rows after the column header (line {})", where,
-                                 header_number));
+    throw InputError(
+        fmt::format("{}: no rows after the column header (line {})", where, header_number));
   }
   return f;
 }
@@ -219,9 +224,10 @@ Scored score_file(const std::string& path, const ScoreSettings& settings) {
     for (const char* key : {"tool", "variant"}) {
       const std::string& v = std::string(key) == "tool" ? out.tool : out.variant;
       if (!valid_name(v)) {
-        throw InputError(fmt::format("{}: line {}: header '{}' is '{}': must be of [A-Za-z0-9._-], "
-                                     "at most 64 characters (or give --name TOOL:VARIANT)",
-                                     where, f.header_line(key), key, printable(v)));
+        throw InputError(
+            fmt::format("{}: line {}: header '{}' is '{}': must be of [A-Za-z0-9._-], "
+                        "at most 64 characters (or give --name TOOL:VARIANT)",
+                        where, f.header_line(key), key, printable(v)));
       }
     }
     name_source = f.header_value("tool") ? fmt::format("{} line {}", where, f.header_line("tool"))
@@ -240,8 +246,8 @@ Scored score_file(const std::string& path, const ScoreSettings& settings) {
   // The scenario: --scenario, else the header's.
   const std::optional<std::string> header_scenario = f.header_value("scenario");
   if (!settings.scenario && !header_scenario) {
-    throw InputError(fmt::format(
-        "{}: names no scenario (no '# scenario:' line): give --scenario", where));
+    throw InputError(
+        fmt::format("{}: names no scenario (no '# scenario:' line): give --scenario", where));
   }
   // dt: --dt, else the header's, else the interval of the first two rows.
   std::vector<Override> overrides = settings.overrides;
@@ -260,9 +266,9 @@ Scored score_file(const std::string& path, const ScoreSettings& settings) {
     overrides.push_back(
         {"dt", *header_dt, fmt::format("dt ({} line {})", where, f.header_line("dt"))});
   } else if (f.t.size() >= 2) {
-    overrides.push_back({"dt", fmt::format("{}", f.t[1] - f.t[0]),
-                         fmt::format("dt (the interval of {} lines {}-{})", where, f.lines[0],
-                                     f.lines[1])});
+    overrides.push_back(
+        {"dt", fmt::format("{}", f.t[1] - f.t[0]),
+         fmt::format("dt (the interval of {} lines {}-{})", where, f.lines[0], f.lines[1])});
   }
   const Scenario s =
       find_scenario(settings.scenario ? *settings.scenario : *header_scenario, overrides);
@@ -275,17 +281,19 @@ Scored score_file(const std::string& path, const ScoreSettings& settings) {
   const double dt = s.dt;
   const std::int64_t planned = s.steps(dt);
   if (planned > kMaxSteps) {
-    throw InputError(fmt::format("scenario '{}': {} s at dt {} s is {} steps, more than the {} a "
-                                 "score keeps in memory",
-                                 s.name, s.duration, dt, planned, kMaxSteps));
+    throw InputError(
+        fmt::format("scenario '{}': {} s at dt {} s is {} steps, more than the {} a "
+                    "score keeps in memory",
+                    s.name, s.duration, dt, planned, kMaxSteps));
   }
 
   // The first row: the scenario's initial state at t = 0.
   const State s0 = s.initial_state();
   if (std::abs(f.t[0]) > 1e-9 * dt) {
-    throw InputError(fmt::format("{}: line {}, column 't': the first row is at t = {} s: it must "
-                                 "be the initial state, at t = 0",
-                                 where, f.lines[0], f.t[0]));
+    throw InputError(
+        fmt::format("{}: line {}, column 't': the first row is at t = {} s: it must "
+                    "be the initial state, at t = 0",
+                    where, f.lines[0], f.t[0]));
   }
   for (std::size_t c = 0; c < 4; ++c) {
     const double v = coordinate(f.q[0], c);
@@ -317,9 +325,10 @@ Scored score_file(const std::string& path, const ScoreSettings& settings) {
   if (f.t.size() >= 2) {
     every = step_index(1);
     if (every < 1) {
-      throw InputError(fmt::format("{}: line {}, column 't': t = {} s is less than one step of dt "
-                                   "= {} s after the first row",
-                                   where, f.lines[1], f.t[1], dt));
+      throw InputError(
+          fmt::format("{}: line {}, column 't': t = {} s is less than one step of dt "
+                      "= {} s after the first row",
+                      where, f.lines[1], f.t[1], dt));
     }
     for (std::size_t k = 1; k < f.t.size(); ++k) {
       const std::int64_t j = step_index(k);
@@ -385,9 +394,10 @@ Scored score_file(const std::string& path, const ScoreSettings& settings) {
     out.truncated = last_step < planned;
     out.status = out.truncated ? "truncated" : "ok";
     out.status_text = out.truncated
-                          ? fmt::format("truncated: ends at t = {} s, before the scenario's {} s "
-                                        "({} of {} steps)",
-                                        f.t.back(), static_cast<double>(planned) * dt, last_step, planned)
+                          ? fmt::format(
+                                "truncated: ends at t = {} s, before the scenario's {} s "
+                                "({} of {} steps)",
+                                f.t.back(), static_cast<double>(planned) * dt, last_step, planned)
                           : "ok";
   }
   // Every step to the end at k dt: the references `run` would build, so
@@ -406,12 +416,8 @@ Json scored_metrics_json(const Scored& s) {
   m["truncated_at"] = s.truncated ? Json(s.result.trajectory.t.back()) : Json(nullptr);
   Json header = Json::object();
   for (const auto& [k, v] : s.header) header[k] = v;
-  m["external"] = {{"tool", s.tool},
-                   {"variant", s.variant},
-                   {"tool_version", s.tool_version},
-                   {"file", s.file},
-                   {"rows", s.rows},
-                   {"sample_every", s.sample_every},
+  m["external"] = {{"tool", s.tool},  {"variant", s.variant}, {"tool_version", s.tool_version},
+                   {"file", s.file},  {"rows", s.rows},       {"sample_every", s.sample_every},
                    {"header", header}};
   return m;
 }
@@ -442,16 +448,16 @@ std::string write_scored(const Scored& s, const Json& metrics, const std::string
   const JsonField inputs = JsonField(manifest, dir + "/manifest.json")["inputs"];
   const std::int64_t target_rows =
       inputs.has("trajectory_rows") ? inputs["trajectory_rows"].integer(2, kMaxSteps) : 1000;
-  const int digits =
-      inputs.has("trajectory_digits") ? static_cast<int>(inputs["trajectory_digits"].integer(0, 17))
-                                      : 10;
+  const int digits = inputs.has("trajectory_digits")
+                         ? static_cast<int>(inputs["trajectory_digits"].integer(0, 17))
+                         : 10;
   const fs::path target = fs::path(dir) / external_folder_name(s);
   if (fs::exists(target, ec)) {
     const auto status = read_json((target / "status.json").string());
     if (!status || !status->is_object() || !status->value("external", false)) {
-      throw InputError(fmt::format(
-          "--out {}: {} exists and is not an external job: it is not replaced", printable(dir),
-          target.filename().string()));
+      throw InputError(
+          fmt::format("--out {}: {} exists and is not an external job: it is not replaced",
+                      printable(dir), target.filename().string()));
     }
   }
   StagingFolder staging(target, "scoring");

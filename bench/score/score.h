@@ -34,7 +34,7 @@ struct TrajectoryFile {
   std::vector<std::pair<std::string, std::string>> header;
   std::vector<double> t;
   std::vector<State> q;
-  std::vector<std::size_t> lines;  ///< the file's line of each row (from 1)
+  std::vector<std::size_t> lines;    ///< the file's line of each row (from 1)
   std::vector<std::string> columns;  ///< the column header's names, in order
 
   /// The header's value of `key`, if it has the key.
@@ -64,12 +64,12 @@ struct ScoreSettings {
 struct Scored {
   RunResult result;
   std::string tool, variant, tool_version;
-  std::string file;                ///< the trajectory file, as given
-  std::size_t rows = 0;            ///< data rows in the file
-  std::int64_t sample_every = 1;   ///< steps of dt between rows
-  bool truncated = false;          ///< ends before the scenario's duration, not diverged
-  std::string status;              ///< "ok", "diverged" or "truncated"
-  std::string status_text;         ///< the status in words, with the time
+  std::string file;               ///< the trajectory file, as given
+  std::size_t rows = 0;           ///< data rows in the file
+  std::int64_t sample_every = 1;  ///< steps of dt between rows
+  bool truncated = false;         ///< ends before the scenario's duration, not diverged
+  std::string status;             ///< "ok", "diverged" or "truncated"
+  std::string status_text;        ///< the status in words, with the time
   std::vector<std::pair<std::string, std::string>> header;
 };
 

@@ -6,10 +6,10 @@
 // kind, and an external job in a sweep's results folder and its report.
 #include <algorithm>
 #include <cmath>
-#include <iostream>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -79,8 +79,8 @@ std::size_t nth_comma(const std::string& row, int n) {
 std::string score_error(const std::string& text, const fs::path& dir,
                         const std::string& extra = "--set duration=0.01") {
   write_file(dir / "bad.csv", text);
-  const auto r = cli(fmt::format("score --trajectory '{}' {}", (dir / "bad.csv").string(), extra),
-                     dir);
+  const auto r =
+      cli(fmt::format("score --trajectory '{}' {}", (dir / "bad.csv").string(), extra), dir);
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   return r.err;
@@ -117,9 +117,8 @@ TEST(ScoreBadFile, MissingColumn) {
 
 TEST(ScoreBadFile, RepeatedColumn) {
   const fs::path dir = fresh_test_dir("score_test");
-  std::string text = paper_file(10, "# scenario: paper\n", [](int, std::string& row) {
-    row += ",1";
-  });
+  std::string text =
+      paper_file(10, "# scenario: paper\n", [](int, std::string& row) { row += ",1"; });
   text.replace(text.find("xdot\n"), 5, "xdot,x\n");
   EXPECT_HAS(score_error(text, dir), "line 2: column 'x' named twice");
   fs::remove_all(dir);
@@ -127,10 +126,10 @@ TEST(ScoreBadFile, RepeatedColumn) {
 
 TEST(ScoreBadFile, UnparsableNumberNamesLineAndColumn) {
   const fs::path dir = fresh_test_dir("score_test");
-  const std::string text = paper_file(10, "# scenario: paper\n# dt: 0.001\n",
-                                      [](int k, std::string& row) {
-                                        if (k == 4) row = row.substr(0, row.rfind(',')) + ",1.2.3";
-                                      });
+  const std::string text =
+      paper_file(10, "# scenario: paper\n# dt: 0.001\n", [](int k, std::string& row) {
+        if (k == 4) row = row.substr(0, row.rfind(',')) + ",1.2.3";
+      });
   // Line 1-2 header, 3 the columns, row k on line 4 + k.
   EXPECT_HAS(score_error(text, dir), "line 8, column 5 'xdot': '1.2.3' is not a number");
   fs::remove_all(dir);
@@ -158,10 +157,9 @@ TEST(ScoreBadFile, EmptyFieldAndWrongFieldCount) {
 
 TEST(ScoreBadFile, NonMonotonicTime) {
   const fs::path dir = fresh_test_dir("score_test");
-  const std::string text =
-      paper_file(10, "# scenario: paper\n", [](int k, std::string& row) {
-        if (k == 6) row.replace(0, row.find(','), "0.004");
-      });
+  const std::string text = paper_file(10, "# scenario: paper\n", [](int k, std::string& row) {
+    if (k == 6) row.replace(0, row.find(','), "0.004");
+  });
   EXPECT_HAS(score_error(text, dir),
              "line 9, column 1 't': t = 0.004 s does not increase (line 8 has t = 0.005 s)");
   fs::remove_all(dir);
@@ -193,16 +191,18 @@ TEST(ScoreBadFile, FirstRowNotTheInitialState) {
     if (k == 0) row = fmt::format("0,{},0.02,0,0", 5.001 * M_PI / 180.0);
   });
   EXPECT_HAS(score_error(text, dir), "line 3, column 'theta': the first row's theta");
-  EXPECT_HAS(score_error(text, dir), "is not scenario 'paper''s initial state, 0.0872664625997 rad");
+  EXPECT_HAS(score_error(text, dir),
+             "is not scenario 'paper''s initial state, 0.0872664625997 rad");
   // Six significant digits are enough; the first row at t != 0 is not.
   text = paper_file(10, "# scenario: paper\n", [](int k, std::string& row) {
     if (k == 0) row = "0,0.0872665,0.02,0,0";
   });
   write_file(dir / "six.csv", text);
-  EXPECT_EQ(cli(fmt::format("score --trajectory '{}' --set duration=0.01", (dir / "six.csv").string()),
-                dir)
-                .exit_code,
-            0);
+  EXPECT_EQ(
+      cli(fmt::format("score --trajectory '{}' --set duration=0.01", (dir / "six.csv").string()),
+          dir)
+          .exit_code,
+      0);
   text = paper_file(10, "# scenario: paper\n# dt: 0.001\n", [](int k, std::string& row) {
     if (k == 0) row.replace(0, 1, "0.0005");
   });
@@ -240,9 +240,9 @@ TEST(ScoreBadFile, ScenarioAndDurationAndNames) {
   EXPECT_HAS(score_error(paper_file(12), dir),
              "line 15, column 't': t = 0.011 s is past scenario 'paper''s duration, 0.01 s");
   // A tool named as an engine of this build.
-  EXPECT_HAS(score_error(paper_file(10, "# scenario: paper\n# tool: mujoco\n# version: 3.1\n"),
-                         dir),
-             "line 2: tool 'mujoco' is the name of an engine this modalbench runs itself");
+  EXPECT_HAS(
+      score_error(paper_file(10, "# scenario: paper\n# tool: mujoco\n# version: 3.1\n"), dir),
+      "line 2: tool 'mujoco' is the name of an engine this modalbench runs itself");
   EXPECT_HAS(score_error(paper_file(10), dir, "--set duration=0.01 --name bad"),
              "--name bad: must be TOOL:VARIANT");
   // A header key twice, another format version.
@@ -274,7 +274,8 @@ TEST(ScoreSampling, TruncatedFileIsScoredOverWhatItHasAndSaysSo) {
   const auto text =
       cli(fmt::format("score --trajectory '{}' --set duration=0.01", (dir / "short.csv").string()),
           dir);
-  EXPECT_HAS(text.out, "truncated: ends at t = 0.006 s, before the scenario's 0.01 s (6 of 10 steps)");
+  EXPECT_HAS(text.out,
+             "truncated: ends at t = 0.006 s, before the scenario's 0.01 s (6 of 10 steps)");
   fs::remove_all(dir);
 }
 
@@ -298,8 +299,9 @@ TEST(ScoreSampling, DivergedRowsEndTheTrajectory) {
   const Json b = score_json(dir / "before.csv", "--set duration=0.01", dir);
   EXPECT_EQ(m["errors"], b["errors"]);
   EXPECT_EQ(m["energy_drift"], b["energy_drift"]);
-  const auto said = cli(
-      fmt::format("score --trajectory '{}' --set duration=0.01", (dir / "blowup.csv").string()), dir);
+  const auto said =
+      cli(fmt::format("score --trajectory '{}' --set duration=0.01", (dir / "blowup.csv").string()),
+          dir);
   EXPECT_HAS(said.out, "diverged at t = 0.007 s (line 10)");
   fs::remove_all(dir);
 }
@@ -331,8 +333,8 @@ modalbench::RunResult core_run(const modalbench::Scenario& s, bool rk4, std::int
       r.trajectory.q.push_back(q);
     }
   }
-  modalbench::measure(r, every == 1 && !r.diverged ? modalbench::References::make(s, s.dt)
-                                                   : nullptr);
+  modalbench::measure(r,
+                      every == 1 && !r.diverged ? modalbench::References::make(s, s.dt) : nullptr);
   return r;
 }
 
@@ -364,7 +366,8 @@ void expect_same_metrics(const Json& scored, const modalbench::RunResult& core, 
       for (const char* coord : modalbench::kCoordinateNames) {
         const double a = scored["errors"][ref][stat][coord].get<double>();
         const double b = c["errors"][ref][stat][coord].get<double>();
-        EXPECT_LE(std::abs(a - b), bound + 1e-15 * std::abs(b)) << ref << " " << stat << " " << coord;
+        EXPECT_LE(std::abs(a - b), bound + 1e-15 * std::abs(b))
+            << ref << " " << stat << " " << coord;
       }
     }
   }
@@ -427,17 +430,18 @@ TEST_P(PythonExample, ScoresAsCoresOwnSchemeOfTheSameKind) {
   fs::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Schemes, PythonExample,
-    ::testing::Values(ExampleCase{"paper", "rk4", 1}, ExampleCase{"paper", "semi-implicit-euler", 1},
-                      ExampleCase{"paper", "rk4", 7}, ExampleCase{"damped", "semi-implicit-euler", 10},
-                      ExampleCase{"forced", "rk4", 1}),
-    [](const auto& test) {
-      std::string name = test.param.scenario + "_" + test.param.scheme + "_every" +
-                         std::to_string(test.param.every);
-      std::replace(name.begin(), name.end(), '-', '_');
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(Schemes, PythonExample,
+                         ::testing::Values(ExampleCase{"paper", "rk4", 1},
+                                           ExampleCase{"paper", "semi-implicit-euler", 1},
+                                           ExampleCase{"paper", "rk4", 7},
+                                           ExampleCase{"damped", "semi-implicit-euler", 10},
+                                           ExampleCase{"forced", "rk4", 1}),
+                         [](const auto& test) {
+                           std::string name = test.param.scenario + "_" + test.param.scheme +
+                                              "_every" + std::to_string(test.param.every);
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
 
 TEST(PythonExampleDiverges, UnstableSemiImplicitEulerOnStiffIsScoredDiverged) {
   // omega_2 dt = 47.94 x 0.05 = 2.4 > 2: semi-implicit Euler grows.
@@ -450,8 +454,8 @@ TEST(PythonExampleDiverges, UnstableSemiImplicitEulerOnStiffIsScoredDiverged) {
   ASSERT_EQ(py.exit_code, 0) << py.err;
   const Json m = score_json(file, "", dir);
   ASSERT_TRUE(m.is_object());
-  modalbench::Scenario s = modalbench::find_scenario("stiff", std::vector<modalbench::Override>{
-                                                                  {"dt", "0.05", "--set"}});
+  modalbench::Scenario s = modalbench::find_scenario(
+      "stiff", std::vector<modalbench::Override>{{"dt", "0.05", "--set"}});
   const modalbench::RunResult core = core_run(s, false);
   ASSERT_TRUE(core.diverged);
   EXPECT_EQ(m["diverged"], true);
@@ -512,9 +516,8 @@ TEST(ScoreExternalJob, ScoredIntoASweepAndShownInItsReport) {
                 dir)
                 .exit_code,
             0);
-  const auto report = cli(fmt::format("report '{}' --out '{}'", results.string(),
-                                      (dir / "report").string()),
-                          dir);
+  const auto report =
+      cli(fmt::format("report '{}' --out '{}'", results.string(), (dir / "report").string()), dir);
   ASSERT_EQ(report.exit_code, 0) << report.err;
   const std::string readme = read_text(dir / "report" / "README.md");
   const std::string engine = fmt::format("example-python (external, version {})",
@@ -524,7 +527,8 @@ TEST(ScoreExternalJob, ScoredIntoASweepAndShownInItsReport) {
   EXPECT_HAS(readme, "mujoco:euler");
   // The external job's errors are in the report's table beside the engine's.
   const Json m = Json::parse(read_text(job / "metrics.json"));
-  EXPECT_HAS(readme, fmt::format("{:.3e}", m["errors"]["vs_nonlinear"]["rms"]["theta"].get<double>()));
+  EXPECT_HAS(readme,
+             fmt::format("{:.3e}", m["errors"]["vs_nonlinear"]["rms"]["theta"].get<double>()));
   fs::remove_all(dir);
 }
 
