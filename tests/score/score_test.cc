@@ -516,6 +516,22 @@ TEST(ScoreExternalJob, ScoredIntoASweepAndShownInItsReport) {
                 dir)
                 .exit_code,
             0);
+  // A file that stops early is a job of its own, truncated, and says so.
+  const fs::path part = dir / "part.csv";
+  ASSERT_EQ(python(fmt::format("--scenario paper --set duration=2 --steps 1500 --out '{}'",
+                               part.string()),
+                   dir)
+                .exit_code,
+            0);
+  ASSERT_EQ(cli(fmt::format("score --trajectory '{}' --set duration=2 --name example-python:part "
+                            "--out '{}'",
+                            part.string(), results.string()),
+                dir)
+                .exit_code,
+            0);
+  EXPECT_EQ(Json::parse(read_text(results / "external-example-python-part__paper__dt0.001" /
+                                  "status.json"))["status"],
+            "truncated");
   const auto report =
       cli(fmt::format("report '{}' --out '{}'", results.string(), (dir / "report").string()), dir);
   ASSERT_EQ(report.exit_code, 0) << report.err;
@@ -525,6 +541,9 @@ TEST(ScoreExternalJob, ScoredIntoASweepAndShownInItsReport) {
   EXPECT_HAS(readme, engine);
   EXPECT_HAS(readme, "example-python:rk4 (external)");
   EXPECT_HAS(readme, "mujoco:euler");
+  EXPECT_HAS(readme, "example-python:part (external)");
+  EXPECT_HAS(readme,
+             "truncated: ends at t = 1.5 s, before the scenario's 2 s (1500 of 2000 steps)");
   // The external job's errors are in the report's table beside the engine's.
   const Json m = Json::parse(read_text(job / "metrics.json"));
   EXPECT_HAS(readme,
