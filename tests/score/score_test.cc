@@ -403,7 +403,13 @@ class PythonExample : public ::testing::TestWithParam<ExampleCase> {};
 // are core's own scheme's of the same kind, to round-off.
 TEST_P(PythonExample, ScoresAsCoresOwnSchemeOfTheSameKind) {
   const ExampleCase& c = GetParam();
-  const fs::path dir = fresh_test_dir("score_test");
+  // A folder of its own (fresh_test_dir's would nest under the test's name,
+  // which has a '/', and leave its parent behind).
+  const fs::path dir =
+      fs::temp_directory_path() /
+      fmt::format("score_test-{}-example-{}-{}-{}", ::getpid(), c.scenario, c.scheme, c.every);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
   const fs::path file = dir / "example.csv";
   const auto py = python(fmt::format("--scenario {} --scheme {} --every {} --out '{}'", c.scenario,
                                      c.scheme, c.every, file.string()),
