@@ -81,6 +81,10 @@ struct BuildResult {
 /// How a variant integrates: lets tests ask what to expect of it.
 enum class Scheme {
   kSemiImplicitEuler,  ///< one symplectic Euler step of the equations of motion
+  /// An explicit Runge-Kutta scheme of as many stages as its order (1 to 4:
+  /// forward Euler, RK2, RK3, classical RK4), whose stability function on a
+  /// linear system is the Taylor polynomial of e^z of that degree.
+  kExplicitRungeKutta,
   kOther,
 };
 

@@ -91,3 +91,8 @@ foreach(name IN LISTS MODALBENCH_ENGINES)
 endforeach()
 modalbench_test(engines_test ${engine_tests})
 target_link_libraries(engines_test PRIVATE modalbench::engines fmt::fmt)
+
+# The stability boundary: its search on core's own schemes against the
+# theory (the library directly) and `modalbench stability` through the binary.
+modalbench_cli_test(stability_test stability/stability_test.cc stability/stability_cli_test.cc)
+target_link_libraries(stability_test PRIVATE modalbench::stability)

@@ -9,10 +9,11 @@ add_executable(modalbench
   report.cc
   run.cc
   scenario_options.cc
+  stability.cc
   sweep.cc
   timing.cc
 )
 target_link_libraries(modalbench PRIVATE
-  modalbench::sweep modalbench::frf modalbench::report modalbench::bench_common
+  modalbench::sweep modalbench::frf modalbench::stability modalbench::report modalbench::bench_common
   modalbench::core modalbench::scenarios modalbench::engines
   CLI11::CLI11 fmt::fmt modalbench::warnings)

@@ -92,6 +92,16 @@ struct FrfOptions {
 };
 int run_frf(const FrfOptions& options);
 
+struct StabilityOptions {
+  std::vector<std::string> engines;  ///< "engine:variant" names or globs
+  ScenarioOptions scenario;
+  std::vector<std::string> engine_options;  ///< "name=value", for every variant
+  int jobs = 0;                             ///< variants at a time; 0: the number of cores
+  std::string out;                          ///< results folder, new or empty; or empty
+  bool json = false;
+};
+int run_stability(const StabilityOptions& options);
+
 using ReportOptions = report::Options;
 int run_report(const ReportOptions& options);
 

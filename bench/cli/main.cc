@@ -194,6 +194,27 @@ int main(int argc, char** argv) {
       ->required()
       ->type_name("DIR");
 
+  modalbench::cli::StabilityOptions stability_options;
+  CLI::App* stability = app.add_subcommand(
+      "stability", "The largest stable time step of engine variants on a scenario, beside theory");
+  stability
+      ->add_option("--engine", stability_options.engines,
+                   "Engine variants, engine:variant or a glob ('*:*'); repeatable")
+      ->required()
+      ->type_name("ENGINE:VARIANT");
+  add_scenario_options(stability, stability_options.scenario);
+  stability
+      ->add_option("--engine-opt", stability_options.engine_options,
+                   "Engine option name=value, for every variant (repeatable)")
+      ->type_name("NAME=VALUE");
+  stability
+      ->add_option("--jobs", stability_options.jobs,
+                   "Variants at a time (default: the number of cores)")
+      ->type_name("N");
+  stability->add_option("--out", stability_options.out, "Results folder, new or empty")
+      ->type_name("DIR");
+  stability->add_flag("--json", stability_options.json, "Print the results as JSON");
+
   modalbench::cli::ReportOptions report_options;
   CLI::App* report = app.add_subcommand(
       "report",
@@ -263,6 +284,7 @@ int main(int argc, char** argv) {
     if (*timing) return modalbench::cli::run_timing(timing_options);
     if (*workprecision) return modalbench::cli::run_workprecision(wp_options);
     if (*frf) return modalbench::cli::run_frf(frf_options);
+    if (*stability) return modalbench::cli::run_stability(stability_options);
     if (*report) return modalbench::cli::run_report(report_options);
     return 2;  // unreachable: require_subcommand(1, 1)
   } catch (const modalbench::InputError& e) {

@@ -21,6 +21,7 @@ add_custom_target(modalbench_build_info
 
 add_library(modalbench_bench_common STATIC
   benchmark_results.cc
+  job_pool.cc
   json.cc
   output_file.cc
   process.cc

@@ -1,25 +1,21 @@
 // `modalbench frf`: the points in child processes, and the results folder.
-#include <fcntl.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
-#include <map>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "bench/common/job_pool.h"
 #include "bench/common/json.h"
 #include "bench/common/output_file.h"
 #include "bench/frf/frf.h"
@@ -73,7 +69,7 @@ Point from_wire(double omega, const Wire& w) {
 
 // The point's process: its result on the pipe, its exit code that of
 // `modalbench run` (2 refused or bad input, 1 failed).
-[[noreturn]] void child(const Settings& s, double omega, int pipe_fd) {
+int child(const Settings& s, double omega, int pipe_fd) {
   Wire w;
   try {
     const Point p = run_point(s.engine, s.scenario, omega, s.scenario.dt);
@@ -87,58 +83,8 @@ Point from_wire(double omega, const Wire& w) {
     w.exit_code = 1;
     std::snprintf(w.message, sizeof w.message, "error: %s", e.what());
   }
-  if (::write(pipe_fd, &w, sizeof w) != static_cast<ssize_t>(sizeof w)) ::_exit(3);
-  ::_exit(0);
-}
-
-struct Running {
-  std::size_t index;
-  int pipe_fd;
-  std::chrono::steady_clock::time_point start;
-  bool timed_out = false;
-};
-
-pid_t spawn(const Settings& s, std::size_t index, const fs::path& log, int& pipe_read) {
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) {
-    throw std::runtime_error(fmt::format("cannot start a point: pipe: {}", std::strerror(errno)));
-  }
-  const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (log_fd < 0) {
-    ::close(fds[0]);
-    ::close(fds[1]);
-    throw std::runtime_error(
-        fmt::format("cannot write {}: {}", log.string(), std::strerror(errno)));
-  }
-  std::fflush(nullptr);
-  std::cout.flush();
-  std::cerr.flush();
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    ::close(fds[0]);
-    ::close(fds[1]);
-    ::close(log_fd);
-    throw std::runtime_error(fmt::format("cannot start a point: fork: {}", std::strerror(errno)));
-  }
-  if (pid == 0) {
-    ::setpgid(0, 0);
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) ::_exit(1);
-    sigset_t none;  // the command blocks SIGCHLD to wait for its points
-    sigemptyset(&none);
-    ::sigprocmask(SIG_SETMASK, &none, nullptr);
-    const int null = ::open("/dev/null", O_RDONLY);
-    ::dup2(null, STDIN_FILENO);
-    ::dup2(log_fd, STDOUT_FILENO);
-    ::dup2(log_fd, STDERR_FILENO);
-    child(s, s.omega[index], fds[1]);
-  }
-  ::close(fds[1]);
-  ::close(log_fd);
-  ::setpgid(pid, pid);
-  pipe_read = fds[0];
-  return pid;
+  if (::write(pipe_fd, &w, sizeof w) != static_cast<ssize_t>(sizeof w)) return 3;
+  return 0;
 }
 
 std::string last_line(const fs::path& path) {
@@ -151,25 +97,24 @@ std::string last_line(const fs::path& path) {
 }
 
 // How a point's process ended, with what it sent.
-Point finish(const Settings& s, const Running& r, int status, const fs::path& log) {
-  const double omega = s.omega[r.index];
+Point finish(const Settings& s, std::size_t index, const JobEnd& end, const fs::path& log) {
+  const double omega = s.omega[index];
   Wire w;
-  const ssize_t n = ::read(r.pipe_fd, &w, sizeof w);
-  ::close(r.pipe_fd);
+  const bool whole = end.result.size() == sizeof w;
+  if (whole) std::memcpy(&w, end.result.data(), sizeof w);
   Point p;
   p.omega = omega;
-  if (r.timed_out) {
+  if (end.kind == JobEnd::Kind::kTimedOut) {
     p.status = Status::kTimedOut;
     p.message = fmt::format("stopped after {} s", s.timeout);
-  } else if (WIFSIGNALED(status)) {
+  } else if (end.kind == JobEnd::Kind::kSignaled) {
     p.status = Status::kCrashed;
     const std::string line = last_line(log);
-    p.message = fmt::format("{}{}", strsignal(WTERMSIG(status)), line.empty() ? "" : ": " + line);
-  } else if (n != static_cast<ssize_t>(sizeof w) || !WIFEXITED(status) ||
-             WEXITSTATUS(status) != 0) {
+    p.message = fmt::format("{}{}", strsignal(end.signal), line.empty() ? "" : ": " + line);
+  } else if (!whole || end.exit_code != 0) {
     p.status = Status::kFailed;
-    p.message = fmt::format("the point's process exited with {} and no result",
-                            WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+    p.message =
+        fmt::format("the point's process exited with {} and no result", end.exit_code);
   } else {
     p = from_wire(omega, w);
     if (w.exit_code == 2) throw InputError(w.message);  // the same for every point
@@ -177,60 +122,27 @@ Point finish(const Settings& s, const Running& r, int status, const fs::path& lo
   return p;
 }
 
+// Each point in a child process of the pool; its result comes back on the
+// pool's pipe.
 std::vector<Point> run_points(const Settings& s, const fs::path& logs) {
-  sigset_t chld, old_mask;
-  sigemptyset(&chld);
-  sigaddset(&chld, SIGCHLD);
-  sigprocmask(SIG_BLOCK, &chld, &old_mask);
   std::vector<Point> points(s.omega.size());
-  std::map<pid_t, Running> running;
-  std::size_t next = 0, done = 0;
+  std::size_t done = 0;
   const auto start = std::chrono::steady_clock::now();
   auto log_of = [&](std::size_t i) { return logs / fmt::format("point-{}.log", i); };
-  try {
-    while (next < s.omega.size() || !running.empty()) {
-      while (running.size() < s.jobs && next < s.omega.size()) {
-        int fd = -1;
-        const pid_t pid = spawn(s, next, log_of(next), fd);
-        running[pid] = {next, fd, std::chrono::steady_clock::now()};
-        ++next;
-      }
-      int status = 0;
-      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-      if (pid > 0) {
-        const auto it = running.find(pid);
-        if (it == running.end()) continue;
-        const Running r = it->second;
-        running.erase(it);
-        Point p = finish(s, r, status, log_of(r.index));
-        ++done;
-        fmt::print(stderr, "frf: [{}/{}] Omega {:.6g} rad/s: {}{} ({:.1f} s elapsed)\n", done,
-                   s.omega.size(), p.omega, status_name(p.status),
-                   p.message.empty() ? "" : ": " + p.message,
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-        points[r.index] = std::move(p);
-        continue;
-      }
-      const auto now = std::chrono::steady_clock::now();
-      for (auto& [c, r] : running) {
-        if (!r.timed_out && std::chrono::duration<double>(now - r.start).count() > s.timeout) {
-          r.timed_out = true;
-          ::kill(-c, SIGKILL);
-        }
-      }
-      const timespec wait = {0, 20'000'000};
-      sigtimedwait(&chld, nullptr, &wait);
-    }
-  } catch (...) {
-    for (const auto& [c, r] : running) ::kill(-c, SIGKILL);
-    for (const auto& [c, r] : running) {
-      ::waitpid(c, nullptr, 0);
-      ::close(r.pipe_fd);
-    }
-    sigprocmask(SIG_SETMASK, &old_mask, nullptr);
-    throw;
-  }
-  sigprocmask(SIG_SETMASK, &old_mask, nullptr);
+  auto make = [&](std::size_t i) {
+    return PoolJob{log_of(i).string(),
+                   [&s, i](int result_fd) { return child(s, s.omega[i], result_fd); }};
+  };
+  auto finished = [&](std::size_t i, const JobEnd& end) {
+    Point p = finish(s, i, end, log_of(i));
+    ++done;
+    fmt::print(stderr, "frf: [{}/{}] Omega {:.6g} rad/s: {}{} ({:.1f} s elapsed)\n", done,
+               s.omega.size(), p.omega, status_name(p.status),
+               p.message.empty() ? "" : ": " + p.message,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    points[i] = std::move(p);
+  };
+  run_pool(s.omega.size(), make, finished, {s.jobs, s.timeout, /*catch_interrupts=*/false});
   return points;
 }
 

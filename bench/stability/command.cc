@@ -1,0 +1,372 @@
+#include "bench/stability/command.h"
+
+#include <fnmatch.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "bench/common/job_pool.h"
+#include "bench/common/output_file.h"
+#include "bench/common/run_files.h"
+#include "core/error.h"
+#include "core/modal.h"
+#include "core/parse.h"
+#include "engines/run.h"
+
+namespace modalbench::stability {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+Json number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+Json optional_json(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? Json(*v) : Json(nullptr);
+}
+
+// ---- what crosses the pipes ---------------------------------------------
+
+Json trial_json(const Trial& t) {
+  return {{"dt", t.dt},
+          {"outcome", outcome_name(t.outcome)},
+          {"steps", t.steps},
+          {"spectral_radius", number_or_null(t.growth.spectral_radius)},
+          {"run_growth", number_or_null(t.growth.run_growth)},
+          {"envelope_ratio", number_or_null(t.growth.envelope_ratio)},
+          {"message", t.message}};
+}
+
+double number_of(const Json& j) { return j.is_number() ? j.get<double>() : std::nan(""); }
+
+Outcome outcome_of(const std::string& name) {
+  for (Outcome o : {Outcome::kStable, Outcome::kGrowing, Outcome::kDiverged, Outcome::kCrashed,
+                    Outcome::kFailed}) {
+    if (name == outcome_name(o)) return o;
+  }
+  return Outcome::kFailed;
+}
+
+Trial trial_of(const Json& j) {
+  Trial t;
+  t.dt = j.at("dt").get<double>();
+  t.outcome = outcome_of(j.at("outcome").get<std::string>());
+  t.steps = j.at("steps").get<std::int64_t>();
+  t.growth.spectral_radius = number_of(j.at("spectral_radius"));
+  t.growth.run_growth = number_of(j.at("run_growth"));
+  t.growth.envelope_ratio = number_of(j.at("envelope_ratio"));
+  t.growth.growing = t.outcome == Outcome::kGrowing;
+  t.message = j.at("message").get<std::string>();
+  return t;
+}
+
+bool write_all(int fd, const std::string& text) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+// ---- a variant's trials ---------------------------------------------------
+
+class EngineStepper final : public Stepper {
+ public:
+  explicit EngineStepper(std::unique_ptr<Simulation> sim) : sim_(std::move(sim)) {}
+  State step() override {
+    sim_->step();
+    return sim_->state();
+  }
+
+ private:
+  std::unique_ptr<Simulation> sim_;
+};
+
+// Thrown in a trial's process when the engine refuses the scenario.
+struct Refused {
+  std::string why;
+};
+
+StepperFactory engine_stepper(const EngineVariant& ev, const EngineOptions& options) {
+  return [ev, options](const Scenario& s, double dt) -> std::unique_ptr<Stepper> {
+    BuildResult built;
+    // The engine's own chatter goes to the trial's log, not the table.
+    const std::string chatter =
+        capture_output([&] { built = ev.engine->build(s, *ev.variant, dt, options); });
+    if (!chatter.empty()) std::fputs(chatter.c_str(), stderr);
+    if (!built.simulation) throw RefusedError(built.refusal);
+    return std::make_unique<EngineStepper>(std::move(built.simulation));
+  };
+}
+
+// The trial at `dt` in a child process: its verdict on the pipe as JSON.
+// A crash or an abort there is an engine that blew up: unstable at `dt`.
+Trial forked_trial(const Settings& s, const EngineVariant& ev, double dt) {
+  Trial out;
+  out.dt = dt;
+  auto make = [&](std::size_t) {
+    return PoolJob{"", [&](int fd) {
+                     Json j;
+                     int code = 0;
+                     try {
+                       inject_test_fault(ev);  // the tests' crash, abort or hang
+                       j = trial_json(run_trial(scaled(s.scenario, s.search.amplitude_scale),
+                                                engine_stepper(ev, s.options), dt,
+                                                s.search.max_steps));
+                     } catch (const RefusedError& e) {
+                       j = {{"refused", e.what()}};
+                       code = 2;
+                     } catch (const InputError& e) {
+                       j = {{"failed", e.what()}};
+                       code = 2;
+                     } catch (const std::exception& e) {
+                       j = {{"failed", fmt::format("error: {}", e.what())}};
+                       code = 1;
+                     }
+                     return write_all(fd, j.dump()) ? code : 3;
+                   }};
+  };
+  auto done = [&](std::size_t, const JobEnd& end) {
+    if (end.kind != JobEnd::Kind::kExited) {
+      out.outcome = Outcome::kCrashed;
+      out.message = describe(end, s.timeout);
+      return;
+    }
+    const Json j = Json::parse(end.result, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) {
+      out.outcome = Outcome::kFailed;
+      out.message = fmt::format("the trial's process ended with {} and no result",
+                                describe(end, s.timeout));
+    } else if (j.contains("refused")) {
+      throw RefusedError(j["refused"].get<std::string>());
+    } else if (j.contains("failed")) {
+      out.outcome = Outcome::kFailed;
+      out.message = j["failed"].get<std::string>();
+    } else {
+      out = trial_of(j);
+    }
+  };
+  run_pool(1, make, done, {1, s.timeout, false});
+  return out;
+}
+
+// A variant's search, run in the variant's own process.
+Json variant_search(const Settings& s, const EngineVariant& ev) {
+  SearchResult r;
+  std::string status, message;
+  try {
+    r = search(
+        s.scenario, [&](double dt) { return forked_trial(s, ev, dt); }, s.search);
+    status = status_name(r.status);
+    if (r.status == SearchStatus::kFailed && !r.trials.empty()) message = r.trials.back().message;
+  } catch (const RefusedError& e) {
+    status = "refused";
+    message = e.what();
+  }
+  Json trials = Json::array();
+  for (const Trial& t : r.trials) trials.push_back(trial_json(t));
+  return {{"status", status},
+          {"message", message},
+          {"dt_max", optional_json(r.dt_max)},
+          {"dt_unstable", optional_json(r.dt_unstable)},
+          {"trials", trials}};
+}
+
+std::string fmt_or(const std::optional<double>& v, const char* format, const char* none) {
+  return v && std::isfinite(*v) ? fmt::format(fmt::runtime(format), *v) : none;
+}
+
+std::optional<double> omega_dt(const VariantResult& r) {
+  if (!r.search.dt_max) return std::nullopt;
+  return r.omega_2 * *r.search.dt_max;
+}
+
+std::optional<double> ratio(const VariantResult& r) {
+  const auto w = omega_dt(r);
+  if (!w || !r.theory.omega_dt || !(*r.theory.omega_dt > 0.0)) return std::nullopt;
+  return *w / *r.theory.omega_dt;
+}
+
+}  // namespace
+
+std::vector<EngineVariant> expand_variants(const std::vector<std::string>& patterns,
+                                           const std::string& option) {
+  std::vector<EngineVariant> out;
+  std::vector<std::string> all;
+  for (const EngineVariant& ev : all_variants()) all.push_back(ev.full_name());
+  for (const std::string& p : patterns) {
+    bool matched = false;
+    for (const EngineVariant& ev : all_variants()) {
+      if (fnmatch(p.c_str(), ev.full_name().c_str(), 0) != 0) continue;
+      matched = true;
+      const bool seen = std::any_of(out.begin(), out.end(), [&](const EngineVariant& o) {
+        return o.full_name() == ev.full_name();
+      });
+      if (!seen) out.push_back(ev);
+    }
+    if (!matched) {
+      throw InputError(fmt::format("{} {}: matches no engine variant (available: {})", option,
+                                   printable(p), fmt::join(all, ", ")));
+    }
+  }
+  if (out.empty()) throw InputError(fmt::format("{}: give at least one engine variant", option));
+  return out;
+}
+
+void check_options(const Settings& s) {
+  for (const EngineVariant& ev : s.variants) {
+    // Throws InputError for an option the engine does not know; a refusal
+    // of the scenario is the search's to report.
+    capture_output([&] { (void)ev.engine->build(s.scenario, *ev.variant, s.scenario.dt, s.options); });
+  }
+}
+
+std::vector<VariantResult> run_searches(const Settings& s) {
+  std::vector<VariantResult> results(s.variants.size());
+  const double omega_2 = solve_damped_modes(s.scenario.parameters).omega(1);
+  for (std::size_t i = 0; i < s.variants.size(); ++i) {
+    results[i].variant = s.variants[i].full_name();
+    results[i].theory = theory(*s.variants[i].variant, s.scenario.parameters);
+    results[i].omega_2 = omega_2;
+  }
+  std::size_t finished = 0;
+  const auto start = std::chrono::steady_clock::now();
+  auto make = [&](std::size_t i) {
+    return PoolJob{"", [&s, i](int fd) {
+                     return write_all(fd, variant_search(s, s.variants[i]).dump()) ? 0 : 3;
+                   }};
+  };
+  auto done = [&](std::size_t i, const JobEnd& end) {
+    VariantResult& r = results[i];
+    r.wall_seconds = end.wall_seconds;
+    const Json j = Json::parse(end.result, nullptr, false);
+    if (!end.succeeded() || j.is_discarded() || !j.is_object()) {
+      r.status = "failed";
+      r.message = fmt::format("the search's process ended with {}", describe(end, 0.0));
+    } else {
+      r.status = j["status"].get<std::string>();
+      r.message = j["message"].get<std::string>();
+      if (j["dt_max"].is_number()) r.search.dt_max = j["dt_max"].get<double>();
+      if (j["dt_unstable"].is_number()) r.search.dt_unstable = j["dt_unstable"].get<double>();
+      for (const Json& t : j["trials"]) r.search.trials.push_back(trial_of(t));
+    }
+    ++finished;
+    fmt::print(stderr, "stability: [{}/{}] {} on {}: {}, omega_2 dt_max {} ({} trials, {:.1f} s)\n",
+               finished, results.size(), r.variant, s.scenario.name, r.status,
+               fmt_or(omega_dt(r), "{:.4g}", "none"), r.search.trials.size(), r.wall_seconds);
+  };
+  const PoolOutcome outcome =
+      run_pool(s.variants.size(), make, done, {s.jobs, 0.0, /*catch_interrupts=*/true});
+  (void)start;
+  if (outcome.interrupted != 0) {
+    throw std::runtime_error(fmt::format("stability: stopped by {} ({} searches unfinished)",
+                                         strsignal(outcome.interrupted), outcome.unfinished));
+  }
+  return results;
+}
+
+Json results_json(const Scenario& scenario, const std::vector<VariantResult>& results) {
+  const DampedModes m = solve_damped_modes(scenario.parameters);
+  Json variants = Json::array();
+  for (const VariantResult& r : results) {
+    Json trials = Json::array();
+    for (const Trial& t : r.search.trials) trials.push_back(trial_json(t));
+    variants.push_back({{"variant", r.variant},
+                        {"status", r.status},
+                        {"message", r.message},
+                        {"dt_max", optional_json(r.search.dt_max)},
+                        {"dt_unstable", optional_json(r.search.dt_unstable)},
+                        {"omega_dt_max", optional_json(omega_dt(r))},
+                        {"theory", optional_json(r.theory.omega_dt)},
+                        {"theory_formula", r.theory.formula},
+                        {"ratio", optional_json(ratio(r))},
+                        {"trials", trials.size()},
+                        {"wall_seconds", r.wall_seconds},
+                        {"trial_log", trials}});
+  }
+  return {{"scenario", scenario.name},
+          {"duration", scenario.duration},
+          {"dt", scenario.dt},
+          {"omega_2", m.omega(1)},
+          {"zeta_2", number_or_null(m.damping_ratio(1))},
+          {"growth_limit", kGrowthLimit},
+          {"amplitude_scale", kLinearScale},
+          {"variants", variants}};
+}
+
+std::string results_csv(const Scenario& scenario, const std::vector<VariantResult>& results) {
+  std::string text =
+      "variant,scenario,status,dt_max,dt_unstable,omega_dt_max,theory,ratio,trials,wall_seconds\n";
+  auto num = [](const std::optional<double>& v) { return fmt_or(v, "{:.17g}", ""); };
+  for (const VariantResult& r : results) {
+    text += fmt::format("{},{},{},{},{},{},{},{},{},{:.3f}\n", r.variant, scenario.name, r.status,
+                        num(r.search.dt_max), num(r.search.dt_unstable), num(omega_dt(r)),
+                        num(r.theory.omega_dt), num(ratio(r)), r.search.trials.size(),
+                        r.wall_seconds);
+  }
+  return text;
+}
+
+std::string results_table(const Scenario& scenario, const std::vector<VariantResult>& results) {
+  std::string text = fmt::format(
+      "Stability boundary on {} (omega_2 = {:.6g} rad/s, {} s): the largest stable dt, to {} "
+      "%\n\n",
+      scenario.name, results.empty() ? 0.0 : results.front().omega_2, scenario.duration, 1);
+  text += fmt::format("{:<32} {:>12} {:>14} {:>8} {:>7} {:>6}  {}\n", "variant", "dt_max (s)",
+                      "omega_2 dt_max", "theory", "ratio", "trials", "status");
+  for (const VariantResult& r : results) {
+    text += fmt::format("{:<32} {:>12} {:>14} {:>8} {:>7} {:>6}  {}{}\n", r.variant,
+                        fmt_or(r.search.dt_max, "{:.5g}", "none"),
+                        fmt_or(omega_dt(r), "{:.4f}", "none"),
+                        fmt_or(r.theory.omega_dt, "{:.4f}", "none"), fmt_or(ratio(r), "{:.3f}", "-"),
+                        r.search.trials.size(), r.status,
+                        r.message.empty() ? "" : ": " + printable(r.message, 120));
+  }
+  return text;
+}
+
+void check_out(const std::string& out, const std::string& option) {
+  if (out.empty()) throw InputError(fmt::format("{} '': give a results folder", option));
+  std::error_code ec;
+  const fs::file_status st = fs::status(out, ec);
+  if (fs::exists(st)) {
+    if (!fs::is_directory(st)) {
+      throw InputError(fmt::format("{} {}: exists and is not a folder; give a new or empty folder",
+                                   option, printable(out)));
+    }
+    if (fs::directory_iterator(out, ec) != fs::directory_iterator() || ec) {
+      throw InputError(fmt::format(
+          "{} {}: is a folder that is not empty; give a new or empty folder", option,
+          printable(out)));
+    }
+  }
+  fs::path target = fs::absolute(fs::path(out)).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();
+  const fs::path parent = target.parent_path();
+  if (!fs::is_directory(parent, ec)) {
+    throw InputError(
+        fmt::format("{} {}: its parent folder does not exist", option, printable(out)));
+  }
+}
+
+void write_results(const std::string& out, const Scenario& scenario,
+                   const std::vector<VariantResult>& results) {
+  fs::path target = fs::absolute(fs::path(out)).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();
+  StagingFolder folder(target, "stability");
+  write_json((folder.path() / "stability.json").string(), results_json(scenario, results));
+  OutputFile csv((folder.path() / "stability.csv").string());
+  csv.write(results_csv(scenario, results));
+  csv.commit();
+  folder.commit();
+}
+
+}  // namespace modalbench::stability

@@ -1,0 +1,72 @@
+// `modalbench stability`: the stability search of engine variants on one
+// scenario, each variant in a child process of its own and each of its
+// trials in a child of that (a blow-up may crash an engine), and the
+// results: a table, JSON, and stability.json and stability.csv.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "bench/common/json.h"
+#include "bench/stability/stability.h"
+#include "engines/registry.h"
+
+namespace modalbench::stability {
+
+/// Every engine:variant that one of `patterns` (fnmatch globs, or names)
+/// matches, in registry order of first match. Throws InputError naming
+/// `option` and the pattern that matches nothing.
+std::vector<EngineVariant> expand_variants(const std::vector<std::string>& patterns,
+                                           const std::string& option);
+
+struct Settings {
+  std::vector<EngineVariant> variants;
+  Scenario scenario;
+  EngineOptions options;     ///< for every variant (its engine must know them)
+  std::size_t jobs = 1;      ///< variants at a time
+  double timeout = 300.0;    ///< per trial, s: one that outlives it counts as unstable
+  SearchSettings search;
+};
+
+/// One variant's search.
+struct VariantResult {
+  std::string variant;  ///< "engine:variant"
+  /// "found", "stable_at_cap", "unstable_everywhere", "refused" (the engine
+  /// cannot build the scenario), "failed" (a trial failed otherwise).
+  std::string status;
+  std::string message;
+  SearchResult search;
+  Theory theory;
+  double omega_2 = 0.0;  ///< rad/s, the highest natural frequency (|lambda| when damped)
+  double wall_seconds = 0.0;
+};
+
+/// Builds each variant once at the scenario's dt, so that an engine option
+/// a variant does not know is refused (InputError) before any search runs.
+void check_options(const Settings& s);
+
+/// Runs the searches, `jobs` variants at a time, with progress on stderr.
+/// A SIGINT or SIGTERM stops them: throws std::runtime_error.
+std::vector<VariantResult> run_searches(const Settings& s);
+
+/// The results as stability.json's object: the scenario, omega_2, and per
+/// variant dt_max (s), omega_dt_max, theory (null where none), the ratio,
+/// the status and every trial.
+Json results_json(const Scenario& scenario, const std::vector<VariantResult>& results);
+
+/// The same as CSV: a row per variant.
+std::string results_csv(const Scenario& scenario, const std::vector<VariantResult>& results);
+
+/// The table printed on stdout.
+std::string results_table(const Scenario& scenario, const std::vector<VariantResult>& results);
+
+/// Writes stability.json and stability.csv into `out` (created, or an empty
+/// folder), built beside it and renamed into place.
+void write_results(const std::string& out, const Scenario& scenario,
+                   const std::vector<VariantResult>& results);
+
+/// Throws InputError unless `out` is a new or empty folder whose parent exists.
+void check_out(const std::string& out, const std::string& option);
+
+}  // namespace modalbench::stability

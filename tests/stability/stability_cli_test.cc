@@ -1,0 +1,126 @@
+// `modalbench stability` through the binary: its JSON, its files, a crash
+// counted as unstable, and its one-line errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using modalbench::testing::CommandResult;
+using Json = nlohmann::json;
+
+class StabilityCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = modalbench::testing::fresh_test_dir("modalbench-stab-test"); }
+  void TearDown() override {
+    unsetenv("MODALBENCH_TEST_FAULT");
+    fs::remove_all(dir_);
+  }
+  CommandResult run(const std::string& args) {
+    return modalbench::testing::run_command(MODALBENCH_CLI, args, dir_);
+  }
+  fs::path dir_;
+};
+
+void expect_one_line_error(const CommandResult& r, const std::string& fragment) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+  EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+}
+
+const Json* variant(const Json& j, const std::string& name) {
+  for (const Json& v : j["variants"]) {
+    if (v["variant"] == name) return &v;
+  }
+  return nullptr;
+}
+
+// MuJoCo's semi-implicit Euler (its damping implicit) and RK4 on `paper`:
+// each variant's fields, the boundary beside the theory, and the files.
+TEST_F(StabilityCliTest, JsonFieldsAndFiles) {
+  const fs::path out = dir_ / "out";
+  const CommandResult r = run("stability --engine mujoco:euler --engine 'mujoco:rk*' --json --jobs 2 --out '" +
+                              out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_EQ(j["scenario"], "paper");
+  EXPECT_NEAR(j["omega_2"].get<double>(), 6.010035, 1e-6);
+  ASSERT_EQ(j["variants"].size(), 2u);
+  const Json* euler = variant(j, "mujoco:euler");
+  const Json* rk4 = variant(j, "mujoco:rk4");
+  ASSERT_TRUE(euler && rk4);
+  for (const Json* v : {euler, rk4}) {
+    EXPECT_EQ((*v)["status"], "found");
+    for (const char* key : {"dt_max", "omega_dt_max", "theory", "ratio"}) {
+      ASSERT_TRUE((*v)[key].is_number()) << key;
+    }
+    EXPECT_NEAR((*v)["omega_dt_max"].get<double>(),
+                (*v)["dt_max"].get<double>() * j["omega_2"].get<double>(), 1e-12);
+    EXPECT_NEAR((*v)["ratio"].get<double>(), 1.0, 0.01);
+    EXPECT_GT((*v)["trials"].get<int>(), 3);
+  }
+  EXPECT_NEAR((*euler)["theory"].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR((*rk4)["theory"].get<double>(), 2.0 * std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(Json::parse(modalbench::testing::read_text(out / "stability.json")), j);
+  const std::string csv = modalbench::testing::read_text(out / "stability.csv");
+  EXPECT_EQ(csv.rfind("variant,scenario,status,dt_max,", 0), 0u) << csv;
+  EXPECT_NE(csv.find("mujoco:rk4,paper,found,"), std::string::npos) << csv;
+}
+
+// A variant whose scheme has no known theory gets null, and a table row.
+TEST_F(StabilityCliTest, NoTheoryIsNull) {
+  const CommandResult r = run("stability --engine ode:quickstep --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_TRUE(j["variants"][0]["theory"].is_null());
+  EXPECT_TRUE(j["variants"][0]["ratio"].is_null());
+  const CommandResult t = run("stability --engine ode:quickstep");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("ode:quickstep"), std::string::npos) << t.out;
+}
+
+// An engine that crashes at every step (the test fault: SIGSEGV in each
+// trial's process) is unstable at every dt tried, each crash recorded.
+TEST_F(StabilityCliTest, ACrashIsUnstableAndRecorded) {
+  setenv("MODALBENCH_TEST_FAULT", "mujoco:euler=segv", 1);
+  const CommandResult r = run("stability --engine mujoco:euler --engine mujoco:rk4 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  const Json* euler = variant(j, "mujoco:euler");
+  ASSERT_TRUE(euler);
+  EXPECT_EQ((*euler)["status"], "unstable_everywhere");
+  EXPECT_TRUE((*euler)["dt_max"].is_null());
+  ASSERT_FALSE((*euler)["trial_log"].empty());
+  for (const Json& t : (*euler)["trial_log"]) {
+    EXPECT_EQ(t["outcome"], "crashed");
+    EXPECT_NE(t["message"].get<std::string>().find("Segmentation"), std::string::npos) << t;
+  }
+  EXPECT_EQ((*variant(j, "mujoco:rk4"))["status"], "found");  // the other variant is unharmed
+}
+
+TEST_F(StabilityCliTest, BadInputIsOneLineExit2) {
+  expect_one_line_error(run("stability --engine nosuch:thing"), "--engine nosuch:thing");
+  expect_one_line_error(run("stability --engine mujoco:euler --scenario nosuch"), "nosuch");
+  expect_one_line_error(run("stability --engine mujoco:euler --set k=-1"), "k");
+  expect_one_line_error(run("stability --engine mujoco:euler --jobs -1"), "--jobs");
+  expect_one_line_error(run("stability --engine mujoco:euler --engine-opt nosuch=1"), "nosuch");
+  const fs::path full = dir_ / "full";
+  fs::create_directories(full);
+  std::ofstream(full / "x") << "x";
+  expect_one_line_error(run("stability --engine mujoco:euler --out '" + full.string() + "'"),
+                        "not empty");
+  expect_one_line_error(run("stability"), "--engine");
+}
+
+}  // namespace
