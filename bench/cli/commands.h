@@ -49,6 +49,7 @@ struct SweepOptions {
   bool verbose = false;              ///< a line per job on a terminal too
   std::optional<std::string> shard;  ///< "I/N"
   std::int64_t output_every = 0;     ///< trajectory.csv stride; 0: from trajectory_rows
+  bool stability = false;            ///< also the stability search into <out>/stability/
 };
 int run_sweep(const SweepOptions& options);
 

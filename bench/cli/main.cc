@@ -113,6 +113,9 @@ int main(int argc, char** argv) {
   sweep->add_option("--out", sweep_options.out, "Results folder")->required()->type_name("DIR");
   sweep->add_flag("--resume", sweep_options.resume,
                   "Run only the jobs the results folder does not hold yet");
+  sweep->add_flag("--stability", sweep_options.stability,
+                  "Also find every variant's stability boundary on every scenario, into "
+                  "OUT/stability/");
   sweep->add_flag("--verbose", sweep_options.verbose,
                   "One line per job, also on a terminal (where the progress is one line)");
   sweep

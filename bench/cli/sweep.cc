@@ -11,6 +11,7 @@
 
 #include "bench/cli/commands.h"
 #include "bench/common/json.h"
+#include "bench/stability/command.h"
 #include "bench/sweep/jobs.h"
 #include "bench/sweep/spec.h"
 #include "bench/sweep/summary.h"
@@ -104,6 +105,17 @@ int run_sweep(const SweepOptions& o) {
   }
   fmt::print(stderr, "sweep: wrote {}/summary.csv, summary.json, convergence.csv, manifest.json\n",
              out.string());
+  if (o.stability) {
+    // Each scenario once, at its own dt (the search's start) and the
+    // sweep's duration; a shard's is the same as any other's.
+    std::vector<Scenario> scenarios;
+    for (const std::string& name : spec.scenarios) {
+      Scenario s = find_scenario(name);
+      if (spec.duration) s.duration = *spec.duration;
+      scenarios.push_back(std::move(s));
+    }
+    if (stability::sweep_stability(spec.engines, scenarios, out.string(), parallel) > 0) return 1;
+  }
   return 0;
 }
 

@@ -56,6 +56,12 @@ class Plotter;
 /// `resonance`.
 void damping_section(Document& doc, const Report& r, Plotter& plot);
 
+/// The stability section (sections_stability.cc): omega_2 dt_max of every
+/// variant on paper, stiff and damped beside the theory, from
+/// RESULTS/stability/<scenario>/stability.json (`sweep --stability`); a
+/// note when the sweep has none.
+void stability_section(Document& doc, const Report& r, Plotter& plot);
+
 /// One `modalbench frf` results folder, read whole (sections_frf.cc).
 struct FrfResult {
   std::string folder;

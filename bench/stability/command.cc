@@ -238,7 +238,6 @@ std::vector<VariantResult> run_searches(const Settings& s) {
     results[i].omega_2 = omega_2;
   }
   std::size_t finished = 0;
-  const auto start = std::chrono::steady_clock::now();
   auto make = [&](std::size_t i) {
     return PoolJob{"", [&s, i](int fd) {
                      return write_all(fd, variant_search(s, s.variants[i]).dump()) ? 0 : 3;
@@ -265,7 +264,6 @@ std::vector<VariantResult> run_searches(const Settings& s) {
   };
   const PoolOutcome outcome =
       run_pool(s.variants.size(), make, done, {s.jobs, 0.0, /*catch_interrupts=*/true});
-  (void)start;
   if (outcome.interrupted != 0) {
     throw std::runtime_error(fmt::format("stability: stopped by {} ({} searches unfinished)",
                                          strsignal(outcome.interrupted), outcome.unfinished));
@@ -331,6 +329,31 @@ std::string results_table(const Scenario& scenario, const std::vector<VariantRes
                         r.message.empty() ? "" : ": " + printable(r.message, 120));
   }
   return text;
+}
+
+std::size_t sweep_stability(const std::vector<std::string>& variants,
+                            const std::vector<Scenario>& scenarios, const std::string& out,
+                            std::size_t jobs) {
+  const fs::path root = fs::path(out) / "stability";
+  fs::create_directories(root);
+  std::size_t failed = 0;
+  for (const Scenario& scenario : scenarios) {
+    Settings s;
+    s.variants = expand_variants(variants, "engines");
+    s.scenario = scenario;
+    s.jobs = jobs;
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<VariantResult> results = run_searches(s);
+    const fs::path target = root / scenario.name;
+    fs::remove_all(target);  // an earlier run's, replaced whole
+    write_results(target.string(), scenario, results);
+    for (const VariantResult& r : results) if (r.status == "failed") ++failed;
+    fmt::print(stderr, "sweep: stability on {}: {} variants in {:.1f} s, into {}\n", scenario.name,
+               results.size(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+               target.string());
+  }
+  return failed;
 }
 
 void check_out(const std::string& out, const std::string& option) {

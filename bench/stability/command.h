@@ -66,6 +66,14 @@ std::string results_table(const Scenario& scenario, const std::vector<VariantRes
 void write_results(const std::string& out, const Scenario& scenario,
                    const std::vector<VariantResult>& results);
 
+/// The sweep's stability search (`sweep --stability`): every variant of
+/// `variants` on each of `scenarios`, `jobs` variants at a time, into
+/// `out`/stability/<scenario name>/ (each replaced whole). Returns the
+/// number of searches that failed.
+std::size_t sweep_stability(const std::vector<std::string>& variants,
+                            const std::vector<Scenario>& scenarios, const std::string& out,
+                            std::size_t jobs);
+
 /// Throws InputError unless `out` is a new or empty folder whose parent exists.
 void check_out(const std::string& out, const std::string& option);
 

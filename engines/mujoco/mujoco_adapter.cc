@@ -322,7 +322,8 @@ constexpr Variant kVariants[] = {
     // without damping, implicit equals Euler.
     {"euler", "MuJoCo's semi-implicit Euler (mjINT_EULER)", 1, Scheme::kSemiImplicitEuler, 1e-14,
      0.0, false, DampingScheme::kImplicit},
-    {"rk4", "MuJoCo's classical fourth-order Runge-Kutta (mjINT_RK4)", 4},
+    {"rk4", "MuJoCo's classical fourth-order Runge-Kutta (mjINT_RK4)", 4,
+     Scheme::kExplicitRungeKutta},
     {"implicit", "MuJoCo's implicit-in-velocity Euler (mjINT_IMPLICIT)", 1,
      Scheme::kSemiImplicitEuler, 1e-14, 0.0, false, DampingScheme::kImplicit},
 };

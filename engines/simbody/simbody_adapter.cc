@@ -26,8 +26,10 @@ constexpr VariantSpec kSpecs[] = {
     {{"rkm", "Runge-Kutta-Merson at a fixed step (Simbody's default integrator)", 4},
      Method::kMerson},
     {{"rkf", "Runge-Kutta-Feldberg at a fixed step", 4}, Method::kFeldberg},
-    {{"rk3", "third-order Runge-Kutta at a fixed step", 3}, Method::kRk3},
-    {{"rk2", "second-order Runge-Kutta at a fixed step", 2}, Method::kRk2},
+    {{"rk3", "third-order Runge-Kutta at a fixed step", 3, Scheme::kExplicitRungeKutta},
+     Method::kRk3},
+    {{"rk2", "second-order Runge-Kutta at a fixed step", 2, Scheme::kExplicitRungeKutta},
+     Method::kRk2},
     // Trap (first-order integrators are one scheme, docs/adding-an-engine.md):
     // one semi-implicit Euler step of the equations of motion. Against core's
     // over 10 s of `paper` at dt 1e-3: 2.9e-13 rad, the round-off of Simbody's
@@ -42,7 +44,8 @@ constexpr VariantSpec kSpecs[] = {
     {{"semi-explicit-euler2", "semi-explicit Euler with step doubling at a fixed step", 1},
      Method::kSemiExplicitEuler2},
     {{"verlet", "velocity Verlet at a fixed step", 2}, Method::kVerlet},
-    {{"explicit-euler", "explicit (forward) Euler at a fixed step", 1}, Method::kExplicitEuler},
+    {{"explicit-euler", "explicit (forward) Euler at a fixed step", 1, Scheme::kExplicitRungeKutta},
+     Method::kExplicitEuler},
     {{"rkm-adaptive", "Runge-Kutta-Merson under accuracy control (1e-8), reporting every dt", 4,
       Scheme::kOther, 0.0, kAdaptiveAccuracy},
      Method::kMersonAdaptive},

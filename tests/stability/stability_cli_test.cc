@@ -123,4 +123,42 @@ TEST_F(StabilityCliTest, BadInputIsOneLineExit2) {
   expect_one_line_error(run("stability"), "--engine");
 }
 
+// `sweep --stability` writes every variant's search on every scenario of
+// the sweep into RESULTS/stability/<scenario>/, and the report shows it: a
+// table cell per variant and scenario, the theory beside it, and a variant
+// unstable everywhere (here one that crashes at every step) shown as such.
+TEST_F(StabilityCliTest, SweepStabilityAndTheReport) {
+  setenv("MODALBENCH_TEST_FAULT", "mujoco:rk4=segv", 1);
+  const fs::path results = dir_ / "results";
+  const CommandResult s =
+      run("sweep --engines mujoco:euler,mujoco:rk4 --scenarios paper,damped --dt 1e-2 "
+          "--duration 5 --stability --jobs 2 --out '" +
+          results.string() + "'");
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  for (const char* scenario : {"paper", "damped"}) {
+    const fs::path file = results / "stability" / scenario / "stability.json";
+    ASSERT_TRUE(fs::exists(file)) << file;
+    const Json j = Json::parse(modalbench::testing::read_text(file));
+    EXPECT_EQ(j["scenario"], scenario);
+    EXPECT_EQ(j["duration"], 5.0);
+    ASSERT_EQ(j["variants"].size(), 2u);
+    EXPECT_EQ((*variant(j, "mujoco:euler"))["status"], "found");
+  }
+  const Json paper =
+      Json::parse(modalbench::testing::read_text(results / "stability" / "paper" / "stability.json"));
+  EXPECT_EQ((*variant(paper, "mujoco:rk4"))["status"], "unstable_everywhere");
+  const fs::path report = dir_ / "report";
+  const CommandResult r =
+      run("report '" + results.string() + "' --out '" + report.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string md = modalbench::testing::read_text(report / "README.md");
+  const auto at = md.find("## Stability boundary");
+  ASSERT_NE(at, std::string::npos);
+  const std::string section = md.substr(at, 4000);
+  EXPECT_NE(section.find("mujoco:euler"), std::string::npos) << section;
+  EXPECT_NE(section.find("(2)"), std::string::npos) << section;  // the theory beside it
+  EXPECT_NE(section.find("unstable at every dt tried"), std::string::npos) << section;
+  EXPECT_TRUE(fs::exists(report / "data" / "stability.csv"));
+}
+
 }  // namespace
