@@ -138,7 +138,8 @@ class Signals {
 
  private:
   bool catching_;
-  struct sigaction old_int_ {}, old_term_{};
+  struct sigaction old_int_ {
+  }, old_term_{};
   sigset_t chld_{}, old_mask_{};
 };
 
@@ -223,9 +224,12 @@ PoolOutcome run_pool(std::size_t count, const std::function<PoolJob(std::size_t)
 
 std::string describe(const JobEnd& end, double timeout) {
   switch (end.kind) {
-    case JobEnd::Kind::kExited: return fmt::format("exit code {}", end.exit_code);
-    case JobEnd::Kind::kSignaled: return fmt::format("killed by {}", strsignal(end.signal));
-    case JobEnd::Kind::kTimedOut: return fmt::format("timed out after {} s", timeout);
+    case JobEnd::Kind::kExited:
+      return fmt::format("exit code {}", end.exit_code);
+    case JobEnd::Kind::kSignaled:
+      return fmt::format("killed by {}", strsignal(end.signal));
+    case JobEnd::Kind::kTimedOut:
+      return fmt::format("timed out after {} s", timeout);
   }
   return "";
 }

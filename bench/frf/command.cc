@@ -113,8 +113,7 @@ Point finish(const Settings& s, std::size_t index, const JobEnd& end, const fs::
     p.message = fmt::format("{}{}", strsignal(end.signal), line.empty() ? "" : ": " + line);
   } else if (!whole || end.exit_code != 0) {
     p.status = Status::kFailed;
-    p.message =
-        fmt::format("the point's process exited with {} and no result", end.exit_code);
+    p.message = fmt::format("the point's process exited with {} and no result", end.exit_code);
   } else {
     p = from_wire(omega, w);
     if (w.exit_code == 2) throw InputError(w.message);  // the same for every point

@@ -57,7 +57,8 @@ void stability_section(Document& doc, const Report& r, Plotter& plot) {
       "variant's scheme (none where no theory is known).");
   Table t{{"variant"}, {}};
   for (const auto& [s, j] : by_scenario) {
-    t.header.push_back(fmt::format("{} (omega_2 = {} rad/s)", s, sig(value_or_nan(j, "omega_2"), 4)));
+    t.header.push_back(
+        fmt::format("{} (omega_2 = {} rad/s)", s, sig(value_or_nan(j, "omega_2"), 4)));
   }
   std::ostringstream csv;
   csv << "variant,index,scenario,omega_dt_max,theory,status\n";
@@ -91,12 +92,12 @@ void stability_section(Document& doc, const Report& r, Plotter& plot) {
         row.push_back(number(sig(w, 4) + theory));
         const double ratio = value_or_nan(v, "ratio");
         if (std::isfinite(ratio) && std::abs(ratio - 1.0) > 0.02) {
-          off_theory.push_back(fmt::format("{} on {}: {} against the theory's {} ({:+.1f} %)",
-                                           name, s, sig(w, 4), sig(th, 4), 100 * (ratio - 1)));
+          off_theory.push_back(fmt::format("{} on {}: {} against the theory's {} ({:+.1f} %)", name,
+                                           s, sig(w, 4), sig(th, 4), 100 * (ratio - 1)));
         }
       } else if (status == "stable_at_cap") {
-        row.push_back(Cell(fmt::format(">= {}{} (stable to the cap)", sig(w, 4), theory),
-                           Cell::Tone::kNote));
+        row.push_back(
+            Cell(fmt::format(">= {}{} (stable to the cap)", sig(w, 4), theory), Cell::Tone::kNote));
       } else if (status == "unstable_everywhere") {
         row.push_back(Cell("unstable at every dt tried" + theory, Cell::Tone::kBad));
         unstable.push_back(fmt::format("{} on {}", name, s));
@@ -121,7 +122,8 @@ void stability_section(Document& doc, const Report& r, Plotter& plot) {
     ++k;
   }
   std::vector<std::string> tics;
-  for (std::size_t i = 0; i < order.size(); ++i) tics.push_back(fmt::format("{} {}", gp_quote(order[i]), i));
+  for (std::size_t i = 0; i < order.size(); ++i)
+    tics.push_back(fmt::format("{} {}", gp_quote(order[i]), i));
   const std::string body = fmt::format(
       "set xtics rotate by -45 noenhanced ({})\nset xrange [-0.5:{}]\nset ylabel 'omega_2 "
       "dt_max'\nset yrange [0:*]\nset grid ytics\nset key outside right noenhanced\nplot {}\n",

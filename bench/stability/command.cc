@@ -113,26 +113,26 @@ Trial forked_trial(const Settings& s, const EngineVariant& ev, double dt) {
   Trial out;
   out.dt = dt;
   auto make = [&](std::size_t) {
-    return PoolJob{"", [&](int fd) {
-                     Json j;
-                     int code = 0;
-                     try {
-                       inject_test_fault(ev);  // the tests' crash, abort or hang
-                       j = trial_json(run_trial(scaled(s.scenario, s.search.amplitude_scale),
-                                                engine_stepper(ev, s.options), dt,
-                                                s.search.max_steps));
-                     } catch (const RefusedError& e) {
-                       j = {{"refused", e.what()}};
-                       code = 2;
-                     } catch (const InputError& e) {
-                       j = {{"failed", e.what()}};
-                       code = 2;
-                     } catch (const std::exception& e) {
-                       j = {{"failed", fmt::format("error: {}", e.what())}};
-                       code = 1;
-                     }
-                     return write_all(fd, j.dump()) ? code : 3;
-                   }};
+    return PoolJob{
+        "", [&](int fd) {
+          Json j;
+          int code = 0;
+          try {
+            inject_test_fault(ev);  // the tests' crash, abort or hang
+            j = trial_json(run_trial(scaled(s.scenario, s.search.amplitude_scale),
+                                     engine_stepper(ev, s.options), dt, s.search.max_steps));
+          } catch (const RefusedError& e) {
+            j = {{"refused", e.what()}};
+            code = 2;
+          } catch (const InputError& e) {
+            j = {{"failed", e.what()}};
+            code = 2;
+          } catch (const std::exception& e) {
+            j = {{"failed", fmt::format("error: {}", e.what())}};
+            code = 1;
+          }
+          return write_all(fd, j.dump()) ? code : 3;
+        }};
   };
   auto done = [&](std::size_t, const JobEnd& end) {
     if (end.kind != JobEnd::Kind::kExited) {
@@ -143,8 +143,8 @@ Trial forked_trial(const Settings& s, const EngineVariant& ev, double dt) {
     const Json j = Json::parse(end.result, nullptr, false);
     if (j.is_discarded() || !j.is_object()) {
       out.outcome = Outcome::kFailed;
-      out.message = fmt::format("the trial's process ended with {} and no result",
-                                describe(end, s.timeout));
+      out.message =
+          fmt::format("the trial's process ended with {} and no result", describe(end, s.timeout));
     } else if (j.contains("refused")) {
       throw RefusedError(j["refused"].get<std::string>());
     } else if (j.contains("failed")) {
@@ -225,7 +225,8 @@ void check_options(const Settings& s) {
   for (const EngineVariant& ev : s.variants) {
     // Throws InputError for an option the engine does not know; a refusal
     // of the scenario is the search's to report.
-    capture_output([&] { (void)ev.engine->build(s.scenario, *ev.variant, s.scenario.dt, s.options); });
+    capture_output(
+        [&] { (void)ev.engine->build(s.scenario, *ev.variant, s.scenario.dt, s.options); });
   }
 }
 
@@ -305,10 +306,10 @@ std::string results_csv(const Scenario& scenario, const std::vector<VariantResul
       "variant,scenario,status,dt_max,dt_unstable,omega_dt_max,theory,ratio,trials,wall_seconds\n";
   auto num = [](const std::optional<double>& v) { return fmt_or(v, "{:.17g}", ""); };
   for (const VariantResult& r : results) {
-    text += fmt::format("{},{},{},{},{},{},{},{},{},{:.3f}\n", r.variant, scenario.name, r.status,
-                        num(r.search.dt_max), num(r.search.dt_unstable), num(omega_dt(r)),
-                        num(r.theory.omega_dt), num(ratio(r)), r.search.trials.size(),
-                        r.wall_seconds);
+    text +=
+        fmt::format("{},{},{},{},{},{},{},{},{},{:.3f}\n", r.variant, scenario.name, r.status,
+                    num(r.search.dt_max), num(r.search.dt_unstable), num(omega_dt(r)),
+                    num(r.theory.omega_dt), num(ratio(r)), r.search.trials.size(), r.wall_seconds);
   }
   return text;
 }
@@ -324,8 +325,8 @@ std::string results_table(const Scenario& scenario, const std::vector<VariantRes
     text += fmt::format("{:<32} {:>12} {:>14} {:>8} {:>7} {:>6}  {}{}\n", r.variant,
                         fmt_or(r.search.dt_max, "{:.5g}", "none"),
                         fmt_or(omega_dt(r), "{:.4f}", "none"),
-                        fmt_or(r.theory.omega_dt, "{:.4f}", "none"), fmt_or(ratio(r), "{:.3f}", "-"),
-                        r.search.trials.size(), r.status,
+                        fmt_or(r.theory.omega_dt, "{:.4f}", "none"),
+                        fmt_or(ratio(r), "{:.3f}", "-"), r.search.trials.size(), r.status,
                         r.message.empty() ? "" : ": " + printable(r.message, 120));
   }
   return text;
@@ -347,7 +348,8 @@ std::size_t sweep_stability(const std::vector<std::string>& variants,
     const fs::path target = root / scenario.name;
     fs::remove_all(target);  // an earlier run's, replaced whole
     write_results(target.string(), scenario, results);
-    for (const VariantResult& r : results) if (r.status == "failed") ++failed;
+    for (const VariantResult& r : results)
+      if (r.status == "failed") ++failed;
     fmt::print(stderr, "sweep: stability on {}: {} variants in {:.1f} s, into {}\n", scenario.name,
                results.size(),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
@@ -366,9 +368,9 @@ void check_out(const std::string& out, const std::string& option) {
                                    option, printable(out)));
     }
     if (fs::directory_iterator(out, ec) != fs::directory_iterator() || ec) {
-      throw InputError(fmt::format(
-          "{} {}: is a folder that is not empty; give a new or empty folder", option,
-          printable(out)));
+      throw InputError(
+          fmt::format("{} {}: is a folder that is not empty; give a new or empty folder", option,
+                      printable(out)));
     }
   }
   fs::path target = fs::absolute(fs::path(out)).lexically_normal();

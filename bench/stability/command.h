@@ -23,9 +23,9 @@ std::vector<EngineVariant> expand_variants(const std::vector<std::string>& patte
 struct Settings {
   std::vector<EngineVariant> variants;
   Scenario scenario;
-  EngineOptions options;     ///< for every variant (its engine must know them)
-  std::size_t jobs = 1;      ///< variants at a time
-  double timeout = 300.0;    ///< per trial, s: one that outlives it counts as unstable
+  EngineOptions options;   ///< for every variant (its engine must know them)
+  std::size_t jobs = 1;    ///< variants at a time
+  double timeout = 300.0;  ///< per trial, s: one that outlives it counts as unstable
   SearchSettings search;
 };
 

@@ -5,8 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 
 #include "core/modal.h"
 #include "engines/run.h"
@@ -133,7 +133,8 @@ Growth finish(const MapFit& fit, const std::vector<double>& energy, std::int64_t
   const std::size_t n = energy.size();
   const std::size_t quarter = std::max<std::size_t>(1, n / 4);
   if (n >= 2) {
-    const double first = *std::max_element(energy.begin(), energy.begin() + static_cast<long>(quarter));
+    const double first =
+        *std::max_element(energy.begin(), energy.begin() + static_cast<long>(quarter));
     const double last = *std::max_element(energy.end() - static_cast<long>(quarter), energy.end());
     g.envelope_ratio = first > 0.0 ? last / first : std::numeric_limits<double>::infinity();
   }
@@ -157,21 +158,30 @@ State explicit_euler_step(const Parameters& p, const State& s, double dt, double
 
 const char* outcome_name(Outcome o) {
   switch (o) {
-    case Outcome::kStable: return "stable";
-    case Outcome::kGrowing: return "growing";
-    case Outcome::kDiverged: return "diverged";
-    case Outcome::kCrashed: return "crashed";
-    case Outcome::kFailed: return "failed";
+    case Outcome::kStable:
+      return "stable";
+    case Outcome::kGrowing:
+      return "growing";
+    case Outcome::kDiverged:
+      return "diverged";
+    case Outcome::kCrashed:
+      return "crashed";
+    case Outcome::kFailed:
+      return "failed";
   }
   return "failed";
 }
 
 const char* status_name(SearchStatus s) {
   switch (s) {
-    case SearchStatus::kFound: return "found";
-    case SearchStatus::kStableAtCap: return "stable_at_cap";
-    case SearchStatus::kUnstableEverywhere: return "unstable_everywhere";
-    case SearchStatus::kFailed: return "failed";
+    case SearchStatus::kFound:
+      return "found";
+    case SearchStatus::kStableAtCap:
+      return "stable_at_cap";
+    case SearchStatus::kUnstableEverywhere:
+      return "unstable_everywhere";
+    case SearchStatus::kFailed:
+      return "failed";
   }
   return "found";
 }
@@ -218,8 +228,8 @@ Trial run_trial(const Scenario& scenario, const StepperFactory& factory, double 
     ++t.steps;
     if (divergent(next)) {
       t.outcome = Outcome::kDiverged;
-      t.message = fmt::format("diverged at t = {:.6g} s (step {})",
-                              static_cast<double>(k + 1) * dt, k + 1);
+      t.message =
+          fmt::format("diverged at t = {:.6g} s (step {})", static_cast<double>(k + 1) * dt, k + 1);
       t.growth = finish(fit, energy, t.steps - 1);
       return t;
     }
@@ -245,53 +255,53 @@ SearchResult search(const Scenario& scenario, const TrialFunction& trial,
     return is_stable(r.trials.back().outcome);
   };
   try {
-  double dt = std::clamp(scenario.dt, lo_cap, hi_cap);
-  std::optional<double> lo, hi;  // stable, unstable
-  if (run_at(dt)) {
-    lo = dt;
-    for (int i = 0; i < settings.max_bracket_tries && !hi; ++i) {
-      if (*lo >= hi_cap) break;
-      dt = std::min(*lo * settings.factor, hi_cap);
-      if (run_at(dt)) {
-        lo = dt;
-      } else {
-        hi = dt;
+    double dt = std::clamp(scenario.dt, lo_cap, hi_cap);
+    std::optional<double> lo, hi;  // stable, unstable
+    if (run_at(dt)) {
+      lo = dt;
+      for (int i = 0; i < settings.max_bracket_tries && !hi; ++i) {
+        if (*lo >= hi_cap) break;
+        dt = std::min(*lo * settings.factor, hi_cap);
+        if (run_at(dt)) {
+          lo = dt;
+        } else {
+          hi = dt;
+        }
       }
-    }
-    if (!hi) {
-      r.status = SearchStatus::kStableAtCap;
-      r.dt_max = lo;
-      return r;
-    }
-  } else {
-    hi = dt;
-    for (int i = 0; i < settings.max_bracket_tries && !lo; ++i) {
-      if (*hi <= lo_cap) break;
-      dt = std::max(*hi / settings.factor, lo_cap);
-      if (run_at(dt)) {
-        lo = dt;
-      } else {
-        hi = dt;
+      if (!hi) {
+        r.status = SearchStatus::kStableAtCap;
+        r.dt_max = lo;
+        return r;
       }
-    }
-    if (!lo) {
-      r.status = SearchStatus::kUnstableEverywhere;
-      r.dt_unstable = hi;
-      return r;
-    }
-  }
-  while (*hi / *lo > 1.0 + settings.tolerance) {
-    const double mid = std::sqrt(*lo * *hi);
-    if (run_at(mid)) {
-      lo = mid;
     } else {
-      hi = mid;
+      hi = dt;
+      for (int i = 0; i < settings.max_bracket_tries && !lo; ++i) {
+        if (*hi <= lo_cap) break;
+        dt = std::max(*hi / settings.factor, lo_cap);
+        if (run_at(dt)) {
+          lo = dt;
+        } else {
+          hi = dt;
+        }
+      }
+      if (!lo) {
+        r.status = SearchStatus::kUnstableEverywhere;
+        r.dt_unstable = hi;
+        return r;
+      }
     }
-  }
-  r.status = SearchStatus::kFound;
-  r.dt_max = lo;
-  r.dt_unstable = hi;
-  return r;
+    while (*hi / *lo > 1.0 + settings.tolerance) {
+      const double mid = std::sqrt(*lo * *hi);
+      if (run_at(mid)) {
+        lo = mid;
+      } else {
+        hi = mid;
+      }
+    }
+    r.status = SearchStatus::kFound;
+    r.dt_max = lo;
+    r.dt_unstable = hi;
+    return r;
   } catch (const Stop&) {
     r.status = SearchStatus::kFailed;
     r.dt_max.reset();
@@ -355,21 +365,26 @@ Theory theory(const Variant& variant, const Parameters& p) {
     double h = std::numeric_limits<double>::infinity();
     for (int j = 0; j < 2; ++j) {
       const double zeta = std::isfinite(m.damping_ratio(j)) ? m.damping_ratio(j) : 0.0;
-      if (m.omega(j) > 0.0) h = std::min(h, semi_implicit_euler_boundary(zeta, variant.damping) / m.omega(j));
+      if (m.omega(j) > 0.0)
+        h = std::min(h, semi_implicit_euler_boundary(zeta, variant.damping) / m.omega(j));
     }
     t.omega_dt = omega2 * h;
-    t.formula = is_damped(p) ? (variant.damping == DampingScheme::kImplicit
-                                    ? "semi-implicit Euler, damping implicit: 2 zeta + 2 sqrt(zeta^2 + 1)"
-                                    : "semi-implicit Euler, damping explicit: 2 sqrt(zeta^2 + 1) - 2 zeta")
-                             : "semi-implicit Euler: 2";
+    t.formula = is_damped(p)
+                    ? (variant.damping == DampingScheme::kImplicit
+                           ? "semi-implicit Euler, damping implicit: 2 zeta + 2 sqrt(zeta^2 + 1)"
+                           : "semi-implicit Euler, damping explicit: 2 sqrt(zeta^2 + 1) - 2 zeta")
+                    : "semi-implicit Euler: 2";
     return t;
   }
   if (variant.scheme == Scheme::kExplicitRungeKutta) {
     double h = std::numeric_limits<double>::infinity();
-    for (Eigen::Index k = 0; k < 4; ++k) h = std::min(h, runge_kutta_boundary(variant.order, m.eigenvalues(k)));
+    for (Eigen::Index k = 0; k < 4; ++k)
+      h = std::min(h, runge_kutta_boundary(variant.order, m.eigenvalues(k)));
     t.omega_dt = omega2 * h;
-    t.formula = fmt::format("explicit Runge-Kutta of order {} (stability function the degree-{} Taylor polynomial of e^z)",
-                            variant.order, variant.order);
+    t.formula = fmt::format(
+        "explicit Runge-Kutta of order {} (stability function the degree-{} Taylor polynomial of "
+        "e^z)",
+        variant.order, variant.order);
     return t;
   }
   t.formula = "none known";

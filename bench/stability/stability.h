@@ -29,8 +29,7 @@ class Stepper {
 };
 
 /// Builds a stepper for `scenario` at `dt`.
-using StepperFactory =
-    std::function<std::unique_ptr<Stepper>(const Scenario& scenario, double dt)>;
+using StepperFactory = std::function<std::unique_ptr<Stepper>(const Scenario& scenario, double dt)>;
 
 /// A core scheme as a function of (parameters, state, dt, t).
 using CoreStep = State (*)(const Parameters&, const State&, double, double);
@@ -109,23 +108,23 @@ Trial run_trial(const Scenario& scenario, const StepperFactory& factory, double 
                 std::int64_t max_steps);
 
 struct SearchSettings {
-  double tolerance = 0.01;   ///< the bracket's final hi / lo - 1
-  double factor = 4.0;       ///< the bracketing's step in dt
-  int max_bracket_tries = 8; ///< trials while looking for the other side
+  double tolerance = 0.01;    ///< the bracket's final hi / lo - 1
+  double factor = 4.0;        ///< the bracketing's step in dt
+  int max_bracket_tries = 8;  ///< trials while looking for the other side
   /// dt never above duration / min_steps: fewer steps say nothing of
   /// stability over the duration.
   std::int64_t min_steps = 10;
   /// dt never below duration / max_steps, and no trial longer.
-  std::int64_t max_steps = 2'000'000;
+  std::int64_t max_steps = 200'000;
   /// Each trial starts from scaled(scenario, amplitude_scale).
   double amplitude_scale = kLinearScale;
 };
 
 enum class SearchStatus {
-  kFound,                ///< a stable dt and an unstable one within the tolerance
-  kStableAtCap,          ///< stable up to duration / min_steps: dt_max is that cap
-  kUnstableEverywhere,   ///< unstable at every dt tried, down to the lower limit or tries
-  kFailed,               ///< a trial failed (not a verdict on stability): the search stopped
+  kFound,               ///< a stable dt and an unstable one within the tolerance
+  kStableAtCap,         ///< stable up to duration / min_steps: dt_max is that cap
+  kUnstableEverywhere,  ///< unstable at every dt tried, down to the lower limit or tries
+  kFailed,              ///< a trial failed (not a verdict on stability): the search stopped
 };
 
 const char* status_name(SearchStatus s);

@@ -188,9 +188,8 @@ RunOutcome run_jobs(const std::vector<Job>& pending, const Spec& spec, const fs:
     const fs::path dir = out / job.folder;
     fs::create_directories(dir);
     std::shared_ptr<const References> refs = references.get(job);
-    return PoolJob{(dir / "log.txt").string(), [&job, &spec, dir, refs](int) {
-                     return run_job(job, spec, dir, refs);
-                   }};
+    return PoolJob{(dir / "log.txt").string(),
+                   [&job, &spec, dir, refs](int) { return run_job(job, spec, dir, refs); }};
   };
   auto done = [&](std::size_t i, const JobEnd& end) {
     progress.job_done(finish_job(pending[i], end, out));

@@ -50,8 +50,9 @@ const Json* variant(const Json& j, const std::string& name) {
 // each variant's fields, the boundary beside the theory, and the files.
 TEST_F(StabilityCliTest, JsonFieldsAndFiles) {
   const fs::path out = dir_ / "out";
-  const CommandResult r = run("stability --engine mujoco:euler --engine 'mujoco:rk*' --json --jobs 2 --out '" +
-                              out.string() + "'");
+  const CommandResult r =
+      run("stability --engine mujoco:euler --engine 'mujoco:rk*' --json --jobs 2 --out '" +
+          out.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json j = Json::parse(r.out);
   EXPECT_EQ(j["scenario"], "paper");
@@ -144,12 +145,11 @@ TEST_F(StabilityCliTest, SweepStabilityAndTheReport) {
     ASSERT_EQ(j["variants"].size(), 2u);
     EXPECT_EQ((*variant(j, "mujoco:euler"))["status"], "found");
   }
-  const Json paper =
-      Json::parse(modalbench::testing::read_text(results / "stability" / "paper" / "stability.json"));
+  const Json paper = Json::parse(
+      modalbench::testing::read_text(results / "stability" / "paper" / "stability.json"));
   EXPECT_EQ((*variant(paper, "mujoco:rk4"))["status"], "unstable_everywhere");
   const fs::path report = dir_ / "report";
-  const CommandResult r =
-      run("report '" + results.string() + "' --out '" + report.string() + "'");
+  const CommandResult r = run("report '" + results.string() + "' --out '" + report.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string md = modalbench::testing::read_text(report / "README.md");
   const auto at = md.find("## Stability boundary");

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <complex>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "core/integrators.h"
 #include "core/modal.h"
@@ -78,7 +78,7 @@ TEST(StabilitySearchTest, ExplicitEulerUndampedIsUnstableEverywhere) {
   EXPECT_GE(r.trials.size(), 3u);
   for (const Trial& t : r.trials) EXPECT_FALSE(is_stable(t.outcome)) << t.dt;
   // The smallest step tried is the lower limit, duration / max_steps.
-  EXPECT_NEAR(*r.dt_unstable, s.duration / 2e6, 1e-12);
+  EXPECT_NEAR(*r.dt_unstable, s.duration / 2e5, 1e-12);
 }
 
 // The damping makes forward Euler stable below omega h = 2 zeta (each
@@ -118,7 +118,8 @@ TEST(StabilityGrowthTest, RungeKuttaDampingIsDecayNotGrowth) {
 
 TEST(StabilityGrowthTest, DivergenceIsUnstable) {
   const Scenario s = scaled(find_scenario("paper"), kLinearScale);
-  const Trial t = run_trial(s, core_stepper(&semi_implicit_euler_step), 3.5 / omega_2(s), 2'000'000);
+  const Trial t =
+      run_trial(s, core_stepper(&semi_implicit_euler_step), 3.5 / omega_2(s), 2'000'000);
   EXPECT_EQ(t.outcome, Outcome::kDiverged);
   EXPECT_LT(t.steps, s.steps(3.5 / omega_2(s)));
   EXPECT_FALSE(t.message.empty());
