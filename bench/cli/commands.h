@@ -49,6 +49,7 @@ struct SweepOptions {
   bool verbose = false;              ///< a line per job on a terminal too
   std::optional<std::string> shard;  ///< "I/N"
   std::int64_t output_every = 0;     ///< trajectory.csv stride; 0: from trajectory_rows
+  bool stability = false;            ///< also the stability search into <out>/stability/
 };
 int run_sweep(const SweepOptions& options);
 
@@ -102,6 +103,15 @@ struct ScoreOptions {
   bool json = false;
 };
 int run_score(const ScoreOptions& options);
+struct StabilityOptions {
+  std::vector<std::string> engines;  ///< "engine:variant" names or globs
+  ScenarioOptions scenario;
+  std::vector<std::string> engine_options;  ///< "name=value", for every variant
+  int jobs = 0;                             ///< variants at a time; 0: the number of cores
+  std::string out;                          ///< results folder, new or empty; or empty
+  bool json = false;
+};
+int run_stability(const StabilityOptions& options);
 
 using ReportOptions = report::Options;
 int run_report(const ReportOptions& options);
