@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/error.h"
 #include "core/parse.h"
@@ -27,16 +29,33 @@ EngineOptions parse_engine_options(std::span<const std::string> items) {
   return options;
 }
 
+std::string engine_option_problem(std::string_view engine, const std::string& name,
+                                  const std::string& value, std::span<const OptionSpec> known) {
+  const OptionSpec* spec = nullptr;
+  for (const OptionSpec& k : known) {
+    if (k.name == name) spec = &k;
+  }
+  if (spec == nullptr) {
+    std::vector<std::string_view> names;
+    for (const OptionSpec& k : known) names.push_back(k.name);
+    return fmt::format("{} has no option '{}' ({})", engine, name,
+                       names.empty() ? std::string("it takes none")
+                                     : fmt::format("options: {}", fmt::join(names, ", ")));
+  }
+  const double v = parse_number(value).value_or(std::nan(""));
+  if (!std::isfinite(v) || v < spec->min || v > spec->max || (spec->whole && v != std::floor(v))) {
+    return fmt::format("{} takes a {} in [{}, {}] for {}", engine,
+                       spec->whole ? "whole number" : "number", spec->min, spec->max, name);
+  }
+  return "";
+}
+
 void check_engine_options(std::string_view engine, const EngineOptions& options,
-                          std::span<const std::string_view> known) {
+                          std::span<const OptionSpec> known) {
   for (const auto& [name, value] : options) {
-    bool found = false;
-    for (std::string_view k : known) found = found || k == name;
-    if (!found) {
-      throw InputError(
-          fmt::format("--engine-opt {}={}: {} has no option '{}' ({})", name, value, engine, name,
-                      known.empty() ? std::string("it takes none")
-                                    : fmt::format("options: {}", fmt::join(known, ", "))));
+    if (const std::string problem = engine_option_problem(engine, name, value, known);
+        !problem.empty()) {
+      throw InputError(fmt::format("--engine-opt {}={}: {}", name, value, problem));
     }
   }
 }

@@ -78,6 +78,15 @@ struct BuildResult {
   EngineInfo info;                         ///< version, precision, integrator, settings
 };
 
+/// One engine option a variant takes (`--engine-opt name=value`): a number
+/// in [min, max], a whole number when `whole`.
+struct OptionSpec {
+  std::string_view name;
+  double min = 0.0;
+  double max = 0.0;
+  bool whole = false;
+};
+
 /// How a variant integrates: lets tests ask what to expect of it.
 enum class Scheme {
   kSemiImplicitEuler,  ///< one symplectic Euler step of the equations of motion
@@ -114,6 +123,10 @@ struct Variant {
   /// scenario (docs/model.md, section 8), as the conformance suite shows:
   /// the force of the step's starting velocities, or of its new ones.
   DampingScheme damping = DampingScheme::kExplicit;
+  /// The engine options the variant takes, so that a caller (the sweep) can
+  /// check a set of options before any model is built; its factory checks
+  /// the same list (check_engine_options).
+  std::span<const OptionSpec> options = {};
 };
 
 /// An engine adapter: what it is, its variants, and its factory.
@@ -137,9 +150,17 @@ struct EngineVariant {
 /// Parses "name=value" engine options. Throws InputError.
 EngineOptions parse_engine_options(std::span<const std::string> items);
 
-/// For adapters: throws InputError for any option not in `known`.
+/// Why option `name` = `value` is not one `known` allows ("ode:step has no
+/// option 'iterations' (options: erp, cfm)", "ode:quickstep takes a whole
+/// number in [1, 1000000] for iterations"); "" when it is. `engine` names
+/// the variant in the sentence.
+std::string engine_option_problem(std::string_view engine, const std::string& name,
+                                  const std::string& value, std::span<const OptionSpec> known);
+
+/// For adapters: throws InputError ("--engine-opt name=value: <problem>") for
+/// any option that is not in `known` or whose value is outside its range.
 void check_engine_options(std::string_view engine, const EngineOptions& options,
-                          std::span<const std::string_view> known);
+                          std::span<const OptionSpec> known);
 
 /// For adapters whose engine cannot model a bob without rotational inertia:
 /// the refusal of a scenario whose bob has none (bob_radius = 0), saying

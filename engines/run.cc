@@ -163,6 +163,7 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
                                    built.refusal));
   }
   r.engine_info = std::move(built.info);
+  r.engine_options = settings.options;
   Simulation& sim = *built.simulation;
 
   const State s0 = scenario.initial_state();

@@ -35,13 +35,17 @@ endfunction()
 
 modalbench_cli_test(cli_test cli/cli_test.cc cli/analyze_damped_test.cc)
 # The sweep, and the results contract of sweep, merge and the timing binary.
-modalbench_cli_test(sweep_test sweep/sweep_test.cc sweep/contract_test.cc)
+modalbench_cli_test(sweep_test sweep/sweep_test.cc sweep/contract_test.cc
+  sweep/engine_options_test.cc)
 if(MODALBENCH_BUILD_BENCHMARKS)
   target_compile_definitions(sweep_test PRIVATE MODALBENCH_BENCH="$<TARGET_FILE:modalbench-bench>")
   add_dependencies(sweep_test modalbench-bench)
 endif()
 find_package(Git REQUIRED)
 target_compile_definitions(sweep_test PRIVATE MODALBENCH_GIT="${GIT_EXECUTABLE}")
+# Two runs compared: modalbench compare and the report's baseline section.
+modalbench_cli_test(compare_test compare/compare_test.cc)
+
 # The frequency response: its library directly and the command through the binary.
 modalbench_cli_test(frf_test frf/frf_test.cc frf/frf_cli_test.cc)
 target_link_libraries(frf_test PRIVATE modalbench::frf)

@@ -49,6 +49,7 @@ struct SweepOptions {
   bool verbose = false;              ///< a line per job on a terminal too
   std::optional<std::string> shard;  ///< "I/N"
   std::int64_t output_every = 0;     ///< trajectory.csv stride; 0: from trajectory_rows
+  std::vector<std::string> engine_options;  ///< "[ENGINE[:VARIANT]:]NAME=VALUE"
 };
 int run_sweep(const SweepOptions& options);
 
@@ -91,6 +92,16 @@ struct FrfOptions {
   std::string out;
 };
 int run_frf(const FrfOptions& options);
+
+struct CompareOptions {
+  std::string before, after;              ///< results folders
+  std::string bench_before, bench_after;  ///< modalbench-bench JSONs, both or neither
+  std::string tolerance = "1e-6";         ///< relative; text, so that a bad one is named
+  std::string out;                        ///< folder for compare.md and compare.json, or empty
+  int limit = 40;                         ///< rows of each table on stdout; 0: all
+};
+/// Exit 1 when an accuracy metric or a status got worse, else 0.
+int run_compare(const CompareOptions& options);
 
 using ReportOptions = report::Options;
 int run_report(const ReportOptions& options);

@@ -123,6 +123,13 @@ int main(int argc, char** argv) {
       ->add_option("--output-every", sweep_options.output_every,
                    "Each trajectory.csv keeps every Nth step (default: about trajectory_rows rows)")
       ->type_name("N");
+  sweep
+      ->add_option("--engine-opt", sweep_options.engine_options,
+                   "An engine setting for every variant of the sweep, or for one engine or "
+                   "variant: iterations=100, ode:quickstep:iterations=100 (repeatable)")
+      ->type_name("[ENGINE[:VARIANT]:]NAME=VALUE")
+      ->take_all()
+      ->allow_extra_args(false);
 
   modalbench::cli::MergeOptions merge_options;
   CLI::App* merge =
@@ -214,6 +221,47 @@ int main(int argc, char** argv) {
       ->add_option("--frf", report_options.frf,
                    "modalbench frf results folders, for the Bode plots and resonance peaks")
       ->type_name("DIR...");
+  report
+      ->add_option("--baseline", report_options.baseline,
+                   "An earlier run's results folder: adds \"What changed\" against it")
+      ->type_name("OLD_DIR");
+  report
+      ->add_option("--baseline-bench", report_options.baseline_bench,
+                   "The earlier run's modalbench-bench JSON, for the time per step (with --bench)")
+      ->type_name("BENCH.json");
+
+  modalbench::cli::CompareOptions compare_options;
+  CLI::App* compare = app.add_subcommand(
+      "compare",
+      "Compare two sweeps' results: every accuracy metric, status and time per step; exit 1 "
+      "when one got worse");
+  compare->add_option("before", compare_options.before, "The earlier run's results folder")
+      ->required()
+      ->type_name("BEFORE_DIR");
+  compare->add_option("after", compare_options.after, "The later run's results folder")
+      ->required()
+      ->type_name("AFTER_DIR");
+  compare
+      ->add_option("--bench-before", compare_options.bench_before,
+                   "modalbench-bench's JSON of the earlier run, for the time per step")
+      ->type_name("B.json");
+  compare
+      ->add_option("--bench-after", compare_options.bench_after,
+                   "modalbench-bench's JSON of the later run")
+      ->type_name("A.json");
+  compare
+      ->add_option("--tolerance", compare_options.tolerance,
+                   "Relative change beyond which a metric is worse (default 1e-6)")
+      ->type_name("REL");
+  compare
+      ->add_option("--out", compare_options.out,
+                   "Folder to write compare.md and compare.json into (new, empty, or an earlier "
+                   "comparison's)")
+      ->type_name("DIR");
+  compare
+      ->add_option("--limit", compare_options.limit,
+                   "Rows of each table on stdout (default 40; 0: all)")
+      ->type_name("N");
 
   // An option given an empty value ('--out ""', '--engine ""') is an error,
   // never a default or a no-op: every option and argument that takes a value.
@@ -264,6 +312,7 @@ int main(int argc, char** argv) {
     if (*workprecision) return modalbench::cli::run_workprecision(wp_options);
     if (*frf) return modalbench::cli::run_frf(frf_options);
     if (*report) return modalbench::cli::run_report(report_options);
+    if (*compare) return modalbench::cli::run_compare(compare_options);
     return 2;  // unreachable: require_subcommand(1, 1)
   } catch (const modalbench::InputError& e) {
     std::fprintf(stderr, "modalbench: %s\n", one_line(e.what()).c_str());

@@ -60,6 +60,10 @@ sweep::Spec sweep_spec(const SweepOptions& o) {
   }
   if (o.output_every > 0) spec.output_every = o.output_every;
   spec.engines = sweep::expand_engines(engine_patterns);
+  for (const std::string& item : o.engine_options) {
+    spec.engine_options.push_back(sweep::parse_engine_option(item));
+  }
+  sweep::check_engine_options(spec);  // before any job runs
   return spec;
 }
 

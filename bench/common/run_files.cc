@@ -61,6 +61,8 @@ void write_trajectory(const RunResult& r, const std::string& path, std::int64_t 
 Json metrics_json(const RunResult& r) {
   Json info = Json::object();
   for (const auto& [name, value] : r.engine_info) info[name] = value;
+  Json options = Json::object();  // as given; engine_info has what the engine uses
+  for (const auto& [name, value] : r.engine_options) options[name] = value;
   Json statistics = Json::object();
   for (const auto& [name, value] : r.engine_statistics) statistics[name] = value;
   const double simulated = r.trajectory.t.back();
@@ -103,6 +105,7 @@ Json metrics_json(const RunResult& r) {
          "dense output"},
         {"max_relative_energy_error", r.reference_energy_error}}},
       {"engine_info", info},
+      {"engine_options", options},
       {"constraint_drift", r.constraint_drift ? Json{{"pivot_max_abs", r.constraint_drift->pivot},
                                                      {"rail_max_abs", r.constraint_drift->rail}}
                                               : Json(nullptr)},

@@ -11,6 +11,7 @@
 #include "bench/common/build_info.h"
 #include "bench/common/output_file.h"
 #include "bench/common/process.h"
+#include "bench/compare/compare.h"
 #include "bench/report/data.h"
 #include "bench/report/figures.h"
 #include "bench/report/folder.h"
@@ -71,6 +72,24 @@ void write_report(const Options& o) {
   if (!o.bench.empty()) bench = read_benchmark_results(o.bench);
   std::vector<FrfResult> frfs;
   for (const std::string& f : o.frf) frfs.push_back(read_frf(f));
+  std::optional<compare::Comparison> baseline;
+  if (!o.baseline.empty()) {
+    if (!o.baseline_bench.empty() && o.bench.empty()) {
+      throw InputError(fmt::format(
+          "--baseline-bench {}: give this run's benchmark with --bench too", o.baseline_bench));
+    }
+    compare::Options c;
+    c.before = o.baseline;
+    c.after = o.results;
+    if (!o.baseline_bench.empty()) {
+      c.bench_before = o.baseline_bench;
+      c.bench_after = o.bench;
+    }
+    baseline = compare::compare_runs(c);
+  } else if (!o.baseline_bench.empty()) {
+    throw InputError(
+        fmt::format("--baseline-bench {}: give the baseline run with --baseline", o.baseline_bench));
+  }
   const std::string gnuplot = find_gnuplot(o.gnuplot);
   const Report r = collect(std::move(results), std::move(bench));
 
@@ -96,6 +115,7 @@ void write_report(const Options& o) {
   about_section(doc, r, o.bench);
   findings_section(doc, r, ranking);
   missing_section(doc, r);
+  if (baseline) baseline_section(doc, *baseline);
   eigen_section(doc, r, r.have_parameters ? std::optional(mode_figure(plot, r)) : std::nullopt);
 
   // The per-variant figures.
@@ -190,6 +210,7 @@ void write_report(const Options& o) {
   write_json((folder.temp() / "report.json").string(),
              {{"results", o.results},
               {"bench", o.bench.empty() ? Json(nullptr) : Json(o.bench)},
+              {"baseline", o.baseline.empty() ? Json(nullptr) : Json(o.baseline)},
               {"scenario", r.scenario},
               {"dt", r.dt},
               {"figures", figures},

@@ -16,6 +16,8 @@ struct Options {
   std::string out;               ///< the report folder (replaced whole)
   std::string gnuplot;           ///< gnuplot's path; empty: the one found at configuration
   std::vector<std::string> frf;  ///< `modalbench frf` results folders, for the Bode plots
+  std::string baseline;          ///< an earlier run's results folder, for "What changed"; or empty
+  std::string baseline_bench;    ///< its modalbench-bench JSON, or empty
 };
 
 /// Writes the report. Throws InputError for unusable inputs (nothing to

@@ -9,6 +9,10 @@
 #include "bench/report/data.h"
 #include "bench/report/document.h"
 
+namespace modalbench::compare {
+struct Comparison;
+}
+
 namespace modalbench::report {
 
 /// The system, its equations, the focus scenario's parameters and what each
@@ -70,5 +74,9 @@ FrfResult read_frf(const std::string& folder);
 /// against Omega, each variant beside the exact receptance and the nonlinear
 /// reference) and the resonance peaks' shifts; a note when there is none.
 void frf_section(Document& doc, const std::vector<FrfResult>& frfs, Plotter& plot);
+
+/// "What changed": this run against a baseline, from the comparison
+/// `modalbench compare` makes (sections_baseline.cc).
+void baseline_section(Document& doc, const compare::Comparison& c);
 
 }  // namespace modalbench::report

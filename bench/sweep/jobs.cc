@@ -88,6 +88,7 @@ int run_job(const Job& job, const Spec& spec, const fs::path& dir,
     inject_test_fault(ev);
     RunSettings settings;
     settings.dt = job.dt;
+    settings.options = job.options;
     settings.references = std::move(references);
     const RunResult r = run(ev, job.resolved, settings);
     // The engine's own chatter belongs to the job's log, whole.

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 #include "core/error.h"
@@ -79,8 +80,9 @@ void read_sweep_file(std::string_view text, const std::string& source, Spec& spe
     }
     return out;
   };
-  const std::vector<std::string> known = {
-      "engines", "scenarios", "dt", "duration", "trajectory_rows", "trajectory_digits", "timeout"};
+  const std::vector<std::string> known = {"engines",         "scenarios",         "dt",
+                                          "duration",        "trajectory_rows",   "trajectory_digits",
+                                          "timeout",         "engine_options"};
   for (const auto& [key, value] : t) {
     if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
       const std::string near = closest_match(key.str(), known);
@@ -141,6 +143,158 @@ void read_sweep_file(std::string_view text, const std::string& source, Spec& spe
   if (auto s = number("timeout", 0.0, 604800.0, "a number of seconds, > 0 and at most a week")) {
     spec.timeout = *s;
   }
+  // The engine options: [engine_options] name = value (every variant), and
+  // tables of an engine's or a variant's.
+  spec.engine_options.clear();
+  if (const toml::node* n = t.get("engine_options")) {
+    const toml::table* table = n->as_table();
+    if (table == nullptr) {
+      throw InputError(fmt::format(
+          "{}: engine_options = {}: must be a table, e.g. [engine_options.\"ode:quickstep\"] "
+          "iterations = 100",
+          source, text_of(*n)));
+    }
+    auto option = [&](const std::string& scope, const std::string& name, const toml::node& v) {
+      const std::string where = scope.empty()
+                                    ? fmt::format("{}: engine_options.{}", source, name)
+                                    : fmt::format("{}: engine_options.\"{}\".{}", source, scope, name);
+      std::string value;
+      if (v.is_integer()) {
+        value = fmt::format("{}", v.as_integer()->get());
+      } else if (v.is_floating_point()) {
+        value = fmt::format("{}", v.as_floating_point()->get());
+      } else if (v.is_string()) {
+        value = v.as_string()->get();
+      } else {
+        throw InputError(
+            fmt::format("{} = {}: must be a number or a string", where, text_of(v)));
+      }
+      if (value.empty()) throw InputError(fmt::format("{} = \"\": is empty", where));
+      spec.engine_options.push_back({scope, name, value, false, where + " = " + value});
+    };
+    for (const auto& [key, value] : *table) {
+      if (const toml::table* scoped = value.as_table()) {
+        for (const auto& [name, v] : *scoped) {
+          if (v.is_table()) {
+            throw InputError(fmt::format(
+                "{}: engine_options.\"{}\".{}: a table in a table; name a variant with quotes, "
+                "[engine_options.\"{}:{}\"]",
+                source, key.str(), name.str(), key.str(), name.str()));
+          }
+          option(std::string(key.str()), std::string(name.str()), v);
+        }
+      } else {
+        option("", std::string(key.str()), value);
+      }
+    }
+  }
+}
+
+EngineOption parse_engine_option(const std::string& item) {
+  const auto eq = item.find('=');
+  const std::string left = eq == std::string::npos ? item : item.substr(0, eq);
+  const auto colon = left.rfind(':');
+  EngineOption o;
+  o.scope = colon == std::string::npos ? "" : left.substr(0, colon);
+  o.name = colon == std::string::npos ? left : left.substr(colon + 1);
+  o.value = eq == std::string::npos ? "" : item.substr(eq + 1);
+  o.command_line = true;
+  o.source = "--engine-opt " + item;
+  if (eq == std::string::npos || o.name.empty() || o.value.empty() ||
+      (colon != std::string::npos && o.scope.empty())) {
+    throw InputError(fmt::format(
+        "--engine-opt {}: expected [ENGINE[:VARIANT]:]NAME=VALUE, e.g. --engine-opt "
+        "iterations=100 or --engine-opt ode:quickstep:iterations=100",
+        item));
+  }
+  return o;
+}
+
+namespace {
+
+// 0: every variant, 1: an engine's, 2: one variant's; -1: not `variant`'s.
+int scope_rank(const std::string& scope, const std::string& variant) {
+  if (scope.empty()) return 0;
+  if (scope == variant) return 2;
+  if (scope == variant.substr(0, variant.find(':'))) return 1;
+  return -1;
+}
+
+}  // namespace
+
+EngineOptions options_for(const Spec& spec, const std::string& variant) {
+  std::vector<std::pair<int, const EngineOption*>> applying;
+  for (const EngineOption& o : spec.engine_options) {
+    const int rank = scope_rank(o.scope, variant);
+    if (rank >= 0) applying.emplace_back((o.command_line ? 3 : 0) + rank, &o);
+  }
+  std::stable_sort(applying.begin(), applying.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  EngineOptions out;
+  for (const auto& applied : applying) out[applied.second->name] = applied.second->value;
+  return out;
+}
+
+void check_engine_options(const Spec& spec) {
+  const std::vector<EngineVariant> all = all_variants();
+  std::vector<std::string> names, engines;
+  for (const EngineVariant& ev : all) {
+    names.push_back(ev.full_name());
+    const std::string engine(ev.engine->name);
+    if (std::find(engines.begin(), engines.end(), engine) == engines.end()) {
+      engines.push_back(engine);
+    }
+  }
+  for (const EngineOption& o : spec.engine_options) {
+    const bool engine_scope = std::find(engines.begin(), engines.end(), o.scope) != engines.end();
+    const bool variant_scope = std::find(names.begin(), names.end(), o.scope) != names.end();
+    if (!o.scope.empty() && !engine_scope && !variant_scope) {
+      std::vector<std::string> scopes = engines;
+      scopes.insert(scopes.end(), names.begin(), names.end());
+      const std::string near = closest_match(o.scope, scopes);
+      throw InputError(fmt::format("{}: '{}' is no engine or engine:variant{} (engines: {})",
+                                   o.source, o.scope,
+                                   near.empty() ? "" : fmt::format("; did you mean '{}'?", near),
+                                   fmt::join(engines, ", ")));
+    }
+    // The variants it applies to: the sweep's in its scope, or else the
+    // registry's (an option for a variant the sweep leaves out is still
+    // checked).
+    std::vector<EngineVariant> targets;
+    for (const EngineVariant& ev : all) {
+      if (scope_rank(o.scope, ev.full_name()) >= 0 &&
+          std::find(spec.engines.begin(), spec.engines.end(), ev.full_name()) != spec.engines.end()) {
+        targets.push_back(ev);
+      }
+    }
+    if (targets.empty()) {
+      for (const EngineVariant& ev : all) {
+        if (scope_rank(o.scope, ev.full_name()) >= 0) targets.push_back(ev);
+      }
+    }
+    std::vector<std::string> takers;  // the variants in scope that take it
+    for (const EngineVariant& ev : targets) {
+      if (engine_option_problem(ev.full_name(), o.name, o.value, ev.variant->options).empty()) {
+        takers.push_back(ev.full_name());
+      }
+    }
+    for (const EngineVariant& ev : targets) {
+      const std::string problem =
+          engine_option_problem(ev.full_name(), o.name, o.value, ev.variant->options);
+      if (problem.empty()) continue;
+      std::string hint;
+      if (o.scope != ev.full_name() && !takers.empty()) {
+        std::vector<std::string> ways;
+        for (const std::string& t : takers) ways.push_back(fmt::format("{}:{}={}", t, o.name, o.value));
+        hint = fmt::format(
+            " (it applies to every variant of {}; give it to those that take it: --engine-opt {}, "
+            "or a table [engine_options.\"{}\"])",
+            o.scope.empty() ? std::string("the sweep") : o.scope, fmt::join(ways, ", "),
+            takers.front());
+      }
+      throw InputError(fmt::format("{}: {}{}", o.source, problem, hint));
+    }
+  }
 }
 
 std::vector<std::string> expand_engines(const std::vector<std::string>& patterns) {
@@ -165,6 +319,31 @@ std::vector<std::string> expand_engines(const std::vector<std::string>& patterns
   return out;
 }
 
+namespace {
+
+// The engine options as the manifest records them: each as given, and what
+// each variant of the sweep gets.
+Json options_json(const Spec& spec) {
+  Json given = Json::array();
+  for (const EngineOption& o : spec.engine_options) {
+    given.push_back({{"scope", o.scope},
+                     {"name", o.name},
+                     {"value", o.value},
+                     {"command_line", o.command_line}});
+  }
+  Json by_variant = Json::object();
+  for (const std::string& v : spec.engines) {
+    const EngineOptions options = options_for(spec, v);
+    if (options.empty()) continue;
+    Json j = Json::object();
+    for (const auto& [name, value] : options) j[name] = value;
+    by_variant[v] = j;
+  }
+  return {{"given", given}, {"by_variant", by_variant}};
+}
+
+}  // namespace
+
 Json spec_json(const Spec& spec) {
   return {{"engines", spec.engines},
           {"scenarios", spec.scenarios},
@@ -173,7 +352,8 @@ Json spec_json(const Spec& spec) {
           {"trajectory_rows", spec.trajectory_rows},
           {"trajectory_digits", spec.trajectory_digits},
           {"output_every", spec.output_every},
-          {"timeout", spec.timeout}};
+          {"timeout", spec.timeout},
+          {"engine_options", options_json(spec)}};
 }
 
 Spec spec_from_json(const JsonField& j) {
@@ -186,6 +366,17 @@ Spec spec_from_json(const JsonField& j) {
   s.trajectory_digits = static_cast<int>(j["trajectory_digits"].integer(0, 17));
   s.output_every = j["output_every"].integer(0, kMaxSteps);
   s.timeout = j["timeout"].positive();
+  if (j.has("engine_options")) {  // older manifests have none
+    const JsonField given = j["engine_options"]["given"];
+    for (std::size_t i = 0; i < given.size(); ++i) {
+      const JsonField o = given.element(i);
+      EngineOption option{o["scope"].string(), o["name"].string(), o["value"].string(), false,
+                          "manifest.json"};
+      if (!o["command_line"].json().is_boolean()) o["command_line"].fail("true or false");
+      option.command_line = o["command_line"].json().get<bool>();
+      s.engine_options.push_back(std::move(option));
+    }
+  }
   return s;
 }
 
@@ -201,7 +392,8 @@ std::vector<Job> job_matrix(const Spec& spec) {
         std::vector<Override> overrides = {{"dt", dt_text(dt), "--dt"}};
         if (spec.duration) overrides.push_back({"duration", dt_text(*spec.duration), "--duration"});
         const Scenario s = find_scenario(scenario, overrides);
-        Job job{engine, scenario, s.name, s, dt, s.steps(dt), folder_name(engine, s.name, dt)};
+        Job job{engine, scenario,   s.name, s, dt, s.steps(dt), folder_name(engine, s.name, dt),
+                options_for(spec, engine)};
         // Two jobs of one folder would overwrite each other, the survivor
         // depending on --jobs: the matrix is refused, naming both.
         const auto [it, fresh] = by_folder.emplace(job.folder, jobs.size());

@@ -10,9 +10,19 @@
 #include <vector>
 
 #include "bench/common/json.h"
+#include "engines/engine.h"
 #include "scenarios/scenario.h"
 
 namespace modalbench::sweep {
+
+/// One engine option of a sweep, and which variants it applies to.
+struct EngineOption {
+  std::string scope;  ///< "" every variant, "ode" an engine's, "ode:quickstep" one variant's
+  std::string name;
+  std::string value;  ///< as text, as `--engine-opt` takes it
+  bool command_line = false;  ///< given with --engine-opt (overrides the file's)
+  std::string source;         ///< where it was given, for errors; not in the manifest
+};
 
 /// The sweep's inputs, after the file and the command line.
 struct Spec {
@@ -24,6 +34,8 @@ struct Spec {
   int trajectory_digits = 10;
   std::int64_t output_every = 0;  ///< 0: from trajectory_rows
   double timeout = 300.0;         ///< s, per job
+  /// In the order given: the file's tables, then the command line's.
+  std::vector<EngineOption> engine_options;
 };
 
 /// One job of the matrix: one variant on one scenario at one time step.
@@ -34,18 +46,39 @@ struct Job {
   Scenario resolved;  ///< with the job's dt and the sweep's duration
   double dt = 0.0;
   std::int64_t steps = 0;
-  std::string folder;  ///< under the results folder
+  std::string folder;     ///< under the results folder
+  EngineOptions options;  ///< the sweep's engine options for this variant (options_for)
 };
 
 /// scenarios/default-sweep.toml, compiled in.
 std::string_view default_sweep_toml();
 
 /// Reads a sweep file (engines, scenarios, dt, and optionally duration,
-/// trajectory_rows, trajectory_digits, timeout) into `spec`, and its engine
+/// trajectory_rows, trajectory_digits, timeout, and the engine_options
+/// tables: `[engine_options]` for every variant, `[engine_options.ode]`
+/// for an engine's, `[engine_options."ode:quickstep"]` for a variant's,
+/// each `name = value` with a number or text) into `spec`, and its engine
 /// patterns (globs, expanded by expand_engines). `source` names the file in
 /// errors. Throws InputError.
 void read_sweep_file(std::string_view text, const std::string& source, Spec& spec,
                      std::vector<std::string>& engine_patterns);
+
+/// `--engine-opt [SCOPE:]NAME=VALUE` (SCOPE "engine" or "engine:variant";
+/// none: every variant of the sweep). Throws InputError.
+EngineOption parse_engine_option(const std::string& item);
+
+/// The options that apply to `variant` (engine:variant): the file's before
+/// the command line's, and within each an engine's before a variant's, so
+/// that the later and the narrower win.
+EngineOptions options_for(const Spec& spec, const std::string& variant);
+
+/// Checks the engine options against what each variant takes
+/// (Variant::options, the list its factory checks), before any job runs:
+/// a scope that names no engine or variant, an option a variant of its
+/// scope does not know, a value outside its range. A scope with no variant
+/// in the sweep is checked against the registry's variants of it. Throws
+/// InputError naming where the option was given.
+void check_engine_options(const Spec& spec);
 
 /// Every engine:variant that one of `patterns` (fnmatch globs) matches, in
 /// the patterns' order, each once. Throws InputError for a pattern that

@@ -558,8 +558,7 @@ EngineInfo common_info(double dt) {
   };
 }
 
-BuildResult build_multibody(const Scenario& s, double dt, const EngineOptions& options) {
-  check_engine_options(kEngineName, options, {});
+BuildResult build_multibody(const Scenario& s, double dt) {
   if (std::string refusal = check_dt(dt); !refusal.empty()) return {nullptr, refusal, {}};
   auto sim = std::make_unique<MultibodySimulation>(s, dt);
   EngineInfo info = common_info(dt);
@@ -579,8 +578,6 @@ BuildResult build_multibody(const Scenario& s, double dt, const EngineOptions& o
 }
 
 BuildResult build_rigidbody(const Scenario& s, double dt, const EngineOptions& options) {
-  static constexpr std::string_view kOptions[] = {"iterations", "erp"};
-  check_engine_options(kEngineName, options, kOptions);
   RigidbodySettings settings;
   settings.iterations = static_cast<int>(
       integer_option(kEngineName, options, "iterations", settings.iterations, 1, 100000));
@@ -618,10 +615,15 @@ BuildResult build_rigidbody(const Scenario& s, double dt, const EngineOptions& o
 
 BuildResult build(const Scenario& s, const Variant& variant, double dt,
                   const EngineOptions& options) {
+  check_engine_options(kEngineName, options, variant.options);
   check_double_precision();
-  if (variant.name == "multibody") return build_multibody(s, dt, options);
+  if (variant.name == "multibody") return build_multibody(s, dt);  // options checked above: it takes none
   return build_rigidbody(s, dt, options);
 }
+
+// The options btRigidBody takes (their ranges are build_rigidbody's own).
+constexpr OptionSpec kRigidbodyOptions[] = {{"iterations", 1.0, 100000.0, true},
+                                            {"erp", 0.0, 1.0, false}};
 
 constexpr Variant kVariants[] = {
     // Against core's semi-implicit Euler over 10 s of `paper` at dt 1e-3:
@@ -646,7 +648,7 @@ constexpr Variant kVariants[] = {
      // Damping explicit (body loads of the step's start): over 20 s of
      // `damped` at dt 1e-3, 9.7e-8 rad from core's step with explicit
      // damping (the ERP correction), 1.5e-4 from the one with implicit damping.
-     Scheme::kSemiImplicitEuler, 1e-6, 0.0, false, DampingScheme::kExplicit},
+     Scheme::kSemiImplicitEuler, 1e-6, 0.0, false, DampingScheme::kExplicit, kRigidbodyOptions},
 };
 
 }  // namespace

@@ -410,11 +410,7 @@ class OdeSimulation final : public Simulation {
 
 BuildResult build(const Scenario& s, const Variant& variant, double dt,
                   const EngineOptions& options) {
-  static constexpr std::string_view kStepOptions[] = {"erp", "cfm"};
-  static constexpr std::string_view kQuickStepOptions[] = {"erp", "cfm", "iterations", "seed"};
-  check_engine_options(fmt::format("ode:{}", variant.name), options,
-                       is_quickstep(variant) ? std::span<const std::string_view>(kQuickStepOptions)
-                                             : std::span<const std::string_view>(kStepOptions));
+  check_engine_options(fmt::format("ode:{}", variant.name), options, variant.options);
   // Trap (zero inertia, docs/adding-an-engine.md): given a body without
   // rotational inertia, dBodySetMass prints "inertia must be positive
   // definite" and aborts the whole process. Refuse first, saying why.
@@ -461,6 +457,13 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
   return {std::move(sim), "", std::move(info)};
 }
 
+// The options each variant takes (their ranges are read_settings' own).
+constexpr OptionSpec kStepOptions[] = {{"erp", 0.0, 1.0, false}, {"cfm", 0.0, 1.0, false}};
+constexpr OptionSpec kQuickStepOptions[] = {{"erp", 0.0, 1.0, false},
+                                            {"cfm", 0.0, 1.0, false},
+                                            {"iterations", 1.0, 1'000'000.0, true},
+                                            {"seed", 0.0, 4'294'967'295.0, true}};
+
 constexpr Variant kVariants[] = {
     // Trap (ERP position correction, README). Against core's semi-implicit
     // Euler over 10 s of `paper` at dt 1e-3: 3.9e-7 rad (3.9e-9 at dt 1e-4: it
@@ -474,7 +477,7 @@ constexpr Variant kVariants[] = {
     // explicit damping, 1.5e-4 from the one with implicit damping; on
     // `forced` 3.2e-8 and 6.5e-5.
     {"step", "ODE's dWorldStep: the joints solved exactly (Dantzig LCP)", 1,
-     Scheme::kSemiImplicitEuler, 1e-6, 0.0, false, DampingScheme::kExplicit},
+     Scheme::kSemiImplicitEuler, 1e-6, 0.0, false, DampingScheme::kExplicit, kStepOptions},
     // Trap (QuickStep unconverged, README). QuickStep is that scheme only with
     // its iterations converged: at ODE's default 20 it is 1.7e-3 rad from
     // core's semi-implicit Euler over 10 s of `paper` at dt 1e-3 (1.3e-4 at 50
@@ -483,7 +486,8 @@ constexpr Variant kVariants[] = {
     // scheme.
     {"quickstep", "ODE's dWorldQuickStep: the joints solved iteratively (SOR; 20 iterations)", 1,
      // Its damping is explicit too (shown with its iterations converged).
-     Scheme::kOther, 0.0, 0.0, /*unconverged_solver=*/true, DampingScheme::kExplicit},
+     Scheme::kOther, 0.0, 0.0, /*unconverged_solver=*/true, DampingScheme::kExplicit,
+     kQuickStepOptions},
 };
 
 }  // namespace

@@ -1,0 +1,9 @@
+# modalbench::compare: two sweeps' results folders (and benchmarks) compared,
+# for `modalbench compare` and the report's "What changed".
+add_library(modalbench_compare STATIC
+  compare.cc
+)
+add_library(modalbench::compare ALIAS modalbench_compare)
+target_link_libraries(modalbench_compare
+  PUBLIC modalbench::bench_common
+  PRIVATE modalbench::sweep fmt::fmt modalbench::warnings)
