@@ -87,7 +87,7 @@ struct RunResult {
   double diverged_at = 0.0;  ///< simulated time of the first divergent state, s
   EngineInfo engine_info;
   EngineOptions engine_options;  ///< as given (`--engine-opt`, a sweep's tables)
-  Trajectory trajectory;  ///< every step, starting with the initial state
+  Trajectory trajectory;         ///< every step, starting with the initial state
   /// What the trajectory was compared with, at its times (shared, not copied).
   std::shared_ptr<const References> references;
   const Trajectory& reference() const { return references->reference_samples; }

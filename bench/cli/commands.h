@@ -46,9 +46,9 @@ struct SweepOptions {
   int jobs = 0;                          ///< concurrent jobs; 0: the number of cores
   std::string out;
   bool resume = false;
-  bool verbose = false;              ///< a line per job on a terminal too
-  std::optional<std::string> shard;  ///< "I/N"
-  std::int64_t output_every = 0;     ///< trajectory.csv stride; 0: from trajectory_rows
+  bool verbose = false;                     ///< a line per job on a terminal too
+  std::optional<std::string> shard;         ///< "I/N"
+  std::int64_t output_every = 0;            ///< trajectory.csv stride; 0: from trajectory_rows
   std::vector<std::string> engine_options;  ///< "[ENGINE[:VARIANT]:]NAME=VALUE"
 };
 int run_sweep(const SweepOptions& options);

@@ -35,15 +35,13 @@ enum class Better {
 // A results folder, read.
 struct Run {
   std::string dir;
-  Json manifest;  // null when there is none
-  Json summary;   // rows
-  std::map<std::string, Json> metrics;  // by job folder, for the jobs that ran to the end
+  Json manifest;                           // null when there is none
+  Json summary;                            // rows
+  std::map<std::string, Json> metrics;     // by job folder, for the jobs that ran to the end
   std::map<std::string, Json> parameters;  // by job folder: parameters and duration
 };
 
-double number_of(const Json& j) {
-  return j.is_number() ? j.get<double>() : kNaN;
-}
+double number_of(const Json& j) { return j.is_number() ? j.get<double>() : kNaN; }
 
 // j at a path of keys ("errors", "vs_nonlinear", ...), null when absent.
 Json at(const Json& j, std::initializer_list<const char*> keys) {
@@ -85,14 +83,16 @@ Run read_run(const std::string& dir, const char* which, std::vector<std::string>
   const fs::path path(dir);
   std::error_code ec;
   if (!fs::exists(path, ec)) {
-    throw InputError(fmt::format("{} {}: does not exist (give a results folder of modalbench "
-                                 "sweep)",
-                                 which, dir));
+    throw InputError(
+        fmt::format("{} {}: does not exist (give a results folder of modalbench "
+                    "sweep)",
+                    which, dir));
   }
   if (!fs::is_directory(path, ec)) {
-    throw InputError(fmt::format("{} {}: is not a folder (give a results folder of modalbench "
-                                 "sweep)",
-                                 which, dir));
+    throw InputError(
+        fmt::format("{} {}: is not a folder (give a results folder of modalbench "
+                    "sweep)",
+                    which, dir));
   }
   const bool has_manifest = fs::exists(path / "manifest.json", ec);
   const bool has_summary = fs::exists(path / "summary.json", ec);
@@ -110,8 +110,8 @@ Run read_run(const std::string& dir, const char* which, std::vector<std::string>
   } else {
     // An interrupted sweep: the rows rebuilt from the job folders.
     run.summary = sweep::rebuild_summary(dir);
-    problems.push_back(fmt::format("{}: is missing; its rows were rebuilt from the job folders",
-                                   summary_file));
+    problems.push_back(
+        fmt::format("{}: is missing; its rows were rebuilt from the job folders", summary_file));
   }
   // Each job's parameters: from its metrics.json, else from the manifest's
   // matrix (a job that did not run has no metrics).
@@ -177,8 +177,9 @@ double relative_change(double before, double after) {
   if (std::isnan(before) || std::isnan(after)) return kNaN;
   const double change = after - before;
   if (change == 0.0) return 0.0;
-  if (before == 0.0) return change > 0.0 ? std::numeric_limits<double>::infinity()
-                                         : -std::numeric_limits<double>::infinity();
+  if (before == 0.0)
+    return change > 0.0 ? std::numeric_limits<double>::infinity()
+                        : -std::numeric_limits<double>::infinity();
   return change / std::abs(before);
 }
 
@@ -228,8 +229,8 @@ std::vector<Metric> job_metrics(const Json& m, bool diverged) {
                    number_of(at(m, {"errors", "vs_linear", "rms", coords[c]})),
                    Better::kNotJudged});
   }
-  out.push_back({"energy_drift.final", "", number_of(at(m, {"energy_drift", "final"})),
-                 Better::kSmallerAbs});
+  out.push_back(
+      {"energy_drift.final", "", number_of(at(m, {"energy_drift", "final"})), Better::kSmallerAbs});
   out.push_back({"energy_drift.max_abs", "", number_of(at(m, {"energy_drift", "max_abs"})),
                  Better::kSmaller});
   for (std::size_t i = 0; i < 2; ++i) {
@@ -247,12 +248,10 @@ std::vector<Metric> job_metrics(const Json& m, bool diverged) {
   }
   const Json drift = at(m, {"constraint_drift"});
   if (drift.is_object()) {
-    out.push_back({"constraint_drift.pivot_max_abs", "m", number_of(drift.value("pivot_max_abs",
-                                                                                Json())),
-                   Better::kSmaller});
-    out.push_back({"constraint_drift.rail_max_abs", "m", number_of(drift.value("rail_max_abs",
-                                                                               Json())),
-                   Better::kSmaller});
+    out.push_back({"constraint_drift.pivot_max_abs", "m",
+                   number_of(drift.value("pivot_max_abs", Json())), Better::kSmaller});
+    out.push_back({"constraint_drift.rail_max_abs", "m",
+                   number_of(drift.value("rail_max_abs", Json())), Better::kSmaller});
   }
   return out;
 }
@@ -297,11 +296,9 @@ void versions(Comparison& c, const Run& before, const Run& after,
               const std::optional<BenchmarkResults>& ba) {
   for (const char* key :
        {"modalbench_version", "git_commit", "compiler", "build_type", "cxx_flags", "cpu", "date"}) {
-    c.versions.push_back({key, text_of(before.manifest.is_object()
-                                           ? before.manifest.value(key, Json())
-                                           : Json()),
-                          text_of(after.manifest.is_object() ? after.manifest.value(key, Json())
-                                                             : Json())});
+    c.versions.push_back(
+        {key, text_of(before.manifest.is_object() ? before.manifest.value(key, Json()) : Json()),
+         text_of(after.manifest.is_object() ? after.manifest.value(key, Json()) : Json())});
   }
   auto engine_versions = [](const Run& r) {
     std::map<std::string, std::set<std::string>> out;
@@ -360,8 +357,10 @@ std::string JobId::label() const {
 
 std::size_t Comparison::count(Verdict v) const {
   std::size_t n = 0;
-  for (const MetricChange& m : metrics) if (m.verdict == v) ++n;
-  for (const StatusChange& s : statuses) if (s.verdict == v) ++n;
+  for (const MetricChange& m : metrics)
+    if (m.verdict == v) ++n;
+  for (const StatusChange& s : statuses)
+    if (s.verdict == v) ++n;
   return n;
 }
 
@@ -380,8 +379,8 @@ std::string format_relative(double v) {
 
 Comparison compare_runs(const Options& o) {
   if (!std::isfinite(o.tolerance) || o.tolerance < 0.0) {
-    throw InputError(fmt::format("--tolerance {}: must be a relative tolerance >= 0, e.g. 1e-6",
-                                 o.tolerance));
+    throw InputError(
+        fmt::format("--tolerance {}: must be a relative tolerance >= 0, e.g. 1e-6", o.tolerance));
   }
   if (o.bench_before.empty() != o.bench_after.empty()) {
     throw InputError(fmt::format(
@@ -421,8 +420,8 @@ Comparison compare_runs(const Options& o) {
     const auto it = in_after.find(k);
     const JobId id = job_id(row);
     if (it == in_after.end()) {
-      c.only.push_back({id, "before", row["status"].get<std::string>(),
-                        "not in the other run's matrix"});
+      c.only.push_back(
+          {id, "before", row["status"].get<std::string>(), "not in the other run's matrix"});
       continue;
     }
     const Json& other = *it->second;
@@ -468,8 +467,7 @@ Comparison compare_runs(const Options& o) {
       for (const Metric& a : xa) {
         if (a.name == b.name) value = a.value;
       }
-      c.metrics.push_back(
-          change_of(id, b.name, b.unit, b.value, value, b.better, o.tolerance));
+      c.metrics.push_back(change_of(id, b.name, b.unit, b.value, value, b.better, o.tolerance));
     }
     // The engine's settings as each job recorded them.
     const Json ib = at(mb->second, {"engine_info"});
@@ -521,6 +519,20 @@ Comparison compare_runs(const Options& o) {
       if (std::isnan(ob_) && std::isnan(oa_)) continue;
       const JobId id{b["engine"].get<std::string>(), b["variant"].get<std::string>(),
                      b["scenario"].get<std::string>(), kNaN};
+      // A slope over other steps is another measurement (the order of a
+      // first-order scheme drifts with the range it is fitted on): compared
+      // only when both runs fitted it on the same steps.
+      auto range = [](const Json& row) {
+        return fmt::format("dt {} to {} ({} points)", text_of(row.value("dt_max", Json())),
+                           text_of(row.value("dt_min", Json())),
+                           text_of(row.value("points", Json())));
+      };
+      if (!std::isnan(ob_) && !std::isnan(oa_) && range(a) != range(b)) {
+        c.notes.push_back(
+            fmt::format("{}: observed order not compared: fitted over {} before, {} after",
+                        id.label(), range(b), range(a)));
+        continue;
+      }
       c.metrics.push_back(
           change_of(id, "observed_order", "", ob_, oa_, Better::kLarger, o.tolerance));
     }
@@ -645,6 +657,7 @@ Json comparison_json(const Comparison& c) {
           {"only", only},
           {"metrics", metrics},
           {"timing", timing},
+          {"notes", c.notes},
           {"problems", c.problems}};
 }
 
@@ -654,9 +667,12 @@ namespace {
 std::string cell(std::string s) {
   std::string out;
   for (char ch : s) {
-    if (ch == '|') out += "\\|";
-    else if (ch == '\n') out += ' ';
-    else out += ch;
+    if (ch == '|')
+      out += "\\|";
+    else if (ch == '\n')
+      out += ' ';
+    else
+      out += ch;
   }
   return out;
 }
@@ -712,10 +728,9 @@ std::vector<std::vector<std::string>> metric_rows(const Comparison& c, std::size
 }
 
 std::size_t changed_count(const Comparison& c) {
-  return static_cast<std::size_t>(
-      std::count_if(c.metrics.begin(), c.metrics.end(), [](const MetricChange& m) {
-        return !(m.verdict == Verdict::kSame && m.change == 0.0);
-      }));
+  return static_cast<std::size_t>(std::count_if(
+      c.metrics.begin(), c.metrics.end(),
+      [](const MetricChange& m) { return !(m.verdict == Verdict::kSame && m.change == 0.0); }));
 }
 
 std::string verdict_line(const Comparison& c) {
@@ -728,7 +743,8 @@ std::string verdict_line(const Comparison& c) {
 
 std::string counts_line(const Comparison& c) {
   std::size_t before_only = 0, worse = 0, better = 0, same = 0, moved = 0, changed = 0;
-  for (const OnlyJob& o : c.only) if (o.run == "before") ++before_only;
+  for (const OnlyJob& o : c.only)
+    if (o.run == "before") ++before_only;
   for (const MetricChange& m : c.metrics) {
     if (m.verdict == Verdict::kWorse) ++worse;
     if (m.verdict == Verdict::kBetter) ++better;
@@ -772,13 +788,10 @@ const std::vector<std::string> kTimingHeader = {"benchmark", "before ns", "after
 }  // namespace
 
 std::string comparison_markdown(const Comparison& c) {
-  std::string out = fmt::format("# modalbench compare\n\nBefore: `{}`{}  \nAfter: `{}`{}\n\n",
-                                c.before_dir,
-                                c.bench_before.empty() ? "" : fmt::format(" (bench `{}`)",
-                                                                          c.bench_before),
-                                c.after_dir,
-                                c.bench_after.empty() ? "" : fmt::format(" (bench `{}`)",
-                                                                         c.bench_after));
+  std::string out = fmt::format(
+      "# modalbench compare\n\nBefore: `{}`{}  \nAfter: `{}`{}\n\n", c.before_dir,
+      c.bench_before.empty() ? "" : fmt::format(" (bench `{}`)", c.bench_before), c.after_dir,
+      c.bench_after.empty() ? "" : fmt::format(" (bench `{}`)", c.bench_after));
   out += fmt::format("**{}.**\n\n{}.\n\n", verdict_line(c), counts_line(c));
   out += "## Versions\n\n" +
          md_table({"what", "before", "after", ""}, side_rows(c.versions, false)) + "\n";
@@ -818,6 +831,11 @@ std::string comparison_markdown(const Comparison& c) {
                "timing shows it; reported, never judged (this machine's noise is tens of per "
                "cent).\n\n" +
                    md_table(kTimingHeader, timing_rows(c, 0)) + "\n";
+  if (!c.notes.empty()) {
+    out += "## Not compared\n\n";
+    for (const std::string& n : c.notes) out += "- " + cell(n) + "\n";
+    out += "\n";
+  }
   if (!c.problems.empty()) {
     out += "## Problems\n\n";
     for (const std::string& p : c.problems) out += "- " + cell(p) + "\n";
@@ -827,8 +845,8 @@ std::string comparison_markdown(const Comparison& c) {
 }
 
 std::string comparison_text(const Comparison& c, std::size_t limit) {
-  std::string out = fmt::format("compare: before {}\n         after  {}\n", c.before_dir,
-                                c.after_dir);
+  std::string out =
+      fmt::format("compare: before {}\n         after  {}\n", c.before_dir, c.after_dir);
   const auto versions = side_rows(c.versions, false);
   out += "versions:\n" + text_table({"what", "before", "after", ""}, versions);
   if (!c.settings.empty()) {
@@ -872,6 +890,7 @@ std::string comparison_text(const Comparison& c, std::size_t limit) {
                            : "") +
            text_table(kTimingHeader, timing_rows(c, limit));
   }
+  for (const std::string& n : c.notes) out += "note: " + n + "\n";
   for (const std::string& p : c.problems) out += "problem: " + p + "\n";
   out += verdict_line(c) + "\n";
   return out;

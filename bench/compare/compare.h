@@ -35,7 +35,7 @@ const char* verdict_name(Verdict v);
 /// A job of a sweep, as the comparison matches it.
 struct JobId {
   std::string engine, variant, scenario;
-  double dt = 0.0;  ///< NaN for an observed order (a variant on a scenario, every dt)
+  double dt = 0.0;            ///< NaN for an observed order (a variant on a scenario, every dt)
   std::string label() const;  ///< "ode:quickstep paper dt 0.001"
 };
 
@@ -54,7 +54,7 @@ struct MetricChange {
 /// A job whose status differs between the runs.
 struct StatusChange {
   JobId job;
-  std::string before, after;  ///< "ok", "diverged", "crashed", ...
+  std::string before, after;            ///< "ok", "diverged", "crashed", ...
   Verdict verdict = Verdict::kChanged;  ///< worse: was ok; better: is ok
 };
 
@@ -95,6 +95,9 @@ struct Comparison {
   std::vector<StatusChange> statuses;
   std::vector<OnlyJob> only;
   std::vector<TimingChange> timing;  ///< largest change first
+  /// What was left out and why: an observed order fitted over other time
+  /// steps in one run than in the other is not compared.
+  std::vector<std::string> notes;
   /// Files that could not be read (a job's damaged metrics.json), naming each:
   /// that job's metrics are not compared.
   std::vector<std::string> problems;

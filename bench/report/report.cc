@@ -87,8 +87,8 @@ void write_report(const Options& o) {
     }
     baseline = compare::compare_runs(c);
   } else if (!o.baseline_bench.empty()) {
-    throw InputError(
-        fmt::format("--baseline-bench {}: give the baseline run with --baseline", o.baseline_bench));
+    throw InputError(fmt::format("--baseline-bench {}: give the baseline run with --baseline",
+                                 o.baseline_bench));
   }
   const std::string gnuplot = find_gnuplot(o.gnuplot);
   const Report r = collect(std::move(results), std::move(bench));

@@ -41,7 +41,8 @@ void baseline_section(Document& doc, const compare::Comparison& c) {
     if (m.change != 0.0 || m.verdict != compare::Verdict::kSame) ++moved;
   }
   std::size_t only_before = 0;
-  for (const compare::OnlyJob& o : c.only) if (o.run == "before") ++only_before;
+  for (const compare::OnlyJob& o : c.only)
+    if (o.run == "before") ++only_before;
   doc.paragraph(fmt::format(
       "This run against the baseline {}, compared as modalbench compare does (the same "
       "comparison): {} jobs in both, {} in the baseline only, {} in this run only, {} status "
@@ -64,8 +65,8 @@ void baseline_section(Document& doc, const compare::Comparison& c) {
   if (!c.statuses.empty()) {
     Table t{{"job", "baseline", "this run", "verdict"}, {}};
     for (const compare::StatusChange& s : c.statuses) {
-      t.rows.push_back({Cell(s.job.label()), Cell(s.before), Cell(s.after),
-                        verdict_cell(s.verdict)});
+      t.rows.push_back(
+          {Cell(s.job.label()), Cell(s.before), Cell(s.after), verdict_cell(s.verdict)});
     }
     doc.table("Jobs whose status changed.", t);
   }
@@ -85,11 +86,11 @@ void baseline_section(Document& doc, const compare::Comparison& c) {
   for (const compare::MetricChange& m : c.metrics) {
     if (t.rows.size() >= kRows) break;
     if (m.change == 0.0 && m.verdict == compare::Verdict::kSame) continue;
-    t.rows.push_back({Cell(m.job.label()), Cell(m.metric + (m.unit.empty() ? "" : " (" + m.unit + ")")),
-                      number(compare::format_number(m.before)),
-                      number(compare::format_number(m.after)),
-                      number(compare::format_number(m.change)),
-                      number(compare::format_relative(m.relative)), verdict_cell(m.verdict)});
+    t.rows.push_back(
+        {Cell(m.job.label()), Cell(m.metric + (m.unit.empty() ? "" : " (" + m.unit + ")")),
+         number(compare::format_number(m.before)), number(compare::format_number(m.after)),
+         number(compare::format_number(m.change)), number(compare::format_relative(m.relative)),
+         verdict_cell(m.verdict)});
   }
   if (t.rows.empty()) {
     doc.paragraph("No accuracy metric of a job in both runs moved.");
@@ -116,6 +117,7 @@ void baseline_section(Document& doc, const compare::Comparison& c) {
         "The time per step is not compared: give the baseline's benchmark with --baseline-bench "
         "beside --bench.");
   }
+  if (!c.notes.empty()) doc.list(c.notes);
   if (!c.problems.empty()) doc.list(c.problems);
 }
 

@@ -80,9 +80,9 @@ void read_sweep_file(std::string_view text, const std::string& source, Spec& spe
     }
     return out;
   };
-  const std::vector<std::string> known = {"engines",         "scenarios",         "dt",
-                                          "duration",        "trajectory_rows",   "trajectory_digits",
-                                          "timeout",         "engine_options"};
+  const std::vector<std::string> known = {"engines",  "scenarios",       "dt",
+                                          "duration", "trajectory_rows", "trajectory_digits",
+                                          "timeout",  "engine_options"};
   for (const auto& [key, value] : t) {
     if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
       const std::string near = closest_match(key.str(), known);
@@ -155,9 +155,9 @@ void read_sweep_file(std::string_view text, const std::string& source, Spec& spe
           source, text_of(*n)));
     }
     auto option = [&](const std::string& scope, const std::string& name, const toml::node& v) {
-      const std::string where = scope.empty()
-                                    ? fmt::format("{}: engine_options.{}", source, name)
-                                    : fmt::format("{}: engine_options.\"{}\".{}", source, scope, name);
+      const std::string where =
+          scope.empty() ? fmt::format("{}: engine_options.{}", source, name)
+                        : fmt::format("{}: engine_options.\"{}\".{}", source, scope, name);
       std::string value;
       if (v.is_integer()) {
         value = fmt::format("{}", v.as_integer()->get());
@@ -166,8 +166,7 @@ void read_sweep_file(std::string_view text, const std::string& source, Spec& spe
       } else if (v.is_string()) {
         value = v.as_string()->get();
       } else {
-        throw InputError(
-            fmt::format("{} = {}: must be a number or a string", where, text_of(v)));
+        throw InputError(fmt::format("{} = {}: must be a number or a string", where, text_of(v)));
       }
       if (value.empty()) throw InputError(fmt::format("{} = \"\": is empty", where));
       spec.engine_options.push_back({scope, name, value, false, where + " = " + value});
@@ -202,10 +201,10 @@ EngineOption parse_engine_option(const std::string& item) {
   o.source = "--engine-opt " + item;
   if (eq == std::string::npos || o.name.empty() || o.value.empty() ||
       (colon != std::string::npos && o.scope.empty())) {
-    throw InputError(fmt::format(
-        "--engine-opt {}: expected [ENGINE[:VARIANT]:]NAME=VALUE, e.g. --engine-opt "
-        "iterations=100 or --engine-opt ode:quickstep:iterations=100",
-        item));
+    throw InputError(
+        fmt::format("--engine-opt {}: expected [ENGINE[:VARIANT]:]NAME=VALUE, e.g. --engine-opt "
+                    "iterations=100 or --engine-opt ode:quickstep:iterations=100",
+                    item));
   }
   return o;
 }
@@ -252,10 +251,9 @@ void check_engine_options(const Spec& spec) {
       std::vector<std::string> scopes = engines;
       scopes.insert(scopes.end(), names.begin(), names.end());
       const std::string near = closest_match(o.scope, scopes);
-      throw InputError(fmt::format("{}: '{}' is no engine or engine:variant{} (engines: {})",
-                                   o.source, o.scope,
-                                   near.empty() ? "" : fmt::format("; did you mean '{}'?", near),
-                                   fmt::join(engines, ", ")));
+      throw InputError(fmt::format(
+          "{}: '{}' is no engine or engine:variant{} (engines: {})", o.source, o.scope,
+          near.empty() ? "" : fmt::format("; did you mean '{}'?", near), fmt::join(engines, ", ")));
     }
     // The variants it applies to: the sweep's in its scope, or else the
     // registry's (an option for a variant the sweep leaves out is still
@@ -263,7 +261,8 @@ void check_engine_options(const Spec& spec) {
     std::vector<EngineVariant> targets;
     for (const EngineVariant& ev : all) {
       if (scope_rank(o.scope, ev.full_name()) >= 0 &&
-          std::find(spec.engines.begin(), spec.engines.end(), ev.full_name()) != spec.engines.end()) {
+          std::find(spec.engines.begin(), spec.engines.end(), ev.full_name()) !=
+              spec.engines.end()) {
         targets.push_back(ev);
       }
     }
@@ -285,7 +284,8 @@ void check_engine_options(const Spec& spec) {
       std::string hint;
       if (o.scope != ev.full_name() && !takers.empty()) {
         std::vector<std::string> ways;
-        for (const std::string& t : takers) ways.push_back(fmt::format("{}:{}={}", t, o.name, o.value));
+        for (const std::string& t : takers)
+          ways.push_back(fmt::format("{}:{}={}", t, o.name, o.value));
         hint = fmt::format(
             " (it applies to every variant of {}; give it to those that take it: --engine-opt {}, "
             "or a table [engine_options.\"{}\"])",
@@ -392,7 +392,13 @@ std::vector<Job> job_matrix(const Spec& spec) {
         std::vector<Override> overrides = {{"dt", dt_text(dt), "--dt"}};
         if (spec.duration) overrides.push_back({"duration", dt_text(*spec.duration), "--duration"});
         const Scenario s = find_scenario(scenario, overrides);
-        Job job{engine, scenario,   s.name, s, dt, s.steps(dt), folder_name(engine, s.name, dt),
+        Job job{engine,
+                scenario,
+                s.name,
+                s,
+                dt,
+                s.steps(dt),
+                folder_name(engine, s.name, dt),
                 options_for(spec, engine)};
         // Two jobs of one folder would overwrite each other, the survivor
         // depending on --jobs: the matrix is refused, naming both.

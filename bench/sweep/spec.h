@@ -19,7 +19,7 @@ namespace modalbench::sweep {
 struct EngineOption {
   std::string scope;  ///< "" every variant, "ode" an engine's, "ode:quickstep" one variant's
   std::string name;
-  std::string value;  ///< as text, as `--engine-opt` takes it
+  std::string value;          ///< as text, as `--engine-opt` takes it
   bool command_line = false;  ///< given with --engine-opt (overrides the file's)
   std::string source;         ///< where it was given, for errors; not in the manifest
 };

@@ -617,7 +617,8 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
                   const EngineOptions& options) {
   check_engine_options(kEngineName, options, variant.options);
   check_double_precision();
-  if (variant.name == "multibody") return build_multibody(s, dt);  // options checked above: it takes none
+  if (variant.name == "multibody")
+    return build_multibody(s, dt);  // options checked above: it takes none
   return build_rigidbody(s, dt, options);
 }
 

@@ -69,10 +69,9 @@ class CompareTest : public ::testing::Test {
       fs::create_directories(shared);
       auto sweep = [&](const std::string& name, const std::string& args,
                        const std::string& env = "") {
-        const std::string command =
-            fmt::format("{} '{}' sweep {} {} --out '{}' >/dev/null 2>'{}' </dev/null", env,
-                        MODALBENCH_CLI, kMatrix, args, (shared / name).string(),
-                        (shared / (name + ".log")).string());
+        const std::string command = fmt::format(
+            "{} '{}' sweep {} {} --out '{}' >/dev/null 2>'{}' </dev/null", env, MODALBENCH_CLI,
+            kMatrix, args, (shared / name).string(), (shared / (name + ".log")).string());
         return std::system(command.c_str()) == 0;
       };
       ok_ = sweep("a", "--dt 1e-2,5e-3") && sweep("a2", "--dt 1e-2,5e-3") &&
@@ -210,9 +209,8 @@ TEST_F(CompareTest, FewerQuickStepIterationsMakeTheErrorsWorseAndExitOne) {
   EXPECT_NE(r.out.find("WORSE:"), std::string::npos) << r.out;
   double last = INFINITY;
   for (const Json& m : c["metrics"]) {
-    const double size = m["relative_change"].is_number()
-                            ? std::abs(m["relative_change"].get<double>())
-                            : INFINITY;
+    const double size =
+        m["relative_change"].is_number() ? std::abs(m["relative_change"].get<double>()) : INFINITY;
     EXPECT_LE(size, last) << m.dump();
     last = size;
   }
@@ -241,11 +239,15 @@ TEST_F(CompareTest, RunsOfDifferentMatricesListTheJobsInOneOnly) {
     EXPECT_EQ(o["status"], "ok");
   }
   for (const Json& m : c["metrics"]) {
-    if (m["dt"].is_number()) {
-      EXPECT_EQ(m["dt"], 1e-2);
-      EXPECT_EQ(m["change"], 0.0) << m.dump();
-    }
+    EXPECT_TRUE(m["dt"].is_number()) << m.dump();
+    EXPECT_EQ(m["dt"], 1e-2);
+    EXPECT_EQ(m["change"], 0.0) << m.dump();
   }
+  // The observed orders are fitted over other steps (5e-3 against 2e-3):
+  // another measurement, named and not compared.
+  ASSERT_EQ(c["notes"].size(), 2u) << c["notes"].dump();
+  EXPECT_NE(c["notes"][0].get<std::string>().find("observed order not compared"),
+            std::string::npos);
   const auto r = compare("a", "c");
   EXPECT_NE(r.out.find("jobs in one run only"), std::string::npos) << r.out;
 }
@@ -273,14 +275,14 @@ TEST_F(CompareTest, BadInputIsNamedWithExitTwo) {
   };
   const std::string a = run_dir("a").string();
   const fs::path missing = dir_ / "missing";
-  expect_error(run_command(MODALBENCH_CLI,
-                           fmt::format("compare '{}' '{}'", missing.string(), a), dir_),
-               fmt::format("BEFORE_DIR {}: does not exist", missing.string()));
+  expect_error(
+      run_command(MODALBENCH_CLI, fmt::format("compare '{}' '{}'", missing.string(), a), dir_),
+      fmt::format("BEFORE_DIR {}: does not exist", missing.string()));
   const fs::path empty = dir_ / "empty";
   fs::create_directories(empty);
-  expect_error(run_command(MODALBENCH_CLI, fmt::format("compare '{}' '{}'", a, empty.string()),
-                           dir_),
-               fmt::format("AFTER_DIR {}: is not a results folder", empty.string()));
+  expect_error(
+      run_command(MODALBENCH_CLI, fmt::format("compare '{}' '{}'", a, empty.string()), dir_),
+      fmt::format("AFTER_DIR {}: is not a results folder", empty.string()));
   write_text(dir_ / "file", "x");
   expect_error(run_command(MODALBENCH_CLI,
                            fmt::format("compare '{}' '{}'", a, (dir_ / "file").string()), dir_),
@@ -289,9 +291,9 @@ TEST_F(CompareTest, BadInputIsNamedWithExitTwo) {
   const fs::path damaged = dir_ / "damaged";
   fs::copy(run_dir("a"), damaged, fs::copy_options::recursive);
   write_text(damaged / "manifest.json", "{\"inputs\": 3");
-  expect_error(run_command(MODALBENCH_CLI,
-                           fmt::format("compare '{}' '{}'", a, damaged.string()), dir_),
-               (damaged / "manifest.json").string());
+  expect_error(
+      run_command(MODALBENCH_CLI, fmt::format("compare '{}' '{}'", a, damaged.string()), dir_),
+      (damaged / "manifest.json").string());
   expect_error(compare("a", "a", "--tolerance -1"), "--tolerance -1: must be");
   expect_error(compare("a", "a", "--tolerance abc"), "--tolerance abc: must be");
   expect_error(compare("a", "a", fmt::format("--bench-before '{}'", kBench.string())),
@@ -334,11 +336,11 @@ TEST_F(CompareTest, TheTimeIsComparedThroughTheBenchmarksMediansAndNeverGates) {
 
 TEST_F(CompareTest, TheReportSaysWhatChangedAgainstItsBaseline) {
   const fs::path report = dir_ / "report";
-  const auto r = run_command(MODALBENCH_CLI,
-                             fmt::format("report '{}' --baseline '{}' --out '{}'",
-                                         run_dir("a").string(), run_dir("b").string(),
-                                         report.string()),
-                             dir_);
+  const auto r =
+      run_command(MODALBENCH_CLI,
+                  fmt::format("report '{}' --baseline '{}' --out '{}'", run_dir("a").string(),
+                              run_dir("b").string(), report.string()),
+                  dir_);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string md = read_text(report / "README.md");
   const auto at = md.find("## What changed");
@@ -354,16 +356,24 @@ TEST_F(CompareTest, TheReportSaysWhatChangedAgainstItsBaseline) {
       << section;
   EXPECT_NE(section.find("would exit 1"), std::string::npos) << section;
   EXPECT_NE(section.find("ode:quickstep engine\\_info.iterations"), std::string::npos) << section;
-  const Json largest = c["metrics"][0];
-  EXPECT_NE(section.find(largest["metric"].get<std::string>().substr(0, 10)), std::string::npos)
+  // The largest change is the table's first row (Markdown escapes '_').
+  std::string largest = c["metrics"][0]["metric"].get<std::string>();
+  for (std::size_t i = largest.find('_'); i != std::string::npos; i = largest.find('_', i + 2)) {
+    largest.replace(i, 1, "\\_");
+  }
+  const auto table = section.find("| job | metric |");
+  ASSERT_NE(table, std::string::npos) << section;
+  const auto first_row = section.find('\n', section.find('\n', table) + 1) + 1;
+  EXPECT_NE(section.substr(first_row, section.find('\n', first_row) - first_row).find(largest),
+            std::string::npos)
       << section;
   EXPECT_NE(read_text(report / "index.html").find("What changed"), std::string::npos);
   // A baseline that is not a results folder stops the report with its name.
-  const auto bad = run_command(MODALBENCH_CLI,
-                               fmt::format("report '{}' --baseline '{}' --out '{}'",
-                                           run_dir("a").string(), (dir_ / "nowhere").string(),
-                                           (dir_ / "report2").string()),
-                               dir_);
+  const auto bad =
+      run_command(MODALBENCH_CLI,
+                  fmt::format("report '{}' --baseline '{}' --out '{}'", run_dir("a").string(),
+                              (dir_ / "nowhere").string(), (dir_ / "report2").string()),
+                  dir_);
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("nowhere: does not exist"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir_ / "report2"));

@@ -106,17 +106,18 @@ TEST_F(SweepEngineOptionsTest, TheFilesTablesApplyNarrowestFirstAndTheCommandLin
                          "[engine_options.\"ode:step\"]\niterations = 1\n";
   // ode's table gives iterations to ode:step too, which has none: refused,
   // naming the table and the variant.
-  expect_refused(sweep(fmt::format("--config '{}' --out '{}'", file.string(),
-                                   (dir_ / "refused").string())),
-                 "engine_options.\"ode\".iterations = 30: ode:step has no option 'iterations'",
-                 dir_ / "refused");
+  expect_refused(
+      sweep(fmt::format("--config '{}' --out '{}'", file.string(), (dir_ / "refused").string())),
+      "engine_options.\"ode\".iterations = 30: ode:step has no option 'iterations'",
+      dir_ / "refused");
   std::ofstream(file) << "engines = [\"ode:*\"]\nscenarios = [\"paper\"]\ndt = [1e-2]\n"
                          "[engine_options.ode]\nerp = 0.4\n"
                          "[engine_options.\"ode:quickstep\"]\nerp = 0.6\niterations = 30\n";
   const fs::path out = dir_ / "r";
-  const auto r = sweep(fmt::format("--config '{}' --engine-opt ode:quickstep:iterations=40 "
-                                   "--out '{}'",
-                                   file.string(), out.string()));
+  const auto r =
+      sweep(fmt::format("--config '{}' --engine-opt ode:quickstep:iterations=40 "
+                        "--out '{}'",
+                        file.string(), out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(metrics(out, "ode:step")["engine_info"]["erp"], "0.4");
   EXPECT_EQ(metrics(out, "ode:quickstep")["engine_info"]["erp"], "0.6");
@@ -179,8 +180,8 @@ TEST(EngineOptionLists, EveryFactoryTakesWhatItsVariantListsAndNothingElse) {
       for (double v : {o.min, o.max}) {
         const std::string text = fmt::format("{}", v);
         EXPECT_NO_THROW(build({{name, text}})) << ev.full_name() << " " << name << "=" << text;
-        EXPECT_EQ(modalbench::engine_option_problem(ev.full_name(), name, text, ev.variant->options),
-                  "");
+        EXPECT_EQ(
+            modalbench::engine_option_problem(ev.full_name(), name, text, ev.variant->options), "");
       }
       const std::string beyond = fmt::format("{}", o.max + 1.0);
       EXPECT_THROW(build({{name, beyond}}), modalbench::InputError)
