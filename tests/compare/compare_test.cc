@@ -368,6 +368,27 @@ TEST_F(CompareTest, TheReportSaysWhatChangedAgainstItsBaseline) {
             std::string::npos)
       << section;
   EXPECT_NE(read_text(report / "index.html").find("What changed"), std::string::npos);
+  // With both benchmarks, the time per step too (the same file twice: no change).
+  const fs::path timed = dir_ / "timed-report";
+  const auto t = run_command(
+      MODALBENCH_CLI,
+      fmt::format("report '{}' --bench '{}' --baseline '{}' --baseline-bench '{}' --out '{}'",
+                  run_dir("a").string(), kBench.string(), run_dir("b").string(), kBench.string(),
+                  timed.string()),
+      dir_);
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  const std::string timed_md = read_text(timed / "README.md");
+  const auto timed_at = timed_md.find("## What changed");
+  ASSERT_NE(timed_at, std::string::npos);
+  EXPECT_NE(timed_md.find("Time per step, the median", timed_at), std::string::npos);
+  const auto lonely =
+      run_command(MODALBENCH_CLI,
+                  fmt::format("report '{}' --baseline-bench '{}' --out '{}'", run_dir("a").string(),
+                              kBench.string(), (dir_ / "report3").string()),
+                  dir_);
+  EXPECT_EQ(lonely.exit_code, 2);
+  EXPECT_NE(lonely.err.find("give the baseline run with --baseline"), std::string::npos)
+      << lonely.err;
   // A baseline that is not a results folder stops the report with its name.
   const auto bad =
       run_command(MODALBENCH_CLI,
