@@ -256,6 +256,23 @@ std::vector<Metric> job_metrics(const Json& m, bool diverged) {
   return out;
 }
 
+}  // namespace
+
+// The size of a change in decades, |log10(|after| / |before|)|: symmetric,
+// so that an error divided by 1e4 ranks with one multiplied by 1e4 (a
+// relative change cannot fall below -100 %). A value lost, gained, or
+// changed from or to 0 is infinite; an unchanged one 0.
+double change_decades(double before, double after) {
+  if (std::isnan(before) && std::isnan(after)) return 0.0;
+  if (before == after) return 0.0;
+  if (std::isnan(before) || std::isnan(after) || before == 0.0 || after == 0.0) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return std::abs(std::log10(std::abs(after) / std::abs(before)));
+}
+
+namespace {
+
 MetricChange change_of(const JobId& job, const std::string& metric, const std::string& unit,
                        double before, double after, Better better, double tol) {
   MetricChange c;
@@ -266,14 +283,9 @@ MetricChange change_of(const JobId& job, const std::string& metric, const std::s
   c.after = after;
   c.change = after - before;
   c.relative = relative_change(before, after);
+  c.decades = change_decades(before, after);
   c.verdict = judge(before, after, better, tol);
   return c;
-}
-
-// Sorting by the size of a change: a value lost or gained, or a change from
-// 0, first; NaN before anything else.
-double size_of(double relative) {
-  return std::isnan(relative) ? std::numeric_limits<double>::infinity() : std::abs(relative);
 }
 
 Verdict status_verdict(const std::string& before, const std::string& after) {
@@ -537,10 +549,14 @@ Comparison compare_runs(const Options& o) {
           change_of(id, "observed_order", "", ob_, oa_, Better::kLarger, o.tolerance));
     }
   }
-  std::stable_sort(c.metrics.begin(), c.metrics.end(),
-                   [](const MetricChange& a, const MetricChange& b) {
-                     return size_of(a.relative) > size_of(b.relative);
-                   });
+  std::stable_sort(
+      c.metrics.begin(), c.metrics.end(), [](const MetricChange& a, const MetricChange& b) {
+        if (a.decades != b.decades) return a.decades > b.decades;
+        auto size = [](double change) {  // a value lost or gained first
+          return std::isnan(change) ? std::numeric_limits<double>::infinity() : std::abs(change);
+        };
+        return size(a.change) > size(b.change);
+      });
 
   // The time per step, when both benchmarks are given: never judged.
   if (bb && ba) {
@@ -563,10 +579,10 @@ Comparison compare_runs(const Options& o) {
         c.timing.push_back(t);
       }
     }
-    std::stable_sort(c.timing.begin(), c.timing.end(),
-                     [](const TimingChange& a, const TimingChange& b) {
-                       return size_of(a.relative) > size_of(b.relative);
-                     });
+    std::stable_sort(
+        c.timing.begin(), c.timing.end(), [](const TimingChange& a, const TimingChange& b) {
+          return change_decades(a.before_ns, a.after_ns) > change_decades(b.before_ns, b.after_ns);
+        });
   }
   return c;
 }
@@ -607,6 +623,7 @@ Json comparison_json(const Comparison& c) {
               {"after", number_json(m.after)},
               {"change", number_json(m.change)},
               {"relative_change", number_json(m.relative)},
+              {"decades", number_json(m.decades)},
               {"verdict", verdict_name(m.verdict)}});
     metrics.push_back(j);
   }
@@ -819,8 +836,8 @@ std::string comparison_markdown(const Comparison& c) {
     out += md_table({"job", "run", "status", "why"}, rows) + "\n";
   }
   out += fmt::format(
-      "## Accuracy\n\nEvery metric that changed at all, largest relative change first ({} of {} "
-      "compared; a tolerance of {} relative).\n\n",
+      "## Accuracy\n\nEvery metric that changed at all, largest change first (in decades, "
+      "|log10(after / before)|; {} of {} compared; a tolerance of {} relative).\n\n",
       changed_count(c), c.metrics.size(), c.tolerance);
   const auto rows = metric_rows(c, 0, true);
   out += rows.empty() ? "No metric changed.\n\n" : md_table(kMetricHeader, rows) + "\n";
@@ -875,7 +892,7 @@ std::string comparison_text(const Comparison& c, std::size_t limit) {
   }
   const std::size_t changed = changed_count(c);
   if (changed > 0) {
-    out += fmt::format("accuracy, largest relative change first{}:\n",
+    out += fmt::format("accuracy, largest change first (in decades, |log10(after / before)|){}:\n",
                        limit > 0 && changed > limit
                            ? fmt::format(" (the {} largest of {} changed)", limit, changed)
                            : "") +

@@ -48,8 +48,14 @@ struct MetricChange {
   double before = 0.0, after = 0.0;
   double change = 0.0;    ///< after - before
   double relative = 0.0;  ///< change / |before|; +-inf from 0; NaN when either is missing
+  double decades = 0.0;   ///< change_decades(before, after): what the lists are sorted by
   Verdict verdict = Verdict::kSame;
 };
+
+/// The size of a change, |log10(|after| / |before|)| (decades): symmetric
+/// in getting larger and smaller; infinite for a value lost, gained, or
+/// changed from or to 0; 0 when unchanged.
+double change_decades(double before, double after);
 
 /// A job whose status differs between the runs.
 struct StatusChange {
@@ -91,7 +97,7 @@ struct Comparison {
   /// engine_info setting that differs between matched jobs.
   std::vector<SideBySide> settings;
   std::size_t matched = 0;            ///< jobs in both
-  std::vector<MetricChange> metrics;  ///< every metric of every matched job, largest change first
+  std::vector<MetricChange> metrics;  ///< every metric of every matched job, largest decades first
   std::vector<StatusChange> statuses;
   std::vector<OnlyJob> only;
   std::vector<TimingChange> timing;  ///< largest change first

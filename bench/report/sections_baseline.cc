@@ -95,8 +95,9 @@ void baseline_section(Document& doc, const compare::Comparison& c) {
   if (t.rows.empty()) {
     doc.paragraph("No accuracy metric of a job in both runs moved.");
   } else {
-    doc.table(fmt::format("The {} largest accuracy changes of {} that moved, largest relative "
-                          "change first (modalbench compare --out lists every one).",
+    doc.table(fmt::format("The {} largest accuracy changes of {} that moved, largest first (in "
+                          "decades, |log10(this run / baseline)|; modalbench compare --out lists "
+                          "every one).",
                           t.rows.size(), moved),
               t);
   }
@@ -109,7 +110,7 @@ void baseline_section(Document& doc, const compare::Comparison& c) {
                          number(compare::format_relative(x.relative))});
     }
     doc.table(
-        "Time per step, the median over each benchmark's repetitions, largest relative change "
+        "Time per step, the median over each benchmark's repetitions, largest change "
         "first: reported, never judged (this machine's noise is tens of per cent).",
         tt);
   } else {

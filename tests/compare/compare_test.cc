@@ -203,14 +203,22 @@ TEST_F(CompareTest, FewerQuickStepIterationsMakeTheErrorsWorseAndExitOne) {
     EXPECT_EQ(s["what"].get<std::string>().rfind("ode:step", 0), std::string::npos) << s.dump();
   }
   EXPECT_TRUE(options && info) << c["settings"].dump();
-  // The table on stdout: largest relative change first.
+  // Largest change first, in decades (|log10(after / before)|), so that an
+  // error divided by 10 ranks with one multiplied by 10.
   const auto r = compare("b", "a", "--limit 0");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.out.find("WORSE:"), std::string::npos) << r.out;
   double last = INFINITY;
   for (const Json& m : c["metrics"]) {
-    const double size =
-        m["relative_change"].is_number() ? std::abs(m["relative_change"].get<double>()) : INFINITY;
+    const double size = m["decades"].is_number() ? m["decades"].get<double>() : INFINITY;
+    if (m["before"].is_number() && m["after"].is_number() && m["before"] != 0.0 &&
+        m["after"] != 0.0) {
+      EXPECT_NEAR(size,
+                  std::abs(std::log10(std::abs(m["after"].get<double>()) /
+                                      std::abs(m["before"].get<double>()))),
+                  1e-12)
+          << m.dump();
+    }
     EXPECT_LE(size, last) << m.dump();
     last = size;
   }
