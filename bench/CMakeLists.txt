@@ -7,6 +7,7 @@
 #   frf/     the frequency response: grid, spans, harmonic fit, peaks, points
 #   score/   a trajectory another tool wrote, checked and measured like a run
 #   stability/ the stability boundary: growth test, search, theory, trials
+#   compare/ two runs compared: accuracy, statuses, time per step, versions
 #   report/  reading a results folder, the document and its figures, the
 #            ranking, the report folder
 #   cli/     `modalbench`: main and one thin file per command
@@ -16,6 +17,7 @@ add_subdirectory(sweep)
 add_subdirectory(frf)
 add_subdirectory(score)
 add_subdirectory(stability)
+add_subdirectory(compare)
 add_subdirectory(report)
 add_subdirectory(cli)
 if(MODALBENCH_BUILD_BENCHMARKS)

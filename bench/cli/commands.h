@@ -46,10 +46,11 @@ struct SweepOptions {
   int jobs = 0;                          ///< concurrent jobs; 0: the number of cores
   std::string out;
   bool resume = false;
-  bool verbose = false;              ///< a line per job on a terminal too
-  std::optional<std::string> shard;  ///< "I/N"
-  std::int64_t output_every = 0;     ///< trajectory.csv stride; 0: from trajectory_rows
-  bool stability = false;            ///< also the stability search into <out>/stability/
+  bool stability = false;                   ///< also the stability search into <out>/stability/
+  bool verbose = false;                     ///< a line per job on a terminal too
+  std::optional<std::string> shard;         ///< "I/N"
+  std::int64_t output_every = 0;            ///< trajectory.csv stride; 0: from trajectory_rows
+  std::vector<std::string> engine_options;  ///< "[ENGINE[:VARIANT]:]NAME=VALUE"
 };
 int run_sweep(const SweepOptions& options);
 
@@ -103,6 +104,7 @@ struct ScoreOptions {
   bool json = false;
 };
 int run_score(const ScoreOptions& options);
+
 struct StabilityOptions {
   std::vector<std::string> engines;  ///< "engine:variant" names or globs
   ScenarioOptions scenario;
@@ -112,6 +114,16 @@ struct StabilityOptions {
   bool json = false;
 };
 int run_stability(const StabilityOptions& options);
+
+struct CompareOptions {
+  std::string before, after;              ///< results folders
+  std::string bench_before, bench_after;  ///< modalbench-bench JSONs, both or neither
+  std::string tolerance = "1e-6";         ///< relative; text, so that a bad one is named
+  std::string out;                        ///< folder for compare.md and compare.json, or empty
+  int limit = 40;                         ///< rows of each table on stdout; 0: all
+};
+/// Exit 1 when an accuracy metric or a status got worse, else 0.
+int run_compare(const CompareOptions& options);
 
 using ReportOptions = report::Options;
 int run_report(const ReportOptions& options);
