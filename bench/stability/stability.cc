@@ -33,12 +33,6 @@ class CoreStepper final : public Stepper {
   std::int64_t k_ = 0;
 };
 
-bool divergent(const State& s) {
-  return !std::isfinite(s.theta) || !std::isfinite(s.x) || !std::isfinite(s.thetadot) ||
-         !std::isfinite(s.xdot) || std::abs(s.theta) > kDivergenceLimit ||
-         std::abs(s.x) > kDivergenceLimit;
-}
-
 // The one-step map fitted as the trajectory streams by: the normal
 // equations G = sum w^2 z_k z_k^T, B = sum w^2 z_{k+1} z_k^T of the least
 // squares A = B G^-1, with z the state in energy-norm units (and, when
