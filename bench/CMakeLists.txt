@@ -5,6 +5,7 @@
 #   sweep/   the job matrix, its jobs as child processes, summaries,
 #            convergence orders, merging shards
 #   frf/     the frequency response: grid, spans, harmonic fit, peaks, points
+#   cost/    the cost to reach an accuracy, from a sweep and its timings
 #   report/  reading a results folder, the document and its figures, the
 #            ranking, the report folder
 #   cli/     `modalbench`: main and one thin file per command
@@ -12,6 +13,7 @@
 add_subdirectory(common)
 add_subdirectory(sweep)
 add_subdirectory(frf)
+add_subdirectory(cost)
 add_subdirectory(report)
 add_subdirectory(cli)
 if(MODALBENCH_BUILD_BENCHMARKS)

@@ -91,3 +91,8 @@ foreach(name IN LISTS MODALBENCH_ENGINES)
 endforeach()
 modalbench_test(engines_test ${engine_tests})
 target_link_libraries(engines_test PRIVATE modalbench::engines fmt::fmt)
+
+# The cost to reach an accuracy: its functions on synthetic work-precision
+# curves, and `modalbench cost` through the binary.
+modalbench_cli_test(cost_test cost/cost_test.cc cost/cost_cli_test.cc)
+target_link_libraries(cost_test PRIVATE modalbench::cost)

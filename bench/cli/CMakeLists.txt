@@ -2,6 +2,7 @@
 add_executable(modalbench
   main.cc
   analyze.cc
+  cost.cc
   frf.cc
   list.cc
   merge.cc
@@ -13,6 +14,6 @@ add_executable(modalbench
   timing.cc
 )
 target_link_libraries(modalbench PRIVATE
-  modalbench::sweep modalbench::frf modalbench::report modalbench::bench_common
+  modalbench::sweep modalbench::frf modalbench::cost modalbench::report modalbench::bench_common
   modalbench::core modalbench::scenarios modalbench::engines
   CLI11::CLI11 fmt::fmt modalbench::warnings)

@@ -176,6 +176,24 @@ int main(int argc, char** argv) {
       ->required()
       ->type_name("FILE");
 
+  modalbench::cli::CostOptions cost_options;
+  CLI::App* cost = app.add_subcommand(
+      "cost",
+      "The CPU time per simulated second each variant needs to reach RMS theta errors of 1e-3, "
+      "1e-6 and 1e-9 rad, and its efficiency");
+  cost->add_option("results", cost_options.results, "A sweep's results folder")
+      ->required()
+      ->type_name("RESULTS_DIR");
+  cost->add_option("--bench", cost_options.bench, "modalbench-bench JSON output")
+      ->required()
+      ->type_name("BENCH.json");
+  cost->add_option("--scenario", cost_options.scenarios,
+                   "Only this scenario of the sweep (repeatable; default: every one)")
+      ->type_name("NAME");
+  cost->add_option("--out", cost_options.out, "Also write the table as CSV to this file")
+      ->type_name("FILE");
+  cost->add_flag("--json", cost_options.json, "Print the table as JSON");
+
   modalbench::cli::FrfOptions frf_options;
   frf_options.scenario.scenario = "forced";
   CLI::App* frf = app.add_subcommand(
@@ -262,6 +280,7 @@ int main(int argc, char** argv) {
     if (*reference) return modalbench::cli::run_reference(reference_options);
     if (*timing) return modalbench::cli::run_timing(timing_options);
     if (*workprecision) return modalbench::cli::run_workprecision(wp_options);
+    if (*cost) return modalbench::cli::run_cost(cost_options);
     if (*frf) return modalbench::cli::run_frf(frf_options);
     if (*report) return modalbench::cli::run_report(report_options);
     return 2;  // unreachable: require_subcommand(1, 1)

@@ -64,6 +64,21 @@ Json metrics_json(const RunResult& r) {
   Json statistics = Json::object();
   for (const auto& [name, value] : r.engine_statistics) statistics[name] = value;
   const double simulated = r.trajectory.t.back();
+  // The machine-independent cost (docs/model.md, "Dynamics evaluations"):
+  // the adapter's count of the engine's dynamics evaluations, and what it
+  // counts; null where the engine reports none.
+  Json evaluations = nullptr;
+  for (const auto& [name, value] : r.engine_statistics) {
+    if (name != "dynamics_evaluations") continue;
+    std::string counted;
+    for (const auto& [key, text] : r.engine_info) {
+      if (key == "dynamics_evaluations") counted = text;
+    }
+    evaluations = {{"total", value},
+                   {"per_step", r.steps > 0 ? Json(value / static_cast<double>(r.steps))
+                                            : Json(nullptr)},
+                   {"counted", counted}};
+  }
   return {
       {"engine", r.engine},
       {"variant", r.variant},
@@ -107,6 +122,7 @@ Json metrics_json(const RunResult& r) {
                                                      {"rail_max_abs", r.constraint_drift->rail}}
                                               : Json(nullptr)},
       {"engine_statistics", statistics},
+      {"dynamics_evaluations", evaluations},
   };
 }
 

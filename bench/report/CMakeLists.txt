@@ -16,6 +16,7 @@ add_library(modalbench_report STATIC
   results.cc
   sections.cc
   sections_findings.cc
+  sections_cost.cc
   sections_damping.cc
   sections_frf.cc
   system.cc
@@ -23,6 +24,6 @@ add_library(modalbench_report STATIC
 add_library(modalbench::report ALIAS modalbench_report)
 target_link_libraries(modalbench_report
   PUBLIC modalbench::bench_common
-  PRIVATE modalbench::sweep modalbench::engines fmt::fmt modalbench::warnings)
+  PRIVATE modalbench::sweep modalbench::cost modalbench::engines fmt::fmt modalbench::warnings)
 # Includes the header of the commit built.
 add_dependencies(modalbench_report modalbench_build_info)

@@ -25,6 +25,7 @@ td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: now
 td.good { background: #e5f5e0 !important; }
 td.bad { background: #fde0dd !important; color: #8b0000; font-weight: bold; }
 td.note { color: #555; font-size: .95em; }
+td.best { font-weight: bold; background: #e5f5e0 !important; }
 figure { margin: 1em 0 2em; }
 figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
 figcaption { font-size: .9em; color: #333; margin-top: .3em; }
@@ -45,6 +46,8 @@ std::string html_cell_class(Cell::Tone tone) {
       return " class=\"bad\"";
     case Cell::Tone::kNote:
       return " class=\"note\"";
+    case Cell::Tone::kBest:
+      return " class=\"num best\"";
     case Cell::Tone::kPlain:
       break;
   }
@@ -295,8 +298,9 @@ std::string render_markdown(const Document& doc) {
           out += "|";
           for (const Cell& c : row) {
             const std::string text = markdown_cell(c.text);
-            out += c.tone == Cell::Tone::kBad ? fmt::format(" **{}** |", text)
-                                              : fmt::format(" {} |", text);
+            out += c.tone == Cell::Tone::kBad || c.tone == Cell::Tone::kBest
+                       ? fmt::format(" **{}** |", text)
+                       : fmt::format(" {} |", text);
           }
           out += "\n";
         }

@@ -13,7 +13,8 @@ namespace modalbench::report {
 /// A table cell: its text and how it reads (a class of the HTML page).
 struct Cell {
   std::string text;
-  enum class Tone { kPlain, kNumber, kGood, kBad, kNote } tone = Tone::kPlain;
+  /// kBest: the best of its column, in bold (a number).
+  enum class Tone { kPlain, kNumber, kGood, kBad, kNote, kBest } tone = Tone::kPlain;
 
   Cell() = default;
   Cell(std::string t, Tone k = Tone::kPlain) : text(std::move(t)), tone(k) {}  // NOLINT

@@ -4,42 +4,66 @@
 #include <cmath>
 #include <numeric>
 
+#include "bench/cost/cost.h"
+
 namespace modalbench::report {
 
 Ranking rank_engines(const Report& r) {
   Ranking k;
-  double lo_cost = INFINITY, hi_cost = 0.0, lo_err = INFINITY, hi_err = 0.0;
+  double lo_cost = INFINITY, hi_cost = 0.0;
   for (const VariantData& v : r.variants) {
     for (const WorkPoint& w : work_points(r, v)) {
       lo_cost = std::min(lo_cost, w.cost);
       hi_cost = std::max(hi_cost, w.cost);
-      lo_err = std::min(lo_err, w.error);
-      hi_err = std::max(hi_err, w.error);
     }
   }
   if (!(hi_cost > 0.0)) return k;
-  // Accuracy targets: decades of the peak theta from 1e-2 down to the best
-  // reached; cost budgets: the decades the measured costs span.
-  const double peak = std::isfinite(r.theta_peak) ? r.theta_peak : 1.0;
-  for (int d = 2; d <= 12 && k.targets.size() < 4; d += 2) {
-    const double t = peak * std::pow(10.0, -d);
-    if (t >= lo_err) k.targets.push_back(t);
+  // Accuracy targets: the cost-to-accuracy table's (1e-3, 1e-6, 1e-9 rad),
+  // each variant's cost to reach it interpolated on its own work-precision
+  // points within its asymptotic range (bench/cost/cost.h), so that engines
+  // are compared at the same accuracy rather than at whichever of the
+  // sweep's steps happens to land below it. Only targets some variant
+  // reaches place the engines. Cost budgets: the decades the measured
+  // costs span.
+  Json rows = Json::array();
+  for (const Json& row : r.results.summary) {
+    if (row.value("scenario", "") == r.scenario) rows.push_back(row);
+  }
+  const std::vector<cost::VariantCost> costs =
+      cost::cost_table(rows, *r.bench, cost::kTargets, {{r.scenario, r.default_dt}});
+  const std::size_t n = r.engines.size();
+  std::vector<std::vector<Best>> fastest(n, std::vector<Best>(std::size(cost::kTargets)));
+  std::vector<bool> reached(std::size(cost::kTargets), false);
+  for (std::size_t e = 0; e < n; ++e) {
+    for (std::size_t i : r.engines[e].variants) {
+      const VariantData& v = r.variants[i];
+      for (const cost::VariantCost& c : costs) {
+        if (c.ladder.engine != v.engine || c.ladder.variant != v.variant) continue;
+        for (std::size_t t = 0; t < c.targets.size(); ++t) {
+          const cost::TargetCost& tc = c.targets[t];
+          if (!cost::reached(tc.reach) || !std::isfinite(tc.cost)) continue;
+          reached[t] = true;
+          Best& b = fastest[e][t];
+          if (!(tc.cost >= b.value)) b = {tc.cost, v.variant, tc.dt};
+        }
+      }
+    }
+  }
+  k.fastest.assign(n, {});
+  for (std::size_t t = 0; t < reached.size(); ++t) {
+    if (!reached[t]) continue;
+    k.targets.push_back(cost::kTargets[t]);
+    for (std::size_t e = 0; e < n; ++e) k.fastest[e].push_back(fastest[e][t]);
   }
   for (double b = std::pow(10.0, std::ceil(std::log10(lo_cost)));
        b <= hi_cost * 10.0 && k.budgets.size() < 4; b *= 10.0) {
     k.budgets.push_back(b);
   }
-  const std::size_t n = r.engines.size();
-  k.fastest.assign(n, std::vector<Best>(k.targets.size()));
   k.most_accurate.assign(n, std::vector<Best>(k.budgets.size()));
   for (std::size_t e = 0; e < n; ++e) {
     for (std::size_t i : r.engines[e].variants) {
       const VariantData& v = r.variants[i];
       for (const WorkPoint& w : work_points(r, v)) {
-        for (std::size_t t = 0; t < k.targets.size(); ++t) {
-          Best& b = k.fastest[e][t];
-          if (w.error <= k.targets[t] && !(w.cost >= b.value)) b = {w.cost, v.variant, w.dt};
-        }
         for (std::size_t t = 0; t < k.budgets.size(); ++t) {
           Best& b = k.most_accurate[e][t];
           if (w.cost <= k.budgets[t] && !(w.error >= b.value)) b = {w.error, v.variant, w.dt};

@@ -151,6 +151,7 @@ void write_report(const Options& o) {
     timing_table(doc, r);
     doc.heading(2, "Work-precision", "work-precision");
     doc.figure(work_figure(plot, r));
+    cost_section(doc, r);
   } else {
     doc.paragraph("No timing benchmark was given (--bench): see What is missing.");
   }

@@ -44,6 +44,10 @@ void order_table(Document& doc, const Report& r);
 /// ns per step: step, with read-back, the engine's own, the floor.
 void timing_table(Document& doc, const Report& r);
 
+/// The cost to reach RMS theta errors of 1e-3, 1e-6 and 1e-9 rad, per
+/// scenario with a ladder of timed steps, with its findings (sections_cost.cc).
+void cost_section(Document& doc, const Report& r);
+
 /// The ranking of engines with its reasons (sections_findings.cc).
 void ranking_section(Document& doc, const Report& r, const Ranking& k);
 

@@ -148,17 +148,21 @@ void ranking_section(Document& doc, const Report& r, const Ranking& k) {
     return;
   }
   doc.paragraph(fmt::format(
-      "On {}, from the work-precision points (each variant at each dt of the sweep): for each "
-      "accuracy, the engine whose cheapest variant reaches it; for each cost budget, the engine "
-      "whose variant within it is the most accurate. Each criterion places the engines 1, 2, "
-      "...; one that cannot meet a criterion places after every one that can. Engines are "
-      "ranked by their mean place. Only the measured steps count: an engine may do better at a "
-      "dt the sweep did not try.",
+      "On {}: for each accuracy of the cost-to-accuracy table (1e-3, 1e-6 and 1e-9 rad, "
+      "those some variant reaches), the engine whose cheapest variant reaches it at the least "
+      "CPU time per simulated second, as Cost to accuracy interpolates it on the variant's own "
+      "work-precision points within its asymptotic range (a measured step alone would favour "
+      "whichever ladder happens to land just below the target); for each cost budget, the "
+      "engine whose variant within it is the most accurate, from the measured points (each "
+      "variant at each dt of the sweep). Each criterion places the engines 1, 2, ...; one that "
+      "cannot meet a criterion places after every one that can. Engines are ranked by their "
+      "mean place. Nothing is extrapolated past a ladder: an engine may do better at a dt the "
+      "sweep did not try.",
       r.scenario));
   Table t{{"place", "engine", "mean place"}, {}};
   for (double target : k.targets) {
     t.header.push_back(
-        fmt::format("fastest to RMS theta <= {} rad ({} of peak)", sci(target),
+        fmt::format("least cost to RMS theta {} rad ({} of peak)", sci(target),
                     std::isfinite(r.theta_peak) ? sig(target / r.theta_peak, 2) : "-"));
   }
   for (double budget : k.budgets) {

@@ -44,6 +44,7 @@ const std::vector<std::string> kSummaryColumns = {"engine",
                                                   "measured_zeta_2",
                                                   "reference_zeta_1",
                                                   "reference_zeta_2",
+                                                  "dynamics_evaluations_per_step",
                                                   "diverged_at",
                                                   "signal",
                                                   "message",
@@ -92,6 +93,11 @@ Json metrics_row(const JsonField& m) {
           {"measured_zeta_2", pair_element(m, "measured_damping_ratio", 1)},
           {"reference_zeta_1", pair_element(m, "reference_damping_ratio", 0)},
           {"reference_zeta_2", pair_element(m, "reference_damping_ratio", 1)},
+          // null where an older metrics.json, or an engine, has none
+          {"dynamics_evaluations_per_step",
+           m.has("dynamics_evaluations") && m["dynamics_evaluations"].has("per_step")
+               ? m["dynamics_evaluations"]["per_step"].number_or_null()
+               : Json(nullptr)},
           {"engine_version", m["engine_info"].has("engine_version")
                                  ? m["engine_info"]["engine_version"].string()
                                  : std::string()}};

@@ -13,6 +13,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -103,6 +104,20 @@ struct Collision {
 // calls that did not step. maxSubSteps = 0 takes exactly one step of dt, with
 // no interpolation. Returns the number of steps Bullet took (always 1).
 int step_once(btDiscreteDynamicsWorld& world, double dt) { return world.stepSimulation(dt, 0); }
+
+// The solver's iterations of a step, from its own analytics: each call of
+// the sequential-impulse solver records the iterations it used (it stops
+// early once its residual falls to the threshold). `calls_before` is its
+// call count before the step; a step with no call adds nothing.
+void count_solver_iterations(const btSolverAnalyticsData& a, int calls_before,
+                             std::int64_t& calls, std::int64_t& iterations) {
+  const int new_calls = a.m_numSolverCalls - calls_before;
+  if (new_calls <= 0) return;
+  calls += new_calls;
+  // Only the last call's count is kept: one call per step here (every
+  // constraint in one batch), which the solver_calls statistic shows.
+  iterations += static_cast<std::int64_t>(new_calls) * std::max(a.m_numIterationsUsed, 0);
+}
 
 std::string vector_text(const btVector3& v) {
   return fmt::format("({:.17g}, {:.17g}, {:.17g})", v.x(), v.y(), v.z());
@@ -195,10 +210,14 @@ class MultibodySimulation final : public Simulation {
     world_->forwardKinematics();
     steps_ = 0;
     bullet_steps_ = 0;
+    solver_calls_ = 0;
+    solver_iterations_ = 0;
   }
 
   void step() override {
+    const int calls = solver_->m_analyticsData.m_numSolverCalls;
     bullet_steps_ += spring_and_step(time());
+    count_solver_iterations(solver_->m_analyticsData, calls, solver_calls_, solver_iterations_);
     ++steps_;
   }
 
@@ -216,7 +235,13 @@ class MultibodySimulation final : public Simulation {
   double time() const override { return static_cast<double>(steps_) * dt_; }
 
   std::vector<std::pair<std::string, double>> statistics() const override {
-    return {{"bullet_steps", static_cast<double>(bullet_steps_)}};
+    // Trap (counting evaluations, README): one forward dynamics per internal
+    // step (Bullet's own count); the solver's iterations from its own
+    // analytics, where it was called.
+    return {{"bullet_steps", static_cast<double>(bullet_steps_)},
+            {"dynamics_evaluations", static_cast<double>(bullet_steps_)},
+            {"solver_calls", static_cast<double>(solver_calls_)},
+            {"solver_iterations", static_cast<double>(solver_iterations_)}};
   }
 
  private:
@@ -278,6 +303,8 @@ class MultibodySimulation final : public Simulation {
   bool damped_or_forced_;
   std::int64_t steps_ = 0;
   std::int64_t bullet_steps_ = 0;
+  std::int64_t solver_calls_ = 0;
+  std::int64_t solver_iterations_ = 0;
   // Destroyed in reverse order: the multibody (after the destructor has
   // taken it out of the world), the world, the solver, the collision parts.
   std::unique_ptr<Collision> collision_;
@@ -386,10 +413,14 @@ class RigidbodySimulation final : public Simulation {
     cart_->clearForces();
     steps_ = 0;
     bullet_steps_ = 0;
+    solver_calls_ = 0;
+    solver_iterations_ = 0;
   }
 
   void step() override {
+    const int calls = solver_->m_analyticsData.m_numSolverCalls;
     bullet_steps_ += spring_and_step(time());
+    count_solver_iterations(solver_->m_analyticsData, calls, solver_calls_, solver_iterations_);
     ++steps_;
   }
 
@@ -417,7 +448,13 @@ class RigidbodySimulation final : public Simulation {
   }
 
   std::vector<std::pair<std::string, double>> statistics() const override {
-    return {{"bullet_steps", static_cast<double>(bullet_steps_)}};
+    // Trap (counting evaluations, README): one forward dynamics per internal
+    // step (Bullet's own count); the solver's iterations from its own
+    // analytics, where it was called.
+    return {{"bullet_steps", static_cast<double>(bullet_steps_)},
+            {"dynamics_evaluations", static_cast<double>(bullet_steps_)},
+            {"solver_calls", static_cast<double>(solver_calls_)},
+            {"solver_iterations", static_cast<double>(solver_iterations_)}};
   }
 
  private:
@@ -529,6 +566,8 @@ class RigidbodySimulation final : public Simulation {
   bool damped_or_forced_;
   std::int64_t steps_ = 0;
   std::int64_t bullet_steps_ = 0;
+  std::int64_t solver_calls_ = 0;
+  std::int64_t solver_iterations_ = 0;
   // Destroyed in reverse order, after the destructor has emptied the world:
   // the joints, the bodies, the shape, the world, the solver, the collision
   // parts.
@@ -555,6 +594,8 @@ EngineInfo common_info(double dt) {
       {"stepping", "stepSimulation(dt, 0): exactly one step of dt, no interpolation"},
       {"contacts", "none (no shapes in any pair)"},
       {"damping", "0 (linear and angular)"},
+      {"dynamics_evaluations",
+       "Bullet's internal steps (stepSimulation's count), one forward dynamics each"},
   };
 }
 

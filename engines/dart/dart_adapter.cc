@@ -250,8 +250,11 @@ class WorldSimulation final : public Simulation {
   double time() const override { return static_cast<double>(steps_) * dt_; }
 
   std::vector<std::pair<std::string, double>> statistics() const override {
+    // Trap (counting evaluations, README): World::step runs the forward
+    // dynamics once; DART's own frame count since reset() counts them.
     return {{"dart_frames", static_cast<double>(world_->getSimFrames())},
-            {"dart_contacts", static_cast<double>(contacts())}};
+            {"dart_contacts", static_cast<double>(contacts())},
+            {"dynamics_evaluations", static_cast<double>(world_->getSimFrames())}};
   }
 
   /// Contacts the constraint solver found in the last step.
@@ -298,6 +301,7 @@ BuildResult build(const Scenario& s, const Variant& /*variant*/, double dt,
       {"constraint_solver", "BoxedLcpConstraintSolver, Dantzig (DART's default; nothing to solve)"},
       {"spring", "joint forces (Joint::setForce) of the step's starting state"},
       {"contacts", "none (no collision shapes)"},
+      {"dynamics_evaluations", "World::step calls (DART's frame count), one forward dynamics each"},
       {"joint_damping",
        is_damped(s.parameters)
            ? fmt::format("revolute {}, prismatic {} (Joint::setDampingCoefficient; implicit); "

@@ -223,6 +223,7 @@ class MujocoSimulation final : public Simulation {
     d->time = 0.0;
     mj_forward(model_.get(), d);
     diverged_ = false;
+    forward_calls_at_start_ = d->timer[mjTIMER_FORWARD].number;
   }
 
   void step() override {
@@ -249,6 +250,17 @@ class MujocoSimulation final : public Simulation {
   }
 
   double time() const override { return data_->time; }
+
+  // Trap (counting evaluations, README): MuJoCo's own count of its forward
+  // dynamics, mjData's timer[mjTIMER_FORWARD].number (kept whether or not a
+  // timer callback is set): one mj_forward per step under Euler and
+  // implicit, four under RK4 (mj_step's own and RK4's three further
+  // stages), each with the spring's mjcb_passive. Counted since set_state(),
+  // whose own mj_forward is left out.
+  std::vector<std::pair<std::string, double>> statistics() const override {
+    return {{"dynamics_evaluations",
+             static_cast<double>(data_->timer[mjTIMER_FORWARD].number - forward_calls_at_start_)}};
+  }
 
   void engine_steps(std::int64_t n) override {
     // The spring is MuJoCo's own passive force (mjcb_passive), inside mj_step.
@@ -283,6 +295,7 @@ class MujocoSimulation final : public Simulation {
   std::unique_ptr<mjModel, ModelDeleter> model_;
   std::unique_ptr<mjData, DataDeleter> data_;
   bool diverged_ = false;
+  int forward_calls_at_start_ = 0;
 };
 
 BuildResult build(const Scenario& s, const Variant& variant, double dt,
@@ -312,6 +325,7 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
       {"forcing",
        is_forced(s.parameters) ? "mjcb_passive from d->time, every integrator stage" : "none"},
       {"armature", "0"},
+      {"dynamics_evaluations", "mj_forward calls (mjData timer[mjTIMER_FORWARD].number)"},
   };
   return {std::move(sim), "", std::move(info)};
 }

@@ -248,7 +248,11 @@ class OdeSimulation final : public Simulation {
   }
 
   std::vector<std::pair<std::string, double>> statistics() const override {
-    return {{"thetadot_spin_mismatch_max_abs", max_spin_mismatch_}};
+    // Trap (counting evaluations, README): ODE counts nothing of its own;
+    // each step is one call of its stepper, one solve of the constrained
+    // dynamics, counted here.
+    return {{"thetadot_spin_mismatch_max_abs", max_spin_mismatch_},
+            {"dynamics_evaluations", static_cast<double>(steps_)}};
   }
 
   const Settings& settings() const { return settings_; }
@@ -456,6 +460,12 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
                       "dJointAddHingeTorque and dJointAddSliderForce before each step, from the "
                       "joints' starting rates and the step's starting time (explicit)");
   }
+  info.emplace_back("dynamics_evaluations",
+                    is_quickstep(variant)
+                        ? "dWorldQuickStep calls, counted by the adapter; each runs the "
+                          "iterations setting, every one (ODE 0.16 counts none)"
+                        : "dWorldStep calls, counted by the adapter; each a direct (Dantzig "
+                          "LCP) solve, no iterations");
   info.emplace_back("auto_disable", "off");
   info.emplace_back("collision", "none (no geometry, no space)");
   return {std::move(sim), "", std::move(info)};

@@ -119,6 +119,8 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
                       : "none"},
       {"gravity", "Force::UniformGravity"},
       {"contacts", "none (no contact geometry)"},
+      {"dynamics_evaluations",
+       "realisations through Acceleration (Integrator::getNumRealizations)"},
   };
   // Trap (zero inertia, docs/adding-an-engine.md): a bob without rotational
   // inertia is modelled correctly (the Pin's inertia about the pivot is still

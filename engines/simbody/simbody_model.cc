@@ -185,6 +185,9 @@ struct Model::Impl {
   double dt;
   long long steps = 0;
   bool diverged = false;
+  // Realisations done by initialize() and the first stepTo() of
+  // set_state(), before any step.
+  long long realizations_at_start = 0;
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter;
   SimTK::GeneralForceSubsystem forces;
@@ -243,6 +246,7 @@ void Model::set_state(const ModelState& s) {
         "Simbody: the first stepTo() returned '{}' at t = {} s, not the start of the interval",
         SimTK::Integrator::getSuccessfulStepStatusString(status).c_str(), m.integrator->getTime()));
   }
+  m.realizations_at_start = m.integrator->getNumRealizations();
 }
 
 void Model::step() {
@@ -289,7 +293,12 @@ std::vector<std::pair<std::string, double>> Model::statistics() const {
   return {{"integrator_steps", i.getNumStepsTaken()},
           {"integrator_steps_attempted", i.getNumStepsAttempted()},
           {"error_test_failures", i.getNumErrorTestFailures()},
-          {"realizations", i.getNumRealizations()}};
+          {"realizations", i.getNumRealizations()},
+          // Trap (counting evaluations, README): Simbody's own count of the
+          // realisations through Acceleration (each an evaluation of the
+          // state derivatives) since set_state().
+          {"dynamics_evaluations",
+           static_cast<double>(i.getNumRealizations() - impl_->realizations_at_start)}};
 }
 
 void Model::record_forcing_times(std::vector<double>* times) {

@@ -345,6 +345,59 @@ TEST_F(ReportTest, TheDampingSectionIsComputedFromTheDampedJobs) {
 
 // --frf adds the Bode plots and the peaks of each frequency response given;
 // a folder that is not one is refused, naming its file.
+// The cost-to-accuracy section is the table `modalbench cost` computes from
+// the same sweep and benchmark: every variant at every target, the cheapest
+// of each column in bold, unreached cells shown, and findings from it.
+TEST_F(ReportTest, TheCostToAccuracySectionIsTheCostTable) {
+  const fs::path out = dir_ / "report";
+  ASSERT_EQ(report(sweep_, out).exit_code, 0);
+  const std::string md = read_text(out / "README.md");
+  const auto section = md.find("## Cost to accuracy");
+  ASSERT_NE(section, std::string::npos);
+  const std::string text = md.substr(section, md.find("\n## ", section + 4) - section);
+  const Result cost =
+      run(fmt::format("cost '{}' --bench '{}' --json --scenario paper", sweep_.string(),
+                      kBench.string()));
+  ASSERT_EQ(cost.exit_code, 0) << cost.err;
+  const Json table = Json::parse(cost.out);
+  ASSERT_EQ(table.size(), 4u);  // mujoco's three variants and ode:step
+  int reached = 0, unreached = 0;
+  for (const Json& c : table) {
+    const std::string variant = fmt::format("| {}:{} |", c["engine"].get<std::string>(),
+                                            c["variant"].get<std::string>());
+    const auto at = text.find(variant);
+    ASSERT_NE(at, std::string::npos) << variant;
+    const std::string line = text.substr(at, text.find('\n', at) - at);
+    for (const Json& t : c["targets"]) {
+      const Json& v = t["cpu_seconds_per_simulated_second"];
+      if (v.is_number()) {
+        ++reached;
+        EXPECT_NE(line.find(fmt::format("{:.3e}", v.get<double>())), std::string::npos)
+            << line << " lacks " << t;
+      } else {
+        ++unreached;
+        const std::string why = t["reach"] == "not_reached" ? "not reached"
+                                : t["reach"] == "below_floor" ? "below the floor"
+                                                              : "";
+        if (!why.empty()) {
+          EXPECT_NE(line.find(why), std::string::npos) << line;
+        }
+      }
+    }
+    // The evaluations per step beside the costs: MuJoCo's RK4 four, the others one.
+    EXPECT_EQ(c["dynamics_evaluations_per_step"].get<double>(),
+              c["variant"] == "rk4" ? 4.0 : 1.0)
+        << variant;
+  }
+  EXPECT_GT(reached, 0);
+  EXPECT_GT(unreached, 0);  // first order at 1e-9 rad on these steps
+  EXPECT_NE(text.find("**"), std::string::npos);  // the cheapest, in bold
+  EXPECT_NE(text.find("times cheaper than the next"), std::string::npos) << text;
+  EXPECT_NE(text.find("Dynamics evaluations per simulated second"), std::string::npos);
+  // The ranking says it uses these numbers.
+  EXPECT_NE(md.find("as Cost to accuracy interpolates it"), std::string::npos);
+}
+
 TEST_F(ReportTest, FrequencyResponsesGetBodePlotsAndTheirPeaks) {
   const fs::path frf = dir_ / "frf";
   const Result made = run(fmt::format(

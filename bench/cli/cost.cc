@@ -1,0 +1,113 @@
+// `modalbench cost`: the CPU time per simulated second each variant needs
+// to reach RMS theta errors of 1e-3, 1e-6 and 1e-9 rad, from a sweep and
+// modalbench-bench's timings (bench/cost/cost.h), and its efficiency at the
+// scenario's own dt: tables on stdout, or JSON, and a CSV.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "bench/cli/commands.h"
+#include "bench/common/benchmark_results.h"
+#include "bench/common/json.h"
+#include "bench/cost/cost.h"
+#include "core/error.h"
+
+namespace modalbench::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string cell(const cost::TargetCost& t) {
+  if (!cost::reached(t.reach)) return std::string(cost::reach_text(t.reach));
+  std::string s = fmt::format("{}{:.3g} s/s at dt {:.3g}",
+                              t.reach == cost::Reach::kAtCoarsest ? "<= " : "", t.cost, t.dt);
+  if (t.reach == cost::Reach::kOutsideRange) s += " (outside the asymptotic range)";
+  if (t.reach == cost::Reach::kMeasured) s += " (measured)";
+  return s;
+}
+
+}  // namespace
+
+int run_cost(const CostOptions& options) {
+  if (!fs::is_directory(options.results)) {
+    throw InputError(fmt::format("{}: no such results folder (write one with modalbench sweep)",
+                                 options.results));
+  }
+  const fs::path summary_path = fs::path(options.results) / "summary.json";
+  const auto summary = read_json(summary_path.string());
+  if (!summary || !summary->is_array()) {
+    throw InputError(fmt::format("{}: missing or not a sweep's summary (an array of jobs)",
+                                 summary_path.string()));
+  }
+  const BenchmarkResults bench = read_benchmark_results(options.bench);
+  const auto manifest = read_json((fs::path(options.results) / "manifest.json").string());
+
+  // Only the scenarios asked for, each of which must be in the sweep.
+  std::vector<std::string> in_sweep;
+  for (const Json& row : *summary) {
+    const std::string s = row.value("scenario", "");
+    if (std::find(in_sweep.begin(), in_sweep.end(), s) == in_sweep.end()) in_sweep.push_back(s);
+  }
+  for (const std::string& s : options.scenarios) {
+    if (std::find(in_sweep.begin(), in_sweep.end(), s) == in_sweep.end()) {
+      throw InputError(fmt::format("--scenario: '{}' is not a scenario of {}; allowed: {}", s,
+                                   summary_path.string(), fmt::join(in_sweep, ", ")));
+    }
+  }
+  Json rows = Json::array();
+  for (const Json& row : *summary) {
+    if (options.scenarios.empty() ||
+        std::find(options.scenarios.begin(), options.scenarios.end(),
+                  row.value("scenario", "")) != options.scenarios.end()) {
+      rows.push_back(row);
+    }
+  }
+  const std::vector<cost::VariantCost> table =
+      cost::cost_table(rows, bench, cost::kTargets,
+                       cost::scenario_dts(rows, manifest ? &*manifest : nullptr));
+  int timed = 0;
+  for (const cost::VariantCost& c : table) {
+    for (const cost::LadderPoint& p : c.ladder.points) timed += std::isfinite(p.cost) ? 1 : 0;
+  }
+  if (timed == 0) {
+    throw InputError(
+        fmt::format("{} and {}: no sweep job has a step/ benchmark at its variant, scenario and "
+                    "dt (run modalbench-bench on the sweep's steps)",
+                    summary_path.string(), options.bench));
+  }
+  if (!options.out.empty()) write_csv(options.out, cost::kCsvColumns, cost::cost_csv_rows(table));
+  if (options.json) {
+    fmt::print("{}\n", cost::cost_json(table).dump(2));
+    return 0;
+  }
+  std::string scenario;
+  for (const cost::VariantCost& c : table) {
+    if (c.ladder.scenario != scenario) {
+      scenario = c.ladder.scenario;
+      fmt::print("\n{}: CPU seconds per simulated second to reach an RMS theta error (rad)\n\n",
+                 scenario);
+      fmt::print("| variant | evaluations per step |");
+      for (double t : cost::kTargets) fmt::print(" {:g} |", t);
+      fmt::print(" efficiency (1/rad) |\n|---|---:|");
+      for (std::size_t i = 0; i < std::size(cost::kTargets); ++i) fmt::print("---|");
+      fmt::print("---:|\n");
+    }
+    fmt::print("| {}:{} | {} |", c.ladder.engine, c.ladder.variant,
+               std::isfinite(c.evaluations_per_step)
+                   ? fmt::format("{:.4g}", c.evaluations_per_step)
+                   : "-");
+    for (const cost::TargetCost& t : c.targets) fmt::print(" {} |", cell(t));
+    fmt::print(" {} |\n",
+               std::isfinite(c.efficiency)
+                   ? fmt::format("{:.3g} at dt {:g}", c.efficiency, c.efficiency_dt)
+                   : c.efficiency_note);
+  }
+  if (!options.out.empty()) fmt::print(stderr, "cost: wrote {}\n", options.out);
+  return 0;
+}
+
+}  // namespace modalbench::cli
