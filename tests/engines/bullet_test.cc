@@ -294,3 +294,39 @@ TEST(BulletTest, BadOptionsAreRejected) {
 
 }  // namespace
 }  // namespace modalbench
+
+namespace modalbench {
+namespace {
+
+// Bullet's own count of its internal steps, one forward dynamics each: one
+// per step. Its sequential-impulse solver records the iterations it used:
+// btRigidBody's hinge and slider are its constraints, solved in one call per
+// step that stops once its residual reaches the threshold (0 by default:
+// when the impulses no longer change), so fewer than the 10 allowed on
+// average, and exactly 1 when 1 is allowed; btMultiBody's joints are its
+// coordinates, and its solver, called with nothing to solve, stops after one.
+TEST(BulletTest, DynamicsEvaluationsAndSolverIterations) {
+  constexpr int kSteps = 500;
+  const Scenario s = scenario("paper");
+  for (const char* variant : {"multibody", "rigidbody"}) {
+    const auto sim = build_or_fail(variant, s, 1e-3);
+    ASSERT_TRUE(sim);
+    for (int i = 0; i < kSteps; ++i) sim->step();
+    EXPECT_EQ(testing::statistic(*sim, "dynamics_evaluations"), kSteps) << variant;
+    EXPECT_EQ(testing::statistic(*sim, "solver_calls"), kSteps) << variant;
+    const double per_step = testing::statistic(*sim, "solver_iterations") / kSteps;
+    if (std::string(variant) == "multibody") {
+      EXPECT_EQ(per_step, 1.0);
+    } else {
+      EXPECT_GT(per_step, 1.0);
+      EXPECT_LT(per_step, 10.0);
+    }
+  }
+  BuildResult one = build("rigidbody", s, 1e-3, {{"iterations", "1"}});
+  ASSERT_TRUE(one.simulation);
+  for (int i = 0; i < kSteps; ++i) one.simulation->step();
+  EXPECT_EQ(testing::statistic(*one.simulation, "solver_iterations"), kSteps);
+}
+
+}  // namespace
+}  // namespace modalbench

@@ -190,3 +190,20 @@ TEST(DartTest, InfoSaysHowDampingAndForcingAreBuilt) {
 
 }  // namespace
 }  // namespace modalbench
+
+namespace modalbench {
+namespace {
+
+// DART's own frame count: one World::step, one forward dynamics, per step,
+// from set_state() (World::reset).
+TEST(DartTest, DynamicsEvaluationsAreOneWorldStepPerStep) {
+  const auto sim = build_or_fail(scenario("damped"), 1e-3);
+  ASSERT_TRUE(sim);
+  for (int i = 0; i < 300; ++i) sim->step();
+  EXPECT_EQ(testing::statistic(*sim, "dynamics_evaluations"), 300.0);
+  sim->set_state(scenario("damped").initial_state());
+  EXPECT_EQ(testing::statistic(*sim, "dynamics_evaluations"), 0.0);
+}
+
+}  // namespace
+}  // namespace modalbench

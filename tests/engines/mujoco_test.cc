@@ -341,3 +341,30 @@ TEST(MujocoTest, InfoSaysHowDampingAndForcingAreBuilt) {
 
 }  // namespace
 }  // namespace modalbench
+
+namespace modalbench {
+namespace {
+
+// The dynamics evaluations are MuJoCo's own count of mj_forward calls:
+// one per step under Euler and implicit, four under RK4 (mj_step's own and
+// RK4's three further stages), on the undamped and the damped system alike;
+// counted from set_state(), whose own mj_forward is left out.
+TEST(MujocoTest, DynamicsEvaluationsAreTheSchemesForwardCalls) {
+  for (const char* name : {"paper", "damped"}) {
+    for (const auto& [variant, per_step] :
+         {std::pair{"euler", 1.0}, std::pair{"rk4", 4.0}, std::pair{"implicit", 1.0}}) {
+      const auto sim = build(variant, find_scenario(name));
+      ASSERT_TRUE(sim);
+      EXPECT_EQ(testing::statistic(*sim, "dynamics_evaluations"), 0.0) << variant;
+      for (int i = 0; i < 250; ++i) sim->step();
+      EXPECT_EQ(testing::statistic(*sim, "dynamics_evaluations"), 250 * per_step)
+          << variant << " on " << name;
+      sim->set_state(find_scenario(name).initial_state());
+      sim->step();
+      EXPECT_EQ(testing::statistic(*sim, "dynamics_evaluations"), per_step) << variant;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace modalbench

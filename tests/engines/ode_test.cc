@@ -313,3 +313,26 @@ TEST(OdeTest, StepsAllocateNothingInOde) {
 
 }  // namespace
 }  // namespace modalbench
+
+namespace modalbench {
+namespace {
+
+// ODE counts nothing: each step is one call of its stepper, one solve of
+// the constrained dynamics, which the adapter counts from set_state(). What
+// QuickStep iterates is its setting, recorded in the info.
+TEST(OdeTest, DynamicsEvaluationsAreOneStepperCallPerStep) {
+  for (const char* variant : {"step", "quickstep"}) {
+    BuildResult b = build(variant, find_scenario("damped"));
+    ASSERT_TRUE(b.simulation);
+    for (int i = 0; i < 300; ++i) b.simulation->step();
+    EXPECT_EQ(testing::statistic(*b.simulation, "dynamics_evaluations"), 300.0) << variant;
+    b.simulation->set_state(find_scenario("damped").initial_state());
+    EXPECT_EQ(testing::statistic(*b.simulation, "dynamics_evaluations"), 0.0) << variant;
+    EXPECT_NE(info_value(b.info, "dynamics_evaluations").find(
+                  std::string(variant) == "step" ? "dWorldStep calls" : "dWorldQuickStep calls"),
+              std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace modalbench

@@ -248,3 +248,63 @@ TEST(SimbodyTest, RungeKuttaAndVerletKeepTheirOrderOnForced) {
 
 }  // namespace
 }  // namespace modalbench
+
+namespace modalbench {
+namespace {
+
+// The dynamics evaluations are Simbody's realisations through Acceleration
+// since set_state(): at a fixed step, the scheme's stages (Merson 5,
+// Feldberg 6, RK3 3, RK2 2, semi-explicit Euler 1, its step-doubling
+// variant 2: the full step and the first half step share the start, the
+// second half step needs the midpoint; Verlet 2: its functional iteration
+// at the step's end; explicit Euler 1). Each step evaluates its starting
+// state when it begins (the end of the step before, ForcingIsEvaluatedAt-
+// EachStagesTime): the first step's start was set_state()'s, so the
+// Runge-Kutta schemes and semi-explicit Euler count one fewer over a run.
+TEST(SimbodyTest, DynamicsEvaluationsAreTheSchemesStages) {
+  const std::pair<const char*, double> cases[] = {
+      {"rkm", 5}, {"rkf", 6}, {"rk3", 3}, {"rk2", 2}, {"semi-explicit-euler", 1},
+      {"semi-explicit-euler2", 2}, {"verlet", 2}, {"explicit-euler", 1}};
+  constexpr int kSteps = 400;
+  for (const char* name : {"paper", "damped"}) {
+    for (const auto& [variant, per_step] : cases) {
+      const auto sim = build(variant, find_scenario(name), 1e-3);
+      ASSERT_TRUE(sim);
+      for (int i = 0; i < kSteps; ++i) sim->step();
+      EXPECT_NEAR(testing::statistic(*sim, "dynamics_evaluations"), kSteps * per_step, 1.0)
+          << variant << " on " << name;
+    }
+  }
+}
+
+// What is counted is what the forces see: on a forced system, every
+// realisation evaluates the forcing once (the forcing element records the
+// time of every evaluation), so over any run of steps the two counts agree.
+TEST(SimbodyTest, DynamicsEvaluationsAreTheForceEvaluations) {
+  const Parameters p = scenario("forced", {{"T0", "0.3"}}).parameters;
+  const engines::simbody::ModelParameters mp{
+      p.m1, p.m2, p.k, p.L, p.a, p.g, bob_inertia_cm(p), p.c_theta, p.c_x, p.T0, p.F0, p.Omega};
+  using engines::simbody::Method;
+  for (const Method m : {Method::kMerson, Method::kFeldberg, Method::kRk3, Method::kRk2,
+                         Method::kSemiExplicitEuler, Method::kSemiExplicitEuler2, Method::kVerlet,
+                         Method::kExplicitEuler, Method::kMersonAdaptive}) {
+    engines::simbody::Model model(mp, m, 1e-3);
+    model.set_state({0.1, 0.02, 0.5, -0.3});
+    auto evaluations = [&] {
+      for (const auto& [key, value] : model.statistics()) {
+        if (key == "dynamics_evaluations") return value;
+      }
+      return -1.0;
+    };
+    model.step();
+    const double before = evaluations();
+    std::vector<double> times;
+    model.record_forcing_times(&times);
+    for (int i = 0; i < 100; ++i) model.step();
+    model.record_forcing_times(nullptr);
+    EXPECT_EQ(evaluations() - before, static_cast<double>(times.size())) << static_cast<int>(m);
+  }
+}
+
+}  // namespace
+}  // namespace modalbench
