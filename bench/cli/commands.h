@@ -84,11 +84,11 @@ struct WorkPrecisionOptions {
 int run_workprecision(const WorkPrecisionOptions& options);
 
 struct CostOptions {
-  std::string results;                ///< a sweep's results folder
-  std::string bench;                  ///< modalbench-bench's JSON
-  std::vector<std::string> scenarios; ///< only these; empty: every scenario of the sweep
-  std::string out;                    ///< also write the CSV here, or empty
-  bool json = false;                  ///< print JSON instead of the tables
+  std::string results;                 ///< a sweep's results folder
+  std::string bench;                   ///< modalbench-bench's JSON
+  std::vector<std::string> scenarios;  ///< only these; empty: every scenario of the sweep
+  std::string out;                     ///< also write the CSV here, or empty
+  bool json = false;                   ///< print JSON instead of the tables
 };
 int run_cost(const CostOptions& options);
 

@@ -61,14 +61,13 @@ int run_cost(const CostOptions& options) {
   Json rows = Json::array();
   for (const Json& row : *summary) {
     if (options.scenarios.empty() ||
-        std::find(options.scenarios.begin(), options.scenarios.end(),
-                  row.value("scenario", "")) != options.scenarios.end()) {
+        std::find(options.scenarios.begin(), options.scenarios.end(), row.value("scenario", "")) !=
+            options.scenarios.end()) {
       rows.push_back(row);
     }
   }
-  const std::vector<cost::VariantCost> table =
-      cost::cost_table(rows, bench, cost::kTargets,
-                       cost::scenario_dts(rows, manifest ? &*manifest : nullptr));
+  const std::vector<cost::VariantCost> table = cost::cost_table(
+      rows, bench, cost::kTargets, cost::scenario_dts(rows, manifest ? &*manifest : nullptr));
   int timed = 0;
   for (const cost::VariantCost& c : table) {
     for (const cost::LadderPoint& p : c.ladder.points) timed += std::isfinite(p.cost) ? 1 : 0;
@@ -97,14 +96,12 @@ int run_cost(const CostOptions& options) {
       fmt::print("---:|\n");
     }
     fmt::print("| {}:{} | {} |", c.ladder.engine, c.ladder.variant,
-               std::isfinite(c.evaluations_per_step)
-                   ? fmt::format("{:.4g}", c.evaluations_per_step)
-                   : "-");
+               std::isfinite(c.evaluations_per_step) ? fmt::format("{:.4g}", c.evaluations_per_step)
+                                                     : "-");
     for (const cost::TargetCost& t : c.targets) fmt::print(" {} |", cell(t));
-    fmt::print(" {} |\n",
-               std::isfinite(c.efficiency)
-                   ? fmt::format("{:.3g} at dt {:g}", c.efficiency, c.efficiency_dt)
-                   : c.efficiency_note);
+    fmt::print(" {} |\n", std::isfinite(c.efficiency)
+                              ? fmt::format("{:.3g} at dt {:g}", c.efficiency, c.efficiency_dt)
+                              : c.efficiency_note);
   }
   if (!options.out.empty()) fmt::print(stderr, "cost: wrote {}\n", options.out);
   return 0;

@@ -74,10 +74,10 @@ Json metrics_json(const RunResult& r) {
     for (const auto& [key, text] : r.engine_info) {
       if (key == "dynamics_evaluations") counted = text;
     }
-    evaluations = {{"total", value},
-                   {"per_step", r.steps > 0 ? Json(value / static_cast<double>(r.steps))
-                                            : Json(nullptr)},
-                   {"counted", counted}};
+    evaluations = {
+        {"total", value},
+        {"per_step", r.steps > 0 ? Json(value / static_cast<double>(r.steps)) : Json(nullptr)},
+        {"counted", counted}};
   }
   return {
       {"engine", r.engine},

@@ -87,11 +87,11 @@ TargetCost one_target(const Ladder& ladder, double target) {
     const double dt = std::exp(std::log(a.dt) + f * std::log(b.dt / a.dt));
     // Evaluations per step are the scheme's, the same at both points for a
     // fixed-step scheme; their rate follows the interpolated dt.
-    const double evals = std::isfinite(a.evaluations) && std::isfinite(b.evaluations)
-                             ? std::exp(std::log(a.evaluations / a.dt) +
-                                        f * std::log((b.evaluations / b.dt) /
-                                                     (a.evaluations / a.dt)))
-                             : kNaN;
+    const double evals =
+        std::isfinite(a.evaluations) && std::isfinite(b.evaluations)
+            ? std::exp(std::log(a.evaluations / a.dt) +
+                       f * std::log((b.evaluations / b.dt) / (a.evaluations / a.dt)))
+            : kNaN;
     return {target, Reach::kInterpolated, cost, dt, evals};
   }
   // Below the range's finest error: a point beyond the range (in its floor)
@@ -112,30 +112,48 @@ TargetCost one_target(const Ladder& ladder, double target) {
 
 std::string_view reach_name(Reach r) {
   switch (r) {
-    case Reach::kInterpolated: return "interpolated";
-    case Reach::kAtCoarsest: return "at_coarsest_step";
-    case Reach::kMeasured: return "measured";
-    case Reach::kOutsideRange: return "outside_asymptotic_range";
-    case Reach::kNotReached: return "not_reached";
-    case Reach::kBelowFloor: return "below_floor";
-    case Reach::kDiverged: return "diverged";
-    case Reach::kNoTiming: return "no_timing";
-    case Reach::kNoResult: return "no_result";
+    case Reach::kInterpolated:
+      return "interpolated";
+    case Reach::kAtCoarsest:
+      return "at_coarsest_step";
+    case Reach::kMeasured:
+      return "measured";
+    case Reach::kOutsideRange:
+      return "outside_asymptotic_range";
+    case Reach::kNotReached:
+      return "not_reached";
+    case Reach::kBelowFloor:
+      return "below_floor";
+    case Reach::kDiverged:
+      return "diverged";
+    case Reach::kNoTiming:
+      return "no_timing";
+    case Reach::kNoResult:
+      return "no_result";
   }
   return "";
 }
 
 std::string_view reach_text(Reach r) {
   switch (r) {
-    case Reach::kInterpolated: return "interpolated";
-    case Reach::kAtCoarsest: return "at the coarsest step (at most)";
-    case Reach::kMeasured: return "measured (accuracy-controlled)";
-    case Reach::kOutsideRange: return "outside the asymptotic range";
-    case Reach::kNotReached: return "not reached";
-    case Reach::kBelowFloor: return "below the floor";
-    case Reach::kDiverged: return "diverged";
-    case Reach::kNoTiming: return "no timing";
-    case Reach::kNoResult: return "no result";
+    case Reach::kInterpolated:
+      return "interpolated";
+    case Reach::kAtCoarsest:
+      return "at the coarsest step (at most)";
+    case Reach::kMeasured:
+      return "measured (accuracy-controlled)";
+    case Reach::kOutsideRange:
+      return "outside the asymptotic range";
+    case Reach::kNotReached:
+      return "not reached";
+    case Reach::kBelowFloor:
+      return "below the floor";
+    case Reach::kDiverged:
+      return "diverged";
+    case Reach::kNoTiming:
+      return "no timing";
+    case Reach::kNoResult:
+      return "no result";
   }
   return "";
 }
@@ -319,18 +337,18 @@ Json cost_csv_rows(const std::vector<VariantCost>& table) {
   Json rows = Json::array();
   for (const VariantCost& c : table) {
     for (const TargetCost& t : c.targets) {
-      rows.push_back({{"engine", c.ladder.engine},
-                      {"variant", c.ladder.variant},
-                      {"scenario", c.ladder.scenario},
-                      {"rms_theta", t.target},
-                      {"reach", reach_name(t.reach)},
-                      {"cpu_seconds_per_simulated_second", number_or_null(t.cost)},
-                      {"dt", number_or_null(t.dt)},
-                      {"dynamics_evaluations_per_simulated_second",
-                       number_or_null(t.evaluations_per_second)},
-                      {"dynamics_evaluations_per_step", number_or_null(c.evaluations_per_step)},
-                      {"efficiency_dt", number_or_null(c.efficiency_dt)},
-                      {"efficiency_per_rad", number_or_null(c.efficiency)}});
+      rows.push_back(
+          {{"engine", c.ladder.engine},
+           {"variant", c.ladder.variant},
+           {"scenario", c.ladder.scenario},
+           {"rms_theta", t.target},
+           {"reach", reach_name(t.reach)},
+           {"cpu_seconds_per_simulated_second", number_or_null(t.cost)},
+           {"dt", number_or_null(t.dt)},
+           {"dynamics_evaluations_per_simulated_second", number_or_null(t.evaluations_per_second)},
+           {"dynamics_evaluations_per_step", number_or_null(c.evaluations_per_step)},
+           {"efficiency_dt", number_or_null(c.efficiency_dt)},
+           {"efficiency_per_rad", number_or_null(c.efficiency)}});
     }
   }
   return rows;

@@ -27,12 +27,12 @@ inline constexpr double kTargets[] = {1e-3, 1e-6, 1e-9};
 
 /// One job of a variant's ladder of steps on one scenario.
 struct LadderPoint {
-  double dt = kNaN;          ///< s
-  std::string status;        ///< the job's status ("ok", "diverged", ...)
-  double error = kNaN;       ///< RMS theta error against the nonlinear reference, rad
-  double cost = kNaN;        ///< CPU s per simulated s (step/ benchmark); NaN: no timing
-  double evaluations = kNaN; ///< dynamics evaluations per step; NaN: not reported
-  bool in_range = false;     ///< in the asymptotic range of the convergence analysis
+  double dt = kNaN;           ///< s
+  std::string status;         ///< the job's status ("ok", "diverged", ...)
+  double error = kNaN;        ///< RMS theta error against the nonlinear reference, rad
+  double cost = kNaN;         ///< CPU s per simulated s (step/ benchmark); NaN: no timing
+  double evaluations = kNaN;  ///< dynamics evaluations per step; NaN: not reported
+  bool in_range = false;      ///< in the asymptotic range of the convergence analysis
 };
 
 /// A variant's jobs on one scenario, coarsest dt first.
@@ -85,8 +85,8 @@ double efficiency(double error, double cost);
 /// its efficiency at the scenario's own dt.
 struct VariantCost {
   Ladder ladder;
-  std::string step_control;   ///< "fixed", "accuracy" or "" (not built here)
-  int range_points = 0;       ///< points in the asymptotic range
+  std::string step_control;  ///< "fixed", "accuracy" or "" (not built here)
+  int range_points = 0;      ///< points in the asymptotic range
   double range_dt_max = kNaN, range_dt_min = kNaN;
   std::vector<TargetCost> targets;
   double evaluations_per_step = kNaN;  ///< at the scenario's dt (else any ok job's)

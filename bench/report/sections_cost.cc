@@ -33,8 +33,8 @@ Cell target_cell(const TargetCost& t, bool evaluations, double best) {
   }
   const double v = value_of(t, evaluations);
   if (!std::isfinite(v)) return Cell(evaluations ? "not counted" : "no timing", Cell::Tone::kNote);
-  std::string text = fmt::format("{}{} (dt {})", t.reach == Reach::kAtCoarsest ? "<= " : "",
-                                 sci(v), sig(t.dt, 3));
+  std::string text =
+      fmt::format("{}{} (dt {})", t.reach == Reach::kAtCoarsest ? "<= " : "", sci(v), sig(t.dt, 3));
   if (t.reach == Reach::kOutsideRange) text += ", outside the asymptotic range";
   if (t.reach == Reach::kMeasured) text += ", measured";
   return Cell(std::move(text), v == best ? Cell::Tone::kBest : Cell::Tone::kNumber);
@@ -73,12 +73,12 @@ std::string finding(const std::vector<const VariantCost*>& rows, std::size_t i, 
   std::stable_sort(reached.begin(), reached.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   const auto& [v0, c0] = reached[0];
-  std::string s = fmt::format("RMS theta {} rad on {}{}: cheapest {}, {} {}{}", sig(target, 2),
-                              scenario, evaluations ? ", in evaluations" : "", full_name(*c0),
-                              sci(v0), unit,
-                              c0->targets[i].reach == Reach::kAtCoarsest
-                                  ? " (met at its coarsest step already: at most this)"
-                                  : "");
+  std::string s =
+      fmt::format("RMS theta {} rad on {}{}: cheapest {}, {} {}{}", sig(target, 2), scenario,
+                  evaluations ? ", in evaluations" : "", full_name(*c0), sci(v0), unit,
+                  c0->targets[i].reach == Reach::kAtCoarsest
+                      ? " (met at its coarsest step already: at most this)"
+                      : "");
   if (reached.size() > 1) {
     const auto& [v1, c1] = reached[1];
     s += fmt::format(", {:.3g} times cheaper than the next, {} ({})", v1 / v0, full_name(*c1),
@@ -153,18 +153,17 @@ void cost_section(Document& doc, const Report& r) {
       }
       if (!evaluations) t.header.push_back("efficiency (1/rad) at the scenario's dt");
       for (const VariantCost* c : rows) {
-        std::vector<Cell> row = {Cell(full_name(*c)),
-                                 number(std::isfinite(c->evaluations_per_step)
-                                            ? sig(c->evaluations_per_step, 4)
-                                            : "-")};
+        std::vector<Cell> row = {
+            Cell(full_name(*c)),
+            number(std::isfinite(c->evaluations_per_step) ? sig(c->evaluations_per_step, 4) : "-")};
         for (std::size_t i = 0; i < best.size(); ++i) {
           row.push_back(target_cell(c->targets[i], evaluations, best[i]));
         }
         if (!evaluations) {
-          row.push_back(std::isfinite(c->efficiency)
-                            ? number(fmt::format("{} (dt {})", sci(c->efficiency),
-                                                 sig(c->efficiency_dt, 3)))
-                            : Cell(c->efficiency_note, Cell::Tone::kNote));
+          row.push_back(
+              std::isfinite(c->efficiency)
+                  ? number(fmt::format("{} (dt {})", sci(c->efficiency), sig(c->efficiency_dt, 3)))
+                  : Cell(c->efficiency_note, Cell::Tone::kNote));
         }
         t.rows.push_back(std::move(row));
       }

@@ -109,8 +109,8 @@ int step_once(btDiscreteDynamicsWorld& world, double dt) { return world.stepSimu
 // the sequential-impulse solver records the iterations it used (it stops
 // early once its residual falls to the threshold). `calls_before` is its
 // call count before the step; a step with no call adds nothing.
-void count_solver_iterations(const btSolverAnalyticsData& a, int calls_before,
-                             std::int64_t& calls, std::int64_t& iterations) {
+void count_solver_iterations(const btSolverAnalyticsData& a, int calls_before, std::int64_t& calls,
+                             std::int64_t& iterations) {
   const int new_calls = a.m_numSolverCalls - calls_before;
   if (new_calls <= 0) return;
   calls += new_calls;

@@ -87,10 +87,10 @@ TEST_F(CostCliTest, JsonHasEveryTargetOfEveryVariant) {
   // 1e-6 rad at dt = (1e-11)^(1/4) = 1.78e-3, 400 ns per step.
   const double dt = std::pow(1e-6 / 1e5, 0.25);
   EXPECT_EQ(j[0]["targets"][1]["reach"], "interpolated");
-  EXPECT_NEAR(j[0]["targets"][1]["cpu_seconds_per_simulated_second"].get<double>(),
-              400e-9 / dt, 1e-9 * 400e-9 / dt);
-  EXPECT_NEAR(j[0]["targets"][1]["dynamics_evaluations_per_simulated_second"].get<double>(),
-              4 / dt, 1e-9 * 4 / dt);
+  EXPECT_NEAR(j[0]["targets"][1]["cpu_seconds_per_simulated_second"].get<double>(), 400e-9 / dt,
+              1e-9 * 400e-9 / dt);
+  EXPECT_NEAR(j[0]["targets"][1]["dynamics_evaluations_per_simulated_second"].get<double>(), 4 / dt,
+              1e-9 * 4 / dt);
   EXPECT_EQ(j[0]["dynamics_evaluations_per_step"], 4);
   // First order at 0.5 dt: 1e-3 at dt 2e-3, never 1e-6 on this ladder.
   EXPECT_EQ(j[1]["targets"][0]["reach"], "interpolated");
@@ -113,7 +113,8 @@ TEST_F(CostCliTest, TablesAndCsv) {
 }
 
 TEST_F(CostCliTest, BadInputIsOneLineNamingTheOption) {
-  expect_one_line_error(run("cost {}/nowhere --bench {}/bench.json"), "nowhere: no such results folder");
+  expect_one_line_error(run("cost {}/nowhere --bench {}/bench.json"),
+                        "nowhere: no such results folder");
   fs::create_directories(dir_ / "empty");
   expect_one_line_error(run("cost {}/empty --bench {}/bench.json"), "summary.json: missing");
   std::ofstream(dir_ / "bad.json") << "not json";

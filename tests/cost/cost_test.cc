@@ -68,7 +68,8 @@ struct Sweep {
 // e = C dt^p at the sweep's five steps.
 std::vector<Job> power_law(double c, double p, double ns = 100.0) {
   std::vector<Job> jobs;
-  for (double dt : {1e-2, 3e-3, 1e-3, 3e-4, 1e-4}) jobs.push_back({dt, c * std::pow(dt, p), "ok", ns});
+  for (double dt : {1e-2, 3e-3, 1e-3, 3e-4, 1e-4})
+    jobs.push_back({dt, c * std::pow(dt, p), "ok", ns});
   return jobs;
 }
 
@@ -141,8 +142,7 @@ TEST(CostTest, NotReachedWhenTheSmallestErrorIsAboveTheTarget) {
 TEST(CostTest, AFloorAboveTheTargetIsSaidSo) {
   // Falls as dt^2, then stops at 2e-8 (round-off): 1e-9 is below the floor.
   Sweep s;
-  s.add("floor", "paper",
-        {{1e-2, 1e-4}, {3e-3, 9e-6}, {1e-3, 1e-6}, {3e-4, 2e-8}, {1e-4, 2.1e-8}});
+  s.add("floor", "paper", {{1e-2, 1e-4}, {3e-3, 9e-6}, {1e-3, 1e-6}, {3e-4, 2e-8}, {1e-4, 2.1e-8}});
   const auto t = s.table();
   EXPECT_EQ(t[0].range_points, 4);
   EXPECT_EQ(t[0].targets[0].reach, Reach::kAtCoarsest);
@@ -156,8 +156,7 @@ TEST(CostTest, ANonMonotonicLadderInterpolatesOnlyWithinItsRange) {
   // is taken at its own cost, marked as outside the range, never
   // interpolated across the bump.
   Sweep s;
-  s.add("bumpy", "paper",
-        {{1e-2, 1e-3}, {3e-3, 1e-4}, {1e-3, 1e-5}, {3e-4, 3e-5}, {1e-4, 5e-7}});
+  s.add("bumpy", "paper", {{1e-2, 1e-3}, {3e-3, 1e-4}, {1e-3, 1e-5}, {3e-4, 3e-5}, {1e-4, 5e-7}});
   const auto t = s.table();
   EXPECT_EQ(t[0].range_points, 3);
   EXPECT_DOUBLE_EQ(t[0].range_dt_min, 1e-3);
@@ -214,7 +213,8 @@ TEST(CostTest, AnAccuracyControlledVariantTakesTheCheapestMeasuredPoint) {
   Ladder l;
   l.accuracy_control = true;
   // Its error does not follow dt (the reporting interval); the cost does.
-  l.points = {{1e-2, "ok", 2e-7, 5e-3, 100.0}, {1e-3, "ok", 1e-7, 2e-2, 100.0},
+  l.points = {{1e-2, "ok", 2e-7, 5e-3, 100.0},
+              {1e-3, "ok", 1e-7, 2e-2, 100.0},
               {1e-4, "ok", 3e-7, 1e-1, 100.0}};
   const auto c = cost_to_accuracy(l, kTargets);
   EXPECT_EQ(c[0].reach, Reach::kMeasured);

@@ -97,7 +97,7 @@ TEST(OdeTest, QuickStepReportsItsUnconvergedHinge) {
   ASSERT_TRUE(twenty.constraint_drift && many.constraint_drift && step.constraint_drift);
   EXPECT_GT(twenty.constraint_drift->pivot, 1e-6);
   EXPECT_LT(many.constraint_drift->pivot, 2 * step.constraint_drift->pivot);
-  ASSERT_EQ(twenty.engine_statistics.size(), 1u);
+  ASSERT_EQ(twenty.engine_statistics.size(), 2u);  // and dynamics_evaluations
   EXPECT_EQ(twenty.engine_statistics[0].first, "thetadot_spin_mismatch_max_abs");
   EXPECT_GT(twenty.engine_statistics[0].second, 1e-2);
   EXPECT_LT(many.engine_statistics[0].second, 1e-6);
@@ -328,9 +328,10 @@ TEST(OdeTest, DynamicsEvaluationsAreOneStepperCallPerStep) {
     EXPECT_EQ(testing::statistic(*b.simulation, "dynamics_evaluations"), 300.0) << variant;
     b.simulation->set_state(find_scenario("damped").initial_state());
     EXPECT_EQ(testing::statistic(*b.simulation, "dynamics_evaluations"), 0.0) << variant;
-    EXPECT_NE(info_value(b.info, "dynamics_evaluations").find(
-                  std::string(variant) == "step" ? "dWorldStep calls" : "dWorldQuickStep calls"),
-              std::string::npos);
+    EXPECT_NE(
+        info_value(b.info, "dynamics_evaluations")
+            .find(std::string(variant) == "step" ? "dWorldStep calls" : "dWorldQuickStep calls"),
+        std::string::npos);
   }
 }
 

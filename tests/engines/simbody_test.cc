@@ -262,9 +262,14 @@ namespace {
 // EachStagesTime): the first step's start was set_state()'s, so the
 // Runge-Kutta schemes and semi-explicit Euler count one fewer over a run.
 TEST(SimbodyTest, DynamicsEvaluationsAreTheSchemesStages) {
-  const std::pair<const char*, double> cases[] = {
-      {"rkm", 5}, {"rkf", 6}, {"rk3", 3}, {"rk2", 2}, {"semi-explicit-euler", 1},
-      {"semi-explicit-euler2", 2}, {"verlet", 2}, {"explicit-euler", 1}};
+  const std::pair<const char*, double> cases[] = {{"rkm", 5},
+                                                  {"rkf", 6},
+                                                  {"rk3", 3},
+                                                  {"rk2", 2},
+                                                  {"semi-explicit-euler", 1},
+                                                  {"semi-explicit-euler2", 2},
+                                                  {"verlet", 2},
+                                                  {"explicit-euler", 1}};
   constexpr int kSteps = 400;
   for (const char* name : {"paper", "damped"}) {
     for (const auto& [variant, per_step] : cases) {

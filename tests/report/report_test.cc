@@ -355,16 +355,15 @@ TEST_F(ReportTest, TheCostToAccuracySectionIsTheCostTable) {
   const auto section = md.find("## Cost to accuracy");
   ASSERT_NE(section, std::string::npos);
   const std::string text = md.substr(section, md.find("\n## ", section + 4) - section);
-  const Result cost =
-      run(fmt::format("cost '{}' --bench '{}' --json --scenario paper", sweep_.string(),
-                      kBench.string()));
+  const Result cost = run(fmt::format("cost '{}' --bench '{}' --json --scenario paper",
+                                      sweep_.string(), kBench.string()));
   ASSERT_EQ(cost.exit_code, 0) << cost.err;
   const Json table = Json::parse(cost.out);
   ASSERT_EQ(table.size(), 4u);  // mujoco's three variants and ode:step
   int reached = 0, unreached = 0;
   for (const Json& c : table) {
-    const std::string variant = fmt::format("| {}:{} |", c["engine"].get<std::string>(),
-                                            c["variant"].get<std::string>());
+    const std::string variant =
+        fmt::format("| {}:{} |", c["engine"].get<std::string>(), c["variant"].get<std::string>());
     const auto at = text.find(variant);
     ASSERT_NE(at, std::string::npos) << variant;
     const std::string line = text.substr(at, text.find('\n', at) - at);
@@ -376,7 +375,7 @@ TEST_F(ReportTest, TheCostToAccuracySectionIsTheCostTable) {
             << line << " lacks " << t;
       } else {
         ++unreached;
-        const std::string why = t["reach"] == "not_reached" ? "not reached"
+        const std::string why = t["reach"] == "not_reached"   ? "not reached"
                                 : t["reach"] == "below_floor" ? "below the floor"
                                                               : "";
         if (!why.empty()) {
@@ -385,12 +384,11 @@ TEST_F(ReportTest, TheCostToAccuracySectionIsTheCostTable) {
       }
     }
     // The evaluations per step beside the costs: MuJoCo's RK4 four, the others one.
-    EXPECT_EQ(c["dynamics_evaluations_per_step"].get<double>(),
-              c["variant"] == "rk4" ? 4.0 : 1.0)
+    EXPECT_EQ(c["dynamics_evaluations_per_step"].get<double>(), c["variant"] == "rk4" ? 4.0 : 1.0)
         << variant;
   }
   EXPECT_GT(reached, 0);
-  EXPECT_GT(unreached, 0);  // first order at 1e-9 rad on these steps
+  EXPECT_GT(unreached, 0);                        // first order at 1e-9 rad on these steps
   EXPECT_NE(text.find("**"), std::string::npos);  // the cheapest, in bold
   EXPECT_NE(text.find("times cheaper than the next"), std::string::npos) << text;
   EXPECT_NE(text.find("Dynamics evaluations per simulated second"), std::string::npos);
