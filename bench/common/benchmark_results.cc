@@ -169,8 +169,10 @@ BenchmarkResults read_benchmark_results(const std::string& path) {
     const std::string unit = b.value("time_unit", "ns");
     const double ns =
         field(b, "cpu_time", path, where).get<double>() * ns_per_unit(path, name, unit);
-    if (b.contains("dt") && b["dt"].is_number()) run.dt = b["dt"].get<double>();
     const bool aggregate = b.value("run_type", "iteration") == "aggregate";
+    // The step from an iteration run's counter: an aggregate's "dt" is that
+    // statistic of the counter (the coefficient of variation's is 0).
+    if (!aggregate && b.contains("dt") && b["dt"].is_number()) run.dt = b["dt"].get<double>();
     const bool median_run = aggregate && b.value("aggregate_name", "") == "median";
     if (median_run) run.median_ns = ns;
     if (aggregate) {

@@ -51,6 +51,19 @@ class CostCliTest : public ::testing::Test {
                               {"cpu_time", ns},
                               {"time_unit", "ns"},
                               {"dt", dt}});
+        // With repetitions, Google Benchmark adds aggregates whose counters
+        // are statistics of the counter: the coefficient of variation's dt
+        // is 0, which must not become the benchmark's step.
+        benchmarks.push_back({{"name", name + "_cv"},
+                              {"run_name", name},
+                              {"run_type", "aggregate"},
+                              {"aggregate_name", "cv"},
+                              {"repetitions", 3},
+                              {"iterations", 3},
+                              {"real_time", 0.01},
+                              {"cpu_time", 0.01},
+                              {"time_unit", "ns"},
+                              {"dt", 0.0}});
       }
     }
     std::ofstream(dir_ / "results" / "summary.json") << summary.dump(1);
