@@ -81,8 +81,11 @@ std::string finding(const std::vector<const VariantCost*>& rows, std::size_t i, 
                       : "");
   if (reached.size() > 1) {
     const auto& [v1, c1] = reached[1];
-    s += fmt::format(", {:.3g} times cheaper than the next, {} ({})", v1 / v0, full_name(*c1),
-                     sci(v1));
+    // Within 1 %: a tie, not a ranking (the same scheme at the same step).
+    s += v1 / v0 < 1.01
+             ? fmt::format(", tied (within 1 %) with the next, {} ({})", full_name(*c1), sci(v1))
+             : fmt::format(", {:.3g} times cheaper than the next, {} ({})", v1 / v0, full_name(*c1),
+                           sci(v1));
   } else {
     s += ", the only variant that reaches it";
   }

@@ -190,10 +190,11 @@ void ranking_section(Document& doc, const Report& r, const Ranking& k) {
       const double best = winner(k.fastest, c);
       row.push_back(Cell(fmt::format("{} s/s ({}, dt {})", sci(b.value), b.variant, dt_str(b.dt)),
                          b.value == best ? Cell::Tone::kGood : Cell::Tone::kNumber));
-      why.push_back(b.value == best ? fmt::format("fastest to {} rad ({} at dt {} s)",
-                                                  sci(k.targets[c]), b.variant, dt_str(b.dt))
-                                    : fmt::format("{:.3g} times the fastest's cost to reach {} rad",
-                                                  b.value / best, sci(k.targets[c])));
+      why.push_back(b.value == best
+                        ? fmt::format("cheapest to {} rad ({} at dt {} s)", sci(k.targets[c]),
+                                      b.variant, dt_str(b.dt))
+                        : fmt::format("{:.3g} times the cheapest's cost to reach {} rad",
+                                      b.value / best, sci(k.targets[c])));
     }
     for (std::size_t c = 0; c < k.budgets.size(); ++c) {
       const Best& b = k.most_accurate[e][c];
