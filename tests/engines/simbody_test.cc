@@ -282,6 +282,21 @@ TEST(SimbodyTest, DynamicsEvaluationsAreTheSchemesStages) {
   }
 }
 
+// Verlet's functional iteration at the step's end is iterated to Simbody's
+// convergence test: 2 evaluations per step at dt 1e-3 on `paper`, more at a
+// coarser step, where the iteration converges more slowly (measured over the
+// sweep's 10 s: 3.00 at dt 1e-2, 2.81 at 3e-3, 2.00 at 1e-3 and below).
+TEST(SimbodyTest, VerletIteratesMoreAtACoarserStep) {
+  const Scenario s = find_scenario("paper");
+  auto per_step = [&](double dt) {
+    const auto sim = build("verlet", s, dt);
+    for (int i = 0; i < 500; ++i) sim->step();
+    return testing::statistic(*sim, "dynamics_evaluations") / 500;
+  };
+  EXPECT_DOUBLE_EQ(per_step(1e-3), 2.0);
+  EXPECT_GT(per_step(1e-2), 2.5);
+}
+
 // What is counted is what the forces see: on a forced system, every
 // realisation evaluates the forcing once (the forcing element records the
 // time of every evaluation), so over any run of steps the two counts agree.
