@@ -8,6 +8,7 @@
 #   score/   a trajectory another tool wrote, checked and measured like a run
 #   stability/ the stability boundary: growth test, search, theory, trials
 #   compare/ two runs compared: accuracy, statuses, time per step, versions
+#   cost/    the cost to reach an accuracy, from a sweep and its timings
 #   report/  reading a results folder, the document and its figures, the
 #            ranking, the report folder
 #   cli/     `modalbench`: main and one thin file per command
@@ -18,6 +19,7 @@ add_subdirectory(frf)
 add_subdirectory(score)
 add_subdirectory(stability)
 add_subdirectory(compare)
+add_subdirectory(cost)
 add_subdirectory(report)
 add_subdirectory(cli)
 if(MODALBENCH_BUILD_BENCHMARKS)

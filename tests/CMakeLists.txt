@@ -108,3 +108,8 @@ target_link_libraries(engines_test PRIVATE modalbench::engines fmt::fmt)
 # theory (the library directly) and `modalbench stability` through the binary.
 modalbench_cli_test(stability_test stability/stability_test.cc stability/stability_cli_test.cc)
 target_link_libraries(stability_test PRIVATE modalbench::stability)
+
+# The cost to reach an accuracy: its functions on synthetic work-precision
+# curves, and `modalbench cost` through the binary.
+modalbench_cli_test(cost_test cost/cost_test.cc cost/cost_cli_test.cc)
+target_link_libraries(cost_test PRIVATE modalbench::cost)

@@ -3,6 +3,7 @@ add_executable(modalbench
   main.cc
   analyze.cc
   compare.cc
+  cost.cc
   frf.cc
   list.cc
   merge.cc
@@ -17,6 +18,6 @@ add_executable(modalbench
 )
 target_link_libraries(modalbench PRIVATE
   modalbench::sweep modalbench::frf modalbench::score modalbench::stability modalbench::compare
-  modalbench::report modalbench::bench_common
+  modalbench::cost modalbench::report modalbench::bench_common
   modalbench::core modalbench::scenarios modalbench::engines
   CLI11::CLI11 fmt::fmt modalbench::warnings)

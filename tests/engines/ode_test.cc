@@ -97,7 +97,7 @@ TEST(OdeTest, QuickStepReportsItsUnconvergedHinge) {
   ASSERT_TRUE(twenty.constraint_drift && many.constraint_drift && step.constraint_drift);
   EXPECT_GT(twenty.constraint_drift->pivot, 1e-6);
   EXPECT_LT(many.constraint_drift->pivot, 2 * step.constraint_drift->pivot);
-  ASSERT_EQ(twenty.engine_statistics.size(), 1u);
+  ASSERT_EQ(twenty.engine_statistics.size(), 2u);  // and dynamics_evaluations
   EXPECT_EQ(twenty.engine_statistics[0].first, "thetadot_spin_mismatch_max_abs");
   EXPECT_GT(twenty.engine_statistics[0].second, 1e-2);
   EXPECT_LT(many.engine_statistics[0].second, 1e-6);
@@ -308,6 +308,30 @@ TEST(OdeTest, StepsAllocateNothingInOde) {
     EXPECT_EQ(g_ode_allocations, 0) << variant;
     EXPECT_EQ(testing::allocations() - before, 0) << variant;
     EXPECT_TRUE(std::isfinite(sum));
+  }
+}
+
+}  // namespace
+}  // namespace modalbench
+
+namespace modalbench {
+namespace {
+
+// ODE counts nothing: each step is one call of its stepper, one solve of
+// the constrained dynamics, which the adapter counts from set_state(). What
+// QuickStep iterates is its setting, recorded in the info.
+TEST(OdeTest, DynamicsEvaluationsAreOneStepperCallPerStep) {
+  for (const char* variant : {"step", "quickstep"}) {
+    BuildResult b = build(variant, find_scenario("damped"));
+    ASSERT_TRUE(b.simulation);
+    for (int i = 0; i < 300; ++i) b.simulation->step();
+    EXPECT_EQ(testing::statistic(*b.simulation, "dynamics_evaluations"), 300.0) << variant;
+    b.simulation->set_state(find_scenario("damped").initial_state());
+    EXPECT_EQ(testing::statistic(*b.simulation, "dynamics_evaluations"), 0.0) << variant;
+    EXPECT_NE(
+        info_value(b.info, "dynamics_evaluations")
+            .find(std::string(variant) == "step" ? "dWorldStep calls" : "dWorldQuickStep calls"),
+        std::string::npos);
   }
 }
 
