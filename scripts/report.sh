@@ -2,12 +2,13 @@
 # The main job, after the build: the main sweep (every engine variant on
 # every scenario of scenarios/main-sweep.toml, at its own duration and four
 # time steps: the default sweep without dt = 1e-4),
-# the timing benchmark of the steps the report plots, and the report of
-# both. Prints where the report is and how long each part took.
+# the timing benchmark of the steps the report plots, the frequency
+# responses, the stability boundary of every variant on paper, stiff and
+# damped, and the report of them all. Prints where the report is and how long each part took.
 #
 #   scripts/report.sh [OUT_DIR]     (default: results/<UTC date and time>)
 #
-# OUT_DIR gets sweep/ (the results folder), bench.json (modalbench-bench's
+# OUT_DIR gets sweep/ (the results folder, with stability/ in it), bench.json (modalbench-bench's
 # JSON), frf/ (the frequency responses, one folder per variant) and report/
 # (index.html, README.md, figures/, plots/, data/).
 # MODALBENCH_BIN (default build/bin) is where the binaries are;
@@ -68,13 +69,24 @@ for ev in mujoco:euler ode:step bullet:multibody dart:step simbody:semi-explicit
 done
 frf_s=$(seconds_since "$t")
 
-# 4. The report.
+# 4. The stability boundary of every variant on the three scenarios the
+#    report compares it on (undamped, stiff, damped): about 40 s on 2 cores.
+#    Into the sweep's folder, where the report reads it (as sweep --stability
+#    writes it, which would search every scenario of the sweep).
+t=$(now_ms)
+for s in paper stiff damped; do
+  "$bin/modalbench" stability --engine '*:*' --scenario "$s" --jobs "$jobs" \
+    --out "$out/sweep/stability/$s" >"$out/stability-$s.txt"
+done
+stability_s=$(seconds_since "$t")
+
+# 5. The report.
 t=$(now_ms)
 "$bin/modalbench" report "$out/sweep" --bench "$out/bench.json" --frf "${frf_dirs[@]}" \
   --out "$out/report"
 report_s=$(seconds_since "$t")
 
 echo "report.sh: sweep ${sweep_s} s, benchmark ${bench_s} s, frequency response ${frf_s} s," \
-  "report ${report_s} s;" \
+  "stability ${stability_s} s, report ${report_s} s;" \
   "$(seconds_since "$start") s in all"
 echo "report.sh: the report is $out/report/index.html (and README.md beside it)"

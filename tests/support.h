@@ -156,6 +156,16 @@ inline CommandResult run_command(const std::string& program, const std::string& 
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(out), read_text(err)};
 }
 
+/// A command's bad-input failure: exit 2, nothing on stdout, one line on
+/// stderr that contains `fragment`.
+inline void expect_one_line_error(const CommandResult& r, const std::string& fragment) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+  EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+}
+
 /// The edges of the scenario limits (scenarios/scenario.h), each with what it
 /// needs beside it to be valid on `paper` (a <= L, bob_radius < L, Omega
 /// when forced, a duration the reference's work allows): every value at its

@@ -21,34 +21,12 @@ namespace modalbench::cli {
 namespace {
 
 void print_summary(const RunResult& r) {
-  const ErrorStats& n = r.vs_nonlinear;
-  const ErrorStats& l = r.vs_linear;
   fmt::print("{}:{} on '{}', dt {} s, {} steps ({} s simulated) in {:.3g} s ({:.4g} ns/step)\n",
              r.engine, r.variant, r.scenario.name, r.dt, r.steps, r.trajectory.t.back(),
              r.wall_seconds,
              1e9 * r.wall_seconds / static_cast<double>(std::max<std::int64_t>(1, r.steps)));
   if (r.diverged) fmt::print("  DIVERGED at t = {} s\n", r.diverged_at);
-  fmt::print(
-      "  theta error vs nonlinear reference: rms {:.3e} rad ({:.3e} of peak), max {:.3e} rad\n",
-      n.rms[0], n.rms_normalized[0], n.max[0]);
-  fmt::print(
-      "  theta error vs eigen-solution:      rms {:.3e} rad ({:.3e} of peak), max {:.3e} rad\n",
-      l.rms[0], l.rms_normalized[0], l.max[0]);
-  fmt::print("  x error vs nonlinear reference:     rms {:.3e} m ({:.3e} of peak), max {:.3e} m\n",
-             n.rms[1], n.rms_normalized[1], n.max[1]);
-  fmt::print("  energy drift: final {:.3e}, largest {:.3e} (relative)\n", r.energy.final_value,
-             r.energy.max_abs);
-  if (r.constraint_drift) {
-    fmt::print("  constraint drift: pivot {:.3e} m, rail {:.3e} m (largest)\n",
-               r.constraint_drift->pivot, r.constraint_drift->rail);
-  }
-  for (int i = 0; i < 2; ++i) {
-    fmt::print(
-        "  mode {}: omega measured {:.9g} rad/s, reference {:.9g}, eigen {:.9g}; "
-        "growth rate {:.3e} 1/s\n",
-        i + 1, r.measured.omega(i), r.reference_fit.omega(i), r.modes.omega(i),
-        r.measured.growth_rate(i));
-  }
+  fmt::print("{}", measurements_text(r));
 }
 
 // The folders --out makes, removed again (if still empty) when the run

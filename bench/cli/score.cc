@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "bench/cli/commands.h"
+#include "bench/common/run_files.h"
 #include "bench/score/score.h"
 #include "core/error.h"
 
@@ -24,29 +25,12 @@ int run_score(const ScoreOptions& options) {
     return 0;
   }
   const RunResult& r = s.result;
-  const ErrorStats& n = r.vs_nonlinear;
   fmt::print(
       "{}:{} (external, version {}) on '{}', dt {} s, {} rows every {} step(s), {} s "
       "simulated: {}\n",
       s.tool, s.variant, s.tool_version, r.scenario.name, r.dt, s.rows, s.sample_every,
       r.trajectory.t.back(), s.status_text);
-  fmt::print(
-      "  theta error vs nonlinear reference: rms {:.3e} rad ({:.3e} of peak), max {:.3e} rad\n",
-      n.rms[0], n.rms_normalized[0], n.max[0]);
-  fmt::print(
-      "  theta error vs eigen-solution:      rms {:.3e} rad ({:.3e} of peak), max {:.3e} rad\n",
-      r.vs_linear.rms[0], r.vs_linear.rms_normalized[0], r.vs_linear.max[0]);
-  fmt::print("  x error vs nonlinear reference:     rms {:.3e} m ({:.3e} of peak), max {:.3e} m\n",
-             n.rms[1], n.rms_normalized[1], n.max[1]);
-  fmt::print("  energy drift: final {:.3e}, largest {:.3e} (relative)\n", r.energy.final_value,
-             r.energy.max_abs);
-  for (int i = 0; i < 2; ++i) {
-    fmt::print(
-        "  mode {}: omega measured {:.9g} rad/s, reference {:.9g}, eigen {:.9g}; "
-        "growth rate {:.3e} 1/s\n",
-        i + 1, r.measured.omega(i), r.reference_fit.omega(i), r.modes.omega(i),
-        r.measured.growth_rate(i));
-  }
+  fmt::print("{}", measurements_text(r));
   if (!written.empty()) fmt::print("  wrote {}\n", written);
   return 0;
 }

@@ -130,6 +130,30 @@ Json metrics_json(const RunResult& r) {
   };
 }
 
+std::string measurements_text(const RunResult& r) {
+  const ErrorStats& n = r.vs_nonlinear;
+  const ErrorStats& l = r.vs_linear;
+  std::string text = fmt::format(
+      "  theta error vs nonlinear reference: rms {:.3e} rad ({:.3e} of peak), max {:.3e} rad\n"
+      "  theta error vs eigen-solution:      rms {:.3e} rad ({:.3e} of peak), max {:.3e} rad\n"
+      "  x error vs nonlinear reference:     rms {:.3e} m ({:.3e} of peak), max {:.3e} m\n"
+      "  energy drift: final {:.3e}, largest {:.3e} (relative)\n",
+      n.rms[0], n.rms_normalized[0], n.max[0], l.rms[0], l.rms_normalized[0], l.max[0], n.rms[1],
+      n.rms_normalized[1], n.max[1], r.energy.final_value, r.energy.max_abs);
+  if (r.constraint_drift) {
+    text += fmt::format("  constraint drift: pivot {:.3e} m, rail {:.3e} m (largest)\n",
+                        r.constraint_drift->pivot, r.constraint_drift->rail);
+  }
+  for (int i = 0; i < 2; ++i) {
+    text += fmt::format(
+        "  mode {}: omega measured {:.9g} rad/s, reference {:.9g}, eigen {:.9g}; "
+        "growth rate {:.3e} 1/s\n",
+        i + 1, r.measured.omega(i), r.reference_fit.omega(i), r.modes.omega(i),
+        r.measured.growth_rate(i));
+  }
+  return text;
+}
+
 void write_run_files(const RunResult& r, const Json& metrics, const std::string& folder,
                      std::int64_t every, int digits) {
   write_trajectory(r, folder + "/trajectory.csv", every, digits);

@@ -22,6 +22,11 @@ inline constexpr int kResultsFormatVersion = 1;
 /// engine's info and statistics (docs/model.md, "Metrics").
 Json metrics_json(const RunResult& r);
 
+/// The lines `run` and `score` print after their first: the theta and x
+/// errors against both references, the energy drift, the constraint drift
+/// when there is one, and each mode's measured frequency and growth rate.
+std::string measurements_text(const RunResult& r);
+
 /// Writes `folder`/trajectory.csv (every `every`th step and the last, with
 /// `digits` significant digits, 0: exact) and then `metrics` (metrics_json of
 /// `r`) as `folder`/metrics.json, whose presence marks a complete result.

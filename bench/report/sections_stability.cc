@@ -43,9 +43,10 @@ void stability_section(Document& doc, const Report& r, Plotter& plot) {
   }
   if (by_scenario.empty()) {
     doc.paragraph(
-        "The sweep ran without its stability search (modalbench sweep --stability, or "
-        "stability = true in the sweep file), so the largest stable step of each variant is not "
-        "measured here; modalbench stability --engine '*:*' --scenario stiff measures it alone.");
+        "The sweep ran without its stability search (modalbench sweep --stability), so the "
+        "largest stable step of each variant is not measured here; modalbench stability "
+        "--engine '*:*' --scenario stiff --out RESULTS/stability/stiff adds it for one "
+        "scenario.");
     return;
   }
   doc.paragraph(

@@ -16,6 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using modalbench::testing::CommandResult;
+using modalbench::testing::expect_one_line_error;
 using Json = nlohmann::json;
 
 class StabilityCliTest : public ::testing::Test {
@@ -30,14 +31,6 @@ class StabilityCliTest : public ::testing::Test {
   }
   fs::path dir_;
 };
-
-void expect_one_line_error(const CommandResult& r, const std::string& fragment) {
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
-  ASSERT_FALSE(r.err.empty());
-  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
-  EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
-}
 
 const Json* variant(const Json& j, const std::string& name) {
   for (const Json& v : j["variants"]) {
