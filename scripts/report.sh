@@ -74,6 +74,7 @@ frf_s=$(seconds_since "$t")
 #    Into the sweep's folder, where the report reads it (as sweep --stability
 #    writes it, which would search every scenario of the sweep).
 t=$(now_ms)
+mkdir -p "$out/sweep/stability"
 for s in paper stiff damped; do
   "$bin/modalbench" stability --engine '*:*' --scenario "$s" --jobs "$jobs" \
     --out "$out/sweep/stability/$s" >"$out/stability-$s.txt"
