@@ -1,6 +1,8 @@
 // Helpers the test suites share.
 #pragma once
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -215,6 +218,32 @@ inline std::vector<std::vector<Override>> parameter_edges() {
        {"Omega", "1e4"},
        {"duration", "0.05"}},
   };
+}
+
+/// Artifacts a suite builds once per build of `binary` (a fixture sweep),
+/// shared with the other test processes ctest runs at the same time: under
+/// a lock on `folder`.lock, `folder` is kept when it holds `probe` and the
+/// stamp of this `binary` (its size and time); otherwise it is emptied and
+/// `build(folder)` makes it again, stamped when it returns true. Returns
+/// whether the artifacts are there.
+inline bool shared_artifacts(const std::filesystem::path& folder, const std::string& binary,
+                             const std::string& probe,
+                             const std::function<bool(const std::filesystem::path&)>& build) {
+  namespace fs = std::filesystem;
+  fs::create_directories(folder.parent_path());
+  const int lock = ::open((folder.string() + ".lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+  if (lock >= 0) ::flock(lock, LOCK_EX);
+  const std::string stamp = fmt::format("{} {}", fs::file_size(binary),
+                                        fs::last_write_time(binary).time_since_epoch().count());
+  bool ok = read_text(folder / "stamp") == stamp && fs::exists(folder / probe);
+  if (!ok) {
+    fs::remove_all(folder);
+    fs::create_directories(folder);
+    ok = build(folder);
+    if (ok) std::ofstream(folder / "stamp") << stamp;
+  }
+  if (lock >= 0) ::close(lock);  // and the lock with it
+  return ok;
 }
 
 }  // namespace modalbench::testing

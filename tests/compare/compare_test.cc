@@ -53,34 +53,21 @@ class CompareTest : public ::testing::Test {
 
   static void SetUpTestSuite() {
     if (!has_ode()) return;
-    const fs::path shared = fs::path(MODALBENCH_TEST_ARTIFACTS) / "compare-test-sweeps";
-    fs::create_directories(MODALBENCH_TEST_ARTIFACTS);
-    root_ = shared;
-    const int lock =
-        ::open((shared.string() + ".lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-    if (lock >= 0) ::flock(lock, LOCK_EX);
-    const std::string stamp =
-        fmt::format("{} {}", fs::file_size(MODALBENCH_CLI),
-                    fs::last_write_time(MODALBENCH_CLI).time_since_epoch().count());
-    if (read_text(shared / "stamp") == stamp) {
-      ok_ = true;
-    } else {
-      fs::remove_all(shared);
-      fs::create_directories(shared);
-      auto sweep = [&](const std::string& name, const std::string& args,
-                       const std::string& env = "") {
-        const std::string command = fmt::format(
-            "{} '{}' sweep {} {} --out '{}' >/dev/null 2>'{}' </dev/null", env, MODALBENCH_CLI,
-            kMatrix, args, (shared / name).string(), (shared / (name + ".log")).string());
-        return std::system(command.c_str()) == 0;
-      };
-      ok_ = sweep("a", "--dt 1e-2,5e-3") && sweep("a2", "--dt 1e-2,5e-3") &&
-            sweep("b", "--dt 1e-2,5e-3 --engine-opt ode:quickstep:iterations=100") &&
-            sweep("c", "--dt 1e-2,2e-3") &&
-            sweep("d", "--dt 1e-2,5e-3", "MODALBENCH_TEST_FAULT=ode:quickstep=segv");
-      if (ok_) write_text(shared / "stamp", stamp);
-    }
-    if (lock >= 0) ::close(lock);
+    root_ = fs::path(MODALBENCH_TEST_ARTIFACTS) / "compare-test-sweeps";
+    ok_ = modalbench::testing::shared_artifacts(
+        root_, MODALBENCH_CLI, "a/summary.json", [](const fs::path& shared) {
+          auto sweep = [&](const std::string& name, const std::string& args,
+                           const std::string& env = "") {
+            const std::string command = fmt::format(
+                "{} '{}' sweep {} {} --out '{}' >/dev/null 2>'{}' </dev/null", env, MODALBENCH_CLI,
+                kMatrix, args, (shared / name).string(), (shared / (name + ".log")).string());
+            return std::system(command.c_str()) == 0;
+          };
+          return sweep("a", "--dt 1e-2,5e-3") && sweep("a2", "--dt 1e-2,5e-3") &&
+                 sweep("b", "--dt 1e-2,5e-3 --engine-opt ode:quickstep:iterations=100") &&
+                 sweep("c", "--dt 1e-2,2e-3") &&
+                 sweep("d", "--dt 1e-2,5e-3", "MODALBENCH_TEST_FAULT=ode:quickstep=segv");
+        });
   }
 
   void SetUp() override {

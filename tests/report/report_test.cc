@@ -52,28 +52,16 @@ class ReportTest : public ::testing::Test {
     fs::remove_all(root_);
     fs::create_directories(root_);
     const fs::path shared = fs::path(MODALBENCH_TEST_ARTIFACTS) / "report-test-sweep";
-    fs::create_directories(MODALBENCH_TEST_ARTIFACTS);
     sweep_ = shared / "sweep";
     sweep_log_ = shared / "sweep.log";
-    const int lock =
-        ::open((shared.string() + ".lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-    if (lock >= 0) ::flock(lock, LOCK_EX);
-    const std::string stamp =
-        fmt::format("{} {}", fs::file_size(MODALBENCH_CLI),
-                    fs::last_write_time(MODALBENCH_CLI).time_since_epoch().count());
-    if (read_text(shared / "stamp") == stamp && fs::exists(sweep_ / "summary.json")) {
-      sweep_ok_ = true;
-    } else {
-      fs::remove_all(shared);
-      fs::create_directories(shared);
-      const std::string command = fmt::format(
-          "'{}' sweep --engines 'mujoco:*,ode:step' --scenarios paper,damped --dt 1e-2,3e-3,1e-3 "
-          "--duration 2 --jobs 2 --out '{}' >/dev/null 2>'{}' </dev/null",
-          MODALBENCH_CLI, sweep_.string(), sweep_log_.string());
-      sweep_ok_ = std::system(command.c_str()) == 0;
-      if (sweep_ok_) write_text(shared / "stamp", stamp);
-    }
-    if (lock >= 0) ::close(lock);  // and the lock with it
+    sweep_ok_ = modalbench::testing::shared_artifacts(
+        shared, MODALBENCH_CLI, "sweep/summary.json", [](const fs::path& folder) {
+          const std::string command = fmt::format(
+              "'{}' sweep --engines 'mujoco:*,ode:step' --scenarios paper,damped --dt "
+              "1e-2,3e-3,1e-3 --duration 2 --jobs 2 --out '{}' >/dev/null 2>'{}' </dev/null",
+              MODALBENCH_CLI, (folder / "sweep").string(), (folder / "sweep.log").string());
+          return std::system(command.c_str()) == 0;
+        });
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
 
