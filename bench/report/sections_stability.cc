@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -73,6 +74,8 @@ void stability_section(Document& doc, const Report& r, Plotter& plot) {
     }
   }
   std::vector<std::string> off_theory, unstable;
+  int with_theory = 0, near_theory = 0;  // found boundaries with a theory; within 2 % of it
+  std::map<std::string, std::pair<double, std::string>> largest;  // scenario -> (w, variant)
   for (std::size_t i = 0; i < order.size(); ++i) {
     const std::string& name = order[i];
     std::vector<Cell> row = {name};
@@ -92,6 +95,11 @@ void stability_section(Document& doc, const Report& r, Plotter& plot) {
       if (status == "found") {
         row.push_back(number(sig(w, 4) + theory));
         const double ratio = value_or_nan(v, "ratio");
+        if (std::isfinite(ratio)) {
+          ++with_theory;
+          if (std::abs(ratio - 1.0) <= 0.02) ++near_theory;
+        }
+        if (std::isfinite(w) && (!largest.count(s) || w > largest[s].first)) largest[s] = {w, name};
         if (std::isfinite(ratio) && std::abs(ratio - 1.0) > 0.02) {
           off_theory.push_back(fmt::format("{} on {}: {} against the theory's {} ({:+.1f} %)", name,
                                            s, sig(w, 4), sig(th, 4), 100 * (ratio - 1)));
@@ -137,6 +145,18 @@ void stability_section(Document& doc, const Report& r, Plotter& plot) {
                          body, {data}));
 
   std::vector<std::string> items;
+  if (with_theory > 0) {
+    items.push_back(fmt::format(
+        "{} of the {} boundaries found where the variant's scheme has a theory are within 2 % "
+        "of it.",
+        near_theory, with_theory));
+  }
+  for (const auto& [s, best] : largest) {
+    items.push_back(fmt::format(
+        "The largest step found on {}: {}, omega_2 dt_max = {} (variants still stable at the "
+        "search's cap aside).",
+        s, best.second, sig(best.first, 4)));
+  }
   if (!off_theory.empty()) {
     items.push_back(fmt::format("More than 2 % from the theory of their declared scheme: {}.",
                                 fmt::join(off_theory, "; ")));

@@ -151,6 +151,14 @@ TEST_F(StabilityCliTest, SweepStabilityAndTheReport) {
   EXPECT_NE(section.find("mujoco:euler"), std::string::npos) << section;
   EXPECT_NE(section.find("(2)"), std::string::npos) << section;  // the theory beside it
   EXPECT_NE(section.find("unstable at every dt tried"), std::string::npos) << section;
+  // The findings, computed: mujoco:euler is the only boundary found on each
+  // scenario, and semi-implicit Euler's is within 2 % of its theory.
+  EXPECT_NE(section.find("2 of the 2 boundaries found where the variant's scheme has a theory "
+                         "are within 2 % of it."),
+            std::string::npos)
+      << section;
+  EXPECT_NE(section.find("The largest step found on paper: mujoco:euler"), std::string::npos)
+      << section;
   EXPECT_TRUE(fs::exists(report / "data" / "stability.csv"));
 }
 
