@@ -168,7 +168,12 @@ void inject_test_fault(const EngineVariant& ev) {
   if (eq == std::string::npos || text.substr(0, eq) != ev.full_name()) return;
   const std::string kind = text.substr(eq + 1);
   if (kind == "abort") std::abort();
-  if (kind == "segv") std::raise(SIGSEGV);
+  if (kind == "segv") {
+    // A crash ends the process by the signal, as it does for a user; a
+    // sanitizer's own SIGSEGV handler would turn it into exit 1 instead.
+    std::signal(SIGSEGV, SIG_DFL);
+    std::raise(SIGSEGV);
+  }
   if (kind == "hang") {
     for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
   }
