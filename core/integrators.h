@@ -37,6 +37,16 @@ inline State semi_implicit_euler_implicit_damping_step(const Parameters& p, cons
   return {s.theta + dt * thetadot, s.x + dt * xdot, thetadot, xdot};
 }
 
+/// One forward (explicit) Euler step of the whole state: the positions from
+/// the starting velocities, the velocities from the starting accelerations
+/// (damping and forcing at t). Simbody's explicit-euler takes it; unstable
+/// at every step when undamped (docs/model.md, section 9).
+inline State explicit_euler_step(const Parameters& p, const State& s, double dt, double t = 0.0) {
+  const State d = derivative(p, s, t);
+  return {s.theta + dt * d.theta, s.x + dt * d.x, s.thetadot + dt * d.thetadot,
+          s.xdot + dt * d.xdot};
+}
+
 /// One classical fourth-order Runge-Kutta step, each stage at its own time
 /// (t, t + dt/2, t + dt/2, t + dt).
 inline State rk4_step(const Parameters& p, const State& s, double dt, double t = 0.0) {

@@ -144,12 +144,6 @@ StepperFactory core_stepper(CoreStep step) {
   };
 }
 
-State explicit_euler_step(const Parameters& p, const State& s, double dt, double t) {
-  const State d = derivative(p, s, t);
-  return {s.theta + dt * d.theta, s.x + dt * d.x, s.thetadot + dt * d.thetadot,
-          s.xdot + dt * d.xdot};
-}
-
 const char* outcome_name(Outcome o) {
   switch (o) {
     case Outcome::kStable:

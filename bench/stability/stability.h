@@ -38,12 +38,6 @@ using CoreStep = State (*)(const Parameters&, const State&, double, double);
 /// scenario's initial state, at times k dt.
 StepperFactory core_stepper(CoreStep step);
 
-/// One forward (explicit) Euler step of the whole state: the positions from
-/// the starting velocities, the velocities from the starting accelerations.
-/// Not one of core's integrators (no engine uses it but Simbody's
-/// explicit-euler): here for the unstable-everywhere case.
-State explicit_euler_step(const Parameters& p, const State& s, double dt, double t = 0.0);
-
 /// How one trial ended.
 enum class Outcome {
   kStable,    ///< ran the duration, no growth

@@ -112,13 +112,6 @@ State two_half_steps(const Parameters& p, const State& s, double dt, double t) {
                                   t + 0.5 * dt);
 }
 
-// One forward (explicit) Euler step of the whole state.
-State forward_euler_step(const Parameters& p, const State& s, double dt, double t) {
-  const State d = derivative(p, s, t);
-  return {s.theta + dt * d.theta, s.x + dt * d.x, s.thetadot + dt * d.thetadot,
-          s.xdot + dt * d.xdot};
-}
-
 // Simbody's first-order integrators evaluate the damper and the forcing at
 // the state the step starts from: semi-explicit Euler is core's semi-implicit
 // Euler with the damping explicit (the force of the starting velocities);
@@ -140,7 +133,7 @@ TEST(SimbodyTest, FirstOrderIntegratorsTakeTheDampingOfTheStartingVelocities) {
   const double semi2_whole =
       testing::one_step_difference(*semi2, p, s.dt, 5, semi_implicit_euler_step);
   const double forward_euler =
-      testing::one_step_difference(*forward, p, s.dt, 5, forward_euler_step);
+      testing::one_step_difference(*forward, p, s.dt, 5, explicit_euler_step);
   const double forward_semi =
       testing::one_step_difference(*forward, p, s.dt, 5, semi_implicit_euler_step);
   EXPECT_LT(semi_explicit, 1e-14);  // measured: 1.4e-17
@@ -169,7 +162,7 @@ TEST(SimbodyTest, FirstOrderIntegratorsFollowTheirSchemesOnDampedAndForced) {
     const auto forward = build("explicit-euler", s, s.dt);
     ASSERT_TRUE(semi2 && forward);
     EXPECT_LT(testing::max_theta_difference(*semi2, s, two_half_steps), tolerance) << name;
-    EXPECT_LT(testing::max_theta_difference(*forward, s, forward_euler_step), tolerance) << name;
+    EXPECT_LT(testing::max_theta_difference(*forward, s, explicit_euler_step), tolerance) << name;
   }
 }
 
