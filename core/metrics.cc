@@ -89,9 +89,8 @@ double sinusoid_fit(const std::vector<double>& t, const std::vector<double>& y,
       basis(column_of[j]) = std::cos(w(j) * t[k]);
       basis(column_of[j] + 1) = std::sin(w(j) * t[k]);
     }
-    ata.topLeftCorner(columns, columns).noalias() +=
-        basis.head(columns) * basis.head(columns).transpose();
-    aty.head(columns) += basis.head(columns) * y[k];
+    ata.noalias() += basis * basis.transpose();
+    aty += basis * y[k];
     yty += y[k] * y[k];
   }
   const Eigen::VectorXd c = ata.topLeftCorner(columns, columns).ldlt().solve(aty.head(columns));
@@ -164,8 +163,8 @@ DampedFit damped_sinusoid_fit(const std::vector<double>& t, const std::vector<do
       const double r = y[k] - model;
       rss += r * r;
       if (jtj != nullptr) {
-        jtj->topLeftCorner(np, np).noalias() += g.head(np) * g.head(np).transpose();
-        jtr->head(np) += g.head(np) * r;
+        jtj->noalias() += g * g.transpose();
+        *jtr += g * r;
       }
     }
     return rss;

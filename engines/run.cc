@@ -8,10 +8,12 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <mutex>
 #include <sstream>
 
 #include <fmt/format.h>
+#include <Eigen/LU>
 
 namespace modalbench {
 
@@ -76,7 +78,66 @@ std::shared_ptr<const References> References::make(const Scenario& scenario, dou
   return references_at(scenario.parameters, scenario.initial_state(), dt, std::move(times), t_end);
 }
 
+namespace {
+
+// z + h z'.
+State shifted(const State& z, const State& rate, double h) {
+  return {z.theta + h * rate.theta, z.x + h * rate.x, z.thetadot + h * rate.thetadot,
+          z.xdot + h * rate.xdot};
+}
+
+// z' of the linearised system M q'' + C q' + K q = f sin(Omega t) at time t.
+class LinearRate {
+ public:
+  explicit LinearRate(const Parameters& p)
+      : p_(p),
+        mass_inverse_(mass_matrix(p).inverse()),
+        stiffness_(stiffness_matrix(p)),
+        damping_(damping_matrix(p)) {}
+  State operator()(const State& z, double t) const {
+    const Accelerations f = forcing(p_, t);
+    const Eigen::Vector2d q(z.theta, z.x), v(z.thetadot, z.xdot);
+    const Eigen::Vector2d a =
+        mass_inverse_ * (Eigen::Vector2d(f.theta, f.x) - damping_ * v - stiffness_ * q);
+    return {z.thetadot, z.xdot, a(0), a(1)};
+  }
+
+ private:
+  Parameters p_;
+  Eigen::Matrix2d mass_inverse_, stiffness_, damping_;
+};
+
+}  // namespace
+
 std::shared_ptr<const References> References::resampled(std::vector<double> at_times) const {
+  // An engine clock that sums dt strays from k dt by round-off: about 1e-12 s
+  // after 1e5 steps. For so small a shift h, z(t_k + h) = z_k + h z'(t_k)
+  // to well below a double's resolution (what is left is h^2 omega^2 |z| /
+  // 2), so the samples at k dt serve, each moved along its own derivative,
+  // without evaluating the interpolant again. Larger shifts are evaluated.
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  double largest_shift = at_times.size() == times.size() ? 0.0 : kInfinity;
+  for (std::size_t k = 0; k < at_times.size() && largest_shift < kInfinity; ++k) {
+    largest_shift = std::max(largest_shift, std::abs(at_times[k] - times[k]));
+  }
+  const double fastest = std::fmax(1.0, std::fmax(linear.modes.omega.maxCoeff(), parameters.Omega));
+  if (largest_shift * fastest <= kLargestTaylorShift) {
+    Trajectory nonlinear{at_times, {}};
+    Trajectory eigen{at_times, {}};
+    nonlinear.q.reserve(at_times.size());
+    eigen.q.reserve(at_times.size());
+    const LinearRate linear_rate(parameters);
+    for (std::size_t k = 0; k < at_times.size(); ++k) {
+      const double h = at_times[k] - times[k];
+      const State& z = reference_samples.q[k];
+      const State& l = linear_samples.q[k];
+      nonlinear.q.push_back(h == 0.0 ? z : shifted(z, derivative(parameters, z, times[k]), h));
+      eigen.q.push_back(h == 0.0 ? l : shifted(l, linear_rate(l, times[k]), h));
+    }
+    return std::make_shared<const References>(
+        References{parameters, initial, dt, std::move(at_times), reference, linear,
+                   std::move(nonlinear), std::move(eigen), reference_fit});
+  }
   Trajectory nonlinear = sample(at_times, [&](double t) { return reference.state(t); });
   Trajectory eigen = sample(at_times, [&](double t) { return linear.state(t); });
   return std::make_shared<const References>(References{parameters, initial, dt, std::move(at_times),

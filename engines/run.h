@@ -56,8 +56,14 @@ struct References {
   /// The same reference, eigen-solution and fit, sampled at `times` (as many
   /// as this has, each within the reference's span): what an engine whose
   /// clock drifts from k dt by round-off is compared with. Nothing is
-  /// integrated again.
+  /// integrated again. Where every time is within kLargestTaylorShift /
+  /// omega of its k dt (omega the fastest of the modes and the forcing), each
+  /// sample is its k dt one moved along its derivative, exact to ~1e-17
+  /// relative; otherwise the reference and the solution are evaluated there.
   std::shared_ptr<const References> resampled(std::vector<double> times) const;
+
+  /// The largest omega h of a shift that resampled() takes to first order.
+  static constexpr double kLargestTaylorShift = 1e-8;
 };
 
 struct RunSettings {

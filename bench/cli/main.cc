@@ -104,7 +104,10 @@ int main(int argc, char** argv) {
       ->add_option("--scenarios", sweep_options.scenarios,
                    "Scenario names or files, comma-separated")
       ->type_name("LIST");
-  sweep->add_option("--dt", sweep_options.dts, "Time steps, comma-separated ('1e-3,1e-4')")
+  sweep
+      ->add_option("--dt", sweep_options.dts,
+                   "Time steps, comma-separated ('1e-3,1e-4'), for every scenario (in place of the "
+                   "sweep file's dt and scenario_dt)")
       ->type_name("LIST");
   sweep->add_option("--duration", sweep_options.duration, "Simulated time of every job, s")
       ->type_name("SECONDS");

@@ -1,5 +1,6 @@
 // modalbench sweep: the job matrix of a sweep file and the command line, run
 // into a results folder (bench/sweep/ does the work).
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -48,8 +49,16 @@ sweep::Spec sweep_spec(const SweepOptions& o) {
     sweep::read_sweep_file(text.str(), o.config, spec, engine_patterns);
   }
   if (o.engines) engine_patterns = sweep::split_list(*o.engines, "--engines");
-  if (o.scenarios) spec.scenarios = sweep::split_list(*o.scenarios, "--scenarios");
-  if (o.dts) {
+  if (o.scenarios) {
+    spec.scenarios = sweep::split_list(*o.scenarios, "--scenarios");
+    // The file's own time steps of the scenarios still in the sweep.
+    std::erase_if(spec.scenario_dts, [&](const auto& own) {
+      return std::find(spec.scenarios.begin(), spec.scenarios.end(), own.first) ==
+             spec.scenarios.end();
+    });
+  }
+  if (o.dts) {  // every scenario's
+    spec.scenario_dts.clear();
     spec.dts.clear();
     for (const std::string& d : sweep::split_list(*o.dts, "--dt")) {
       spec.dts.push_back(sweep::positive_number(d, "--dt " + *o.dts + ": " + d));

@@ -33,11 +33,25 @@ void about_section(Document& doc, const Report& r, const std::string& bench_path
   }
   std::vector<std::string> dts;
   for (double d : r.dts) dts.push_back(dt_str(d));
+  // The scenarios a sweep file gave steps of their own.
+  std::vector<std::string> own;
+  const Json* inputs = r.results.manifest && (*r.results.manifest)["inputs"].is_object()
+                           ? &(*r.results.manifest)["inputs"]
+                           : nullptr;
+  if (inputs && inputs->contains("scenario_dt") && (*inputs)["scenario_dt"].is_object()) {
+    for (const auto& [scenario, list] : (*inputs)["scenario_dt"].items()) {
+      std::vector<std::string> steps;
+      for (const Json& d : list) steps.push_back(d.is_number() ? dt_str(d.get<double>()) : "?");
+      own.push_back(fmt::format("{}: {}", scenario, fmt::join(steps, ", ")));
+    }
+  }
   t.rows.push_back({"jobs", status_counts(r.results.summary)});
   t.rows.push_back({"engines and variants",
                     fmt::format("{} engines, {} variants", r.engines.size(), r.variants.size())});
   t.rows.push_back({"scenarios", fmt::format("{}", fmt::join(r.scenarios, ", "))});
-  t.rows.push_back({"time steps (s)", fmt::format("{}", fmt::join(dts, ", "))});
+  t.rows.push_back({"time steps (s)", own.empty() ? fmt::format("{}", fmt::join(dts, ", "))
+                                                  : fmt::format("{} ({})", fmt::join(dts, ", "),
+                                                                fmt::join(own, "; "))});
   t.rows.push_back({"figures and per-variant tables",
                     fmt::format("scenario {} at dt = {} s", r.scenario, dt_str(r.dt))});
   if (r.bench) {

@@ -41,6 +41,21 @@ double numerical_damping(const Json& row, int mode) {
   return num(row, ("measured_zeta_" + m).c_str()) - num(row, ("reference_zeta_" + m).c_str());
 }
 
+// The time steps the sweep ran `scenario` at (a sweep file can give a
+// scenario steps of its own), ascending.
+std::vector<double> dts_of(const Report& r, const std::string& scenario) {
+  std::vector<double> out;
+  for (double dt : r.dts) {
+    for (const Json& row : r.results.summary) {
+      if (str(row, "scenario") == scenario && num(row, "dt") == dt) {
+        out.push_back(dt);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
 bool has_scenario(const Report& r, const std::string& scenario) {
   return std::find(r.scenarios.begin(), r.scenarios.end(), scenario) != r.scenarios.end();
 }
@@ -75,8 +90,11 @@ void damping_section(Document& doc, const Report& r, Plotter& plot) {
       "response with complex modes, and cancels in the numerical damping).",
       sig(exact[0], 6), sig(exact[1], 6), sig(reference[0], 6), sig(reference[1], 6)));
 
+  const std::vector<double> damped_dts = dts_of(r, kDamped);
   Table t{{"variant"}, {}};
-  for (double dt : r.dts) t.header.push_back(fmt::format("dt {} s: mode 1, mode 2", dt_str(dt)));
+  for (double dt : damped_dts) {
+    t.header.push_back(fmt::format("dt {} s: mode 1, mode 2", dt_str(dt)));
+  }
   std::ostringstream csv;
   csv << "variant,dt,numerical_damping_1,numerical_damping_2\n";
   struct Worst {
@@ -88,7 +106,7 @@ void damping_section(Document& doc, const Report& r, Plotter& plot) {
   for (const VariantData& v : r.variants) {
     const auto rows = rows_of(r, v, kDamped);
     std::vector<Cell> row = {v.full};
-    for (double dt : r.dts) {
+    for (double dt : damped_dts) {
       const auto it = rows.find(dt);
       if (it == rows.end()) {
         row.push_back("-");
@@ -152,12 +170,13 @@ void damping_section(Document& doc, const Report& r, Plotter& plot) {
       "towards the resonant steady state): each variant's RMS theta error against the "
       "nonlinear reference, relative to the reference's peak, at every dt. A variant that "
       "adds numerical damping grows too slowly, one that removes it too fast.");
+  const std::vector<double> resonance_dts = dts_of(r, kResonance);
   Table g{{"variant"}, {}};
-  for (double dt : r.dts) g.header.push_back(fmt::format("dt {} s", dt_str(dt)));
+  for (double dt : resonance_dts) g.header.push_back(fmt::format("dt {} s", dt_str(dt)));
   for (const VariantData& v : r.variants) {
     const auto rows = rows_of(r, v, kResonance);
     std::vector<Cell> row = {v.full};
-    for (double dt : r.dts) {
+    for (double dt : resonance_dts) {
       const auto it = rows.find(dt);
       if (it == rows.end()) {
         row.push_back("-");

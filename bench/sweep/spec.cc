@@ -80,9 +80,9 @@ void read_sweep_file(std::string_view text, const std::string& source, Spec& spe
     }
     return out;
   };
-  const std::vector<std::string> known = {"engines",  "scenarios",       "dt",
-                                          "duration", "trajectory_rows", "trajectory_digits",
-                                          "timeout",  "engine_options"};
+  const std::vector<std::string> known = {"engines",           "scenarios", "dt",
+                                          "scenario_dt",       "duration",  "trajectory_rows",
+                                          "trajectory_digits", "timeout",   "engine_options"};
   for (const auto& [key, value] : t) {
     if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
       const std::string near = closest_match(key.str(), known);
@@ -93,19 +93,42 @@ void read_sweep_file(std::string_view text, const std::string& source, Spec& spe
   }
   engine_patterns = strings("engines");
   spec.scenarios = strings("scenarios");
-  const toml::array* dts = t["dt"].as_array();
-  if (dts == nullptr || dts->empty()) {
-    throw InputError(fmt::format("{}: dt must be a non-empty list of time steps", source));
-  }
-  spec.dts.clear();
-  for (const auto& v : *dts) {
-    const std::optional<double> d = v.value<double>();
-    if (!d || !(*d > 0.0) || !std::isfinite(*d)) {
-      throw InputError(fmt::format("{}: dt holds {}: every time step must be a positive number",
-                                   source,
-                                   d ? fmt::format("{}", *d) : std::string("a non-number")));
+  // A list of time steps: `key` names it in errors.
+  auto time_steps = [&](const toml::node* n, const std::string& key) {
+    const toml::array* a = n == nullptr ? nullptr : n->as_array();
+    if (a == nullptr || a->empty()) {
+      throw InputError(fmt::format("{}: {} must be a non-empty list of time steps", source, key));
     }
-    spec.dts.push_back(*d);
+    std::vector<double> out;
+    for (const auto& v : *a) {
+      const std::optional<double> d = v.value<double>();
+      if (!d || !(*d > 0.0) || !std::isfinite(*d)) {
+        throw InputError(fmt::format("{}: {} holds {}: every time step must be a positive number",
+                                     source, key,
+                                     d ? fmt::format("{}", *d) : std::string("a non-number")));
+      }
+      out.push_back(*d);
+    }
+    return out;
+  };
+  spec.dts = time_steps(t.get("dt"), "dt");
+  spec.scenario_dts.clear();
+  if (const toml::node* n = t.get("scenario_dt")) {
+    const toml::table* table = n->as_table();
+    if (table == nullptr) {
+      throw InputError(fmt::format(
+          "{}: scenario_dt must be a table of a scenario's own time steps, e.g. [scenario_dt] "
+          "resonance = [1e-2, 1e-3]",
+          source));
+    }
+    for (const auto& [key, value] : *table) {
+      const std::string name(key.str());
+      if (std::find(spec.scenarios.begin(), spec.scenarios.end(), name) == spec.scenarios.end()) {
+        throw InputError(fmt::format("{}: scenario_dt.{}: '{}' is not in scenarios ({})", source,
+                                     name, name, fmt::join(spec.scenarios, ", ")));
+      }
+      spec.scenario_dts[name] = time_steps(&value, "scenario_dt." + name);
+    }
   }
   // The optional settings: each, when present, of its type and in its range.
   auto text_of = [](const toml::node& n) {
@@ -344,10 +367,18 @@ Json options_json(const Spec& spec) {
 
 }  // namespace
 
+const std::vector<double>& dts_of(const Spec& spec, const std::string& scenario) {
+  const auto it = spec.scenario_dts.find(scenario);
+  return it == spec.scenario_dts.end() ? spec.dts : it->second;
+}
+
 Json spec_json(const Spec& spec) {
+  Json scenario_dt = Json::object();
+  for (const auto& [scenario, dts] : spec.scenario_dts) scenario_dt[scenario] = dts;
   return {{"engines", spec.engines},
           {"scenarios", spec.scenarios},
           {"dt", spec.dts},
+          {"scenario_dt", scenario_dt},
           {"duration", spec.duration ? Json(*spec.duration) : Json(nullptr)},
           {"trajectory_rows", spec.trajectory_rows},
           {"trajectory_digits", spec.trajectory_digits},
@@ -361,6 +392,13 @@ Spec spec_from_json(const JsonField& j) {
   s.engines = j["engines"].strings();
   s.scenarios = j["scenarios"].strings();
   s.dts = j["dt"].positives();
+  if (j.has("scenario_dt")) {  // older manifests have none
+    const JsonField own = j["scenario_dt"];
+    if (!own.json().is_object()) own.fail("an object of time-step lists");
+    for (const auto& [scenario, dts] : own.json().items()) {
+      s.scenario_dts[scenario] = own[scenario.c_str()].positives();
+    }
+  }
   if (j.has("duration")) s.duration = j["duration"].positive();
   s.trajectory_rows = j["trajectory_rows"].integer(2, kMaxSteps);
   s.trajectory_digits = static_cast<int>(j["trajectory_digits"].integer(0, 17));
@@ -388,7 +426,7 @@ std::vector<Job> job_matrix(const Spec& spec) {
   std::map<std::string, std::size_t> by_folder;  // folder -> job
   for (const std::string& engine : spec.engines) {
     for (const std::string& scenario : spec.scenarios) {
-      for (double dt : spec.dts) {
+      for (double dt : dts_of(spec, scenario)) {
         std::vector<Override> overrides = {{"dt", dt_text(dt), "--dt"}};
         if (spec.duration) overrides.push_back({"duration", dt_text(*spec.duration), "--duration"});
         const Scenario s = find_scenario(scenario, overrides);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -29,6 +30,10 @@ struct Spec {
   std::vector<std::string> engines;    ///< expanded engine:variant names
   std::vector<std::string> scenarios;  ///< as given: names or paths
   std::vector<double> dts;
+  /// A scenario's own time steps (keyed by the scenario as `scenarios`
+  /// gives it), in place of `dts` for its jobs: the sweep file's
+  /// [scenario_dt] table. --dt on the command line clears it.
+  std::map<std::string, std::vector<double>> scenario_dts;
   std::optional<double> duration;  ///< overrides every scenario's
   std::int64_t trajectory_rows = 1000;
   int trajectory_digits = 10;
@@ -37,6 +42,10 @@ struct Spec {
   /// In the order given: the file's tables, then the command line's.
   std::vector<EngineOption> engine_options;
 };
+
+/// The time steps of `scenario` (as `scenarios` gives it): its own, or the
+/// sweep's.
+const std::vector<double>& dts_of(const Spec& spec, const std::string& scenario);
 
 /// One job of the matrix: one variant on one scenario at one time step.
 struct Job {
@@ -53,7 +62,8 @@ struct Job {
 /// scenarios/default-sweep.toml, compiled in.
 std::string_view default_sweep_toml();
 
-/// Reads a sweep file (engines, scenarios, dt, and optionally duration,
+/// Reads a sweep file (engines, scenarios, dt, and optionally the
+/// [scenario_dt] table of scenarios' own time steps, duration,
 /// trajectory_rows, trajectory_digits, timeout, and the engine_options
 /// tables: `[engine_options]` for every variant, `[engine_options.ode]`
 /// for an engine's, `[engine_options."ode:quickstep"]` for a variant's,

@@ -6,7 +6,9 @@
 // the result is what run() gives when it builds its own.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <memory>
 
 #include "core/integrators.h"
@@ -57,6 +59,19 @@ constexpr std::array<Variant, 1> kVariants{{{"rk4", "core's RK4", 4}}};
 const Engine kNominalClock{"nominal-clock", "k dt", kVariants, &build_stand_in<false>};
 const Engine kSummedClock{"summed-clock", "sums dt", kVariants, &build_stand_in<true>};
 
+// a and b agree to `relative` of the largest of b's parts, each part. The
+// reference's velocities are the derivatives of its position interpolants,
+// whose evaluation rounds to ~4e-14 of the state (measured at 3.8e-14): 1e-13
+// is that round-off, five orders below a first-order shift's size here.
+void expect_same_state(const State& a, const State& b, double relative) {
+  const double scale =
+      std::max({std::abs(b.theta), std::abs(b.x), std::abs(b.thetadot), std::abs(b.xdot), 1e-300});
+  EXPECT_NEAR(a.theta, b.theta, relative * scale);
+  EXPECT_NEAR(a.x, b.x, relative * scale);
+  EXPECT_NEAR(a.thetadot, b.thetadot, relative * scale);
+  EXPECT_NEAR(a.xdot, b.xdot, relative * scale);
+}
+
 Scenario scenario() {
   Scenario s = find_scenario("paper");
   s.duration = 2.0;
@@ -94,8 +109,8 @@ TEST(RunReferencesTest, ASummedClockIsComparedWithTheSharedReferenceAtItsOwnTime
   EXPECT_EQ(shared.references->reference.steps(), settings.references->reference.steps());
   EXPECT_EQ(shared.references->reference.t_end(), settings.references->reference.t_end());
   for (std::size_t k = 0; k < shared.trajectory.t.size(); k += 97) {
-    EXPECT_EQ(shared.reference().q[k],
-              settings.references->reference.state(shared.trajectory.t[k]));
+    expect_same_state(shared.reference().q[k],
+                      settings.references->reference.state(shared.trajectory.t[k]), 1e-13);
   }
 
   // run() without references builds the same ones: the same result.
@@ -106,6 +121,31 @@ TEST(RunReferencesTest, ASummedClockIsComparedWithTheSharedReferenceAtItsOwnTime
   EXPECT_EQ(alone.vs_linear.rms, shared.vs_linear.rms);
   EXPECT_EQ(alone.reference_fit.omega, shared.reference_fit.omega);
   EXPECT_EQ(alone.measured.omega, shared.measured.omega);
+}
+
+// A shift small enough is taken along each sample's derivative, a larger one
+// by evaluating the reference and the solution there: both give what
+// evaluating gives, to round-off, on a damped and forced scenario (every
+// term of both derivatives), and the first-order step is not a copy (a
+// sample left unmoved by 1e-9 s would be off by ~6e-9 of its size).
+TEST(RunReferencesTest, ResamplingAtShiftedTimesIsTheReferenceThere) {
+  Scenario s = find_scenario("forced");
+  s.duration = 3.0;
+  const auto refs = References::make(s, 1e-3);
+  for (const double shift : {5e-10, -5e-10, 1e-6}) {
+    std::vector<double> times = refs->times;
+    for (std::size_t k = 1; k < times.size(); ++k) times[k] += shift * static_cast<double>(k % 3);
+    const auto moved = refs->resampled(times);
+    ASSERT_EQ(moved->times, times);
+    for (std::size_t k = 0; k < times.size(); k += 89) {
+      SCOPED_TRACE(::testing::Message() << "shift " << shift << ", t = " << times[k]);
+      expect_same_state(moved->reference_samples.q[k], refs->reference.state(times[k]), 1e-13);
+      expect_same_state(moved->linear_samples.q[k], refs->linear.state(times[k]), 1e-13);
+      if (k % 3 != 0) {
+        EXPECT_NE(moved->reference_samples.q[k], refs->reference_samples.q[k]);
+      }
+    }
+  }
 }
 
 }  // namespace

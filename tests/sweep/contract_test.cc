@@ -159,6 +159,11 @@ TEST_F(ContractTest, SweepFileSettingsOfTheWrongTypeOrRangeAreErrors) {
       {"trajectory_digits = 20\n", "trajectory_digits"},
       {"trajectory_digits = 1.5\n", "trajectory_digits"},
       {"unknown_key = 1\n", "unknown_key"},
+      {"scenario_dt = 3\n", "scenario_dt"},
+      {"[scenario_dt]\nmode1 = [1e-2]\n", "scenario_dt.mode1: 'mode1' is not in scenarios"},
+      {"[scenario_dt]\npaper = []\n", "scenario_dt.paper"},
+      {"[scenario_dt]\npaper = [1e-2, -1]\n", "scenario_dt.paper holds -1"},
+      {"[scenario_dt]\npaper = \"1e-2\"\n", "scenario_dt.paper"},
   };
   for (const auto& [line, field] : cases) {
     const std::string file = (dir_ / "s.toml").string();

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -303,6 +304,41 @@ TEST_F(SweepTest, BadInputStopsBeforeAnyJob) {
   EXPECT_NE(err().find("another sweep"), std::string::npos) << err();
   EXPECT_EQ(run(fmt::format("sweep {} --shard 4/3 --out '{}'", matrix(), (dir_ / "x").string())),
             2);
+}
+
+// A sweep file's [scenario_dt] gives a scenario time steps of its own; the
+// manifest records them, --resume keeps them, and --dt replaces every list.
+TEST_F(SweepTest, AScenariosOwnTimeStepsReplaceTheSweepsForItsJobs) {
+  const fs::path file = dir_ / "own.toml";
+  std::ofstream(file) << fmt::format(
+      "engines = [\"{}\"]\nscenarios = [\"paper\", \"stiff\"]\ndt = [1e-2, 5e-3]\n"
+      "duration = 0.2\n[scenario_dt]\nstiff = [2e-2]\n",
+      variants_.first);
+  const fs::path out = dir_ / "own";
+  ASSERT_EQ(run(fmt::format("sweep --config '{}' --out '{}'", file.string(), out.string())), 0)
+      << err();
+  std::multiset<std::pair<std::string, double>> jobs;
+  for (const Json& row : summary(out)) jobs.emplace(row["scenario"], row["dt"].get<double>());
+  EXPECT_EQ(jobs, (std::multiset<std::pair<std::string, double>>{
+                      {"paper", 1e-2}, {"paper", 5e-3}, {"stiff", 2e-2}}));
+  const Json inputs = Json::parse(read_text(out / "manifest.json"))["inputs"];
+  EXPECT_EQ(inputs["dt"], Json({1e-2, 5e-3}));
+  EXPECT_EQ(inputs["scenario_dt"], Json({{"stiff", {2e-2}}}));
+  // Resuming a finished sweep from its manifest runs nothing and keeps it.
+  ASSERT_EQ(
+      run(fmt::format("sweep --config '{}' --out '{}' --resume", file.string(), out.string())), 0)
+      << err();
+  EXPECT_EQ(summary(out).size(), 3u);
+  // --dt is every scenario's.
+  const fs::path all = dir_ / "all";
+  ASSERT_EQ(
+      run(fmt::format("sweep --config '{}' --dt 1e-2 --out '{}'", file.string(), all.string())), 0)
+      << err();
+  jobs.clear();
+  for (const Json& row : summary(all)) jobs.emplace(row["scenario"], row["dt"].get<double>());
+  EXPECT_EQ(jobs,
+            (std::multiset<std::pair<std::string, double>>{{"paper", 1e-2}, {"stiff", 1e-2}}));
+  EXPECT_EQ(Json::parse(read_text(all / "manifest.json"))["inputs"]["scenario_dt"], Json::object());
 }
 
 }  // namespace
