@@ -98,6 +98,17 @@ TEST_F(FrfCliTest, WritesTheSameFilesAtAnyJobs) {
   EXPECT_EQ(j["grid"]["omega"].size(), 3u);
   EXPECT_EQ(j["points"].size(), 3u);
   ASSERT_EQ(j["peaks"].size(), 2u);
+  // Each mode's frequencies under analyze's names: the undamped omega,
+  // |lambda| and Im(lambda) of the damped system's eigenvalues.
+  const modalbench::DampedModes damped = modalbench::solve_damped_modes(s.parameters);
+  const modalbench::ModalSolution undamped = modalbench::solve_modes(s.parameters);
+  for (int m = 0; m < 2; ++m) {
+    const auto& peak = j["peaks"][static_cast<std::size_t>(m)];
+    EXPECT_EQ(peak["omega_rad_s"], undamped.omega(m));
+    EXPECT_NEAR(peak["natural_omega_rad_s"].get<double>(), std::abs(damped.eigenvalues(2 * m)),
+                1e-12 * undamped.omega(m));
+    EXPECT_EQ(peak["damped_omega_rad_s"], std::abs(damped.eigenvalues(2 * m).imag()));
+  }
   for (const auto& peak : j["peaks"]) {
     EXPECT_TRUE(peak["exact"]["found"].get<bool>());
     for (const char* k : {"engine", "reference", "engine_shift", "engine_height_error",
