@@ -24,6 +24,7 @@ packages=(
   libode-dev
   libbullet-dev
   libdart-dev
+  libbox2d-dev
   # the report: gnuplot draws its figures (with the DejaVu font they name);
   # its test renders the page in headless Chromium
   gnuplot-nox fonts-dejavu-core

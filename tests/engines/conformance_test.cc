@@ -17,6 +17,7 @@
 #include "core/reference.h"
 #include "engines/registry.h"
 #include "engines/run.h"
+#include "tests/engines/precision.h"
 #include "tests/support.h"
 
 namespace modalbench {
@@ -67,14 +68,16 @@ TEST_P(ConformanceTest, InitialStateReadsBack) {
   ASSERT_TRUE(sim);
   const State s0 = s.initial_state();
   const State q = sim->state();
-  // Engines in maximal coordinates read theta back through trigonometry.
-  EXPECT_NEAR(q.theta, s0.theta, 1e-14);
-  EXPECT_NEAR(q.x, s0.x, 1e-14);
-  EXPECT_NEAR(q.thetadot, s0.thetadot, 1e-13);
-  EXPECT_NEAR(q.xdot, s0.xdot, 1e-13);
+  // Engines in maximal coordinates read theta back through trigonometry; an
+  // engine in float stores the state in float, and steps by float(dt).
+  const testing::Precision precision = testing::declared_precision(ev);
+  EXPECT_NEAR(q.theta, s0.theta, testing::in_precision(1e-14, precision));
+  EXPECT_NEAR(q.x, s0.x, testing::in_precision(1e-14, precision));
+  EXPECT_NEAR(q.thetadot, s0.thetadot, testing::in_precision(1e-13, precision));
+  EXPECT_NEAR(q.xdot, s0.xdot, testing::in_precision(1e-13, precision));
   EXPECT_EQ(sim->time(), 0.0);
   sim->step();
-  EXPECT_NEAR(sim->time(), s.dt, 1e-15);
+  EXPECT_NEAR(sim->time(), s.dt, testing::in_precision(1e-15, precision));
 }
 
 // docs/model.md: positive theta swings the bob towards +x, so from
