@@ -286,27 +286,48 @@ void add(const std::string& name, auto&& fn) {
   benchmark::RegisterBenchmark(name.c_str(), std::forward<decltype(fn)>(fn));
 }
 
+// Why `ev` refuses scenario `name` at `dt` (0: the scenario's), or "" when
+// it builds it (or fails otherwise: that is the benchmark's error to report).
+std::string refusal(const EngineVariant& ev, const std::string& name, double dt) {
+  const Scenario s = find_scenario(name);
+  try {
+    return quiet_build(ev, s, dt > 0.0 ? dt : s.dt).refusal;
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
+// Registers a step/ case unless the variant refuses its scenario: a refused
+// case is skipped with its reason, one line on stderr and a context entry
+// "skipped.<benchmark name>" of the JSON, rather than registered to fail.
+void add_step_case(const std::string& name, const StepCase& c) {
+  if (const std::string why = refusal(c.ev, c.scenario, c.dt); !why.empty()) {
+    fmt::print(stderr, "modalbench-bench: skipped {}: refused: {}\n", name, why);
+    benchmark::AddCustomContext("skipped." + name, "refused: " + why);
+    return;
+  }
+  add(name, [c](benchmark::State& st) { run_step_case(st, c); });
+}
+
 }  // namespace
 
 void register_step_benchmarks(std::span<const double> sweep_dts, Reset reset) {
   const std::vector<EngineVariant> variants = all_variants();
   // The adapter's step, every variant on every scenario at its default dt,
   // then on `paper` at each dt of the default sweep (for the work-precision
-  // table).
+  // table); a scenario a variant refuses is skipped with its reason.
   for (const BuiltinScenario& b : builtin_scenarios()) {
     for (const EngineVariant& ev : variants) {
-      const StepCase c{ev, std::string(b.name), 0.0, Timed::kStep, reset};
-      add(fmt::format("step/{}/{}", ev.full_name(), b.name),
-          [c](benchmark::State& st) { run_step_case(st, c); });
+      add_step_case(fmt::format("step/{}/{}", ev.full_name(), b.name),
+                    StepCase{ev, std::string(b.name), 0.0, Timed::kStep, reset});
     }
   }
   const Scenario paper = find_scenario("paper");
   for (double dt : sweep_dts) {
     if (dt == paper.dt) continue;  // that is step/<variant>/paper
     for (const EngineVariant& ev : variants) {
-      const StepCase c{ev, "paper", dt, Timed::kStep, reset};
-      add(fmt::format("step/{}/paper/dt={}", ev.full_name(), dt),
-          [c](benchmark::State& st) { run_step_case(st, c); });
+      add_step_case(fmt::format("step/{}/paper/dt={}", ev.full_name(), dt),
+                    StepCase{ev, "paper", dt, Timed::kStep, reset});
     }
   }
   // The harness's cost: step and read-back, and the engine's step alone.

@@ -18,6 +18,7 @@
 
 #include "engines/registry.h"
 #include "scenarios/scenario.h"
+#include "tests/engines/precision.h"
 #include "tests/support.h"
 
 namespace {
@@ -68,7 +69,11 @@ TEST_F(BenchTest, EveryRegisteredVariantHasItsBenchmarks) {
   for (const auto& ev : variants) {
     const std::string v = ev.full_name();
     for (const auto& s : modalbench::builtin_scenarios()) {
-      EXPECT_TRUE(listed.contains(fmt::format("step/{}/{}", v, s.name))) << v << " " << s.name;
+      // Unless the variant refuses the scenario (RefusedScenarioIsSkippedWithItsReason).
+      const modalbench::Scenario sc = modalbench::find_scenario(std::string(s.name));
+      const bool refused = !ev.engine->build(sc, *ev.variant, sc.dt, {}).simulation;
+      EXPECT_EQ(listed.contains(fmt::format("step/{}/{}", v, s.name)), !refused)
+          << v << " " << s.name;
     }
     for (const char* dt : {"0.01", "0.003", "0.0003", "0.0001"}) {
       EXPECT_TRUE(listed.contains(fmt::format("step/{}/paper/dt={}", v, dt))) << v << " " << dt;
@@ -80,6 +85,36 @@ TEST_F(BenchTest, EveryRegisteredVariantHasItsBenchmarks) {
   for (const auto& s : modalbench::builtin_scenarios()) {
     EXPECT_TRUE(listed.contains(fmt::format("floor/rk4/{}", s.name))) << s.name;
     EXPECT_TRUE(listed.contains(fmt::format("floor/semi-implicit-euler/{}", s.name))) << s.name;
+  }
+}
+
+// A scenario a variant refuses (the point-mass bob, for the engines that
+// need rotational inertia) is not registered to fail with "ERROR OCCURRED":
+// it is skipped, with the refusal on stderr and in the JSON's context.
+TEST_F(BenchTest, RefusedScenarioIsSkippedWithItsReason) {
+  std::string refusing;
+  for (const auto& ev : modalbench::all_variants()) {
+    const modalbench::Scenario s = modalbench::find_scenario("paper-point-mass");
+    if (!ev.engine->build(s, *ev.variant, s.dt, {}).simulation) {
+      refusing = ev.full_name();
+      break;
+    }
+  }
+  if (refusing.empty()) GTEST_SKIP() << "no registered variant refuses paper-point-mass";
+  const std::string name = fmt::format("step/{}/paper-point-mass", refusing);
+  const CommandResult listed = bench("--benchmark_list_tests");
+  ASSERT_EQ(listed.exit_code, 0) << listed.err;
+  EXPECT_EQ(listed.out.find(name + "\n"), std::string::npos) << name;
+  EXPECT_NE(listed.err.find("skipped " + name + ": refused:"), std::string::npos) << listed.err;
+  const Json j = short_run("^step/[^/]*/paper-point-mass$", dir_ / "b.json");
+  const Json& context = j["context"];
+  ASSERT_TRUE(context.contains("skipped." + name)) << context.dump();
+  const std::string reason = context["skipped." + name];
+  EXPECT_NE(reason.find("bob_radius"), std::string::npos) << reason;
+  for (const Json& b : j["benchmarks"]) {
+    EXPECT_FALSE(b.contains("error_occurred")) << b.dump();
+    const std::string ran = b["name"];
+    EXPECT_NE(ran, name);
   }
 }
 
@@ -98,9 +133,9 @@ TEST_F(BenchTest, ShortRunGivesJsonWithCountersAndContext) {
     ASSERT_TRUE(context.contains(version)) << version;
     EXPECT_EQ(context[version].get<std::string>().find("unknown"), std::string::npos)
         << context[version];
-    EXPECT_NE(
-        context[fmt::format("engine.{}.precision", e->name)].get<std::string>().find("double"),
-        std::string::npos);
+    // Its precision's first word names its type (tests/engines/precision.h).
+    const std::string precision = context[fmt::format("engine.{}.precision", e->name)];
+    EXPECT_TRUE(modalbench::testing::parse_precision(precision)) << e->name << ": " << precision;
   }
   std::set<std::string> ran;
   for (const Json& b : j["benchmarks"]) {
