@@ -60,7 +60,8 @@ target_compile_definitions(score_test PRIVATE MODALBENCH_PYTHON3="${MODALBENCH_D
 
 # The report, through the command and its document and plotting pieces on
 # their own.
-modalbench_cli_test(report_test report/report_test.cc report/document_test.cc)
+modalbench_cli_test(report_test report/report_test.cc report/document_test.cc
+  report/precision_section_test.cc)
 target_link_libraries(report_test PRIVATE modalbench::report)
 target_compile_definitions(report_test PRIVATE MODALBENCH_CHROMIUM="${CHROMIUM_EXECUTABLE}")
 
@@ -95,7 +96,8 @@ endif()
 
 # The conformance suite runs on every registered variant; an engine's own
 # tests, if it has any, are tests/engines/<name>_test.cc.
-set(engine_tests engines/conformance_test.cc engines/run_test.cc engines/allocation_counter.cc)
+set(engine_tests engines/conformance_test.cc engines/run_test.cc engines/allocation_counter.cc
+  engines/precision_test.cc)
 foreach(name IN LISTS MODALBENCH_ENGINES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/engines/${name}_test.cc)
     list(APPEND engine_tests engines/${name}_test.cc)

@@ -163,6 +163,7 @@ void write_report(const Options& o) {
   order_table(doc, r);
 
   damping_section(doc, r, plot);
+  precision_section(doc, r, plot);
   stability_section(doc, r, plot);
   frf_section(doc, frfs, plot);
 

@@ -64,6 +64,12 @@ class Plotter;
 /// `resonance`.
 void damping_section(Document& doc, const Report& r, Plotter& plot);
 
+/// The precision section (sections_precision.cc): the float variants'
+/// RMS theta error on paper against dt beside the double variants of their
+/// order, a figure, and where float rounding takes over; a note when every
+/// variant is double.
+void precision_section(Document& doc, const Report& r, Plotter& plot);
+
 /// The stability section (sections_stability.cc): omega_2 dt_max of every
 /// variant on paper, stiff and damped beside the theory, from
 /// RESULTS/stability/<scenario>/stability.json (`sweep --stability`); a
