@@ -184,10 +184,14 @@ class Box2dSimulation final : public Simulation {
     }
   }
 
-  // Read from the bodies when asked, not in step(). After a step Box2D
-  // clipped, the state is reported as not finite: the run is no longer the
-  // model's, and run() and the stability search count it as diverged at
-  // that step (statistics() says why).
+  // Read from the bodies when asked, not in step(). Trap (per-step limits,
+  // README): after a step Box2D clipped, the state is reported as not
+  // finite: the run is no longer the model's, and run() and the stability
+  // search count it as diverged at that step (statistics() says why). Not
+  // refused at build time: every variant builds every scenario within the
+  // input limits (docs/model.md), and whether a step reaches a limit is
+  // known only as the run goes (the energy's bound on the speeds is far
+  // above what most runs reach).
   State state() const override {
     if (clipped_steps_ > 0) {
       constexpr double nan = std::numeric_limits<double>::quiet_NaN();
@@ -371,38 +375,6 @@ class Box2dSimulation final : public Simulation {
   mutable State state_;
 };
 
-// Trap (per-step limits, README): the refusal of a dt at which a step
-// could reach Box2D's per-step limits, from the largest speeds the
-// scenario's energy allows (undamped or damped, unforced: the energy never
-// exceeds its initial value, so |thetadot| <= sqrt(2 E / I) and |xdot| <=
-// sqrt(2 E / m2), the bob's centre moving at L |thetadot|); empty when no
-// step can. A forced scenario's energy has no such bound: a clip there is
-// caught as it happens (Box2dSimulation::step).
-std::string step_limit_refusal(const Scenario& s, double dt) {
-  const Parameters& p = s.parameters;
-  if (is_forced(p)) return "";
-  const double e = energy(p, s.initial_state());
-  const double thetadot = std::sqrt(2.0 * e / pivot_inertia(p));
-  const double xdot = std::sqrt(2.0 * e / p.m2);
-  const double h = static_cast<double>(static_cast<float>(dt));
-  if (h * thetadot >= kMaxRotation) {
-    return fmt::format(
-        "at dt {} s the pendulum may turn {:.3g} rad in a step (|thetadot| up to {:.4g} rad/s "
-        "from the scenario's energy), beyond Box2D's per-step limit b2_maxRotation = pi/2, "
-        "which would silently slow it down: use dt below {:.3g} s",
-        dt, h * thetadot, thetadot, kMaxRotation / thetadot);
-  }
-  const double fastest = std::max(p.L * thetadot, xdot);
-  if (h * fastest >= kMaxTranslation) {
-    return fmt::format(
-        "at dt {} s a body may move {:.3g} m in a step (up to {:.4g} m/s from the scenario's "
-        "energy), beyond Box2D's per-step limit b2_maxTranslation = 2 m, which would silently "
-        "slow it down: use dt below {:.3g} s",
-        dt, h * fastest, fastest, kMaxTranslation / fastest);
-  }
-  return "";
-}
-
 BuildResult build(const Scenario& s, const Variant& variant, double dt,
                   const EngineOptions& options) {
   const std::string name = fmt::format("box2d:{}", variant.name);
@@ -416,9 +388,6 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
           "Box2D takes a body without it as one that cannot turn (b2Body::SetMassData sets "
           "its inverse inertia to 0), which holds the pendulum still");
       !why.empty()) {
-    return {nullptr, std::move(why), {}};
-  }
-  if (std::string why = step_limit_refusal(s, dt); !why.empty()) {
     return {nullptr, std::move(why), {}};
   }
   const bool converged = is_converged(variant);
@@ -454,8 +423,8 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
       {"damping", "0 (body linear and angular damping)"},
       {"sleeping", "off (world and bodies)"},
       {"per_step_limits",
-       fmt::format("b2_maxTranslation {} m, b2_maxRotation {:.6g} rad: a dt the energy says could "
-                   "reach them is refused, a step that does is reported as divergence",
+       fmt::format("b2_maxTranslation {} m, b2_maxRotation {:.6g} rad: a step that reaches one "
+                   "is counted (clipped_steps) and reported as divergence",
                    kMaxTranslation, kMaxRotation)},
       {"linear_slop", fmt::format("{} m", static_cast<double>(b2_linearSlop))},
       {"collision", "none (no fixtures)"},

@@ -243,44 +243,42 @@ TEST(Box2dTest, SleepingIsOff) {
 }
 
 // Trap (per-step limits, README): Box2D moves a body at most 2 m and turns
-// it at most pi/2 in one step, silently. A dt the scenario's energy says
-// could reach a limit is refused, naming it; a step that reaches one (a
-// blow-up) is reported as divergence, with the steps counted.
-TEST(Box2dTest, PerStepLimitsAreRefusedOrReported) {
+// it at most pi/2 in one step, silently. A step that reaches a limit is
+// reported as divergence at that step, with the steps counted: a pendulum
+// started at 1000 rad/s at dt 1e-2 (10 rad a step) at the first step, and
+// `stiff` at dt 0.1 (unstable for every explicit scheme) once it has grown,
+// rather than as a bounded run; the same pendulum at dt 1e-3 (1 rad a
+// step) runs.
+TEST(Box2dTest, PerStepLimitsAreReportedAsDivergence) {
   const traps::OneStep free = traps::one_step_of_a_free_body(3000.0, 3000.0, 1e-3);
   RecordProperty("free_body_translation", fmt::format("{}", free.translation));
   EXPECT_NEAR(free.translation, 2.0, 1e-6);                // 3 m asked
   EXPECT_NEAR(free.rotation, std::numbers::pi / 2, 1e-6);  // 3 rad asked
 
-  const Scenario spinning = scenario("paper", {{"thetadot0", "1000"}});
-  const BuildResult refused = build("step", spinning, 1e-2);
-  EXPECT_FALSE(refused.simulation);
-  EXPECT_NE(refused.refusal.find("b2_maxRotation"), std::string::npos) << refused.refusal;
-  EXPECT_TRUE(build("step", spinning, 1e-3).simulation);  // 1 rad per step at most
-  // A light cart (the pendulum's speed bound stays below pi/2 a step).
-  const Scenario sliding = scenario("paper", {{"m2", "0.1"}, {"xdot0", "300"}});
-  const BuildResult too_far = build("step", sliding, 1e-2);
-  EXPECT_FALSE(too_far.simulation);
-  EXPECT_NE(too_far.refusal.find("b2_maxTranslation"), std::string::npos) << too_far.refusal;
+  const auto clipped_steps = [](const RunResult& r) {
+    for (const auto& [key, value] : r.engine_statistics) {
+      if (key == "clipped_steps") return value;
+    }
+    return std::nan("");
+  };
+  const Scenario spinning = scenario("paper", {{"thetadot0", "1000"}, {"duration", "1"}});
+  RunSettings coarse;
+  coarse.dt = 1e-2;
+  const RunResult clipped = run(find_variant("box2d:step"), spinning, coarse);
+  EXPECT_TRUE(clipped.diverged);
+  EXPECT_EQ(clipped.steps, 1);
+  EXPECT_EQ(clipped_steps(clipped), 1.0);
+  RunSettings fine;
+  fine.dt = 1e-3;
+  const RunResult fine_run = run(find_variant("box2d:step"), spinning, fine);
+  EXPECT_FALSE(fine_run.diverged);
+  EXPECT_EQ(clipped_steps(fine_run), 0.0);
 
-  // `stiff` at dt 0.1 is unstable for every explicit scheme: it grows until
-  // Box2D clips it, and is then reported as diverged, not as a bounded run.
-  const Scenario stiff = scenario("stiff");
-  const auto sim = build_or_fail("step", stiff, 0.1);
-  ASSERT_TRUE(sim);
-  RunSettings settings;
-  settings.dt = 0.1;
-  const RunResult r = run(find_variant("box2d:step"), stiff, settings);
+  RunSettings unstable;
+  unstable.dt = 0.1;
+  const RunResult r = run(find_variant("box2d:step"), scenario("stiff"), unstable);
   EXPECT_TRUE(r.diverged);
-  bool clipped = false;
-  for (const auto& [key, value] : r.engine_statistics) {
-    if (key == "clipped_steps") clipped = value > 0.0;
-  }
-  EXPECT_TRUE(clipped);
-  // A run that stays clear of the limits reports no clipped step.
-  const auto calm = build_or_fail("step", scenario("paper"), 1e-3);
-  for (int i = 0; i < 1000; ++i) calm->step();
-  EXPECT_EQ(statistic(*calm, "clipped_steps"), 0.0);
+  EXPECT_GT(clipped_steps(r), 0.0);
 }
 
 // Trap (warm starting survives a reset, README): a Box2D world whose
