@@ -287,22 +287,28 @@ void add(const std::string& name, auto&& fn) {
 }
 
 // Why `ev` refuses scenario `name` at `dt` (0: the scenario's), or "" when
-// it builds it (or fails otherwise: that is the benchmark's error to report).
+// it builds it (or fails otherwise: that is the benchmark's error to
+// report). What the engine prints while building is dropped: the benchmark
+// that builds it again reports it (quiet_build), and the binary's own
+// output, an error included, stays its own.
 std::string refusal(const EngineVariant& ev, const std::string& name, double dt) {
   const Scenario s = find_scenario(name);
+  std::string why;
   try {
-    return quiet_build(ev, s, dt > 0.0 ? dt : s.dt).refusal;
+    capture_output(
+        [&] { why = ev.engine->build(s, *ev.variant, dt > 0.0 ? dt : s.dt, {}).refusal; });
   } catch (const std::exception&) {
     return "";
   }
+  return why;
 }
 
 // Registers a step/ case unless the variant refuses its scenario: a refused
-// case is skipped with its reason, one line on stderr and a context entry
-// "skipped.<benchmark name>" of the JSON, rather than registered to fail.
+// case is skipped with its reason, a context entry "skipped.<benchmark
+// name>" (the console's header and the JSON's context), rather than
+// registered to fail with ERROR OCCURRED.
 void add_step_case(const std::string& name, const StepCase& c) {
   if (const std::string why = refusal(c.ev, c.scenario, c.dt); !why.empty()) {
-    fmt::print(stderr, "modalbench-bench: skipped {}: refused: {}\n", name, why);
     benchmark::AddCustomContext("skipped." + name, "refused: " + why);
     return;
   }

@@ -90,7 +90,8 @@ TEST_F(BenchTest, EveryRegisteredVariantHasItsBenchmarks) {
 
 // A scenario a variant refuses (the point-mass bob, for the engines that
 // need rotational inertia) is not registered to fail with "ERROR OCCURRED":
-// it is skipped, with the refusal on stderr and in the JSON's context.
+// it is skipped, with the refusal in the context (the console's header and
+// the JSON's), and nothing on stderr.
 TEST_F(BenchTest, RefusedScenarioIsSkippedWithItsReason) {
   std::string refusing;
   for (const auto& ev : modalbench::all_variants()) {
@@ -105,7 +106,7 @@ TEST_F(BenchTest, RefusedScenarioIsSkippedWithItsReason) {
   const CommandResult listed = bench("--benchmark_list_tests");
   ASSERT_EQ(listed.exit_code, 0) << listed.err;
   EXPECT_EQ(listed.out.find(name + "\n"), std::string::npos) << name;
-  EXPECT_NE(listed.err.find("skipped " + name + ": refused:"), std::string::npos) << listed.err;
+  EXPECT_EQ(listed.err, "");
   const Json j = short_run("^step/[^/]*/paper-point-mass$", dir_ / "b.json");
   const Json& context = j["context"];
   ASSERT_TRUE(context.contains("skipped." + name)) << context.dump();
