@@ -448,8 +448,11 @@ constexpr OptionSpec kOptions[] = {{"velocity_iterations", 1.0, 1'000'000.0, tru
 // 9.27e-6 rad, the largest of the conformance runs (`damped` 2.5e-6, each
 // damping or forcing term alone 2.8e-6 to 7.7e-6, g = 1.62 2.2e-6). Not
 // round-off: Box2D's step damps the motion by an amount proportional to dt
-// (energy -2.4e-4 beyond core's over 10 s at dt 1e-3, -2.0e-3 at 1e-2;
-// box2d_test: DifferenceFromCoresStepIsADampingOfOrderDtThenRoundOff).
+// (energy -2.4e-4 beyond core's over 10 s at dt 1e-3, -2.3e-3 at 1e-2;
+// box2d_test: DifferenceFromCoresStepIsADampingOfOrderDtThenRoundOff): the
+// velocity solve's loss as the bob drifts off its circle, which ODE's ERP
+// gives back through the velocities and Box2D's position solver, moving
+// positions only, does not (NumericalDampingIsADriftCorrectedInPositionsOnly).
 // Tolerance 1.2e-5, below the 4.1e-4 rad to the positions-first symplectic
 // Euler, 1.5e-4 to the implicit-damping step and 1.0e-2 to explicit Euler.
 // The converged variant steps bit for bit as the default one (README,

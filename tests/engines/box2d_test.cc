@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -165,6 +166,41 @@ TEST(Box2dTest, DifferenceFromCoresStepIsADampingOfOrderDtThenRoundOff) {
   RecordProperty("theta_difference_2s_dt_1e-3", fmt::format("{:.3e}", at_coarse));
   EXPECT_GT(at_coarse, 1e-8);
   EXPECT_LT(at_coarse, 1e-5);
+}
+
+// Trap (numerical damping, README): where the damping comes from. Without
+// its position solver Box2D is ODE's dWorldStep without its ERP correction,
+// to 1 %: both lose the energy the velocity solve takes away as the bob
+// drifts off its circle (-6.4e-4 over 10 s of `paper` at dt 1e-3). ODE's
+// ERP pulls the bob back through its velocity and gives that energy back
+// (erp 0.2: core's step's energy); Box2D's position solver moves the
+// positions only, leaving the velocities, and halves the loss.
+TEST(Box2dTest, NumericalDampingIsADriftCorrectedInPositionsOnly) {
+  std::optional<EngineVariant> ode;
+  for (const EngineVariant& ev : all_variants()) {
+    if (ev.full_name() == "ode:step") ode = ev;
+  }
+  if (!ode) GTEST_SKIP() << "ODE is not compiled in";
+  const Scenario s = scenario("paper");
+  const auto energy_final = [&](const EngineVariant& ev, const EngineOptions& options) {
+    RunSettings settings;
+    settings.options = options;
+    return run(ev, s, settings).energy.final_value;
+  };
+  const EngineVariant box2d = find_variant("box2d:step");
+  const double box2d_uncorrected = energy_final(box2d, {{"position_iterations", "0"}});
+  const double ode_uncorrected = energy_final(*ode, {{"erp", "0"}});
+  const double box2d_corrected = energy_final(box2d, {});
+  const double ode_corrected = energy_final(*ode, {});
+  RecordProperty("box2d_no_position_solver", fmt::format("{:.4e}", box2d_uncorrected));
+  RecordProperty("ode_erp_0", fmt::format("{:.4e}", ode_uncorrected));
+  RecordProperty("box2d", fmt::format("{:.4e}", box2d_corrected));
+  RecordProperty("ode", fmt::format("{:.4e}", ode_corrected));
+  EXPECT_NEAR(box2d_uncorrected / ode_uncorrected, 1.0, 0.01);
+  // The position solver halves the loss (measured 1.94 times less) and
+  // leaves 3.5 times ODE's (core's step's own phase of its energy swing).
+  EXPECT_LT(box2d_uncorrected, 1.5 * box2d_corrected);
+  EXPECT_LT(box2d_corrected, 2.0 * ode_corrected);
 }
 
 // Box2D's recommended iterations (8 velocity, 3 position) are already
