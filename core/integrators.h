@@ -1,8 +1,8 @@
 // Fixed-step integrators written directly on the 4-state system: the
 // cross-check for engine adapters (docs/adding-an-engine.md: every first-order
-// engine integrator here is one semi-implicit Euler step, with the damping
-// explicit or implicit) and the cost floor of the problem. `t` is the time
-// at the step's start; it matters only to a forced system.
+// engine integrator here is one semi-implicit Euler step, velocities first
+// with the damping explicit or implicit, or positions first) and the cost floor of the problem. `t`
+// is the time at the step's start; it matters only to a forced system.
 #pragma once
 
 #include "core/model.h"
@@ -18,6 +18,21 @@ inline State semi_implicit_euler_step(const Parameters& p, const State& s, doubl
   const double thetadot = s.thetadot + dt * a.theta;
   const double xdot = s.xdot + dt * a.x;
   return {s.theta + dt * thetadot, s.x + dt * xdot, thetadot, xdot};
+}
+
+/// One positions-first semi-implicit (symplectic) Euler step, the adjoint
+/// of semi_implicit_euler_step: the positions from the starting velocities,
+/// x' = x + h v, then the velocities from the accelerations of the new
+/// positions, v' = v + h a(x', v, t + h): the spring and gravity of x', the
+/// damping of the starting velocities v (explicit, as the other schemes
+/// here), the forcing at t + h, the time of the positions the kick sees
+/// (time drifts with the positions). Engines that move the bodies before
+/// solving their velocities (Chipmunk's cpSpaceStep) take this step.
+inline State semi_implicit_euler_positions_first_step(const Parameters& p, const State& s,
+                                                      double dt, double t = 0.0) {
+  const State moved{s.theta + dt * s.thetadot, s.x + dt * s.xdot, s.thetadot, s.xdot};
+  const Accelerations a = accelerations(p, moved, t + dt);
+  return {moved.theta, moved.x, s.thetadot + dt * a.theta, s.xdot + dt * a.x};
 }
 
 /// One semi-implicit Euler step with the damping implicit: the damping
