@@ -90,6 +90,13 @@ struct OptionSpec {
 /// How a variant integrates: lets tests ask what to expect of it.
 enum class Scheme {
   kSemiImplicitEuler,  ///< one symplectic Euler step of the equations of motion
+  /// One positions-first symplectic Euler step (core's
+  /// semi_implicit_euler_positions_first_step): the positions moved by the
+  /// starting velocities, then the velocities from the forces of the new
+  /// positions, the damping of the starting velocities (explicit) and the
+  /// forcing at the step's end; what an engine that moves its bodies before
+  /// solving their velocities takes (Chipmunk's cpSpaceStep).
+  kSemiImplicitEulerPositionsFirst,
   /// An explicit Runge-Kutta scheme of as many stages as its order (1 to 4:
   /// forward Euler, RK2, RK3, classical RK4), whose stability function on a
   /// linear system is the Taylor polynomial of e^z of that degree.
@@ -110,9 +117,11 @@ struct Variant {
   std::string_view description;  ///< one line
   int order;                     ///< nominal order of accuracy in dt
   Scheme scheme = Scheme::kOther;
-  /// For kSemiImplicitEuler: the largest |theta| difference (rad) from core's
-  /// semi-implicit Euler over the conformance run, as the engine's
-  /// formulation allows (its own constraint correction, round-off).
+  /// For a variant identified with one of core's schemes (kSemiImplicitEuler,
+  /// kSemiImplicitEulerPositionsFirst, kExplicitRungeKutta of order 1): the
+  /// largest |theta| difference (rad) from that core step over the
+  /// conformance run, as the engine's formulation allows (its own constraint
+  /// correction, round-off).
   double scheme_tolerance = 0.0;
   /// > 0 for a variant that chooses its own steps to this accuracy (dt is
   /// then only the interval at which it reports); its error does not
@@ -131,6 +140,11 @@ struct Variant {
   /// check a set of options before any model is built; its factory checks
   /// the same list (check_engine_options).
   std::span<const OptionSpec> options = {};
+  /// For a first-order fixed-step variant that is none of core's schemes
+  /// (Scheme::kOther): why, in one line with what was measured. The
+  /// conformance suite identifies every other first-order variant with the
+  /// core scheme it declares, and fails one that declares neither.
+  std::string_view no_core_scheme = {};
 };
 
 /// An engine adapter: what it is, its variants, and its factory.

@@ -347,7 +347,10 @@ Theory theory(const Variant& variant, const Parameters& p) {
   const DampedModes m = solve_damped_modes(p);
   const double omega2 = m.omega(1);
   Theory t;
-  if (variant.scheme == Scheme::kSemiImplicitEuler) {
+  // The positions-first step with explicit damping has the velocities-first
+  // one's determinant and trace (docs/model.md, section 9), so its boundary.
+  if (variant.scheme == Scheme::kSemiImplicitEuler ||
+      variant.scheme == Scheme::kSemiImplicitEulerPositionsFirst) {
     // Per mode, the one-mode formula; the step is limited by the mode that
     // gives the smallest h.
     double h = std::numeric_limits<double>::infinity();

@@ -497,7 +497,9 @@ constexpr Variant kVariants[] = {
     {"quickstep", "ODE's dWorldQuickStep: the joints solved iteratively (SOR; 20 iterations)", 1,
      // Its damping is explicit too (shown with its iterations converged).
      Scheme::kOther, 0.0, 0.0, /*unconverged_solver=*/true, DampingScheme::kExplicit,
-     kQuickStepOptions},
+     kQuickStepOptions,
+     "its SOR stops at 20 iterations, short of convergence: 1.7e-3 rad from core's semi-implicit "
+     "Euler over 10 s of paper at dt 1e-3 (dWorldStep's 3.9e-7 from 200 iterations on)"},
 };
 
 }  // namespace

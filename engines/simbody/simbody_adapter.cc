@@ -41,10 +41,17 @@ constexpr VariantSpec kSpecs[] = {
     {{"semi-explicit-euler", "semi-explicit (symplectic) Euler at a fixed step", 1,
       Scheme::kSemiImplicitEuler, 1e-12, 0.0, false, DampingScheme::kExplicit},
      Method::kSemiExplicitEuler},
-    {{"semi-explicit-euler2", "semi-explicit Euler with step doubling at a fixed step", 1},
+    {{.name = "semi-explicit-euler2",
+      .description = "semi-explicit Euler with step doubling at a fixed step",
+      .order = 1,
+      .no_core_scheme = "two semi-implicit Euler half steps per step (core's step at dt/2 twice: "
+                        "5.2e-14 rad over 5 s of damped), not one step of a core scheme"},
      Method::kSemiExplicitEuler2},
     {{"verlet", "velocity Verlet at a fixed step", 2}, Method::kVerlet},
-    {{"explicit-euler", "explicit (forward) Euler at a fixed step", 1, Scheme::kExplicitRungeKutta},
+    // Against core's explicit_euler_step at dt 1e-3: 3.2e-13 rad over 10 s of
+    // `paper`, 3.9e-13 over `damped`, 3.6e-13 over `forced`: round-off.
+    {{"explicit-euler", "explicit (forward) Euler at a fixed step", 1, Scheme::kExplicitRungeKutta,
+      1e-12},
      Method::kExplicitEuler},
     {{"rkm-adaptive", "Runge-Kutta-Merson under accuracy control (1e-8), reporting every dt", 4,
       Scheme::kOther, 0.0, kAdaptiveAccuracy},
