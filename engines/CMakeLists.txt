@@ -8,6 +8,7 @@ option(MODALBENCH_WITH_SIMBODY "Build the Simbody adapter (Debian: libsimbody-de
 option(MODALBENCH_WITH_BULLET "Build the Bullet adapter (Debian: libbullet-dev)" ON)
 option(MODALBENCH_WITH_ODE "Build the ODE adapter (Debian: libode-dev)" ON)
 option(MODALBENCH_WITH_DART "Build the DART adapter (Debian: libdart-dev)" ON)
+option(MODALBENCH_WITH_CHIPMUNK "Build the Chipmunk adapter (Debian: libchipmunk-dev)" ON)
 
 # The interface every adapter implements, and its helpers.
 add_library(modalbench_engine_api engine.cc)
@@ -32,6 +33,7 @@ modalbench_engine(simbody MODALBENCH_WITH_SIMBODY)
 modalbench_engine(bullet MODALBENCH_WITH_BULLET)
 modalbench_engine(ode MODALBENCH_WITH_ODE)
 modalbench_engine(dart MODALBENCH_WITH_DART)
+modalbench_engine(chipmunk MODALBENCH_WITH_CHIPMUNK)
 # For tests/: each engine's own tests/engines/<name>_test.cc joins the suite.
 set(MODALBENCH_ENGINES ${MODALBENCH_ENGINES} PARENT_SCOPE)
 

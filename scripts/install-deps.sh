@@ -24,6 +24,7 @@ packages=(
   libode-dev
   libbullet-dev
   libdart-dev
+  libchipmunk-dev  # Chipmunk 7 (cpFloat double); no CMake config or pkg-config
   # the report: gnuplot draws its figures (with the DejaVu font they name);
   # its test renders the page in headless Chromium
   gnuplot-nox fonts-dejavu-core
