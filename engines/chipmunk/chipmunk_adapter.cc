@@ -75,7 +75,14 @@ const Banner& first_space_banner() {
     std::FILE* capture = std::tmpfile();
     const int saved = ::dup(STDOUT_FILENO);
     if (capture == nullptr || saved < 0) {
-      throw std::runtime_error("Chipmunk adapter: cannot capture Chipmunk's start-up banner");
+      // Never throw before main: without a temporary file the banner is
+      // printed, and recorded as unknown.
+      if (capture != nullptr) std::fclose(capture);
+      if (saved >= 0) ::close(saved);
+      cpSpaceFree(cpSpaceNew());
+      b.text = "(not captured: no temporary file)";
+      b.printed = true;
+      return b;
     }
     ::dup2(::fileno(capture), STDOUT_FILENO);
     cpSpaceFree(cpSpaceNew());
