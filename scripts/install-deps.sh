@@ -25,6 +25,7 @@ packages=(
   libbullet-dev
   libdart-dev
   libbox2d-dev
+  libchipmunk-dev  # Chipmunk 7 (cpFloat double); no CMake config or pkg-config
   # the report: gnuplot draws its figures (with the DejaVu font they name);
   # its test renders the page in headless Chromium
   gnuplot-nox fonts-dejavu-core
