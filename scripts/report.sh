@@ -55,13 +55,18 @@ t=$(now_ms)
   --benchmark_out="$out/bench.json" --benchmark_out_format=json >"$out/bench.txt"
 bench_s=$(seconds_since "$t")
 
-# 3. The frequency response of one variant of every engine (the cheapest of
-#    each) on `forced` at dt 1e-3, the forcing lowered to F0 = 0.05 N so that
+# 3. The frequency response of one variant of every engine (its first
+#    first-order one, the cheapest) on `forced` at dt 1e-3, the forcing lowered to F0 = 0.05 N so that
 #    the nonlinearity moves the resonance peaks less than the engines do.
 t=$(now_ms)
 frf_dirs=()
 mkdir -p "$out/frf"
-for ev in mujoco:euler ode:step bullet:multibody dart:step simbody:semi-explicit-euler; do
+# One variant of every engine: the first first-order one `modalbench list`
+# shows (mujoco:euler, simbody:semi-explicit-euler, ...), so that a new
+# engine is included with no change here.
+first_order=$("$bin/modalbench" list | awk '$1 ~ /^[a-z0-9_]+:[a-z0-9_-]+$/ && /\(order 1\)$/ {
+  split($1, ev, ":"); if (!(ev[1] in seen)) { seen[ev[1]] = 1; print $1 } }')
+for ev in $first_order; do
   dir="$out/frf/${ev/:/-}"
   "$bin/modalbench" frf --engine "$ev" --scenario forced --set F0=0.05 --jobs "$jobs" \
     --out "$dir" 2>>"$out/frf.log"
