@@ -161,6 +161,7 @@ PoolOutcome run_pool(std::size_t count, const std::function<PoolJob(std::size_t)
   const std::size_t parallel = settings.parallel > 0 ? settings.parallel : 1;
   std::map<pid_t, Running> running;
   std::size_t next = 0;
+  bool idle_work = true;
   try {
     while ((next < count || !running.empty()) && g_interrupted == 0) {
       while (running.size() < parallel && next < count && g_interrupted == 0) {
@@ -206,6 +207,10 @@ PoolOutcome run_pool(std::size_t count, const std::function<PoolJob(std::size_t)
           r.timed_out = true;
           ::kill(-child, SIGKILL);  // its process group
         }
+      }
+      if (idle_work && settings.idle) {
+        idle_work = settings.idle();
+        continue;  // and look at the children before the next piece
       }
       const timespec wait = {0, 20'000'000};  // and look at the pipes and time limits again
       sigtimedwait(&signals.chld(), nullptr, &wait);

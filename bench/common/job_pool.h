@@ -44,6 +44,12 @@ struct PoolSettings {
   /// SIGINT and SIGTERM stop the pool (the jobs running are killed and
   /// reported as unfinished) instead of the process.
   bool catch_interrupts = false;
+  /// Called in the parent while every slot is busy (or no job is left to
+  /// start) and no job has ended: a short piece of work of the caller's
+  /// that would otherwise hold a job back (the sweep builds the references
+  /// of jobs to come). Returns false when it has nothing left to do; it is
+  /// not called again then. Empty: none.
+  std::function<bool()> idle;
 };
 
 struct PoolOutcome {

@@ -141,7 +141,7 @@ std::vector<Point> run_points(const Settings& s, const fs::path& logs) {
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     points[i] = std::move(p);
   };
-  run_pool(s.omega.size(), make, finished, {s.jobs, s.timeout, /*catch_interrupts=*/false});
+  run_pool(s.omega.size(), make, finished, {s.jobs, s.timeout, /*catch_interrupts=*/false, {}});
   return points;
 }
 

@@ -154,7 +154,7 @@ Trial forked_trial(const Settings& s, const EngineVariant& ev, double dt) {
       out = trial_of(j);
     }
   };
-  run_pool(1, make, done, {1, s.timeout, false});
+  run_pool(1, make, done, {1, s.timeout, false, {}});
   return out;
 }
 
@@ -264,7 +264,7 @@ std::vector<VariantResult> run_searches(const Settings& s) {
                fmt_or(omega_dt(r), "{:.4g}", "none"), r.search.trials.size(), r.wall_seconds);
   };
   const PoolOutcome outcome =
-      run_pool(s.variants.size(), make, done, {s.jobs, 0.0, /*catch_interrupts=*/true});
+      run_pool(s.variants.size(), make, done, {s.jobs, 0.0, /*catch_interrupts=*/true, {}});
   if (outcome.interrupted != 0) {
     throw std::runtime_error(fmt::format("stability: stopped by {} ({} searches unfinished)",
                                          strsignal(outcome.interrupted), outcome.unfinished));

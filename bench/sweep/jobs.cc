@@ -43,12 +43,7 @@ std::string last_line(const fs::path& path) {
 class ReferenceCache {
  public:
   std::shared_ptr<const References> get(const Job& job) {
-    for (const auto& r : cache_) {
-      if (r->parameters == job.resolved.parameters && r->initial == job.resolved.initial_state() &&
-          r->dt == job.dt && r->times.size() == static_cast<std::size_t>(job.steps) + 1) {
-        return r;
-      }
-    }
+    if (const auto* found = find(job)) return *found;
     try {
       cache_.push_back(References::make(job.resolved, job.dt));
     } catch (const std::exception&) {
@@ -57,8 +52,32 @@ class ReferenceCache {
     return cache_.back();
   }
 
+  /// Builds the references of the first of `jobs` (from the last one
+  /// looked at) that has none yet, while the jobs running keep every core
+  /// busy; false when every job's are built (or cannot be).
+  bool build_ahead(const std::vector<Job>& jobs) {
+    for (; ahead_ < jobs.size(); ++ahead_) {
+      if (find(jobs[ahead_]) == nullptr) {
+        get(jobs[ahead_++]);
+        return ahead_ < jobs.size();
+      }
+    }
+    return false;
+  }
+
  private:
+  const std::shared_ptr<const References>* find(const Job& job) const {
+    for (const auto& r : cache_) {
+      if (r->parameters == job.resolved.parameters && r->initial == job.resolved.initial_state() &&
+          r->dt == job.dt && r->times.size() == static_cast<std::size_t>(job.steps) + 1) {
+        return &r;
+      }
+    }
+    return nullptr;
+  }
+
   std::vector<std::shared_ptr<const References>> cache_;
+  std::size_t ahead_ = 0;
 };
 
 // What a job's process does: the run and its files, as `modalbench run
@@ -195,8 +214,11 @@ RunOutcome run_jobs(const std::vector<Job>& pending, const Spec& spec, const fs:
   auto done = [&](std::size_t i, const JobEnd& end) {
     progress.job_done(finish_job(pending[i], end, out));
   };
-  const PoolOutcome outcome =
-      run_pool(pending.size(), make, done, {parallel, spec.timeout, /*catch_interrupts=*/true});
+  // While the jobs running keep every core busy, the sweep builds the
+  // references of the jobs to come, so that no job waits for its own.
+  const PoolOutcome outcome = run_pool(pending.size(), make, done,
+                                       {parallel, spec.timeout, /*catch_interrupts=*/true,
+                                        [&] { return references.build_ahead(pending); }});
   progress.finish();
   // The jobs an interruption stopped are not recorded, so --resume runs
   // them again. Every finished job's files are complete.
