@@ -40,20 +40,28 @@ TEST(IntegratorsTest, SemiImplicitEulerIsFirstOrder) {
   EXPECT_NEAR(std::log2(coarse / fine), 1.0, 0.2);
 }
 
-// Symplectic: the energy error oscillates at O(dt) without drifting.
-TEST(IntegratorsTest, SemiImplicitEulerEnergyStaysBounded) {
+// Symplectic: over 100 s at dt 1e-3 the energy error of `step` oscillates
+// at O(dt) without drifting (the last 90 s no worse than twice the first 10).
+template <typename Step>
+void expect_energy_bounded(Step step) {
   const Parameters p = paper_with_bob();
   State s{5 * kDeg, 0.02, 0, 0};
   const double e0 = energy(p, s);
   double worst_first = 0.0;
   double worst_last = 0.0;
-  for (int i = 0; i < 100000; ++i) {  // 100 s
-    s = semi_implicit_euler_step(p, s, 1e-3);
+  for (int i = 0; i < 100000; ++i) {
+    s = step(p, s, 1e-3);
     const double err = std::abs(energy(p, s) - e0) / e0;
     (i < 10000 ? worst_first : worst_last) = std::max(i < 10000 ? worst_first : worst_last, err);
   }
   EXPECT_LT(worst_first, 5e-3);
   EXPECT_LT(worst_last, 2 * worst_first);
+}
+
+TEST(IntegratorsTest, SemiImplicitEulerEnergyStaysBounded) {
+  expect_energy_bounded([](const Parameters& p, const State& s, double h) {
+    return semi_implicit_euler_step(p, s, h);
+  });
 }
 
 TEST(IntegratorsTest, PositionsFirstSemiImplicitEulerIsFirstOrder) {
@@ -109,18 +117,9 @@ TEST(IntegratorsTest, PositionsFirstIsTheAdjointOfVelocitiesFirst) {
 }
 
 TEST(IntegratorsTest, PositionsFirstSemiImplicitEulerEnergyStaysBounded) {
-  const Parameters p = paper_with_bob();
-  State s{5 * kDeg, 0.02, 0, 0};
-  const double e0 = energy(p, s);
-  double worst_first = 0.0;
-  double worst_last = 0.0;
-  for (int i = 0; i < 100000; ++i) {  // 100 s
-    s = semi_implicit_euler_positions_first_step(p, s, 1e-3);
-    const double err = std::abs(energy(p, s) - e0) / e0;
-    (i < 10000 ? worst_first : worst_last) = std::max(i < 10000 ? worst_first : worst_last, err);
-  }
-  EXPECT_LT(worst_first, 5e-3);
-  EXPECT_LT(worst_last, 2 * worst_first);
+  expect_energy_bounded([](const Parameters& p, const State& s, double h) {
+    return semi_implicit_euler_positions_first_step(p, s, h);
+  });
 }
 
 }  // namespace
