@@ -290,7 +290,6 @@ int run(const Settings& s) {
   const auto grid_peaks = sampled_peaks(p, s.omega, lin_amp);
   const auto modes = damped_modes(p);
   const ModalSolution undamped = solve_modes(p);
-  const DampedModes state_modes = solve_damped_modes(p);
   Json j;
   j["engine"] = std::string(s.engine.engine->name);
   j["variant"] = std::string(s.engine.variant->name);
@@ -331,7 +330,7 @@ int run(const Settings& s) {
                      // system's omega, |lambda| and Im(lambda).
                      {"omega_rad_s", undamped.omega(static_cast<Eigen::Index>(m))},
                      {"natural_omega_rad_s", modes[m].omega},
-                     {"damped_omega_rad_s", state_modes.damped_omega(static_cast<Eigen::Index>(m))},
+                     {"damped_omega_rad_s", modes[m].damped_omega},
                      {"zeta", json_number(modes[m].zeta)},
                      {"exact", peak_json(exact[m])},
                      {"engine", peak_json(eng_peaks[m])},

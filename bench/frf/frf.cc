@@ -31,7 +31,8 @@ std::array<DampedMode, 2> damped_modes(const Parameters& p) {
         d.overdamped[static_cast<std::size_t>(j)]
             ? std::min(-d.eigenvalues(2 * j).real(), -d.eigenvalues(2 * j + 1).real())
             : -d.eigenvalues(2 * j).real();
-    out[static_cast<std::size_t>(j)] = {omega, d.damping_ratio(j), is_damped(p) ? rate : 0.0};
+    out[static_cast<std::size_t>(j)] = {omega, d.damping_ratio(j), d.damped_omega(j),
+                                        is_damped(p) ? rate : 0.0};
   }
   return out;
 }

@@ -22,8 +22,9 @@ namespace modalbench::frf {
 /// state-space matrix A = [[0, I], [-M^-1 K, -M^-1 C]]: lambda = -zeta omega
 /// +- i omega sqrt(1 - zeta^2).
 struct DampedMode {
-  double omega = 0.0;  ///< |lambda|, rad/s
-  double zeta = 0.0;   ///< -Re(lambda) / |lambda|
+  double omega = 0.0;         ///< |lambda|, rad/s
+  double zeta = 0.0;          ///< -Re(lambda) / |lambda|
+  double damped_omega = 0.0;  ///< Im(lambda) >= 0, rad/s (0 if overdamped)
   /// -Re(lambda) = zeta omega, 1/s (an overdamped mode: its slower root's)
   double decay_rate = 0.0;
 };
