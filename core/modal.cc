@@ -61,11 +61,6 @@ ModalSolution solve_modes(const Parameters& p) {
   return s;
 }
 
-namespace {
-
-using Complex = std::complex<double>;
-
-// A = [[0, I], [-M^-1 K, -M^-1 C]] (M is diagonal and positive).
 Eigen::Matrix4d state_matrix(const Parameters& p) {
   const Eigen::Matrix2d m_inv = mass_matrix(p).inverse();
   Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
@@ -74,6 +69,10 @@ Eigen::Matrix4d state_matrix(const Parameters& p) {
   a.bottomRightCorner<2, 2>() = -m_inv * damping_matrix(p);
   return a;
 }
+
+namespace {
+
+using Complex = std::complex<double>;
 
 // (1, x/theta) of a mode's q part, or (0, 1) when the pendulum takes no part.
 Eigen::Vector2cd normalised_shape(const Eigen::Vector2cd& q) {

@@ -65,6 +65,10 @@ struct DampedModes {
   bool diagonalisable = true;
 };
 
+/// The state-space matrix of the linearised system, z = (q, q'):
+/// A = [[0, I], [-M^-1 K, -M^-1 C]], so that z' = A z + (0, M^-1 f sin(Omega t)).
+Eigen::Matrix4d state_matrix(const Parameters& p);
+
 /// Solves the state-space eigenproblem with Eigen's EigenSolver. For an
 /// undamped system the eigenvalues are +-i omega_i of solve_modes exactly
 /// (zeta = 0, omega_d = omega).

@@ -86,25 +86,22 @@ State shifted(const State& z, const State& rate, double h) {
           z.xdot + h * rate.xdot};
 }
 
-// z' of the linearised system M q'' + C q' + K q = f sin(Omega t) at time t.
+// z' of the linearised system at time t: A z + (0, M^-1 f sin(Omega t)).
 class LinearRate {
  public:
   explicit LinearRate(const Parameters& p)
-      : p_(p),
-        mass_inverse_(mass_matrix(p).inverse()),
-        stiffness_(stiffness_matrix(p)),
-        damping_(damping_matrix(p)) {}
+      : p_(p), a_(state_matrix(p)), mass_inverse_(mass_matrix(p).inverse()) {}
   State operator()(const State& z, double t) const {
     const Accelerations f = forcing(p_, t);
-    const Eigen::Vector2d q(z.theta, z.x), v(z.thetadot, z.xdot);
-    const Eigen::Vector2d a =
-        mass_inverse_ * (Eigen::Vector2d(f.theta, f.x) - damping_ * v - stiffness_ * q);
-    return {z.thetadot, z.xdot, a(0), a(1)};
+    Eigen::Vector4d rate = a_ * Eigen::Vector4d(z.theta, z.x, z.thetadot, z.xdot);
+    rate.tail<2>() += mass_inverse_ * Eigen::Vector2d(f.theta, f.x);
+    return {rate(0), rate(1), rate(2), rate(3)};
   }
 
  private:
   Parameters p_;
-  Eigen::Matrix2d mass_inverse_, stiffness_, damping_;
+  Eigen::Matrix4d a_;
+  Eigen::Matrix2d mass_inverse_;
 };
 
 }  // namespace
