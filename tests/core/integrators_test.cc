@@ -26,18 +26,18 @@ double final_theta_error(Step step, double dt, double span, const NonlinearRefer
   return std::abs(s.theta - ref.state(static_cast<double>(n) * dt).theta);
 }
 
-TEST(IntegratorsTest, Rk4IsFourthOrder) {
+// log2 of the final theta error at 2 dt over that at dt, over 2 s of paper.
+template <typename Step>
+double observed_order(Step step, double dt) {
   const NonlinearReference ref(paper_with_bob(), {5 * kDeg, 0.02, 0, 0}, 2.0);
-  const double coarse = final_theta_error(rk4_step, 4e-3, 2.0, ref);
-  const double fine = final_theta_error(rk4_step, 2e-3, 2.0, ref);
-  EXPECT_NEAR(std::log2(coarse / fine), 4.0, 0.2);
+  return std::log2(final_theta_error(step, 2 * dt, 2.0, ref) /
+                   final_theta_error(step, dt, 2.0, ref));
 }
 
+TEST(IntegratorsTest, Rk4IsFourthOrder) { EXPECT_NEAR(observed_order(rk4_step, 2e-3), 4.0, 0.2); }
+
 TEST(IntegratorsTest, SemiImplicitEulerIsFirstOrder) {
-  const NonlinearReference ref(paper_with_bob(), {5 * kDeg, 0.02, 0, 0}, 2.0);
-  const double coarse = final_theta_error(semi_implicit_euler_step, 2e-3, 2.0, ref);
-  const double fine = final_theta_error(semi_implicit_euler_step, 1e-3, 2.0, ref);
-  EXPECT_NEAR(std::log2(coarse / fine), 1.0, 0.2);
+  EXPECT_NEAR(observed_order(semi_implicit_euler_step, 1e-3), 1.0, 0.2);
 }
 
 // Symplectic: over 100 s at dt 1e-3 the energy error of `step` oscillates
@@ -65,10 +65,7 @@ TEST(IntegratorsTest, SemiImplicitEulerEnergyStaysBounded) {
 }
 
 TEST(IntegratorsTest, PositionsFirstSemiImplicitEulerIsFirstOrder) {
-  const NonlinearReference ref(paper_with_bob(), {5 * kDeg, 0.02, 0, 0}, 2.0);
-  const double coarse = final_theta_error(semi_implicit_euler_positions_first_step, 2e-3, 2.0, ref);
-  const double fine = final_theta_error(semi_implicit_euler_positions_first_step, 1e-3, 2.0, ref);
-  EXPECT_NEAR(std::log2(coarse / fine), 1.0, 0.2);
+  EXPECT_NEAR(observed_order(semi_implicit_euler_positions_first_step, 1e-3), 1.0, 0.2);
 }
 
 // The step by hand: positions from the starting velocities, then the
