@@ -95,7 +95,7 @@ int run_sweep(const SweepOptions& o) {
   fs::create_directories(out);
   const std::vector<VariantInfo> variants = sweep::variant_list(spec);
   write_json((out / "manifest.json").string(),
-             sweep::manifest(spec, shard, sweep::engine_list(), variants));
+             to_json(sweep::manifest(spec, shard, sweep::engine_list(), variants)));
 
   // On --resume, every job whose folder does not hold a finished, whole
   // result runs again: never run, interrupted, damaged, or failed.

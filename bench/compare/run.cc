@@ -59,7 +59,7 @@ Run read_run(const std::string& dir, const char* which, std::vector<std::string>
   }
   if (has_manifest) {
     sweep::Manifest m = sweep::read_manifest(path / "manifest.json");
-    run.manifest = std::move(m.json);
+    run.manifest = to_json(m);
     run.variants = std::move(m.variants);
   }
   const std::string summary_file = (path / "summary.json").string();
@@ -77,7 +77,7 @@ Run read_run(const std::string& dir, const char* which, std::vector<std::string>
   std::map<std::string, Json> from_matrix;
   if (has_manifest) {
     try {
-      for (const sweep::Job& job : sweep::job_matrix(sweep::spec_from_json(
+      for (const sweep::Job& job : sweep::job_matrix(read_sweep_inputs(
                JsonField(run.manifest["inputs"], (path / "manifest.json").string())))) {
         from_matrix[job.folder] = {{"parameters", parameters_json(job.resolved)},
                                    {"duration", job.resolved.duration}};

@@ -6,6 +6,7 @@ add_library(modalbench_records STATIC
   benchmark_results.cc
   convergence.cc
   json.cc
+  manifest.cc
   metrics.cc
   status.cc
   summary.cc

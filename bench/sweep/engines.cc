@@ -99,11 +99,10 @@ std::vector<std::string> expand_engines(const std::vector<std::string>& patterns
   return out;
 }
 
-Json engine_list() {
-  Json out = Json::array();
-  for (const Engine* e : registered_engines()) {
-    out.push_back({{"name", e->name}, {"description", e->description}});
-  }
+std::vector<EngineEntry> engine_list() {
+  std::vector<EngineEntry> out;
+  for (const Engine* e : registered_engines())
+    out.push_back({std::string(e->name), std::string(e->description)});
   return out;
 }
 

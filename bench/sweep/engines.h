@@ -26,7 +26,7 @@ void check_engine_options(const Spec& spec);
 std::vector<std::string> expand_engines(const std::vector<std::string>& patterns);
 
 /// The registered engines, name and description, for the manifest.
-Json engine_list();
+std::vector<EngineEntry> engine_list();
 
 /// Each variant of the sweep (spec.engines) as the results record it.
 std::vector<VariantInfo> variant_list(const Spec& spec);

@@ -17,16 +17,6 @@ namespace modalbench::sweep {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// What each shard's results depend on, kept in the merged manifest: the
-// shards' own values where they agree, else "mixed" (each shard's is under
-// "shards").
-constexpr const char* kProvenance[] = {"modalbench_version", "git_commit", "compiler",
-                                       "build_type",         "cxx_flags",  "cpu"};
-
-}  // namespace
-
 void merge(const std::vector<std::string>& inputs, const std::string& out_dir) {
   if (inputs.empty()) throw InputError("merge: name the results folders to merge");
   std::vector<Manifest> shards;
@@ -36,7 +26,7 @@ void merge(const std::vector<std::string>& inputs, const std::string& out_dir) {
       throw InputError(fmt::format("{}: is not a folder (give the shards' results folders)", in));
     }
     shards.push_back(read_manifest(fs::path(in) / "manifest.json"));
-    if (spec_json(shards.back().spec) != spec_json(shards.front().spec)) {
+    if (to_json(shards.back().inputs) != to_json(shards.front().inputs)) {
       throw InputError(
           fmt::format("{}: its sweep has other inputs than {}'s: only shards of one sweep merge",
                       in, inputs.front()));
@@ -57,7 +47,7 @@ void merge(const std::vector<std::string>& inputs, const std::string& out_dir) {
   // (a full disk, a damaged shard) leaves nothing and can be run again.
   fs::create_directories(out.has_parent_path() ? out.parent_path() : fs::path("."));
   StagingFolder staging(out, "merging");
-  const Spec& spec = shards.front().spec;
+  const Spec& spec = shards.front().inputs;
   const std::vector<Job> jobs = job_matrix(spec);
   std::vector<std::string> damaged;
   for (const Job& job : jobs) {
@@ -72,28 +62,24 @@ void merge(const std::vector<std::string>& inputs, const std::string& out_dir) {
     }
   }
 
-  Json m = manifest(spec, "", shards.front().json["engines"], shards.front().variants);
-  // The merge's own machine and binary, apart from the shards' provenance.
-  const Json merged_on = {{"date", m["date"]}, {"git_commit", m["git_commit"]}, {"cpu", m["cpu"]}};
-  Json provenance = Json::array();
+  // The shards' provenance where they agree, else "mixed (see shards)";
+  // the merge's own machine and binary apart from it.
+  Manifest m = manifest(spec, "", shards.front().engines, shards.front().variants);
+  m.merged_on = m.provenance;
   for (std::size_t i = 0; i < shards.size(); ++i) {
-    Json p = {{"folder", inputs[i]}};
-    for (const char* key : kProvenance) p[key] = shards[i].json.value(key, Json(nullptr));
-    p["shard"] = text_or_null(shards[i].shard);
-    p["date"] = shards[i].json.value("date", Json(nullptr));
-    provenance.push_back(p);
+    m.shards.push_back({inputs[i], shards[i].provenance, shards[i].shard});
   }
-  for (const char* key : kProvenance) {
-    const Json& first = provenance.front()[key];
+  for (auto field :
+       {&Provenance::modalbench_version, &Provenance::git_commit, &Provenance::compiler,
+        &Provenance::build_type, &Provenance::cxx_flags, &Provenance::cpu}) {
+    const std::string& first = shards.front().provenance.*field;
     bool agree = true;
-    for (const Json& p : provenance) agree = agree && p[key] == first;
-    m[key] = agree ? first : Json("mixed (see shards)");
+    for (const Manifest& shard : shards) agree = agree && shard.provenance.*field == first;
+    m.provenance.*field = agree ? first : "mixed (see shards)";
   }
-  m["merged_from"] = inputs;
-  m["merged_on"] = merged_on;
-  m["date"] = provenance.front()["date"];
-  m["shards"] = provenance;
-  write_json((staging.path() / "manifest.json").string(), m);
+  m.provenance.date = shards.front().provenance.date;
+  m.merged_from = inputs;
+  write_json((staging.path() / "manifest.json").string(), to_json(m));
   write_summary(jobs, staging.path(), shards.front().variants);
   staging.commit();
   for (const std::string& d : damaged) {

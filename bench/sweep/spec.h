@@ -11,39 +11,17 @@
 #include <vector>
 
 #include "bench/records/json.h"
+#include "bench/records/manifest.h"
 #include "scenarios/scenario.h"
 
 namespace modalbench::sweep {
 
-/// Engine options by name, values as text (the engines' EngineOptions).
-using EngineOptions = std::map<std::string, std::string>;
-
-/// One engine option of a sweep, and which variants it applies to.
-struct EngineOption {
-  std::string scope;  ///< "" every variant, "ode" an engine's, "ode:quickstep" one variant's
-  std::string name;
-  std::string value;          ///< as text, as `--engine-opt` takes it
-  bool command_line = false;  ///< given with --engine-opt (overrides the file's)
-  std::string source;         ///< where it was given, for errors; not in the manifest
-};
-
-/// The sweep's inputs, after the file and the command line.
-struct Spec {
-  std::vector<std::string> engines;    ///< expanded engine:variant names
-  std::vector<std::string> scenarios;  ///< as given: names or paths
-  std::vector<double> dts;
-  /// A scenario's own time steps (keyed by the scenario as `scenarios`
-  /// gives it), in place of `dts` for its jobs: the sweep file's
-  /// [scenario_dt] table. --dt on the command line clears it.
-  std::map<std::string, std::vector<double>> scenario_dts;
-  std::optional<double> duration;  ///< overrides every scenario's
-  std::int64_t trajectory_rows = 1000;
-  int trajectory_digits = 10;
-  std::int64_t output_every = 0;  ///< 0: from trajectory_rows
-  double timeout = 300.0;         ///< s, per job
-  /// In the order given: the file's tables, then the command line's.
-  std::vector<EngineOption> engine_options;
-};
+/// The sweep's inputs, as its manifest records them.
+using Spec = SweepInputs;
+using modalbench::EngineOption;
+using modalbench::EngineOptions;
+using modalbench::options_for;
+using modalbench::scope_rank;
 
 /// The time steps of `scenario` (as `scenarios` gives it): its own, or the
 /// sweep's.
@@ -79,26 +57,12 @@ void read_sweep_file(std::string_view text, const std::string& source, Spec& spe
 /// none: every variant of the sweep). Throws InputError.
 EngineOption parse_engine_option(const std::string& item);
 
-/// The options that apply to `variant` (engine:variant): the file's before
-/// the command line's, and within each an engine's before a variant's, so
-/// that the later and the narrower win.
-EngineOptions options_for(const Spec& spec, const std::string& variant);
-
-/// How narrowly option scope `scope` names `variant` (engine:variant): 0
-/// every variant (""), 1 its engine, 2 the variant itself; -1 not at all.
-int scope_rank(const std::string& scope, const std::string& variant);
-
 /// The comma-separated items of a command-line list. Throws InputError for
 /// an empty list or item, naming `option`.
 std::vector<std::string> split_list(const std::string& text, const char* option);
 
 /// A positive finite number, or InputError naming `where`.
 double positive_number(const std::string& text, const std::string& where);
-
-/// The spec as manifest.json's "inputs", and back: the inputs read back are
-/// checked field by field (InputError naming the file and field).
-Json spec_json(const Spec& spec);
-Spec spec_from_json(const JsonField& inputs);
 
 /// Every job of the matrix, engine-major. Scenarios are resolved here, so a
 /// bad one stops the sweep before any job starts.

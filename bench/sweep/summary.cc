@@ -117,22 +117,21 @@ void write_summary(const std::vector<Job>& jobs, const fs::path& out,
   write_convergence_csv(convergence_rows(rows, variants), (out / "convergence.csv").string());
 }
 
-Json manifest(const Spec& spec, const std::string& shard, const Json& engines,
-              const std::vector<VariantInfo>& variants) {
-  Json described = Json::array();
-  for (const VariantInfo& v : variants) described.push_back(to_json(v));
-  return {{"format_version", kResultsFormatVersion},
-          {"modalbench_version", build_info::kModalbenchVersion},
-          {"git_commit", build_info::kGitCommit},
-          {"compiler", build_info::kCompiler},
-          {"build_type", build_info::kBuildType},
-          {"cxx_flags", build_info::kCxxFlags},
-          {"cpu", cpu_model()},
-          {"date", utc_now("%Y-%m-%dT%H:%M:%SZ")},
-          {"inputs", spec_json(spec)},
-          {"shard", text_or_null(shard)},
-          {"engines", engines},
-          {"variants", described}};
+Provenance this_build() {
+  return {build_info::kModalbenchVersion, build_info::kGitCommit, build_info::kCompiler,
+          build_info::kBuildType,         build_info::kCxxFlags,  cpu_model(),
+          utc_now("%Y-%m-%dT%H:%M:%SZ")};
+}
+
+Manifest manifest(const Spec& spec, const std::string& shard, std::vector<EngineEntry> engines,
+                  std::vector<VariantInfo> variants) {
+  Manifest m;
+  m.provenance = this_build();
+  m.inputs = spec;
+  m.shard = shard;
+  m.engines = std::move(engines);
+  m.variants = std::move(variants);
+  return m;
 }
 
 // Checks the results folder before any job starts.
@@ -152,7 +151,7 @@ void check_results_folder(const fs::path& out, const Spec& spec, const std::stri
     return;
   }
   const Manifest m = read_manifest(out / "manifest.json");  // damaged: named, never trusted
-  const bool same = spec_json(m.spec) == spec_json(spec) && m.shard == shard;
+  const bool same = to_json(m.inputs) == to_json(spec) && m.shard == shard;
   if (!same) {
     throw InputError(fmt::format(
         "--out {}: holds another sweep's results (its manifest.json has other inputs or another "
@@ -167,20 +166,9 @@ void check_results_folder(const fs::path& out, const Spec& spec, const std::stri
   }
 }
 
-Manifest read_manifest(const fs::path& file) {
-  Manifest out;
-  out.json = read_json_file(file.string());
-  const JsonField m(out.json, file.string());
-  out.spec = spec_from_json(m["inputs"]);
-  out.shard = m.string_or_empty("shard");
-  m["engines"].size();  // a list
-  out.variants = manifest_variants(out.json, file.string());
-  return out;
-}
-
 std::vector<SummaryRow> rebuild_summary(const std::string& results_dir) {
   const Manifest m = read_manifest(fs::path(results_dir) / "manifest.json");
-  return summary_rows(job_matrix(m.spec), fs::path(results_dir));
+  return summary_rows(job_matrix(m.inputs), fs::path(results_dir));
 }
 
 }  // namespace modalbench::sweep

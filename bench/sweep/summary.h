@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bench/records/json.h"
+#include "bench/records/manifest.h"
 #include "bench/records/summary.h"
 #include "bench/records/variant_info.h"
 #include "bench/sweep/spec.h"
@@ -25,19 +26,8 @@ std::vector<SummaryRow> summary_rows(const std::vector<Job>& jobs,
 void write_summary(const std::vector<Job>& jobs, const std::filesystem::path& out,
                    const std::vector<VariantInfo>& variants);
 
-/// A results folder's manifest.json, read with its shape checked.
-struct Manifest {
-  Spec spec;
-  std::string shard;  ///< "" for none
-  /// What the results need of each variant of the sweep; empty in
-  /// manifests written before it was recorded.
-  std::vector<VariantInfo> variants;
-  Json json;  ///< the whole file
-};
-
-/// Reads `file`. Throws InputError naming the file and the field when it is
-/// missing, not JSON, or of another shape.
-Manifest read_manifest(const std::filesystem::path& file);
+using modalbench::Manifest;
+using modalbench::read_manifest;
 
 /// summary.json's rows rebuilt from a results folder's job folders, for the
 /// sweep its manifest.json describes. Throws InputError when the manifest
@@ -51,10 +41,14 @@ std::vector<SummaryRow> rebuild_summary(const std::string& results_dir);
 /// is not done. Otherwise `why` says what is missing or damaged.
 bool job_done(const std::filesystem::path& dir, std::string& why);
 
-/// manifest.json: the inputs, the shard ("" for none), the engines, and what
-/// the results depend on (version, commit, compiler and flags, CPU, date).
-Json manifest(const Spec& spec, const std::string& shard, const Json& engines,
-              const std::vector<VariantInfo>& variants);
+/// What the results of this binary depend on: its version, commit,
+/// compiler and flags, and the machine's CPU and the date now.
+Provenance this_build();
+
+/// manifest.json of a sweep: the inputs, the shard ("" for none), the
+/// engines, the variants, and this build's provenance.
+Manifest manifest(const Spec& spec, const std::string& shard, std::vector<EngineEntry> engines,
+                  std::vector<VariantInfo> variants);
 
 /// Checks the results folder before any job starts: absent, empty, or this
 /// sweep's own with `resume`. Throws InputError otherwise.
