@@ -132,6 +132,9 @@ target_link_libraries(cost_test PRIVATE modalbench::cost)
 # The records every stage hands the next: written, read back, and damage named.
 modalbench_test(records_test records/records_test.cc)
 target_link_libraries(records_test PRIVATE modalbench::records)
+# frf.json and stability.json, the same way.
+modalbench_test(frf_stability_test records/frf_stability_test.cc)
+target_link_libraries(frf_stability_test PRIVATE modalbench::records)
 # The stages that read results need no engine: report, compare and cost with
 # every engine off give the same bytes, and no such library links an engine.
 find_program(MODALBENCH_PYTHON3_LAYERING python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)

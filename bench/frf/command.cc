@@ -12,12 +12,15 @@
 #include <iostream>
 #include <iterator>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 #include <fmt/format.h>
 
 #include "bench/common/job_pool.h"
 #include "bench/common/output_file.h"
 #include "bench/frf/frf.h"
+#include "bench/records/frf.h"
 #include "bench/records/json.h"
 #include "bench/run/run.h"
 #include "core/error.h"
@@ -150,18 +153,21 @@ std::string number(double v) {
   return fmt::format("{:.17g}", v);
 }
 
-Json json_number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-
-Json peak_json(const Peak& p) {
-  if (!p.found) return {{"found", false}, {"omega", nullptr}, {"height", nullptr}};
-  return {{"found", true}, {"omega", p.omega}, {"height", p.height}};
+FrfPeak peak_record(const Peak& p) {
+  FrfPeak out;
+  out.found = p.found;
+  if (p.found) {
+    out.omega = p.omega;
+    out.height = p.height;
+  }
+  return out;
 }
 
-// (sampled - exact) / exact of the peak's frequency and height, or nulls.
-Json peak_errors(const Peak& sampled, const Peak& exact) {
-  if (!sampled.found || !exact.found) return {{"shift", nullptr}, {"height_error", nullptr}};
-  return {{"shift", (sampled.omega - exact.omega) / exact.omega},
-          {"height_error", (sampled.height - exact.height) / exact.height}};
+// (sampled - exact) / exact of the peak's frequency and height, or NaN.
+std::pair<double, double> peak_errors(const Peak& sampled, const Peak& exact) {
+  if (!sampled.found || !exact.found) return {std::nan(""), std::nan("")};
+  return {(sampled.omega - exact.omega) / exact.omega,
+          (sampled.height - exact.height) / exact.height};
 }
 
 void check_out(const std::string& out) {
@@ -274,25 +280,20 @@ void write_frf_csv(const Settings& s, const std::vector<Point>& points, const fs
   csv.commit();
 }
 
-// frf.json's "points": each point's status and spans.
-Json points_json(const Settings& s, const std::vector<Point>& points) {
-  Json pts = Json::array();
+// frf.json's points: each point's status and spans.
+std::vector<FrfPoint> point_records(const Settings& s, const std::vector<Point>& points) {
+  std::vector<FrfPoint> out;
   for (const Point& pt : points) {
     const Spans sp = spans(at_omega(s.scenario, pt.omega).parameters, pt.omega);
-    pts.push_back({{"omega", pt.omega},
-                   {"status", status_name(pt.status)},
-                   {"message", pt.message},
-                   {"settle_seconds", sp.settle},
-                   {"fit_periods", sp.fit_periods},
-                   {"fit_seconds", sp.fit},
-                   {"steps", pt.steps}});
+    out.push_back({pt.omega, status_name(pt.status), pt.message, sp.settle, sp.fit_periods, sp.fit,
+                   pt.steps});
   }
-  return pts;
+  return out;
 }
 
-// frf.json's "peaks": each mode's exact peak beside the engine's, the
+// frf.json's peaks: each mode's exact peak beside the engine's, the
 // reference's and the grid's.
-Json peaks_json(const Settings& s, const std::vector<Point>& points) {
+std::vector<FrfModePeaks> peak_records(const Settings& s, const std::vector<Point>& points) {
   const Parameters& p = s.scenario.parameters;
   std::vector<double> eng_amp, ref_amp, lin_amp;
   for (const Point& pt : points) {
@@ -311,55 +312,52 @@ Json peaks_json(const Settings& s, const std::vector<Point>& points) {
   const auto grid_peaks = sampled_peaks(p, s.omega, lin_amp);
   const auto modes = damped_modes(p);
   const ModalSolution undamped = solve_modes(p);
-  Json peaks = Json::array();
+  std::vector<FrfModePeaks> out;
   for (std::size_t m = 0; m < 2; ++m) {
-    Json e = peak_errors(eng_peaks[m], exact[m]);
-    Json r = peak_errors(ref_peaks[m], exact[m]);
-    Json g = peak_errors(grid_peaks[m], exact[m]);
-    peaks.push_back({{"mode", m + 1},
-                     // As `modalbench analyze` names them: the undamped
-                     // system's omega, |lambda| and Im(lambda).
-                     {"omega_rad_s", undamped.omega(static_cast<Eigen::Index>(m))},
-                     {"natural_omega_rad_s", modes[m].omega},
-                     {"damped_omega_rad_s", modes[m].damped_omega},
-                     {"zeta", json_number(modes[m].zeta)},
-                     {"exact", peak_json(exact[m])},
-                     {"engine", peak_json(eng_peaks[m])},
-                     {"reference", peak_json(ref_peaks[m])},
-                     {"exact_sampled", peak_json(grid_peaks[m])},
-                     {"engine_shift", e["shift"]},
-                     {"engine_height_error", e["height_error"]},
-                     {"reference_shift", r["shift"]},
-                     {"reference_height_error", r["height_error"]},
-                     {"grid_shift", g["shift"]},
-                     {"grid_height_error", g["height_error"]}});
+    FrfModePeaks r;
+    r.mode = static_cast<int>(m) + 1;
+    // As `modalbench analyze` names them: the undamped system's omega,
+    // |lambda| and Im(lambda).
+    r.omega_rad_s = undamped.omega(static_cast<Eigen::Index>(m));
+    r.natural_omega_rad_s = modes[m].omega;
+    r.damped_omega_rad_s = modes[m].damped_omega;
+    r.zeta = modes[m].zeta;
+    r.exact = peak_record(exact[m]);
+    r.engine = peak_record(eng_peaks[m]);
+    r.reference = peak_record(ref_peaks[m]);
+    r.exact_sampled = peak_record(grid_peaks[m]);
+    std::tie(r.engine_shift, r.engine_height_error) = peak_errors(eng_peaks[m], exact[m]);
+    std::tie(r.reference_shift, r.reference_height_error) = peak_errors(ref_peaks[m], exact[m]);
+    std::tie(r.grid_shift, r.grid_height_error) = peak_errors(grid_peaks[m], exact[m]);
+    out.push_back(r);
   }
-  return peaks;
+  return out;
 }
 
-Json frf_json(const Settings& s, const std::vector<Point>& points, double tau) {
-  Json j;
-  j["engine"] = std::string(s.engine.engine->name);
-  j["variant"] = std::string(s.engine.variant->name);
-  j["scenario"] = s.scenario.name;
-  j["scenario_source"] = s.scenario.source;
-  j["dt"] = s.scenario.dt;
-  j["parameters"] = parameters_json(s.scenario);
-  // Each point's Omega is its frequency of the grid, not the scenario's.
-  j["parameters"]["Omega"] = nullptr;
-  j["grid"] = {{"source", s.default_grid ? "default" : "--omega"}, {"omega", s.omega}};
-  j["spans"] = {{"slowest_decay_time", tau},
-                {"settle", fmt::format("max({} slowest decay times, {} forcing periods)",
-                                       kSettleDecayTimes, kSettlePeriods)},
-                {"fit", fmt::format("the fewest whole forcing periods covering max({} slowest "
-                                    "decay times, {} periods), ending at the last step",
-                                    kFitDecayTimes, kFitPeriods)},
-                {"initial_state", "the exact linear steady state at t = 0"}};
-  j["points"] = points_json(s, points);
-  j["peak_of"] =
-      s.scenario.parameters.F0 != 0.0 ? "|theta| / F0 (rad/N)" : "|theta| / T0 (rad/(N m))";
-  j["peaks"] = peaks_json(s, points);
-  return j;
+FrfRecord frf_record(const Settings& s, const std::vector<Point>& points, double tau) {
+  FrfRecord f;
+  f.engine = std::string(s.engine.engine->name);
+  f.variant = std::string(s.engine.variant->name);
+  f.scenario = s.scenario.name;
+  f.scenario_source = s.scenario.source;
+  f.dt = s.scenario.dt;
+  // The record writes Omega null: each point's is its frequency of the grid.
+  f.parameters = s.scenario.parameters;
+  f.initial = s.scenario.initial;
+  f.grid_source = s.default_grid ? "default" : "--omega";
+  f.grid = s.omega;
+  f.slowest_decay_time = tau;
+  f.settle_rule = fmt::format("max({} slowest decay times, {} forcing periods)", kSettleDecayTimes,
+                              kSettlePeriods);
+  f.fit_rule = fmt::format(
+      "the fewest whole forcing periods covering max({} slowest decay times, {} periods), ending "
+      "at the last step",
+      kFitDecayTimes, kFitPeriods);
+  f.initial_state_rule = "the exact linear steady state at t = 0";
+  f.points = point_records(s, points);
+  f.peak_of = s.scenario.parameters.F0 != 0.0 ? "|theta| / F0 (rad/N)" : "|theta| / T0 (rad/(N m))";
+  f.peaks = peak_records(s, points);
+  return f;
 }
 
 }  // namespace
@@ -377,7 +375,7 @@ int run(const Settings& s) {
   const std::vector<Point> points = run_points(s, staging.path() / "logs");
 
   write_frf_csv(s, points, staging.path() / "frf.csv");
-  write_json((staging.path() / "frf.json").string(), frf_json(s, points, tau));
+  write_json((staging.path() / "frf.json").string(), to_json(frf_record(s, points, tau)));
   fs::remove_all(staging.path() / "logs");
   staging.commit();
 

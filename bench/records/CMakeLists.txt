@@ -5,9 +5,11 @@
 add_library(modalbench_records STATIC
   benchmark_results.cc
   convergence.cc
+  frf.cc
   json.cc
   manifest.cc
   metrics.cc
+  stability.cc
   status.cc
   summary.cc
   variant_info.cc

@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "bench/records/frf.h"
 #include "bench/report/data.h"
 #include "bench/report/document.h"
 
@@ -79,7 +80,7 @@ void stability_section(Document& doc, const Report& r, Plotter& plot);
 /// One `modalbench frf` results folder, read whole (sections_frf.cc).
 struct FrfResult {
   std::string folder;
-  Json info;  ///< frf.json
+  FrfRecord info;  ///< frf.json
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;  ///< frf.csv's numeric columns (NaN where not a number)
   std::string variant() const;            ///< engine:variant

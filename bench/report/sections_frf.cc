@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "bench/records/json.h"
+#include "bench/records/frf.h"
 #include "bench/report/plot.h"
 #include "bench/report/sections.h"
 #include "core/error.h"
@@ -43,30 +43,22 @@ std::size_t column(const FrfResult& f, const std::string& name) {
 
 // The forcing amplitude the peaks are relative to: F0, or T0 when F0 is 0.
 double forcing_amplitude(const FrfResult& f) {
-  const Json& p = f.info["parameters"];
-  const double f0 = num(p, "F0");
-  return std::isfinite(f0) && f0 != 0.0 ? std::abs(f0) : std::abs(num(p, "T0"));
+  const Parameters& p = f.info.parameters;
+  return std::isfinite(p.F0) && p.F0 != 0.0 ? std::abs(p.F0) : std::abs(p.T0);
 }
 
 }  // namespace
 
-std::string FrfResult::variant() const {
-  return fmt::format("{}:{}", str(info, "engine"), str(info, "variant"));
-}
+std::string FrfResult::variant() const { return info.full_name(); }
 
 FrfResult read_frf(const std::string& folder) {
   FrfResult f;
   f.folder = folder;
   const std::string json_path = folder + "/frf.json";
   try {
-    f.info = read_json_file(json_path);
+    f.info = read_frf_record(json_path);
   } catch (const std::exception& e) {
     throw InputError(fmt::format("--frf {}: {}", folder, e.what()));
-  }
-  if (!f.info.is_object() || str(f.info, "engine").empty() || !f.info.contains("peaks") ||
-      !f.info["peaks"].is_array() || !f.info.contains("parameters")) {
-    throw InputError(fmt::format(
-        "{}: is not modalbench frf's (engine, parameters and peaks are required)", json_path));
   }
   const std::string csv_path = folder + "/frf.csv";
   std::ifstream in(csv_path);
@@ -110,7 +102,7 @@ void frf_section(Document& doc, const std::vector<FrfResult>& frfs, Plotter& plo
       "periods; the same fit on the nonlinear reference, and the exact steady state of the "
       "linearised system from its receptance H(Omega). Amplitudes are per unit of the forcing "
       "({}), phases relative to the forcing's sin(Omega t).",
-      str(first.info, "peak_of")));
+      first.info.peak_of));
 
   std::vector<std::string> data_files, mag_curves, phase_curves;
   for (std::size_t i = 0; i < frfs.size(); ++i) {
@@ -130,7 +122,7 @@ void frf_section(Document& doc, const std::vector<FrfResult>& frfs, Plotter& plo
     const std::string file =
         plot.data(fmt::format("frf-{}-{}.csv", i + 1, file_id(f.variant())), csv.str());
     data_files.push_back(file);
-    const std::string title = gp_quote(fmt::format("{} (dt {})", f.variant(), num(f.info, "dt")));
+    const std::string title = gp_quote(fmt::format("{} (dt {})", f.variant(), f.info.dt));
     mag_curves.push_back(
         fmt::format("'{}' using 1:2 with points pt 7 ps 0.6 title {}", file, title));
     phase_curves.push_back(
@@ -169,16 +161,14 @@ void frf_section(Document& doc, const std::vector<FrfResult>& frfs, Plotter& plo
           {}};
   std::vector<std::string> findings;
   for (const FrfResult& f : frfs) {
-    for (const Json& peak : f.info["peaks"]) {
-      const Json& exact = peak["exact"];
-      t.rows.push_back(
-          {f.variant(), number(sig(num(f.info, "dt"), 3)), number(sig(num(peak, "mode"), 1)),
-           number(sig(num(exact, "omega"), 8)), number(sci(num(peak, "engine_shift"))),
-           number(sci(num(peak, "engine_height_error"))), number(sci(num(peak, "reference_shift"))),
-           number(sci(num(peak, "reference_height_error"))), number(sci(num(peak, "grid_shift")))});
-      const double shift = num(peak, "engine_shift"), reference = num(peak, "reference_shift");
-      const double height = num(peak, "engine_height_error"),
-                   reference_height = num(peak, "reference_height_error");
+    for (const FrfModePeaks& peak : f.info.peaks) {
+      t.rows.push_back({f.variant(), number(sig(f.info.dt, 3)), number(sig(peak.mode, 1)),
+                        number(sig(peak.exact.omega, 8)), number(sci(peak.engine_shift)),
+                        number(sci(peak.engine_height_error)), number(sci(peak.reference_shift)),
+                        number(sci(peak.reference_height_error)), number(sci(peak.grid_shift))});
+      const double shift = peak.engine_shift, reference = peak.reference_shift;
+      const double height = peak.engine_height_error,
+                   reference_height = peak.reference_height_error;
       if (std::isfinite(shift) && std::isfinite(reference)) {
         // Engine and reference are sampled on the same grid and refined the
         // same way: their difference is the variant's own.
@@ -187,10 +177,9 @@ void frf_section(Document& doc, const std::vector<FrfResult>& frfs, Plotter& plo
             "frequency and {} in height (relative; the reference's own peak is {} and {} off "
             "the exact linear one: the nonlinearity at this forcing, and the grid's "
             "resolution, {}).",
-            f.variant(), num(f.info, "dt"), sig(num(peak, "mode"), 1),
-            sci((1.0 + shift) / (1.0 + reference) - 1.0),
+            f.variant(), f.info.dt, sig(peak.mode, 1), sci((1.0 + shift) / (1.0 + reference) - 1.0),
             sci((1.0 + height) / (1.0 + reference_height) - 1.0), sci(reference),
-            sci(reference_height), sci(num(peak, "grid_shift"))));
+            sci(reference_height), sci(peak.grid_shift)));
       }
     }
   }

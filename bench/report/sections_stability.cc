@@ -6,14 +6,16 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <utility>
 
 #include <fmt/format.h>
 
-#include "bench/records/json.h"
+#include "bench/records/stability.h"
 #include "bench/report/plot.h"
 #include "bench/report/sections.h"
+#include "core/error.h"
 
 namespace modalbench::report {
 
@@ -23,21 +25,20 @@ namespace fs = std::filesystem;
 
 const char* const kScenarios[] = {"paper", "stiff", "damped"};
 
-double value_or_nan(const Json& v, const char* key) { return num(v, key); }
+double value_or_nan(const std::optional<double>& v) { return v.value_or(kNaN); }
 
-// stability.json of each scenario there is, and the files there that could
-// not be read.
-std::map<std::string, Json> read_stability(const fs::path& dir,
-                                           std::vector<std::string>& unreadable) {
-  std::map<std::string, Json> by_scenario;
+// stability.json of each scenario there is, and why each file there that
+// could not be read could not (the reader's message names it).
+std::map<std::string, StabilityRecord> read_stability(const fs::path& dir,
+                                                      std::vector<std::string>& unreadable) {
+  std::map<std::string, StabilityRecord> by_scenario;
   for (const char* s : kScenarios) {
     const fs::path file = dir / s / "stability.json";
     if (!fs::exists(file)) continue;
-    const auto j = read_json(file.string());
-    if (j && j->is_object() && j->contains("variants") && j->at("variants").is_array()) {
-      by_scenario[s] = *j;
-    } else {
-      unreadable.push_back(file.string());
+    try {
+      by_scenario[s] = read_stability_record(file.string());
+    } catch (const InputError& e) {
+      unreadable.push_back(e.what());
     }
   }
   return by_scenario;
@@ -56,15 +57,15 @@ struct Boundaries {
 // One variant's entry on one scenario: its table cell, its data line, and
 // what the findings count of it.
 Cell boundary_cell(Boundaries& b, const std::string& name, std::size_t i, const std::string& s,
-                   const Json& v) {
-  const std::string status = str(v, "status");
-  const double w = value_or_nan(v, "omega_dt_max");
-  const double th = value_or_nan(v, "theory");
+                   const StabilityVariant& v) {
+  const std::string& status = v.search.status;
+  const double w = value_or_nan(v.omega_dt_max);
+  const double th = value_or_nan(v.theory);
   const std::string theory = std::isfinite(th) ? fmt::format(" ({})", sig(th, 4)) : "";
   b.csv << name << ',' << i << ',' << s << ',' << csv_number(w) << ',' << csv_number(th) << ','
         << status << '\n';
   if (status == "found") {
-    const double ratio = value_or_nan(v, "ratio");
+    const double ratio = value_or_nan(v.ratio);
     if (std::isfinite(ratio)) {
       ++b.with_theory;
       if (std::abs(ratio - 1.0) <= 0.02) ++b.near_theory;
@@ -85,20 +86,20 @@ Cell boundary_cell(Boundaries& b, const std::string& name, std::size_t i, const 
     b.unstable.push_back(fmt::format("{} on {}", name, s));
     return Cell("unstable at every dt tried" + theory, Cell::Tone::kBad);
   }
-  return Cell(status.empty() ? "unreadable" : status, Cell::Tone::kBad);
+  return Cell(status, Cell::Tone::kBad);
 }
 
 // A row per variant, a column per scenario.
-void fill_boundaries(Boundaries& b, const std::map<std::string, Json>& by_scenario) {
+void fill_boundaries(Boundaries& b, const std::map<std::string, StabilityRecord>& by_scenario) {
   for (const auto& [s, j] : by_scenario) {
-    b.table.header.push_back(
-        fmt::format("{} (omega_2 = {} rad/s)", s, sig(value_or_nan(j, "omega_2"), 4)));
+    b.table.header.push_back(fmt::format("{} (omega_2 = {} rad/s)", s, sig(j.omega_2, 4)));
   }
   b.csv << "variant,index,scenario,omega_dt_max,theory,status\n";
-  std::map<std::string, std::map<std::string, const Json*>> cells;  // variant -> scenario -> entry
+  // variant -> scenario -> entry
+  std::map<std::string, std::map<std::string, const StabilityVariant*>> cells;
   for (const auto& [s, j] : by_scenario) {
-    for (const Json& v : j.at("variants")) {
-      const std::string name = str(v, "variant");
+    for (const StabilityVariant& v : j.variants) {
+      const std::string& name = v.variant;
       if (!cells.count(name)) b.order.push_back(name);
       cells[name][s] = &v;
     }
@@ -115,7 +116,7 @@ void fill_boundaries(Boundaries& b, const std::map<std::string, Json>& by_scenar
   }
 }
 
-FigureRef stability_figure(Plotter& plot, const std::map<std::string, Json>& by_scenario,
+FigureRef stability_figure(Plotter& plot, const std::map<std::string, StabilityRecord>& by_scenario,
                            const Boundaries& b) {
   const std::string data = plot.data("stability.csv", b.csv.str());
   std::vector<std::string> curves;
@@ -175,7 +176,7 @@ std::vector<std::string> stability_findings(const Boundaries& b,
 void stability_section(Document& doc, const Report& r, Plotter& plot) {
   doc.heading(2, "Stability boundary", "stability");
   std::vector<std::string> unreadable;
-  const std::map<std::string, Json> by_scenario =
+  const std::map<std::string, StabilityRecord> by_scenario =
       read_stability(fs::path(r.results.dir) / "stability", unreadable);
   if (by_scenario.empty()) {
     doc.paragraph(

@@ -26,24 +26,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Json number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-Json optional_json(const std::optional<double>& v) {
-  return v && std::isfinite(*v) ? Json(*v) : Json(nullptr);
-}
-
 // ---- what crosses the pipes ---------------------------------------------
 
-Json trial_json(const Trial& t) {
-  return {{"dt", t.dt},
-          {"outcome", outcome_name(t.outcome)},
-          {"steps", t.steps},
-          {"spectral_radius", number_or_null(t.growth.spectral_radius)},
-          {"run_growth", number_or_null(t.growth.run_growth)},
-          {"envelope_ratio", number_or_null(t.growth.envelope_ratio)},
-          {"message", t.message}};
+StabilityTrial trial_record(const Trial& t) {
+  StabilityTrial r;
+  r.dt = t.dt;
+  r.outcome = outcome_name(t.outcome);
+  r.steps = t.steps;
+  r.spectral_radius = t.growth.spectral_radius;
+  r.run_growth = t.growth.run_growth;
+  r.envelope_ratio = t.growth.envelope_ratio;
+  r.message = t.message;
+  return r;
 }
-
-double number_of(const Json& j) { return j.is_number() ? j.get<double>() : std::nan(""); }
 
 Outcome outcome_of(const std::string& name) {
   for (Outcome o : {Outcome::kStable, Outcome::kGrowing, Outcome::kDiverged, Outcome::kCrashed,
@@ -53,17 +48,23 @@ Outcome outcome_of(const std::string& name) {
   return Outcome::kFailed;
 }
 
-Trial trial_of(const Json& j) {
+Trial trial_of(const StabilityTrial& r) {
   Trial t;
-  t.dt = j.at("dt").get<double>();
-  t.outcome = outcome_of(j.at("outcome").get<std::string>());
-  t.steps = j.at("steps").get<std::int64_t>();
-  t.growth.spectral_radius = number_of(j.at("spectral_radius"));
-  t.growth.run_growth = number_of(j.at("run_growth"));
-  t.growth.envelope_ratio = number_of(j.at("envelope_ratio"));
+  t.dt = r.dt;
+  t.outcome = outcome_of(r.outcome);
+  t.steps = r.steps;
+  t.growth.spectral_radius = r.spectral_radius;
+  t.growth.run_growth = r.run_growth;
+  t.growth.envelope_ratio = r.envelope_ratio;
   t.growth.growing = t.outcome == Outcome::kGrowing;
-  t.message = j.at("message").get<std::string>();
+  t.message = r.message;
   return t;
+}
+
+std::vector<StabilityTrial> trial_records(const std::vector<Trial>& trials) {
+  std::vector<StabilityTrial> out;
+  for (const Trial& t : trials) out.push_back(trial_record(t));
+  return out;
 }
 
 bool write_all(int fd, const std::string& text) {
@@ -113,26 +114,26 @@ Trial forked_trial(const Settings& s, const EngineVariant& ev, double dt) {
   Trial out;
   out.dt = dt;
   auto make = [&](std::size_t) {
-    return PoolJob{
-        "", [&](int fd) {
-          Json j;
-          int code = 0;
-          try {
-            inject_test_fault(ev);  // the tests' crash, abort or hang
-            j = trial_json(run_trial(scaled(s.scenario, s.search.amplitude_scale),
+    return PoolJob{"", [&](int fd) {
+                     TrialReply reply;
+                     int code = 0;
+                     try {
+                       inject_test_fault(ev);  // the tests' crash, abort or hang
+                       reply.trial = trial_record(
+                           run_trial(scaled(s.scenario, s.search.amplitude_scale),
                                      engine_stepper(ev, s.options), dt, s.search.max_steps));
-          } catch (const RefusedError& e) {
-            j = {{"refused", e.what()}};
-            code = 2;
-          } catch (const InputError& e) {
-            j = {{"failed", e.what()}};
-            code = 2;
-          } catch (const std::exception& e) {
-            j = {{"failed", fmt::format("error: {}", e.what())}};
-            code = 1;
-          }
-          return write_all(fd, j.dump()) ? code : 3;
-        }};
+                     } catch (const RefusedError& e) {
+                       reply.refused = e.what();
+                       code = 2;
+                     } catch (const InputError& e) {
+                       reply.failed = e.what();
+                       code = 2;
+                     } catch (const std::exception& e) {
+                       reply.failed = fmt::format("error: {}", e.what());
+                       code = 1;
+                     }
+                     return write_all(fd, to_json(reply).dump()) ? code : 3;
+                   }};
   };
   auto done = [&](std::size_t, const JobEnd& end) {
     if (end.kind != JobEnd::Kind::kExited) {
@@ -145,13 +146,22 @@ Trial forked_trial(const Settings& s, const EngineVariant& ev, double dt) {
       out.outcome = Outcome::kFailed;
       out.message =
           fmt::format("the trial's process ended with {} and no result", describe(end, s.timeout));
-    } else if (j.contains("refused")) {
-      throw RefusedError(j["refused"].get<std::string>());
-    } else if (j.contains("failed")) {
+      return;
+    }
+    TrialReply reply;
+    try {
+      reply = trial_reply_from_json(j, "the trial's result");
+    } catch (const InputError& e) {
       out.outcome = Outcome::kFailed;
-      out.message = j["failed"].get<std::string>();
+      out.message = e.what();
+      return;
+    }
+    if (reply.refused) throw RefusedError(*reply.refused);
+    if (reply.failed) {
+      out.outcome = Outcome::kFailed;
+      out.message = *reply.failed;
     } else {
-      out = trial_of(j);
+      out = trial_of(*reply.trial);
     }
   };
   run_pool(1, make, done, {1, s.timeout, false, {}});
@@ -159,25 +169,24 @@ Trial forked_trial(const Settings& s, const EngineVariant& ev, double dt) {
 }
 
 // A variant's search, run in the variant's own process.
-Json variant_search(const Settings& s, const EngineVariant& ev) {
+StabilitySearch variant_search(const Settings& s, const EngineVariant& ev) {
   SearchResult r;
-  std::string status, message;
+  StabilitySearch out;
   try {
     r = search(
         s.scenario, [&](double dt) { return forked_trial(s, ev, dt); }, s.search);
-    status = status_name(r.status);
-    if (r.status == SearchStatus::kFailed && !r.trials.empty()) message = r.trials.back().message;
+    out.status = status_name(r.status);
+    if (r.status == SearchStatus::kFailed && !r.trials.empty()) {
+      out.message = r.trials.back().message;
+    }
   } catch (const RefusedError& e) {
-    status = "refused";
-    message = e.what();
+    out.status = "refused";
+    out.message = e.what();
   }
-  Json trials = Json::array();
-  for (const Trial& t : r.trials) trials.push_back(trial_json(t));
-  return {{"status", status},
-          {"message", message},
-          {"dt_max", optional_json(r.dt_max)},
-          {"dt_unstable", optional_json(r.dt_unstable)},
-          {"trials", trials}};
+  out.dt_max = r.dt_max;
+  out.dt_unstable = r.dt_unstable;
+  out.trials = trial_records(r.trials);
+  return out;
 }
 
 std::string fmt_or(const std::optional<double>& v, const char* format, const char* none) {
@@ -241,7 +250,7 @@ std::vector<VariantResult> run_searches(const Settings& s) {
   std::size_t finished = 0;
   auto make = [&](std::size_t i) {
     return PoolJob{"", [&s, i](int fd) {
-                     return write_all(fd, variant_search(s, s.variants[i]).dump()) ? 0 : 3;
+                     return write_all(fd, to_json(variant_search(s, s.variants[i])).dump()) ? 0 : 3;
                    }};
   };
   auto done = [&](std::size_t i, const JobEnd& end) {
@@ -252,11 +261,17 @@ std::vector<VariantResult> run_searches(const Settings& s) {
       r.status = "failed";
       r.message = fmt::format("the search's process ended with {}", describe(end, 0.0));
     } else {
-      r.status = j["status"].get<std::string>();
-      r.message = j["message"].get<std::string>();
-      if (j["dt_max"].is_number()) r.search.dt_max = j["dt_max"].get<double>();
-      if (j["dt_unstable"].is_number()) r.search.dt_unstable = j["dt_unstable"].get<double>();
-      for (const Json& t : j["trials"]) r.search.trials.push_back(trial_of(t));
+      try {
+        const StabilitySearch found = search_from_json(j, "the search's result");
+        r.status = found.status;
+        r.message = found.message;
+        r.search.dt_max = found.dt_max;
+        r.search.dt_unstable = found.dt_unstable;
+        for (const StabilityTrial& t : found.trials) r.search.trials.push_back(trial_of(t));
+      } catch (const InputError& e) {
+        r.status = "failed";
+        r.message = e.what();
+      }
     }
     ++finished;
     fmt::print(stderr, "stability: [{}/{}] {} on {}: {}, omega_2 dt_max {} ({} trials, {:.1f} s)\n",
@@ -272,33 +287,34 @@ std::vector<VariantResult> run_searches(const Settings& s) {
   return results;
 }
 
-Json results_json(const Scenario& scenario, const std::vector<VariantResult>& results) {
+StabilityRecord results_record(const Scenario& scenario,
+                               const std::vector<VariantResult>& results) {
   const DampedModes m = solve_damped_modes(scenario.parameters);
-  Json variants = Json::array();
+  StabilityRecord out;
+  out.scenario = scenario.name;
+  out.duration = scenario.duration;
+  out.dt = scenario.dt;
+  out.omega_2 = m.omega(1);
+  out.zeta_2 = m.damping_ratio(1);
+  out.growth_limit = kGrowthLimit;
+  out.amplitude_scale = kLinearScale;
   for (const VariantResult& r : results) {
-    Json trials = Json::array();
-    for (const Trial& t : r.search.trials) trials.push_back(trial_json(t));
-    variants.push_back({{"variant", r.variant},
-                        {"status", r.status},
-                        {"message", r.message},
-                        {"dt_max", optional_json(r.search.dt_max)},
-                        {"dt_unstable", optional_json(r.search.dt_unstable)},
-                        {"omega_dt_max", optional_json(omega_dt(r))},
-                        {"theory", optional_json(r.theory.omega_dt)},
-                        {"theory_formula", r.theory.formula},
-                        {"ratio", optional_json(ratio(r))},
-                        {"trials", trials.size()},
-                        {"wall_seconds", r.wall_seconds},
-                        {"trial_log", trials}});
+    StabilityVariant v;
+    v.variant = r.variant;
+    v.search = {r.status, r.message, r.search.dt_max, r.search.dt_unstable,
+                trial_records(r.search.trials)};
+    v.omega_dt_max = omega_dt(r);
+    v.theory = r.theory.omega_dt;
+    v.theory_formula = r.theory.formula;
+    v.ratio = ratio(r);
+    v.wall_seconds = r.wall_seconds;
+    out.variants.push_back(std::move(v));
   }
-  return {{"scenario", scenario.name},
-          {"duration", scenario.duration},
-          {"dt", scenario.dt},
-          {"omega_2", m.omega(1)},
-          {"zeta_2", number_or_null(m.damping_ratio(1))},
-          {"growth_limit", kGrowthLimit},
-          {"amplitude_scale", kLinearScale},
-          {"variants", variants}};
+  return out;
+}
+
+Json results_json(const Scenario& scenario, const std::vector<VariantResult>& results) {
+  return to_json(results_record(scenario, results));
 }
 
 std::string results_csv(const Scenario& scenario, const std::vector<VariantResult>& results) {

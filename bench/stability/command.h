@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bench/records/json.h"
+#include "bench/records/stability.h"
 #include "bench/stability/stability.h"
 #include "engines/registry.h"
 
@@ -50,9 +51,12 @@ void check_options(const Settings& s);
 /// A SIGINT or SIGTERM stops them: throws std::runtime_error.
 std::vector<VariantResult> run_searches(const Settings& s);
 
-/// The results as stability.json's object: the scenario, omega_2, and per
-/// variant dt_max (s), omega_dt_max, theory (null where none), the ratio,
+/// The results as stability.json's record: the scenario, omega_2, and per
+/// variant dt_max (s), omega_dt_max, theory (none where none), the ratio,
 /// the status and every trial.
+StabilityRecord results_record(const Scenario& scenario, const std::vector<VariantResult>& results);
+
+/// results_record's JSON object, as stability.json holds it.
 Json results_json(const Scenario& scenario, const std::vector<VariantResult>& results);
 
 /// The same as CSV: a row per variant.
