@@ -108,32 +108,35 @@ StepperFactory engine_stepper(const EngineVariant& ev, const EngineOptions& opti
   };
 }
 
+// The trial at `dt`, in its own process: its reply on the pipe `fd`, and
+// its exit code 2 when refused or given bad input, 1 when it failed otherwise.
+int trial_child(const Settings& s, const EngineVariant& ev, double dt, int fd) {
+  TrialReply reply;
+  int code = 0;
+  try {
+    inject_test_fault(ev);  // the tests' crash, abort or hang
+    reply.trial = trial_record(run_trial(scaled(s.scenario, s.search.amplitude_scale),
+                                         engine_stepper(ev, s.options), dt, s.search.max_steps));
+  } catch (const RefusedError& e) {
+    reply.refused = e.what();
+    code = 2;
+  } catch (const InputError& e) {
+    reply.failed = e.what();
+    code = 2;
+  } catch (const std::exception& e) {
+    reply.failed = fmt::format("error: {}", e.what());
+    code = 1;
+  }
+  return write_all(fd, to_json(reply).dump()) ? code : 3;
+}
+
 // The trial at `dt` in a child process: its verdict on the pipe as JSON.
 // A crash or an abort there is an engine that blew up: unstable at `dt`.
 Trial forked_trial(const Settings& s, const EngineVariant& ev, double dt) {
   Trial out;
   out.dt = dt;
   auto make = [&](std::size_t) {
-    return PoolJob{"", [&](int fd) {
-                     TrialReply reply;
-                     int code = 0;
-                     try {
-                       inject_test_fault(ev);  // the tests' crash, abort or hang
-                       reply.trial = trial_record(
-                           run_trial(scaled(s.scenario, s.search.amplitude_scale),
-                                     engine_stepper(ev, s.options), dt, s.search.max_steps));
-                     } catch (const RefusedError& e) {
-                       reply.refused = e.what();
-                       code = 2;
-                     } catch (const InputError& e) {
-                       reply.failed = e.what();
-                       code = 2;
-                     } catch (const std::exception& e) {
-                       reply.failed = fmt::format("error: {}", e.what());
-                       code = 1;
-                     }
-                     return write_all(fd, to_json(reply).dump()) ? code : 3;
-                   }};
+    return PoolJob{"", [&](int fd) { return trial_child(s, ev, dt, fd); }};
   };
   auto done = [&](std::size_t, const JobEnd& end) {
     if (end.kind != JobEnd::Kind::kExited) {
