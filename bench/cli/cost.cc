@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,8 @@
 #include "bench/cost/cost.h"
 #include "bench/records/benchmark_results.h"
 #include "bench/records/json.h"
+#include "bench/records/manifest.h"
+#include "bench/records/summary.h"
 #include "core/error.h"
 
 namespace modalbench::cli {
@@ -38,19 +41,21 @@ int run_cost(const CostOptions& options) {
                                  options.results));
   }
   const fs::path summary_path = fs::path(options.results) / "summary.json";
-  const auto summary = read_json(summary_path.string());
-  if (!summary || !summary->is_array()) {
-    throw InputError(fmt::format("{}: missing or not a sweep's summary (an array of jobs)",
-                                 summary_path.string()));
-  }
+  const std::vector<SummaryRow> summary = read_summary(summary_path.string());
   const BenchmarkResults bench = read_benchmark_results(options.bench);
-  const auto manifest = read_json((fs::path(options.results) / "manifest.json").string());
+  // Without a manifest the variants are unknown; a damaged one is named.
+  const fs::path manifest_path = fs::path(options.results) / "manifest.json";
+  std::optional<Manifest> manifest;
+  if (std::error_code ec; fs::exists(manifest_path, ec)) {
+    manifest = read_manifest(manifest_path.string());
+  }
 
   // Only the scenarios asked for, each of which must be in the sweep.
   std::vector<std::string> in_sweep;
-  for (const Json& row : *summary) {
-    const std::string s = row.value("scenario", "");
-    if (std::find(in_sweep.begin(), in_sweep.end(), s) == in_sweep.end()) in_sweep.push_back(s);
+  for (const SummaryRow& row : summary) {
+    if (std::find(in_sweep.begin(), in_sweep.end(), row.scenario) == in_sweep.end()) {
+      in_sweep.push_back(row.scenario);
+    }
   }
   for (const std::string& s : options.scenarios) {
     if (std::find(in_sweep.begin(), in_sweep.end(), s) == in_sweep.end()) {
@@ -58,18 +63,15 @@ int run_cost(const CostOptions& options) {
                                    summary_path.string(), fmt::join(in_sweep, ", ")));
     }
   }
-  Json rows = Json::array();
-  for (const Json& row : *summary) {
-    if (options.scenarios.empty() ||
-        std::find(options.scenarios.begin(), options.scenarios.end(), row.value("scenario", "")) !=
-            options.scenarios.end()) {
+  std::vector<SummaryRow> rows;
+  for (const SummaryRow& row : summary) {
+    if (options.scenarios.empty() || std::find(options.scenarios.begin(), options.scenarios.end(),
+                                               row.scenario) != options.scenarios.end()) {
       rows.push_back(row);
     }
   }
   const std::vector<VariantInfo> variants =
-      manifest
-          ? manifest_variants(*manifest, (fs::path(options.results) / "manifest.json").string())
-          : std::vector<VariantInfo>{};
+      manifest ? manifest->variants : std::vector<VariantInfo>{};
   const std::vector<cost::VariantCost> table =
       cost::cost_table(rows, variants, bench, cost::kTargets,
                        cost::scenario_dts(rows, manifest ? &*manifest : nullptr));

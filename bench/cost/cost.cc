@@ -15,16 +15,6 @@ namespace {
 
 bool same_dt(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(a, b); }
 
-double number(const Json& row, const char* key) {
-  if (!row.is_object() || !row.contains(key) || !row[key].is_number()) return kNaN;
-  return row[key].get<double>();
-}
-
-std::string text(const Json& row, const char* key) {
-  if (!row.is_object() || !row.contains(key) || !row[key].is_string()) return "";
-  return row[key].get<std::string>();
-}
-
 Json number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 bool has_error(const LadderPoint& p) {
@@ -174,7 +164,8 @@ double efficiency(double error, double cost) {
   return 1.0 / (error * cost);
 }
 
-std::vector<VariantCost> cost_table(const Json& summary, const std::vector<VariantInfo>& variants,
+std::vector<VariantCost> cost_table(const std::vector<SummaryRow>& summary,
+                                    const std::vector<VariantInfo>& variants,
                                     const BenchmarkResults& bench, std::span<const double> targets,
                                     const std::map<std::string, double>& scenario_dt) {
   const std::vector<ConvergenceRow> convergence = sweep::convergence_rows(summary, variants);
@@ -185,8 +176,8 @@ std::vector<VariantCost> cost_table(const Json& summary, const std::vector<Varia
     }
     return static_cast<VariantCost*>(nullptr);
   };
-  for (const Json& row : summary) {
-    const std::string e = text(row, "engine"), v = text(row, "variant"), s = text(row, "scenario");
+  for (const SummaryRow& row : summary) {
+    const std::string &e = row.engine, &v = row.variant, &s = row.scenario;
     VariantCost* c = find(e, v, s);
     if (c == nullptr) {
       table.emplace_back();
@@ -196,10 +187,12 @@ std::vector<VariantCost> cost_table(const Json& summary, const std::vector<Varia
       c->ladder.scenario = s;
     }
     LadderPoint p;
-    p.dt = number(row, "dt");
-    p.status = text(row, "status");
-    p.error = number(row, "rms_theta_vs_nonlinear");
-    p.evaluations = number(row, "dynamics_evaluations_per_step");
+    p.dt = row.dt;
+    p.status = row.status;
+    if (row.measured) {
+      p.error = row.measured->rms_theta_vs_nonlinear;
+      p.evaluations = row.measured->dynamics_evaluations_per_step.value_or(kNaN);
+    }
     const BenchmarkTiming* t = bench.find("step", fmt::format("{}:{}", e, v), s, p.dt);
     if (t != nullptr && t->error.empty() && std::isfinite(t->ns_per_step) && p.dt > 0.0) {
       p.cost = t->ns_per_step * 1e-9 / p.dt;
@@ -254,16 +247,11 @@ std::vector<VariantCost> cost_table(const Json& summary, const std::vector<Varia
   return table;
 }
 
-std::map<std::string, double> scenario_dts(const Json& summary, const Json* manifest) {
+std::map<std::string, double> scenario_dts(const std::vector<SummaryRow>& summary,
+                                           const Manifest* manifest) {
   std::vector<std::string> specs;
-  if (manifest != nullptr && manifest->is_object() && manifest->contains("inputs") &&
-      (*manifest)["inputs"].is_object() && (*manifest)["inputs"].contains("scenarios") &&
-      (*manifest)["inputs"]["scenarios"].is_array()) {
-    for (const Json& s : (*manifest)["inputs"]["scenarios"]) {
-      if (s.is_string()) specs.push_back(s.get<std::string>());
-    }
-  }
-  for (const Json& row : summary) specs.push_back(text(row, "scenario"));
+  if (manifest != nullptr) specs = manifest->inputs.scenarios;
+  for (const SummaryRow& row : summary) specs.push_back(row.scenario);
   std::map<std::string, double> out;
   for (const std::string& spec : specs) {
     if (spec.empty()) continue;

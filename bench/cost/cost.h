@@ -16,6 +16,8 @@
 
 #include "bench/records/benchmark_results.h"
 #include "bench/records/json.h"
+#include "bench/records/manifest.h"
+#include "bench/records/summary.h"
 #include "bench/records/variant_info.h"
 
 namespace modalbench::cost {
@@ -102,15 +104,17 @@ struct VariantCost {
 /// folder's record of them), the costs from `bench`'s step/ timings at each
 /// job's dt. `scenario_dt` holds each scenario's own dt (for the
 /// efficiency; a scenario without one gets none).
-std::vector<VariantCost> cost_table(const Json& summary, const std::vector<VariantInfo>& variants,
+std::vector<VariantCost> cost_table(const std::vector<SummaryRow>& summary,
+                                    const std::vector<VariantInfo>& variants,
                                     const BenchmarkResults& bench, std::span<const double> targets,
                                     const std::map<std::string, double>& scenario_dt);
 
 /// Each scenario's own dt, for the efficiency: of the scenarios a sweep's
-/// manifest lists (its inputs.scenarios, built-in names or files; null: none),
-/// and of every built-in scenario named in `summary`. A scenario that cannot
-/// be read is left out (its efficiency then says so).
-std::map<std::string, double> scenario_dts(const Json& summary, const Json* manifest);
+/// manifest lists (its inputs.scenarios, built-in names or files; null: no
+/// manifest), and of every built-in scenario named in `summary`. A scenario
+/// that cannot be read is left out (its efficiency then says so).
+std::map<std::string, double> scenario_dts(const std::vector<SummaryRow>& summary,
+                                           const Manifest* manifest);
 
 /// The table as JSON: an array of objects, one per variant and scenario.
 Json cost_json(const std::vector<VariantCost>& table);

@@ -23,17 +23,21 @@ double num(const Json& j, const char* key) {
   return j[key].get<double>();
 }
 
-double num_at(const Json& j, const char* key, std::size_t i) {
-  if (!j.is_object() || !j.contains(key) || !j[key].is_array() || j[key].size() <= i ||
-      !j[key][i].is_number()) {
-    return kNaN;
-  }
-  return j[key][i].get<double>();
-}
-
 std::string str(const Json& j, const char* key) {
   if (!j.is_object() || !j.contains(key) || !j[key].is_string()) return "";
   return j[key].get<std::string>();
+}
+
+double measured(const SummaryRow& row, double Measured::*field) {
+  return row.measured ? (*row.measured).*field : kNaN;
+}
+
+double measured(const SummaryRow& row, std::optional<double> Measured::*field) {
+  return row.measured ? ((*row.measured).*field).value_or(kNaN) : kNaN;
+}
+
+double measured(const SummaryRow& row, ModePair Measured::*field, std::size_t mode) {
+  return row.measured ? ((*row.measured).*field)[mode] : kNaN;
 }
 
 std::string sci(double v) { return std::isfinite(v) ? fmt::format("{:.3e}", v) : "-"; }
@@ -47,26 +51,27 @@ Cell number(std::string text) { return Cell(std::move(text), Cell::Tone::kNumber
 const char* const kStatusWords[8] = {"ok",      "diverged",  "refused", "failed",
                                      "crashed", "timed_out", "damaged", "not_run"};
 
-std::string status_text(const Json& row) {
-  const std::string s = str(row, "status");
-  if (s == "diverged") return fmt::format("diverged at t = {} s", sig(num(row, "diverged_at"), 4));
-  if (s == "crashed") return "crashed (" + str(row, "signal") + ")";
+std::string status_text(const SummaryRow& row) {
+  const std::string& s = row.status;
+  if (s == "diverged") {
+    return fmt::format("diverged at t = {} s", sig(measured(row, &Measured::diverged_at), 4));
+  }
+  if (s == "crashed") return "crashed (" + row.signal.value_or("") + ")";
   if (s == "timed_out") return "timed out";
   if (s == "not_run") return "not run";
   if (s == "damaged") return "damaged files";
-  if (s == "truncated") return str(row, "message");
+  if (s == "truncated") return row.message;
   return s;
 }
 
 Cell status_cell(const VariantData& v) {
   if (v.row == nullptr) return Cell("not in the sweep", Cell::Tone::kBad);
-  const std::string s = str(*v.row, "status");
-  return Cell(status_text(*v.row), s == "ok" ? Cell::Tone::kPlain : Cell::Tone::kBad);
+  return Cell(status_text(*v.row), v.row->status == "ok" ? Cell::Tone::kPlain : Cell::Tone::kBad);
 }
 
-std::string status_counts(const Json& summary) {
+std::string status_counts(const std::vector<SummaryRow>& summary) {
   std::map<std::string, int> counts;
-  for (const Json& row : summary) ++counts[str(row, "status")];
+  for (const SummaryRow& row : summary) ++counts[row.status];
   std::vector<std::string> parts;
   for (const char* s : kStatusWords) {
     if (counts.count(s) != 0) parts.push_back(fmt::format("{} {}", counts[s], s));
@@ -102,15 +107,19 @@ const BenchmarkTiming* step_timing(const Report& r, const VariantData& v) {
 
 std::vector<WorkPoint> work_points(const Report& r, const VariantData& v) {
   std::vector<WorkPoint> out;
-  if (!r.work) return out;
-  for (const Json& row : r.work->rows) {
-    if (str(row, "engine") != v.engine || str(row, "variant") != v.variant ||
-        str(row, "scenario") != r.scenario || str(row, "status") != "ok") {
+  if (!r.bench) return out;
+  for (const SummaryRow& row : r.results.summary) {
+    if (row.engine != v.engine || row.variant != v.variant || row.scenario != r.scenario ||
+        row.status != "ok") {
       continue;
     }
-    const double cost = num(row, "cpu_seconds_per_simulated_second");
-    const double err = num(row, "rms_theta_vs_nonlinear");
-    if (cost > 0.0 && err > 0.0) out.push_back({cost, err, num(row, "dt")});
+    // The work-precision table's point (bench/records/benchmark_results.h).
+    const BenchmarkTiming* t =
+        r.bench->find("step", fmt::format("{}:{}", row.engine, row.variant), row.scenario, row.dt);
+    if (t == nullptr || !t->error.empty()) continue;
+    const double cost = t->ns_per_step * 1e-9 / row.dt;
+    const double err = measured(row, &Measured::rms_theta_vs_nonlinear);
+    if (cost > 0.0 && err > 0.0) out.push_back({cost, err, row.dt});
   }
   std::sort(out.begin(), out.end(),
             [](const WorkPoint& a, const WorkPoint& b) { return a.dt > b.dt; });
@@ -124,12 +133,8 @@ namespace {
 double scenario_default_dt(const Report& r) {
   std::vector<std::string> candidates = {r.scenario};
   if (r.results.manifest) {
-    const Json& in = (*r.results.manifest)["inputs"];
-    if (in.contains("scenarios") && in["scenarios"].is_array()) {
-      for (const Json& s : in["scenarios"]) {
-        if (s.is_string()) candidates.push_back(s.get<std::string>());
-      }
-    }
+    const std::vector<std::string>& given = r.results.manifest->inputs.scenarios;
+    candidates.insert(candidates.end(), given.begin(), given.end());
   }
   for (const std::string& c : candidates) {
     try {
@@ -144,13 +149,11 @@ double scenario_default_dt(const Report& r) {
 
 // The sweep's scenarios and time steps, and the focus scenario and step.
 void choose_focus(Report& r) {
-  for (const Json& row : r.results.summary) {
-    const std::string s = row["scenario"].get<std::string>();
-    if (std::find(r.scenarios.begin(), r.scenarios.end(), s) == r.scenarios.end()) {
-      r.scenarios.push_back(s);
+  for (const SummaryRow& row : r.results.summary) {
+    if (std::find(r.scenarios.begin(), r.scenarios.end(), row.scenario) == r.scenarios.end()) {
+      r.scenarios.push_back(row.scenario);
     }
-    const double dt = row["dt"].get<double>();
-    if (std::find(r.dts.begin(), r.dts.end(), dt) == r.dts.end()) r.dts.push_back(dt);
+    if (std::find(r.dts.begin(), r.dts.end(), row.dt) == r.dts.end()) r.dts.push_back(row.dt);
   }
   std::sort(r.dts.begin(), r.dts.end());
   r.scenario = std::find(r.scenarios.begin(), r.scenarios.end(), "paper") != r.scenarios.end()
@@ -167,34 +170,23 @@ void choose_focus(Report& r) {
         "figures and tables use the nearest, {} s.",
         r.scenario, dt_str(r.default_dt), dt_str(r.dt)));
   }
-  if (r.results.manifest) {
-    const Json& in = (*r.results.manifest)["inputs"];
-    if (in.contains("trajectory_digits") && in["trajectory_digits"].is_number_integer()) {
-      r.trajectory_digits = in["trajectory_digits"].get<int>();
-    }
-  }
+  if (r.results.manifest) r.trajectory_digits = r.results.manifest->inputs.trajectory_digits;
 }
 
 // Variants and engines in the summary's order; an external tool's (scored
 // from its trajectory file) is marked as such in its name.
 void list_variants(Report& r) {
-  const Json& summary = r.results.summary;
-  const auto external = [](const Json& row) {
-    return row.contains("external") && row["external"].is_boolean() && row["external"].get<bool>();
-  };
-  for (const Json& row : summary) {
-    const std::string full = row["engine"].get<std::string>() + ":" +
-                             row["variant"].get<std::string>() +
-                             (external(row) ? " (external)" : "");
+  for (const SummaryRow& row : r.results.summary) {
+    const std::string full = row.engine + ":" + row.variant + (row.external ? " (external)" : "");
     auto it = std::find_if(r.variants.begin(), r.variants.end(),
                            [&](const VariantData& v) { return v.full == full; });
     if (it == r.variants.end()) {
       VariantData v;
-      v.engine = row["engine"].get<std::string>();
-      v.variant = row["variant"].get<std::string>();
+      v.engine = row.engine;
+      v.variant = row.variant;
       v.full = full;
-      v.external = external(row);
-      v.tool_version = str(row, "tool_version");
+      v.external = row.external;
+      v.tool_version = row.tool_version;
       v.id = fmt::format("v{:02}-{}", r.variants.size() + 1, file_id(v.engine + "-" + v.variant));
       const auto described =
           std::find_if(r.results.variants.begin(), r.results.variants.end(),
@@ -203,7 +195,7 @@ void list_variants(Report& r) {
       r.variants.push_back(std::move(v));
       it = r.variants.end() - 1;
     }
-    if (row["scenario"] == r.scenario && row["dt"].get<double>() == r.dt) it->row = &row;
+    if (row.scenario == r.scenario && row.dt == r.dt) it->row = &row;
   }
   for (std::size_t i = 0; i < r.variants.size(); ++i) {
     VariantData& v = r.variants[i];
@@ -225,14 +217,12 @@ void list_variants(Report& r) {
 
 // Every job that did not end well, or did not run.
 void note_unfinished_jobs(Report& r) {
-  for (const Json& row : r.results.summary) {
-    const std::string s = str(row, "status");
-    if (s == "not_run") {
-      r.missing.push_back(fmt::format("{}:{} on {} at dt {} s did not run (folder {}).",
-                                      str(row, "engine"), str(row, "variant"), str(row, "scenario"),
-                                      dt_str(num(row, "dt")), str(row, "folder")));
+  for (const SummaryRow& row : r.results.summary) {
+    if (row.status == "not_run") {
+      r.missing.push_back(fmt::format("{}:{} on {} at dt {} s did not run (folder {}).", row.engine,
+                                      row.variant, row.scenario, dt_str(row.dt), row.folder));
     }
-    if (s == "damaged") r.missing.push_back(str(row, "message"));
+    if (row.status == "damaged") r.missing.push_back(row.message);
   }
 }
 
@@ -244,10 +234,10 @@ void read_focus_jobs(Report& r) {
                                       r.scenario, dt_str(r.dt)));
       continue;
     }
-    v.status = str(*v.row, "status");
+    v.status = v.row->status;
     if (v.status != "ok" && v.status != "diverged" && v.status != "truncated") continue;
     v.metrics = read_job_metrics(r.results, *v.row, r.missing);
-    const fs::path traj = fs::path(r.results.dir) / str(*v.row, "folder") / "trajectory.csv";
+    const fs::path traj = fs::path(r.results.dir) / v.row->folder / "trajectory.csv";
     try {
       v.trajectory = read_trajectory(traj.string());
     } catch (const InputError& e) {
@@ -295,13 +285,13 @@ void note_missing_timings(Report& r) {
   }
   // The benchmark times one scenario's dt ladder; what of it is missing.
   std::vector<std::string> untimed;
-  for (const Json& row : r.results.summary) {
-    if (str(row, "scenario") != r.scenario || str(row, "status") != "ok") continue;
-    if (row.contains("external")) continue;  // another tool's: timed elsewhere, if at all
-    const std::string full = str(row, "engine") + ":" + str(row, "variant");
-    const BenchmarkTiming* t = r.bench->find("step", full, r.scenario, num(row, "dt"));
+  for (const SummaryRow& row : r.results.summary) {
+    if (row.scenario != r.scenario || row.status != "ok") continue;
+    if (row.external) continue;  // another tool's: timed elsewhere, if at all
+    const std::string full = row.engine + ":" + row.variant;
+    const BenchmarkTiming* t = r.bench->find("step", full, r.scenario, row.dt);
     if (t == nullptr || !std::isfinite(t->ns_per_step)) {
-      untimed.push_back(fmt::format("{} at dt {}", full, dt_str(num(row, "dt"))));
+      untimed.push_back(fmt::format("{} at dt {}", full, dt_str(row.dt)));
     }
   }
   if (!untimed.empty()) {
@@ -319,7 +309,7 @@ Report collect(Results results, std::optional<BenchmarkResults> bench) {
   r.results = std::move(results);
   if (bench) {
     r.bench = std::move(bench);
-    r.work = work_precision(r.results.summary, *r.bench);
+    r.work = work_precision(to_json(r.results.summary), *r.bench);
   }
   collect_variants(r);
   note_missing_timings(r);

@@ -14,6 +14,7 @@
 #include "bench/records/convergence.h"
 #include "bench/records/json.h"
 #include "bench/records/metrics.h"
+#include "bench/records/summary.h"
 #include "bench/records/variant_info.h"
 #include "bench/report/document.h"
 #include "bench/report/results.h"
@@ -25,10 +26,9 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---- numbers as text -------------------------------------------------------
 
-/// j[key] as a number, NaN when absent or not a number.
+/// j[key] as a number, NaN when absent or not a number (frf.json,
+/// stability.json).
 double num(const Json& j, const char* key);
-/// j[key][i] as a number, NaN when absent or not a number.
-double num_at(const Json& j, const char* key, std::size_t i);
 /// j[key] as text, "" when absent or not text.
 std::string str(const Json& j, const char* key);
 /// 3 significant digits in scientific notation; "-" for a missing value.
@@ -40,6 +40,17 @@ std::string dt_str(double dt);
 /// A table cell holding a number.
 Cell number(std::string text);
 
+// ---- a summary row's numbers ----------------------------------------------
+
+using Measured = SummaryRow::Measured;
+
+/// A measured value of `row`, NaN where it has none (a job that did not run
+/// to the end, or whose files are damaged, or a value not recorded).
+double measured(const SummaryRow& row, double Measured::*field);
+double measured(const SummaryRow& row, std::optional<double> Measured::*field);
+/// Mode `mode` (0 or 1) of a measured pair of `row`, NaN where it has none.
+double measured(const SummaryRow& row, ModePair Measured::*field, std::size_t mode);
+
 // ---- what the report is about ---------------------------------------------
 
 // One engine variant of the sweep, with its job at the report's scenario and
@@ -49,7 +60,7 @@ struct VariantData {
   std::string id;  // file name part
   int index_in_engine = 0;
   std::optional<VariantInfo> info;  // as the results describe it
-  const Json* row = nullptr;        // the job at the focus scenario and dt, if in the sweep
+  const SummaryRow* row = nullptr;  // the job at the focus scenario and dt, if in the sweep
   std::optional<JobMetrics> metrics;
   std::optional<TrajectoryTable> trajectory;
   std::string status = "absent";
@@ -103,11 +114,11 @@ struct Ranking {
 extern const char* const kStatusWords[8];
 
 /// A job's status in words ("diverged at t = 1.2 s", "crashed (Aborted)").
-std::string status_text(const Json& row);
+std::string status_text(const SummaryRow& row);
 /// The status of a variant's job as a table cell, marked when not ok.
 Cell status_cell(const VariantData& v);
 /// "N jobs: N ok, N diverged, ..." of summary.json's rows.
-std::string status_counts(const Json& summary);
+std::string status_counts(const std::vector<SummaryRow>& summary);
 
 /// The convergence row of `v` on `scenario`, or null.
 const ConvergenceRow* convergence_row(const Report& r, const VariantData& v,

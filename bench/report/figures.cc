@@ -89,12 +89,12 @@ FigureRef paper_figure(Plotter& plot, const Report& r, const VariantData& v) {
       "spacing 0.08,0.11\n"
       "set key at screen 0.5,0.925 center horizontal noenhanced font ',12' samplen 4 width 2\n"
       "set xlabel 'time t (s)'\n",
-      gp_quote(fmt::format(
-          "{} on {}, dt = {} s: the engine, the nonlinear reference and the "
-          "eigen-solution{}",
-          v.full, r.scenario, dt_str(r.dt),
-          diverged ? fmt::format(" (DIVERGED at t = {} s)", sig(num(*v.row, "diverged_at"), 4))
-                   : "")));
+      gp_quote(fmt::format("{} on {}, dt = {} s: the engine, the nonlinear reference and the "
+                           "eigen-solution{}",
+                           v.full, r.scenario, dt_str(r.dt),
+                           diverged ? fmt::format(" (DIVERGED at t = {} s)",
+                                                  sig(measured(*v.row, &Measured::diverged_at), 4))
+                                    : "")));
   for (int c = 0; c < 4; ++c) {
     // The references' range, so that a diverging engine leaves the axes readable.
     const double peak = peak_of(*v.trajectory, c);
@@ -242,15 +242,15 @@ FigureRef convergence_figure(Plotter& plot, const Report& r, const EngineData& e
     std::string csv = "dt,rms_theta_error\n";
     int points = 0;
     std::vector<std::string> bad;
-    for (const Json& row : r.results.summary) {
-      if (row["engine"] != v.engine || row["variant"] != v.variant || row["scenario"] != r.scenario)
+    for (const SummaryRow& row : r.results.summary) {
+      if (row.engine != v.engine || row.variant != v.variant || row.scenario != r.scenario)
         continue;
-      const double err = num(row, "rms_theta_vs_nonlinear");
-      if (str(row, "status") == "ok" && err > 0.0) {
-        csv += fmt::format("{},{}\n", csv_number(num(row, "dt")), csv_number(err));
+      const double err = measured(row, &Measured::rms_theta_vs_nonlinear);
+      if (row.status == "ok" && err > 0.0) {
+        csv += fmt::format("{},{}\n", csv_number(row.dt), csv_number(err));
         ++points;
       } else {
-        bad.push_back(fmt::format("dt {} {}", dt_str(num(row, "dt")), status_text(row)));
+        bad.push_back(fmt::format("dt {} {}", dt_str(row.dt), status_text(row)));
       }
     }
     if (!bad.empty()) left_out.push_back(fmt::format("{} ({})", v.full, fmt::join(bad, ", ")));

@@ -25,9 +25,9 @@ Ranking rank_engines(const Report& r) {
   // sweep's steps happens to land below it. Only targets some variant
   // reaches place the engines. Cost budgets: the decades the measured
   // costs span.
-  Json rows = Json::array();
-  for (const Json& row : r.results.summary) {
-    if (row.value("scenario", "") == r.scenario) rows.push_back(row);
+  std::vector<SummaryRow> rows;
+  for (const SummaryRow& row : r.results.summary) {
+    if (row.scenario == r.scenario) rows.push_back(row);
   }
   const std::vector<cost::VariantCost> costs = cost::cost_table(
       rows, r.results.variants, *r.bench, cost::kTargets, {{r.scenario, r.default_dt}});

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <map>
 
@@ -25,8 +26,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// summary.json's rows as CSV, for data/summary.csv.
-std::string summary_csv(const Json& summary) {
+// summary.json's rows as CSV, for data/summary.csv: every field any row
+// has, in the order they first appear.
+std::string summary_csv(const std::vector<SummaryRow>& rows) {
+  const Json summary = to_json(rows);
   std::vector<std::string> columns;
   for (const Json& row : summary) {
     for (const auto& [key, value] : row.items()) {
@@ -34,7 +37,8 @@ std::string summary_csv(const Json& summary) {
     }
   }
   auto field = [](const Json& v) -> std::string {
-    if (v.is_null()) return "";
+    // A row holds summary.json's nulls as NaN.
+    if (v.is_null() || (v.is_number_float() && !std::isfinite(v.get<double>()))) return "";
     std::string s = v.is_string() ? v.get<std::string>() : v.dump();
     if (s.find_first_of(",\"\n") == std::string::npos) return s;
     std::string q = "\"";

@@ -10,7 +10,6 @@
 #include <fmt/format.h>
 
 #include "bench/records/status.h"
-#include "bench/records/summary.h"
 #include "bench/sweep/summary.h"
 #include "core/error.h"
 #include "core/parse.h"
@@ -25,39 +24,12 @@ const char* const kTrajectoryHeader =
 
 namespace {
 
-// The JSON in a file, or the reason it cannot be had.
-struct JsonFile {
-  std::optional<Json> json;
-  std::string error;  // "missing", "not valid JSON: ..."
-};
-
-JsonFile read_json_file(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return {std::nullopt, "missing"};
-  try {
-    return {Json::parse(in), ""};
-  } catch (const Json::exception& e) {
-    std::string what = e.what();
-    // nlohmann's "[json.exception.parse_error.101] parse error at line 1,
-    // column 5: ..." without its tag.
-    if (const auto bracket = what.find("] "); bracket != std::string::npos) {
-      what = what.substr(bracket + 2);
-    }
-    return {std::nullopt, "not valid JSON (" + what + ")"};
-  }
-}
-
-// The first problem summary.json's rows have for its typed reader, without
-// the file's name ("[2].dt holds ...: must be a positive number"), or "".
-std::string check_summary(const Json& rows, const std::string& path) {
-  try {
-    summary_from_json(rows, path);
-    return "";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    const std::string prefix = path + ": ";
-    return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
-  }
+// The message of `e` without the name of the file it starts with
+// ("[2].dt holds ...: must be a positive number").
+std::string without_file(const InputError& e, const std::string& path) {
+  const std::string what = e.what();
+  const std::string prefix = path + ": ";
+  return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
 }
 
 // The external jobs `modalbench score --out` wrote into the results folder
@@ -65,7 +37,7 @@ std::string check_summary(const Json& rows, const std::string& path) {
 // each added to the summary as a row of its own, marked external.
 void add_external_jobs(Results& r) {
   std::vector<std::string> listed;
-  for (const Json& row : r.summary) listed.push_back(row["folder"].get<std::string>());
+  for (const SummaryRow& row : r.summary) listed.push_back(row.folder);
   std::vector<std::string> names;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(r.dir, ec)) {
@@ -100,19 +72,7 @@ void add_external_jobs(Results& r) {
     SummaryRow row = sweep::summary_rows({job}, fs::path(r.dir))[0];
     row.external = true;
     row.tool_version = s.tool_version;
-    r.summary.push_back(to_json(row));
-  }
-}
-
-// The manifest's record of each variant; a damaged one is named and the
-// variants are then unknown.
-void read_variants(Results& r, const std::string& file) {
-  try {
-    r.variants = manifest_variants(*r.manifest, file);
-  } catch (const InputError& e) {
-    r.variants.clear();
-    r.problems.push_back(
-        fmt::format("{} (every variant's scheme and order shown as unknown)", e.what()));
+    r.summary.push_back(std::move(row));
   }
 }
 
@@ -174,34 +134,36 @@ Results read_results(const std::string& dir) {
   }
   const fs::path manifest_path = fs::path(dir) / "manifest.json";
   const fs::path summary_path = fs::path(dir) / "summary.json";
-  JsonFile manifest = read_json_file(manifest_path);
-  if (manifest.json && !(manifest.json->is_object() && manifest.json->contains("inputs"))) {
-    manifest = {std::nullopt, "not a sweep's manifest (no 'inputs')"};
-  }
-  r.manifest = manifest.json;
-  if (!manifest.json) {
-    r.problems.push_back(fmt::format("{}: {}", manifest_path.string(), manifest.error));
-  } else {
-    read_variants(r, manifest_path.string());
+  std::string manifest_problem;
+  try {
+    r.manifest = read_manifest(manifest_path.string());
+    r.variants = r.manifest->variants;
+  } catch (const InputError& e) {
+    manifest_problem = without_file(e, manifest_path.string());
+    r.problems.push_back(fmt::format(
+        "{} (the report goes on without it: every variant's scheme and order shown as unknown)",
+        e.what()));
   }
 
-  JsonFile summary = read_json_file(summary_path);
-  std::string summary_problem = summary.error;
-  if (summary.json) summary_problem = check_summary(*summary.json, summary_path.string());
+  std::string summary_problem;
+  try {
+    r.summary = read_summary(summary_path.string());
+  } catch (const InputError& e) {
+    summary_problem = without_file(e, summary_path.string());
+  }
   if (summary_problem.empty()) {
-    r.summary = *summary.json;
     add_external_jobs(r);
     return r;
   }
-  if (!manifest.json) {
+  if (!r.manifest) {
     throw InputError(fmt::format(
         "{}: {}, and {}: {}: not a sweep's results folder, or one too damaged to report on",
-        summary_path.string(), summary_problem, manifest_path.string(), manifest.error));
+        summary_path.string(), summary_problem, manifest_path.string(), manifest_problem));
   }
   // An interrupted or damaged sweep: the manifest says which jobs there
   // were, and their folders say how each ended.
   try {
-    r.summary = to_json(sweep::rebuild_summary(dir));
+    r.summary = sweep::rebuild_summary(dir);
   } catch (const std::exception& e) {
     throw InputError(fmt::format("{}: {}, and it cannot be rebuilt from {}: {}",
                                  summary_path.string(), summary_problem, manifest_path.string(),
@@ -215,9 +177,9 @@ Results read_results(const std::string& dir) {
   return r;
 }
 
-std::optional<JobMetrics> read_job_metrics(const Results& r, const Json& row,
+std::optional<JobMetrics> read_job_metrics(const Results& r, const SummaryRow& row,
                                            std::vector<std::string>& problems) {
-  const fs::path path = fs::path(r.dir) / row["folder"].get<std::string>() / "metrics.json";
+  const fs::path path = fs::path(r.dir) / row.folder / "metrics.json";
   try {
     return modalbench::read_metrics(path.string());
   } catch (const InputError& e) {

@@ -8,8 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "bench/records/json.h"
+#include "bench/records/manifest.h"
 #include "bench/records/metrics.h"
+#include "bench/records/summary.h"
 #include "bench/records/variant_info.h"
 #include "core/model.h"
 
@@ -32,10 +33,11 @@ TrajectoryTable read_trajectory(const std::string& path);
 /// A results folder, read.
 struct Results {
   std::string dir;
-  std::optional<Json> manifest;  ///< absent when unreadable (the summary then stands alone)
-  Json summary;                  ///< summary.json's rows, checked
+  /// Absent when missing or damaged (the summary then stands alone).
+  std::optional<Manifest> manifest;
+  std::vector<SummaryRow> summary;  ///< summary.json's rows, checked
   /// The manifest's variants, as the results describe them (none in older
-  /// results).
+  /// results, or without a readable manifest).
   std::vector<VariantInfo> variants;
   /// What the report lacks, one sentence each, naming the file: a missing
   /// or corrupt file, a job that did not run.
@@ -43,15 +45,15 @@ struct Results {
 };
 
 /// Reads a results folder, with the external jobs `modalbench score --out`
-/// wrote into it added to the summary (rows with "external": true and the
-/// tool's "tool_version"). Throws InputError when there is nothing to
+/// wrote into it added to the summary (rows marked external, with the
+/// tool's version). Throws InputError when there is nothing to
 /// report: the folder does not exist, is empty, or holds neither a readable
 /// summary.json nor a manifest.json to rebuild one from.
 Results read_results(const std::string& dir);
 
 /// A job's metrics.json, checked for the fields the report reads; nullopt
 /// (and a sentence in `problems`) when it is missing or corrupt.
-std::optional<JobMetrics> read_job_metrics(const Results& r, const Json& row,
+std::optional<JobMetrics> read_job_metrics(const Results& r, const SummaryRow& row,
                                            std::vector<std::string>& problems);
 
 }  // namespace modalbench::report

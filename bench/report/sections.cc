@@ -16,32 +16,25 @@ void about_section(Document& doc, const Report& r, const std::string& bench_path
   Table t{{"what", "value"}, {}};
   t.rows.push_back({"results folder", r.results.dir});
   if (r.results.manifest) {
-    const Json& m = *r.results.manifest;
-    t.rows.push_back({"sweep date", str(m, "date")});
-    t.rows.push_back({"modalbench", fmt::format("{} (commit {})", str(m, "modalbench_version"),
-                                                str(m, "git_commit"))});
+    const Provenance& p = r.results.manifest->provenance;
+    t.rows.push_back({"sweep date", p.date});
     t.rows.push_back(
-        {"compiler and flags",
-         fmt::format("{}, {} {}", str(m, "compiler"), str(m, "build_type"), str(m, "cxx_flags"))});
-    t.rows.push_back({"CPU", str(m, "cpu")});
-    const Json& in = m["inputs"];
-    if (in.contains("duration") && in["duration"].is_number()) {
-      t.rows.push_back({"simulated time of every job", fmt::format("{} s", num(in, "duration"))});
-    } else {
-      t.rows.push_back({"simulated time of every job", "each scenario's own"});
-    }
+        {"modalbench", fmt::format("{} (commit {})", p.modalbench_version, p.git_commit)});
+    t.rows.push_back(
+        {"compiler and flags", fmt::format("{}, {} {}", p.compiler, p.build_type, p.cxx_flags)});
+    t.rows.push_back({"CPU", p.cpu});
+    const std::optional<double>& duration = r.results.manifest->inputs.duration;
+    t.rows.push_back({"simulated time of every job",
+                      duration ? fmt::format("{} s", *duration) : "each scenario's own"});
   }
   std::vector<std::string> dts;
   for (double d : r.dts) dts.push_back(dt_str(d));
   // The scenarios a sweep file gave steps of their own.
   std::vector<std::string> own;
-  const Json* inputs = r.results.manifest && (*r.results.manifest)["inputs"].is_object()
-                           ? &(*r.results.manifest)["inputs"]
-                           : nullptr;
-  if (inputs && inputs->contains("scenario_dt") && (*inputs)["scenario_dt"].is_object()) {
-    for (const auto& [scenario, list] : (*inputs)["scenario_dt"].items()) {
+  if (r.results.manifest) {
+    for (const auto& [scenario, list] : r.results.manifest->inputs.scenario_dts) {
       std::vector<std::string> steps;
-      for (const Json& d : list) steps.push_back(d.is_number() ? dt_str(d.get<double>()) : "?");
+      for (double d : list) steps.push_back(dt_str(d));
       own.push_back(fmt::format("{}: {}", scenario, fmt::join(steps, ", ")));
     }
   }
@@ -288,7 +281,7 @@ void timing_table(Document& doc, const Report& r) {
              ? number(fmt::format("{} to {}", sig(s->ns_min, 4), sig(s->ns_max, 4)))
              : Cell("-"),
          ns(rb), ns(es), s ? number(sci(s->ns_per_step * 1e-9 / r.dt)) : Cell("-"),
-         v.row ? number(sig(num(*v.row, "ns_per_step"), 4)) : Cell("-")});
+         v.row ? number(sig(measured(*v.row, &Measured::ns_per_step), 4)) : Cell("-")});
   }
   for (const char* f : {"rk4", "semi-implicit-euler"}) {
     const BenchmarkTiming* b = r.bench->find("floor", f, r.scenario);
@@ -312,11 +305,11 @@ void jobs_section(Document& doc, const Report& r) {
                 ". Every job that did not run to the end normally is listed; the whole matrix is "
                 "in data/summary.csv.");
   Table t{{"engine:variant", "scenario", "dt (s)", "status", "message", "folder"}, {}};
-  for (const Json& row : r.results.summary) {
-    if (str(row, "status") == "ok") continue;
-    t.rows.push_back({str(row, "engine") + ":" + str(row, "variant"), str(row, "scenario"),
-                      number(dt_str(num(row, "dt"))), Cell(status_text(row), Cell::Tone::kBad),
-                      Cell(str(row, "message"), Cell::Tone::kNote), str(row, "folder")});
+  for (const SummaryRow& row : r.results.summary) {
+    if (row.status == "ok") continue;
+    t.rows.push_back({row.engine + ":" + row.variant, row.scenario, number(dt_str(row.dt)),
+                      Cell(status_text(row), Cell::Tone::kBad),
+                      Cell(row.message, Cell::Tone::kNote), row.folder});
   }
   if (t.rows.empty()) {
     doc.paragraph("Every job ran to the end.");

@@ -22,23 +22,22 @@ constexpr const char* kDamped = "damped";
 constexpr const char* kResonance = "resonance";
 
 // The summary rows of `scenario` for a variant, by dt.
-std::map<double, const Json*> rows_of(const Report& r, const VariantData& v,
-                                      const std::string& scenario) {
-  std::map<double, const Json*> out;
-  for (const Json& row : r.results.summary) {
-    if (str(row, "engine") == v.engine && str(row, "variant") == v.variant &&
-        str(row, "scenario") == scenario) {
-      out[num(row, "dt")] = &row;
+std::map<double, const SummaryRow*> rows_of(const Report& r, const VariantData& v,
+                                            const std::string& scenario) {
+  std::map<double, const SummaryRow*> out;
+  for (const SummaryRow& row : r.results.summary) {
+    if (row.engine == v.engine && row.variant == v.variant && row.scenario == scenario) {
+      out[row.dt] = &row;
     }
   }
   return out;
 }
 
 // Numerical damping of mode i (1 or 2): measured minus the reference's.
-double numerical_damping(const Json& row, int mode) {
-  if (str(row, "status") != "ok") return kNaN;
-  const std::string m = std::to_string(mode);
-  return num(row, ("measured_zeta_" + m).c_str()) - num(row, ("reference_zeta_" + m).c_str());
+double numerical_damping(const SummaryRow& row, int mode) {
+  if (row.status != "ok") return kNaN;
+  const std::size_t i = static_cast<std::size_t>(mode - 1);
+  return measured(row, &Measured::measured_zeta, i) - measured(row, &Measured::reference_zeta, i);
 }
 
 // The time steps the sweep ran `scenario` at (a sweep file can give a
@@ -46,8 +45,8 @@ double numerical_damping(const Json& row, int mode) {
 std::vector<double> dts_of(const Report& r, const std::string& scenario) {
   std::vector<double> out;
   for (double dt : r.dts) {
-    for (const Json& row : r.results.summary) {
-      if (str(row, "scenario") == scenario && num(row, "dt") == dt) {
+    for (const SummaryRow& row : r.results.summary) {
+      if (row.scenario == scenario && row.dt == dt) {
         out.push_back(dt);
         break;
       }
@@ -68,13 +67,12 @@ struct Ratios {
 
 Ratios damping_ratios(const Report& r) {
   Ratios out;
-  for (const Json& row : r.results.summary) {
-    if (str(row, "scenario") != kDamped || str(row, "status") != "ok") continue;
-    for (int i = 0; i < 2; ++i) {
-      const std::string m = std::to_string(i + 1);
-      if (!std::isfinite(out.exact[i])) out.exact[i] = num(row, ("exact_zeta_" + m).c_str());
+  for (const SummaryRow& row : r.results.summary) {
+    if (row.scenario != kDamped || row.status != "ok") continue;
+    for (std::size_t i = 0; i < 2; ++i) {
+      if (!std::isfinite(out.exact[i])) out.exact[i] = measured(row, &Measured::exact_zeta, i);
       if (!std::isfinite(out.reference[i])) {
-        out.reference[i] = num(row, ("reference_zeta_" + m).c_str());
+        out.reference[i] = measured(row, &Measured::reference_zeta, i);
       }
     }
   }
@@ -109,7 +107,7 @@ void fill_numerical_damping(NumericalDamping& n, const Report& r) {
         row.push_back("-");
         continue;
       }
-      if (str(*it->second, "status") != "ok") {
+      if (it->second->status != "ok") {
         row.push_back(Cell(status_text(*it->second), Cell::Tone::kBad));
         continue;
       }
@@ -184,10 +182,11 @@ void resonance_section(Document& doc, const Report& r) {
       const auto it = rows.find(dt);
       if (it == rows.end()) {
         row.push_back("-");
-      } else if (str(*it->second, "status") != "ok") {
+      } else if (it->second->status != "ok") {
         row.push_back(Cell(status_text(*it->second), Cell::Tone::kBad));
       } else {
-        row.push_back(number(sci(num(*it->second, "rms_theta_vs_nonlinear_normalized"))));
+        row.push_back(
+            number(sci(measured(*it->second, &Measured::rms_theta_vs_nonlinear_normalized))));
       }
     }
     g.rows.push_back(std::move(row));

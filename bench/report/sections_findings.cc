@@ -15,21 +15,25 @@ namespace {
 void accuracy_findings(std::vector<std::string>& items, const Report& r) {
   const VariantData* best = nullptr;
   const VariantData* worst = nullptr;
+  const auto error = [](const VariantData& v) {
+    return measured(*v.row, &Measured::rms_theta_vs_nonlinear);
+  };
+  const auto normalized = [](const VariantData& v) {
+    return measured(*v.row, &Measured::rms_theta_vs_nonlinear_normalized);
+  };
   for (const VariantData& v : r.variants) {
     if (v.row == nullptr || v.status != "ok") continue;
-    const double e = num(*v.row, "rms_theta_vs_nonlinear");
+    const double e = error(v);
     if (!std::isfinite(e)) continue;
-    if (best == nullptr || e < num(*best->row, "rms_theta_vs_nonlinear")) best = &v;
-    if (worst == nullptr || e > num(*worst->row, "rms_theta_vs_nonlinear")) worst = &v;
+    if (best == nullptr || e < error(*best)) best = &v;
+    if (worst == nullptr || e > error(*worst)) worst = &v;
   }
   if (best != nullptr) {
     items.push_back(fmt::format(
         "Most accurate: {}, RMS theta error {} rad against the nonlinear reference ({} of the "
         "peak); least accurate of those that ran to the end: {}, {} rad ({} of the peak).",
-        best->full, sci(num(*best->row, "rms_theta_vs_nonlinear")),
-        sci(num(*best->row, "rms_theta_vs_nonlinear_normalized")), worst->full,
-        sci(num(*worst->row, "rms_theta_vs_nonlinear")),
-        sci(num(*worst->row, "rms_theta_vs_nonlinear_normalized"))));
+        best->full, sci(error(*best)), sci(normalized(*best)), worst->full, sci(error(*worst)),
+        sci(normalized(*worst))));
     // The linearisation error, from the best variant's error against the
     // eigen-solution (the engine is far closer to the nonlinear model).
     items.push_back(fmt::format(
@@ -38,7 +42,7 @@ void accuracy_findings(std::vector<std::string>& items, const Report& r) {
         "paper's 'small differences' between its linear and nonlinear curves; every variant "
         "with a smaller error than this is closer to the nonlinear model than the linear model "
         "is.",
-        sci(num(*best->row, "rms_theta_vs_linear")),
+        sci(measured(*best->row, &Measured::rms_theta_vs_linear)),
         r.have_parameters ? sig(r.initial.theta * 180.0 / std::numbers::pi, 3) : "-"));
   }
 }
@@ -70,21 +74,27 @@ void order_findings(std::vector<std::string>& items, const Report& r) {
   }
 }
 
+// The steps a row's job took, NaN where it has no metrics.
+double steps(const SummaryRow& row) {
+  return row.measured ? static_cast<double>(row.measured->steps) : kNaN;
+}
+
 // The variants whose energy drifts, and the steadiest.
 void energy_findings(std::vector<std::string>& items, const Report& r) {
   std::vector<std::string> drifting;
   const VariantData* steadiest = nullptr;
   for (const VariantData& v : r.variants) {
     if (v.row == nullptr || v.status != "ok") continue;
-    const double f = num(*v.row, "energy_drift_final");
-    const double m = num(*v.row, "energy_drift_max_abs");
+    const double f = measured(*v.row, &Measured::energy_drift_final);
+    const double m = measured(*v.row, &Measured::energy_drift_max_abs);
     if (!std::isfinite(m)) continue;
-    if (steadiest == nullptr || m < num(*steadiest->row, "energy_drift_max_abs")) steadiest = &v;
+    if (steadiest == nullptr || m < measured(*steadiest->row, &Measured::energy_drift_max_abs)) {
+      steadiest = &v;
+    }
     // A drift is a trend: the final value near the largest, not an oscillation around 0.
     if (std::abs(f) > 1e-3 && std::abs(f) > 0.5 * m) {
       drifting.push_back(fmt::format("{} ({} after {} s: {} energy)", v.full, sci(f),
-                                     sig(num(*v.row, "steps") * num(*v.row, "dt"), 4),
-                                     f < 0 ? "loses" : "gains"));
+                                     sig(steps(*v.row) * v.row->dt, 4), f < 0 ? "loses" : "gains"));
     }
   }
   if (!drifting.empty()) {
@@ -94,19 +104,18 @@ void energy_findings(std::vector<std::string>& items, const Report& r) {
   if (steadiest != nullptr) {
     items.push_back(fmt::format("Best energy behaviour: {}, largest |E - E(0)| / E(0) = {}.",
                                 steadiest->full,
-                                sci(num(*steadiest->row, "energy_drift_max_abs"))));
+                                sci(measured(*steadiest->row, &Measured::energy_drift_max_abs))));
   }
 }
 
 // The jobs of every scenario that did not finish normally.
 void failure_findings(std::vector<std::string>& items, const Report& r) {
   std::vector<std::string> bad;
-  for (const Json& row : r.results.summary) {
-    const std::string s = str(row, "status");
+  for (const SummaryRow& row : r.results.summary) {
+    const std::string& s = row.status;
     if (s == "diverged" || s == "crashed" || s == "timed_out" || s == "failed") {
-      bad.push_back(fmt::format("{}:{} on {} at dt {} ({})", str(row, "engine"),
-                                str(row, "variant"), str(row, "scenario"), dt_str(num(row, "dt")),
-                                status_text(row)));
+      bad.push_back(fmt::format("{}:{} on {} at dt {} ({})", row.engine, row.variant, row.scenario,
+                                dt_str(row.dt), status_text(row)));
     }
   }
   if (!bad.empty()) {

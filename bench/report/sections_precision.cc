@@ -31,10 +31,10 @@ std::string precision_of(const VariantData& v) { return v.info ? v.info->precisi
 // RMS theta error against the nonlinear reference on `paper`, by dt (ok jobs).
 std::map<double, double> errors_of(const Report& r, const VariantData& v) {
   std::map<double, double> out;
-  for (const Json& row : r.results.summary) {
-    if (str(row, "engine") == v.engine && str(row, "variant") == v.variant &&
-        str(row, "scenario") == kScenario && str(row, "status") == "ok") {
-      out[num(row, "dt")] = num(row, "rms_theta_vs_nonlinear");
+  for (const SummaryRow& row : r.results.summary) {
+    if (row.engine == v.engine && row.variant == v.variant && row.scenario == kScenario &&
+        row.status == "ok") {
+      out[row.dt] = measured(row, &Measured::rms_theta_vs_nonlinear);
     }
   }
   return out;

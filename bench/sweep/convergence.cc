@@ -15,28 +15,23 @@ namespace modalbench::sweep {
 // max(sqrt(s), s^(p - 1)) for a step ratio s and nominal order p: below that
 // it has met its round-off (or a solver's) floor. See docs/model.md,
 // "Convergence order".
-std::vector<ConvergenceRow> convergence_rows(const Json& summary,
+std::vector<ConvergenceRow> convergence_rows(const std::vector<SummaryRow>& summary,
                                              const std::vector<VariantInfo>& variants) {
   struct Point {
     double dt, error;
   };
   std::map<std::pair<std::string, std::string>, std::vector<Point>> points;
   std::vector<std::pair<std::string, std::string>> order;
-  for (const Json& row : summary) {
-    const auto key = std::make_pair(
-        fmt::format("{}:{}", row["engine"].get<std::string>(), row["variant"].get<std::string>()),
-        row["scenario"].get<std::string>());
+  for (const SummaryRow& row : summary) {
+    const auto key = std::make_pair(fmt::format("{}:{}", row.engine, row.variant), row.scenario);
     if (points.find(key) == points.end()) order.push_back(key);
     auto& p = points[key];
-    if (row["status"] != "ok") continue;
     // A row whose metrics.json could not be read has no errors.
-    const Json e = row.value("rms_theta_vs_nonlinear", Json());
-    const Json en = row.value("rms_theta_vs_nonlinear_normalized", Json());
-    if (!e.is_number() || !en.is_number() || !(en.get<double>() < 0.1) ||
-        !(e.get<double>() > 0.0)) {
-      continue;
-    }
-    p.push_back({row["dt"].get<double>(), e.get<double>()});
+    if (row.status != "ok" || !row.measured) continue;
+    const double e = row.measured->rms_theta_vs_nonlinear;
+    const double en = row.measured->rms_theta_vs_nonlinear_normalized;
+    if (!(en < 0.1) || !(e > 0.0)) continue;
+    p.push_back({row.dt, e});
   }
   std::vector<ConvergenceRow> rows;
   for (const auto& key : order) {
@@ -89,6 +84,11 @@ std::vector<ConvergenceRow> convergence_rows(const Json& summary,
     rows.push_back(row);
   }
   return rows;
+}
+
+std::vector<ConvergenceRow> convergence_rows(const Json& summary,
+                                             const std::vector<VariantInfo>& variants) {
+  return convergence_rows(summary_from_json(summary, "summary.json"), variants);
 }
 
 }  // namespace modalbench::sweep

@@ -6,11 +6,12 @@
 
 #include "bench/records/convergence.h"
 #include "bench/records/json.h"
+#include "bench/records/summary.h"
 #include "bench/records/variant_info.h"
 
 namespace modalbench::sweep {
 
-/// The rows of convergence.csv for summary.json's rows: per variant and
+/// The rows of convergence.csv for a sweep's summary rows: per variant and
 /// scenario, the least-squares slope of log(RMS theta error against the
 /// nonlinear reference) on log(dt), over the steps in the asymptotic range
 /// (the jobs that ran to the end with an error below a tenth of the peak,
@@ -20,6 +21,11 @@ namespace modalbench::sweep {
 /// Variants under accuracy control get no order. Each variant's nominal
 /// order and step control are those `variants` record (a results folder's
 /// manifest, an external job's metrics); null for a variant they lack.
+std::vector<ConvergenceRow> convergence_rows(const std::vector<SummaryRow>& summary,
+                                             const std::vector<VariantInfo>& variants);
+
+/// The same of summary.json's rows as JSON (checked as read_summary checks
+/// them), for a reader that still holds them so.
 std::vector<ConvergenceRow> convergence_rows(const Json& summary,
                                              const std::vector<VariantInfo>& variants);
 

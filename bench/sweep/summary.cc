@@ -111,9 +111,8 @@ std::vector<SummaryRow> summary_rows(const std::vector<Job>& jobs, const fs::pat
 // summary.csv, summary.json and convergence.csv of the jobs.
 void write_summary(const std::vector<Job>& jobs, const fs::path& out,
                    const std::vector<VariantInfo>& variants) {
-  const std::vector<SummaryRow> typed = summary_rows(jobs, out);
-  write_summary_files(typed, out.string());
-  const Json rows = to_json(typed);
+  const std::vector<SummaryRow> rows = summary_rows(jobs, out);
+  write_summary_files(rows, out.string());
   write_convergence_csv(convergence_rows(rows, variants), (out / "convergence.csv").string());
 }
 

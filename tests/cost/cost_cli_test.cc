@@ -38,7 +38,9 @@ class CostCliTest : public ::testing::Test {
                            {"variant", v.substr(v.find(':') + 1)},
                            {"scenario", "paper"},
                            {"dt", dt},
+                           {"folder", fmt::format("{}__paper__dt{}", v, dt)},
                            {"status", "ok"},
+                           {"steps", static_cast<int>(std::lround(2.0 / dt))},
                            {"rms_theta_vs_nonlinear", e},
                            {"rms_theta_vs_nonlinear_normalized", e / 0.087},
                            {"dynamics_evaluations_per_step", v == "mujoco:rk4" ? 4 : 1}});
@@ -122,7 +124,17 @@ TEST_F(CostCliTest, BadInputIsOneLineNamingTheOption) {
   expect_one_line_error(run("cost {}/nowhere --bench {}/bench.json"),
                         "nowhere: no such results folder");
   fs::create_directories(dir_ / "empty");
-  expect_one_line_error(run("cost {}/empty --bench {}/bench.json"), "summary.json: missing");
+  expect_one_line_error(run("cost {}/empty --bench {}/bench.json"),
+                        "summary.json: cannot read (no such file)");
+  // A summary of another shape, and a damaged manifest, name the file and the field.
+  fs::create_directories(dir_ / "bad");
+  std::ofstream(dir_ / "bad" / "summary.json") << R"([{"engine": "mujoco", "variant": 4}])";
+  expect_one_line_error(run("cost {}/bad --bench {}/bench.json"),
+                        "summary.json: [0].variant holds 4: must be text");
+  std::ofstream(dir_ / "results" / "manifest.json") << R"({"inputs": {"engines": 3}})";
+  expect_one_line_error(run("cost {}/results --bench {}/bench.json"),
+                        "manifest.json: inputs.engines holds 3: must be a non-empty list of text");
+  fs::remove(dir_ / "results" / "manifest.json");
   std::ofstream(dir_ / "bad.json") << "not json";
   expect_one_line_error(run("cost {}/results --bench {}/bad.json"), "bad.json: not JSON");
   expect_one_line_error(run("cost {}/results --bench {}/bench.json --scenario stiff"),

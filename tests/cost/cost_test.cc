@@ -36,19 +36,22 @@ struct Job {
 // summary.json's rows and the step/ timings of `jobs`, peak theta `peak`.
 struct Sweep {
   double peak = 0.1;  // rad
-  Json summary = Json::array();
+  std::vector<modalbench::SummaryRow> summary;
   BenchmarkResults bench;
   void add(const std::string& variant, const std::string& scenario, const std::vector<Job>& jobs) {
     for (const Job& j : jobs) {
-      summary.push_back({{"engine", kEngine},
-                         {"variant", variant},
-                         {"scenario", scenario},
-                         {"dt", j.dt},
-                         {"status", j.status},
-                         {"rms_theta_vs_nonlinear", std::isnan(j.error) ? Json() : Json(j.error)},
-                         {"rms_theta_vs_nonlinear_normalized",
-                          std::isnan(j.error) ? Json() : Json(j.error / peak)},
-                         {"dynamics_evaluations_per_step", j.evaluations}});
+      modalbench::SummaryRow row;
+      row.engine = kEngine;
+      row.variant = variant;
+      row.scenario = scenario;
+      row.dt = j.dt;
+      row.folder = fmt::format("{}-{}__{}__dt{}", kEngine, variant, scenario, j.dt);
+      row.status = j.status;
+      row.measured.emplace();
+      row.measured->rms_theta_vs_nonlinear = j.error;
+      row.measured->rms_theta_vs_nonlinear_normalized = j.error / peak;
+      row.measured->dynamics_evaluations_per_step = j.evaluations;
+      summary.push_back(std::move(row));
       if (std::isnan(j.ns)) continue;
       BenchmarkTiming t;
       t.name = fmt::format("step/{}:{}/{}/dt={}", kEngine, variant, scenario, j.dt);

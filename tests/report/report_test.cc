@@ -431,8 +431,9 @@ TEST_F(ReportTest, BadInputIsNamed) {
   expect_one_line_error(report(dir_ / "empty", dir_ / "r"), "empty: is empty");
   fs::create_directories(dir_ / "junk");
   write_text(dir_ / "junk" / "manifest.json", "{not json");
-  expect_one_line_error(report(dir_ / "junk", dir_ / "r"), "summary.json: missing");
-  expect_one_line_error(report(dir_ / "junk", dir_ / "r"), "manifest.json: not valid JSON");
+  expect_one_line_error(report(dir_ / "junk", dir_ / "r"),
+                        "summary.json: cannot read (no such file)");
+  expect_one_line_error(report(dir_ / "junk", dir_ / "r"), "manifest.json: is not JSON");
   // A summary of the wrong shape names the row and the field.
   const fs::path bad = dir_ / "bad-summary";
   fs::create_directories(bad);
@@ -466,7 +467,8 @@ TEST_F(ReportTest, APartialOrDamagedSweepStillGetsAReportListingWhatIsMissing) {
   const Result r = report(sweep, out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string missing = Json::parse(read_text(out / "report.json"))["missing"].dump();
-  EXPECT_NE(missing.find("summary.json: missing: the summary was rebuilt"), std::string::npos)
+  EXPECT_NE(missing.find("summary.json: cannot read (no such file): the summary was rebuilt"),
+            std::string::npos)
       << missing;
   EXPECT_NE(missing.find("mujoco:rk4 on paper at dt 0.003 s did not run"), std::string::npos)
       << missing;
@@ -480,6 +482,25 @@ TEST_F(ReportTest, APartialOrDamagedSweepStillGetsAReportListingWhatIsMissing) {
   const std::string html = read_text(out / "index.html");
   EXPECT_NE(html.find("not run"), std::string::npos);
   EXPECT_NE(r.err.find("report: missing: "), std::string::npos);
+}
+
+TEST_F(ReportTest, ADamagedManifestIsNamedAndTheReportGoesOnWithoutIt) {
+  const fs::path sweep = copy_of_sweep();
+  Json manifest = Json::parse(read_text(sweep / "manifest.json"));
+  manifest["inputs"]["dt"] = Json::array({1e-2, -1});
+  write_text(sweep / "manifest.json", manifest.dump(2));
+  const fs::path out = dir_ / "report";
+  const Result r = report(sweep, out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string missing = Json::parse(read_text(out / "report.json"))["missing"].dump();
+  EXPECT_NE(missing.find("manifest.json: inputs.dt[1] holds -1: must be a positive number (the "
+                         "report goes on without it"),
+            std::string::npos)
+      << missing;
+  // What only the manifest says is left out, never guessed.
+  const std::string md = read_text(out / "README.md");
+  EXPECT_EQ(md.find("| sweep date |"), std::string::npos);
+  EXPECT_NE(md.find("| jobs |"), std::string::npos);
 }
 
 TEST_F(ReportTest, TextFromTheResultsIsEscaped) {
