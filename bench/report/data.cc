@@ -18,16 +18,6 @@ namespace modalbench::report {
 
 namespace fs = std::filesystem;
 
-double num(const Json& j, const char* key) {
-  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return kNaN;
-  return j[key].get<double>();
-}
-
-std::string str(const Json& j, const char* key) {
-  if (!j.is_object() || !j.contains(key) || !j[key].is_string()) return "";
-  return j[key].get<std::string>();
-}
-
 double measured(const SummaryRow& row, double Measured::*field) {
   return row.measured ? (*row.measured).*field : kNaN;
 }

@@ -26,11 +26,6 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---- numbers as text -------------------------------------------------------
 
-/// j[key] as a number, NaN when absent or not a number (frf.json,
-/// stability.json).
-double num(const Json& j, const char* key);
-/// j[key] as text, "" when absent or not text.
-std::string str(const Json& j, const char* key);
 /// 3 significant digits in scientific notation; "-" for a missing value.
 std::string sci(double v);
 /// `digits` significant digits; "-" for a missing value.
