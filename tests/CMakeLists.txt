@@ -132,6 +132,10 @@ target_link_libraries(cost_test PRIVATE modalbench::cost)
 # The records every stage hands the next: written, read back, and damage named.
 modalbench_test(records_test records/records_test.cc)
 target_link_libraries(records_test PRIVATE modalbench::records)
+# The timings' spread, ties and column check, on fixture benchmark files.
+modalbench_test(timing_spread_test timing/spread_test.cc)
+target_link_libraries(timing_spread_test PRIVATE modalbench::records fmt::fmt
+  nlohmann_json::nlohmann_json)
 # The stages that read results need no engine: report, compare and cost with
 # every engine off give the same bytes, and no such library links an engine.
 find_program(MODALBENCH_PYTHON3_LAYERING python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)

@@ -34,6 +34,45 @@ double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// The quantile `p` of sorted values, interpolated linearly between the two
+// nearest (the usual definition, numpy's default).
+double quantile(const std::vector<double>& sorted, double p) {
+  const double pos = p * static_cast<double>(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  if (lo + 1 >= sorted.size()) return sorted.back();
+  const double frac = pos - static_cast<double>(lo);
+  return sorted[lo] + frac * (sorted[lo + 1] - sorted[lo]);
+}
+
+// (Q3 - Q1) / median of the repetitions' times; unknown with fewer than two.
+std::optional<double> relative_spread(std::vector<double> ns, double median_ns) {
+  if (ns.size() < 2 || !std::isfinite(median_ns) || median_ns <= 0.0) return std::nullopt;
+  std::sort(ns.begin(), ns.end());
+  return (quantile(ns, 0.75) - quantile(ns, 0.25)) / median_ns;
+}
+
+// A load average as modalbench-bench writes it: "0.52 0.61 0.70".
+std::optional<std::array<double, 3>> load_average(const std::map<std::string, std::string>& context,
+                                                  const std::string& key, const std::string& path) {
+  const auto it = context.find(key);
+  if (it == context.end()) return std::nullopt;
+  std::istringstream in(it->second);
+  std::array<double, 3> load{};
+  std::string rest;
+  for (double& l : load) {
+    if (!(in >> l) || !std::isfinite(l) || l < 0.0) {
+      in.setstate(std::ios::failbit);
+      break;
+    }
+  }
+  if (!in || (in >> rest)) {
+    throw InputError(
+        fmt::format("{}: context '{}': '{}' is not three load averages (over 1, 5 and 15 minutes)",
+                    path, key, it->second));
+  }
+  return load;
+}
+
 // "step/mujoco:euler/paper/dt=0.01" -> kind, subject, scenario.
 void split_name(BenchmarkTiming& t) {
   std::vector<std::string> parts;
@@ -214,6 +253,7 @@ BenchmarkResults read_benchmark_results(const std::string& path) {
         t.ns_max = *std::max_element(run.ns.begin(), run.ns.end());
       }
       t.repetitions = std::max(run.repetitions, static_cast<int>(run.ns.size()));
+      t.spread = relative_spread(run.ns, t.ns_per_step);
       t.counters = run.median_counters;
       for (const auto& [key, values] : run.counters) {
         if (!t.counters.contains(key)) t.counters[key] = median(values);
@@ -221,7 +261,79 @@ BenchmarkResults read_benchmark_results(const std::string& path) {
     }
     r.timings.push_back(std::move(t));
   }
+  r.load_before = load_average(r.context, "load_average_before", path);
+  r.load_after = load_average(r.context, "load_average_after", path);
+  // Google Benchmark's own "load_avg", taken as the run starts, in a file
+  // written before modalbench-bench recorded its own.
+  if (!r.load_before && context.contains("load_avg")) {
+    const Json& l = context["load_avg"];
+    if (l.is_array() && l.size() == 3 && l[0].is_number() && l[1].is_number() && l[2].is_number()) {
+      r.load_before = {l[0].get<double>(), l[1].get<double>(), l[2].get<double>()};
+    }
+  }
   return r;
+}
+
+std::optional<double> tie_allowance_ns(const BenchmarkTiming& a, const BenchmarkTiming& b) {
+  if (!a.error.empty() || !b.error.empty() || !a.spread || !b.spread) return std::nullopt;
+  if (!std::isfinite(a.ns_per_step) || !std::isfinite(b.ns_per_step)) return std::nullopt;
+  return 0.5 * (*a.spread * a.ns_per_step + *b.spread * b.ns_per_step);
+}
+
+Tie timings_tie(const BenchmarkTiming& a, const BenchmarkTiming& b) {
+  const std::optional<double> allowance = tie_allowance_ns(a, b);
+  if (!allowance) return Tie::kCannotTell;
+  return std::abs(a.ns_per_step - b.ns_per_step) <= *allowance ? Tie::kTie : Tie::kDiffer;
+}
+
+std::vector<ColumnDisagreement> column_disagreements(const BenchmarkResults& bench) {
+  auto by_name = [&](const std::string& name) -> const BenchmarkTiming* {
+    for (const BenchmarkTiming& t : bench.timings) {
+      if (t.name == name) return t.error.empty() && std::isfinite(t.ns_per_step) ? &t : nullptr;
+    }
+    return nullptr;
+  };
+  // Each (part, whole) pair of kinds, checked once per subject and scenario.
+  static constexpr std::pair<std::string_view, std::string_view> kPairs[] = {
+      {"engine_step", "step"}, {"step", "step_readback"}, {"engine_step", "step_readback"}};
+  std::vector<ColumnDisagreement> found;
+  std::set<std::pair<std::string, std::string>> seen;
+  for (const BenchmarkTiming& t : bench.timings) {
+    if (t.kind != "engine_step" && t.kind != "step_readback") continue;
+    if (!seen.emplace(t.subject, t.scenario).second) continue;
+    for (const auto& [part_kind, whole_kind] : kPairs) {
+      const BenchmarkTiming* part =
+          by_name(fmt::format("{}/{}/{}", part_kind, t.subject, t.scenario));
+      const BenchmarkTiming* whole =
+          by_name(fmt::format("{}/{}/{}", whole_kind, t.subject, t.scenario));
+      if (part == nullptr || whole == nullptr || part->ns_per_step <= whole->ns_per_step) continue;
+      const Tie verdict = timings_tie(*part, *whole);
+      if (verdict == Tie::kTie) continue;
+      ColumnDisagreement d;
+      d.subject = t.subject;
+      d.scenario = t.scenario;
+      d.part = part->name;
+      d.whole = whole->name;
+      d.part_ns = part->ns_per_step;
+      d.whole_ns = whole->ns_per_step;
+      d.excess = part->ns_per_step / whole->ns_per_step - 1.0;
+      if (const std::optional<double> a = tie_allowance_ns(*part, *whole)) {
+        d.allowed = *a / whole->ns_per_step;
+      }
+      d.verdict = verdict;
+      found.push_back(std::move(d));
+    }
+  }
+  return found;
+}
+
+std::optional<double> median_spread(const BenchmarkResults& bench, std::string_view kind) {
+  std::vector<double> spreads;
+  for (const BenchmarkTiming& t : bench.timings) {
+    if ((kind.empty() || t.kind == kind) && t.spread) spreads.push_back(*t.spread);
+  }
+  if (spreads.empty()) return std::nullopt;
+  return median(std::move(spreads));
 }
 
 WorkPrecision work_precision(const Json& summary, const BenchmarkResults& bench) {

@@ -12,6 +12,7 @@
 //   reference/...                                 the nonlinear reference
 #pragma once
 
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -35,6 +36,11 @@ struct BenchmarkTiming {
   double ns_per_step = 0.0;
   double ns_min = 0.0, ns_max = 0.0;  ///< over the repetitions
   int repetitions = 0;                ///< runs the median is over
+  /// The relative spread (docs/timing.md): the interquartile range of the
+  /// repetitions' CPU times divided by their median, (Q3 - Q1) / median,
+  /// quartiles interpolated linearly between the sorted times. Unknown
+  /// (nullopt) with fewer than two repetitions in the file, or an error.
+  std::optional<double> spread;
   /// The user counters (items_per_second, dt, step_over_engine, ...), each
   /// the median over the repetitions like the time.
   std::map<std::string, double> counters;
@@ -50,12 +56,68 @@ struct BenchmarkResults {
   /// cpu_model, engine.<name>.version, engine.<name>.precision, reset),
   /// every value as text.
   std::map<std::string, std::string> context;
+  /// The machine's load average over 1, 5 and 15 minutes when the run
+  /// started and when it ended (context "load_average_before" and
+  /// "load_average_after", as modalbench-bench records them); nullopt when
+  /// the file does not say (an older file, or JSON printed to stdout, which
+  /// is written before the run ends and so has no "after").
+  std::optional<std::array<double, 3>> load_before, load_after;
 
   /// The timing of `kind` for `subject` on `scenario` at `dt` (0: any dt),
   /// or null.
   const BenchmarkTiming* find(std::string_view kind, std::string_view subject,
                               std::string_view scenario, double dt = 0.0) const;
 };
+
+/// Whether two timings can be told apart (docs/timing.md, "Ties").
+enum class Tie {
+  kTie,         ///< the medians differ by no more than their spreads allow
+  kDiffer,      ///< they differ by more: the one with the lower median is faster
+  kCannotTell,  ///< a spread is unknown (one repetition) or a timing has an error
+};
+
+/// A and B tie when their medians differ by no more than half the sum of
+/// their interquartile ranges: |m_A - m_B| <= (spread_A m_A + spread_B m_B) / 2,
+/// that is, when the bands median +- half the interquartile range overlap.
+Tie timings_tie(const BenchmarkTiming& a, const BenchmarkTiming& b);
+
+/// The allowance of timings_tie: (spread_A m_A + spread_B m_B) / 2, in ns;
+/// nullopt when it cannot tell.
+std::optional<double> tie_allowance_ns(const BenchmarkTiming& a, const BenchmarkTiming& b);
+
+/// Two columns of one run that contradict each other: a part of a step
+/// (the engine's own step, or the adapter's step) timed above the whole it
+/// is part of (the adapter's step, or the step with read-back), by more than
+/// their spreads allow or by any amount when a spread is unknown.
+struct ColumnDisagreement {
+  std::string subject;    ///< "mujoco:rk4"
+  std::string scenario;   ///< "paper"
+  std::string part;       ///< the benchmark that should cost less: "engine_step/mujoco:rk4/paper"
+  std::string whole;      ///< the one that should cost more: "step_readback/mujoco:rk4/paper"
+  double part_ns = 0.0;   ///< its median, ns per step
+  double whole_ns = 0.0;  ///< its median
+  double excess = 0.0;    ///< part_ns / whole_ns - 1: how far above, relative (> 0)
+  /// What the spreads allow, relative to whole_ns: tie_allowance_ns / whole_ns;
+  /// nullopt when a spread is unknown.
+  std::optional<double> allowed;
+  /// kDiffer when the excess is beyond the spreads; kCannotTell when a
+  /// spread is unknown (the order is reversed, by how much it cannot say).
+  Tie verdict = Tie::kCannotTell;
+};
+
+/// Checks that the columns measured in one run agree, for every subject and
+/// scenario that has them (without error): engine_step <= step,
+/// step <= step_readback and engine_step <= step_readback, where step is
+/// step/<subject>/<scenario> at the scenario's own dt. Returns each pair
+/// whose order is reversed and does not tie, in the order of the file's
+/// engine_step and step_readback benchmarks; empty when they all agree.
+/// A disagreement says the machine was busy while the run was timed.
+std::vector<ColumnDisagreement> column_disagreements(const BenchmarkResults& bench);
+
+/// The median over the file's timings of kind `kind` (every kind when
+/// empty) whose spread is known, of their relative spread; nullopt when
+/// none has one.
+std::optional<double> median_spread(const BenchmarkResults& bench, std::string_view kind = "");
 
 /// Reads a modalbench-bench JSON file. Throws InputError naming the file
 /// (and the field) when it is missing, not JSON, or not Google Benchmark's

@@ -9,8 +9,10 @@
 //       runs on (step_bench.h).
 // Its context (--benchmark_format=json's "context") records what a result
 // depends on: the commit, the build, the CPU, each engine's version and
-// precision.
+// precision, and how busy the machine was: the load average at the start
+// and, in the --benchmark_out file, at the end.
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <memory>
@@ -56,6 +58,26 @@ std::vector<double> default_sweep_dts() {
     for (const toml::node& n : *a) dts.push_back(n.value<double>().value_or(0.0));
   }
   return dts;
+}
+
+// The load average over 1, 5 and 15 minutes as /proc/loadavg writes it
+// ("0.52 0.61 0.70"), or empty when the system does not say.
+std::string load_average() {
+  double load[3];
+  if (getloadavg(load, 3) != 3) return "";
+  return fmt::format("{:.2f} {:.2f} {:.2f}", load[0], load[1], load[2]);
+}
+
+// `json` (Google Benchmark's JSON, whose context is written before the first
+// benchmark runs) with `key`: `value` added at the top of its context, so
+// that a figure known only at the end is beside the others; unchanged if it
+// has no context.
+std::string with_context(std::string json, const std::string& key, const std::string& value) {
+  constexpr std::string_view kContext = "\"context\": {\n";
+  const std::size_t at = json.find(kContext);
+  if (at == std::string::npos || value.empty()) return json;
+  json.insert(at + kContext.size(), fmt::format("    \"{}\": \"{}\",\n", key, value));
+  return json;
 }
 
 // Both reporters of a run: what the terminal shows, and what the output
@@ -148,6 +170,9 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("build_type", info::kBuildType);
   benchmark::AddCustomContext("cxx_flags", info::kCxxFlags);
   benchmark::AddCustomContext("cpu_model", modalbench::cpu_model());
+  if (const std::string load = load_average(); !load.empty()) {
+    benchmark::AddCustomContext("load_average_before", load);
+  }
   benchmark::AddCustomContext("reset", reset_name);
   benchmark::AddCustomContext("random_interleaving", interleave_given
                                                          ? "as given on the command line"
@@ -175,7 +200,8 @@ int main(int argc, char** argv) {
     file->SetErrorStream(&std::cerr);
     TeeReporter tee(benchmark::CreateDefaultDisplayReporter(), file.get());
     benchmark::RunSpecifiedBenchmarks(&tee);
-    out.write(text.str());
+    out.write(out_format == "json" ? with_context(text.str(), "load_average_after", load_average())
+                                   : text.str());
     out.commit();
   } catch (const modalbench::InputError& e) {
     std::fprintf(stderr, "modalbench-bench: %s\n", e.what());
