@@ -44,14 +44,17 @@ sweep_s=$(seconds_since "$t")
 # 2. Time per step, alone on the machine: the step of every variant on
 #    `paper` at its default dt and at each dt of the sweep (the
 #    work-precision figure), what the harness adds to it (step_readback,
-#    engine_step), and the cost floor: one run of at least 0.05 s each
-#    (thousands of steps even at Simbody's 100 us per step). One repetition
-#    keeps it near 13 s of the 3 minutes; three would triple that, for the
-#    min-to-max spread the report then draws.
+#    engine_step), and the cost floor: seven repetitions of at least 0.01 s
+#    each (a hundred steps even at Simbody's 100 us per step), randomly
+#    interleaved (modalbench-bench's default), so that each median has a
+#    spread (docs/timing.md) and the columns compared are measured side by
+#    side. Short repetitions cost what one long run did (docs/performance.md
+#    has the benchmark's time in the main job).
 t=$(now_ms)
 "$bin/modalbench-bench" \
   --benchmark_filter='^(step|step_readback|engine_step|floor)/[^/]+/paper' \
-  --benchmark_min_time=0.05 --benchmark_repetitions=1 \
+  --benchmark_min_time=0.01 --benchmark_repetitions=7 \
+  --benchmark_enable_random_interleaving=true \
   --benchmark_out="$out/bench.json" --benchmark_out_format=json >"$out/bench.txt"
 bench_s=$(seconds_since "$t")
 

@@ -294,8 +294,10 @@ std::vector<ColumnDisagreement> column_disagreements(const BenchmarkResults& ben
     return nullptr;
   };
   // Each (part, whole) pair of kinds, checked once per subject and scenario.
+  // Not engine_step against step: the two run the same engine step, with
+  // code laid out differently, and overhead/ times them side by side.
   static constexpr std::pair<std::string_view, std::string_view> kPairs[] = {
-      {"engine_step", "step"}, {"step", "step_readback"}, {"engine_step", "step_readback"}};
+      {"step", "step_readback"}, {"engine_step", "step_readback"}};
   std::vector<ColumnDisagreement> found;
   std::set<std::pair<std::string, std::string>> seen;
   for (const BenchmarkTiming& t : bench.timings) {

@@ -85,10 +85,10 @@ Tie timings_tie(const BenchmarkTiming& a, const BenchmarkTiming& b);
 /// nullopt when it cannot tell.
 std::optional<double> tie_allowance_ns(const BenchmarkTiming& a, const BenchmarkTiming& b);
 
-/// Two columns of one run that contradict each other: a part of a step
-/// (the engine's own step, or the adapter's step) timed above the whole it
-/// is part of (the adapter's step, or the step with read-back), by more than
-/// their spreads allow or by any amount when a spread is unknown.
+/// Two columns of one run that contradict each other: a part of a step with
+/// read-back (the adapter's step, or the engine's own step) timed above the
+/// step with read-back, by more than their spreads allow or by any amount
+/// when a spread is unknown.
 struct ColumnDisagreement {
   std::string subject;    ///< "mujoco:rk4"
   std::string scenario;   ///< "paper"
@@ -106,12 +106,13 @@ struct ColumnDisagreement {
 };
 
 /// Checks that the columns measured in one run agree, for every subject and
-/// scenario that has them (without error): engine_step <= step,
-/// step <= step_readback and engine_step <= step_readback, where step is
-/// step/<subject>/<scenario> at the scenario's own dt. Returns each pair
-/// whose order is reversed and does not tie, in the order of the file's
-/// engine_step and step_readback benchmarks; empty when they all agree.
-/// A disagreement says the machine was busy while the run was timed.
+/// scenario that has them (without error): step <= step_readback and
+/// engine_step <= step_readback, where step is step/<subject>/<scenario> at
+/// the scenario's own dt. Returns each pair whose order is reversed and
+/// does not tie (step first, then engine_step, per subject in the order of
+/// the file's engine_step and step_readback benchmarks); empty when they
+/// all agree. A disagreement says the machine was busy while the run was
+/// timed. (engine_step against step is overhead/'s side-by-side ratio.)
 std::vector<ColumnDisagreement> column_disagreements(const BenchmarkResults& bench);
 
 /// The median over the file's timings of kind `kind` (every kind when

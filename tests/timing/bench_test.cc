@@ -5,10 +5,12 @@
 // time.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -129,6 +131,16 @@ TEST_F(BenchTest, ShortRunGivesJsonWithCountersAndContext) {
     EXPECT_TRUE(context.contains(key)) << key;
   }
   EXPECT_EQ(context["reset"], "duration");
+  // How busy the machine was as the run started and ended: three numbers.
+  for (const char* key : {"load_average_before", "load_average_after"}) {
+    ASSERT_TRUE(context.contains(key)) << key << ": " << context.dump();
+    std::istringstream load(context[key].get<std::string>());
+    double one = -1, five = -1, fifteen = -1;
+    std::string rest;
+    EXPECT_TRUE(load >> one >> five >> fifteen) << key << ": " << context[key];
+    EXPECT_FALSE(load >> rest) << key << ": " << context[key];
+    EXPECT_GE(std::min({one, five, fifteen}), 0.0) << key << ": " << context[key];
+  }
   for (const modalbench::Engine* e : modalbench::registered_engines()) {
     const std::string version = fmt::format("engine.{}.version", e->name);
     ASSERT_TRUE(context.contains(version)) << version;

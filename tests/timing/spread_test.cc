@@ -174,43 +174,44 @@ TEST_F(SpreadTest, WithinSpreadIsATieAndALargeDifferenceIsNot) {
   EXPECT_EQ(timings_tie(a, a), Tie::kTie);
 }
 
-// mujoco:rk4's step at 1,908 ns beside its engine's own step at 3,615 ns, as
-// one repetition of a busy run gave: with spreads, caught as beyond them.
-TEST_F(SpreadTest, ColumnCheckCatchesAPartAboveItsWhole) {
+// mujoco:rk4's engine's own step above its step with read-back, as one
+// repetition of a busy run gave it: with spreads, caught as beyond them.
+TEST_F(SpreadTest, ColumnCheckCatchesTheEnginesStepAboveTheReadback) {
   const BenchmarkResults r = read(bench_json({
-      // e:v: the engine's own step far above both the step and the read-back.
+      // e:v: the engine's own step far above the read-back.
       {"step/e:v/paper", {98, 99, 100, 101, 102}},
-      {"step/e:v/paper/dt=0.01", {500, 500, 500, 500, 500}},  // another dt: not the step
       {"step_readback/e:v/paper", {108, 109, 110, 111, 112}},
       {"engine_step/e:v/paper", {140, 145, 150, 155, 160}},
-      // e:w: the engine's own step 1 % above the step, within their spreads.
+      // e:w: the engine's own step 1 % above the read-back, within their spreads.
       {"step/e:w/paper", {90, 95, 100, 105, 110}},
-      {"step_readback/e:w/paper", {100, 105, 110, 115, 120}},
+      {"step_readback/e:w/paper", {90, 95, 100, 105, 110}},
       {"engine_step/e:w/paper", {91, 96, 101, 106, 111}},
   }));
   const std::vector<ColumnDisagreement> d = column_disagreements(r);
-  ASSERT_EQ(d.size(), 2u);
+  ASSERT_EQ(d.size(), 1u);
   EXPECT_EQ(d[0].subject, "e:v");
   EXPECT_EQ(d[0].scenario, "paper");
   EXPECT_EQ(d[0].part, "engine_step/e:v/paper");
-  EXPECT_EQ(d[0].whole, "step/e:v/paper");
+  EXPECT_EQ(d[0].whole, "step_readback/e:v/paper");
   EXPECT_DOUBLE_EQ(d[0].part_ns, 150.0);
-  EXPECT_DOUBLE_EQ(d[0].whole_ns, 100.0);
-  EXPECT_NEAR(d[0].excess, 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(d[0].whole_ns, 110.0);
+  EXPECT_NEAR(d[0].excess, 150.0 / 110.0 - 1.0, 1e-12);
   ASSERT_TRUE(d[0].allowed.has_value());
-  EXPECT_NEAR(*d[0].allowed, (10.0 + 2.0) / 2 / 100.0, 1e-12);
+  EXPECT_NEAR(*d[0].allowed, (10.0 + 2.0) / 2 / 110.0, 1e-12);
   EXPECT_EQ(d[0].verdict, Tie::kDiffer);
-  EXPECT_EQ(d[1].part, "engine_step/e:v/paper");
-  EXPECT_EQ(d[1].whole, "step_readback/e:v/paper");
-  EXPECT_NEAR(d[1].excess, 150.0 / 110.0 - 1.0, 1e-12);
-  EXPECT_EQ(d[1].verdict, Tie::kDiffer);
 }
 
+// The step chosen is the one at the scenario's dt, not another dt's.
 TEST_F(SpreadTest, ColumnCheckCatchesAStepAboveItsReadback) {
   const BenchmarkResults r = read(bench_json({
+      {"step/e:v/paper/dt=0.01", {100, 100, 100, 100, 100}},
       {"step/e:v/paper", {290, 291, 292, 293, 294}},
       {"step_readback/e:v/paper", {180, 181, 182, 183, 184}},
       {"engine_step/e:v/paper", {170, 171, 172, 173, 174}},
+      {"step/e:w/paper", {90, 91, 92, 93, 94}},
+      {"step/e:w/paper/dt=0.01", {500, 500, 500, 500, 500}},
+      {"step_readback/e:w/paper", {100, 101, 102, 103, 104}},
+      {"engine_step/e:w/paper", {85, 86, 87, 88, 89}},
   }));
   const std::vector<ColumnDisagreement> d = column_disagreements(r);
   ASSERT_EQ(d.size(), 1u);
@@ -220,12 +221,13 @@ TEST_F(SpreadTest, ColumnCheckCatchesAStepAboveItsReadback) {
   EXPECT_EQ(d[0].verdict, Tie::kDiffer);
 }
 
-// Columns in order, or reversed within their spreads, agree.
+// Columns in order, or reversed within their spreads, agree; the engine's
+// own step above the adapter's is overhead/'s to judge, not this check's.
 TEST_F(SpreadTest, ColumnsInOrderAgree) {
   const BenchmarkResults r = read(bench_json({
       {"step/e:v/paper", {98, 99, 100, 101, 102}},
       {"step_readback/e:v/paper", {108, 109, 110, 111, 112}},
-      {"engine_step/e:v/paper", {95, 96, 97, 98, 99}},
+      {"engine_step/e:v/paper", {103, 104, 105, 106, 107}},
       {"step/e:w/paper", {90, 95, 100, 105, 110}},
       {"step_readback/e:w/paper", {89, 94, 99, 104, 109}},
       {"engine_step/e:w/paper", {85, 90, 95, 100, 105}},
@@ -238,12 +240,12 @@ TEST_F(SpreadTest, ColumnCheckOfOneRepetitionCannotTell) {
   const BenchmarkResults r = read(bench_json({
       {"step/e:v/paper", {100}},
       {"step_readback/e:v/paper", {110}},
-      {"engine_step/e:v/paper", {105}},
+      {"engine_step/e:v/paper", {115.5}},
   }));
   const std::vector<ColumnDisagreement> d = column_disagreements(r);
   ASSERT_EQ(d.size(), 1u);
   EXPECT_EQ(d[0].part, "engine_step/e:v/paper");
-  EXPECT_EQ(d[0].whole, "step/e:v/paper");
+  EXPECT_EQ(d[0].whole, "step_readback/e:v/paper");
   EXPECT_NEAR(d[0].excess, 0.05, 1e-12);
   EXPECT_FALSE(d[0].allowed.has_value());
   EXPECT_EQ(d[0].verdict, Tie::kCannotTell);
