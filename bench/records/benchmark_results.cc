@@ -73,6 +73,20 @@ std::optional<std::array<double, 3>> load_average(const std::map<std::string, st
   return load;
 }
 
+// The load averages before and after the run, from the context.
+void read_load_averages(BenchmarkResults& r, const Json& context) {
+  r.load_before = load_average(r.context, "load_average_before", r.path);
+  r.load_after = load_average(r.context, "load_average_after", r.path);
+  // Google Benchmark's own "load_avg", taken as the run starts, in a file
+  // written before modalbench-bench recorded its own.
+  if (!r.load_before && context.contains("load_avg")) {
+    const Json& l = context["load_avg"];
+    if (l.is_array() && l.size() == 3 && l[0].is_number() && l[1].is_number() && l[2].is_number()) {
+      r.load_before = {l[0].get<double>(), l[1].get<double>(), l[2].get<double>()};
+    }
+  }
+}
+
 // "step/mujoco:euler/paper/dt=0.01" -> kind, subject, scenario.
 void split_name(BenchmarkTiming& t) {
   std::vector<std::string> parts;
@@ -261,16 +275,7 @@ BenchmarkResults read_benchmark_results(const std::string& path) {
     }
     r.timings.push_back(std::move(t));
   }
-  r.load_before = load_average(r.context, "load_average_before", path);
-  r.load_after = load_average(r.context, "load_average_after", path);
-  // Google Benchmark's own "load_avg", taken as the run starts, in a file
-  // written before modalbench-bench recorded its own.
-  if (!r.load_before && context.contains("load_avg")) {
-    const Json& l = context["load_avg"];
-    if (l.is_array() && l.size() == 3 && l[0].is_number() && l[1].is_number() && l[2].is_number()) {
-      r.load_before = {l[0].get<double>(), l[1].get<double>(), l[2].get<double>()};
-    }
-  }
+  read_load_averages(r, context);
   return r;
 }
 
