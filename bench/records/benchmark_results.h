@@ -69,7 +69,7 @@ struct BenchmarkResults {
                               std::string_view scenario, double dt = 0.0) const;
 };
 
-/// Whether two timings can be told apart (docs/timing.md, "Ties").
+/// Whether two timings can be told apart (docs/timing.md, "Repetitions, spread and ties").
 enum class Tie {
   kTie,         ///< the medians differ by no more than their spreads allow
   kDiffer,      ///< they differ by more: the one with the lower median is faster

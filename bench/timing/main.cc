@@ -119,11 +119,16 @@ int main(int argc, char** argv) {
   constexpr std::string_view kOutFormatFlag = "--benchmark_out_format=";
   std::string out_path, out_format = "json";
   bool interleave_given = false;
+  std::string interleave_value;  // as given: "true", "false", ...
   std::vector<char*> args(argv, argv + argc);
   int kept = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
-    interleave_given = interleave_given || arg.starts_with(kInterleaveFlag);
+    if (arg.starts_with(kInterleaveFlag)) {
+      interleave_given = true;
+      const std::string_view value = arg.substr(kInterleaveFlag.size());
+      interleave_value = value.starts_with('=') ? std::string(value.substr(1)) : "true";
+    }
     if (arg.starts_with(kOutFlag)) {
       out_path = std::string(arg.substr(kOutFlag.size()));
       if (out_path.empty()) {
@@ -174,9 +179,10 @@ int main(int argc, char** argv) {
     benchmark::AddCustomContext("load_average_before", load);
   }
   benchmark::AddCustomContext("reset", reset_name);
-  benchmark::AddCustomContext("random_interleaving", interleave_given
-                                                         ? "as given on the command line"
-                                                         : "true (modalbench-bench's default)");
+  benchmark::AddCustomContext(
+      "random_interleaving",
+      interleave_given ? fmt::format("{} (as given on the command line)", interleave_value)
+                       : "true (modalbench-bench's default)");
   for (const modalbench::Engine* e : modalbench::registered_engines()) add_engine_context(*e);
 
   modalbench::timing::register_step_benchmarks(default_sweep_dts(), reset);

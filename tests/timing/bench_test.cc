@@ -131,6 +131,7 @@ TEST_F(BenchTest, ShortRunGivesJsonWithCountersAndContext) {
     EXPECT_TRUE(context.contains(key)) << key;
   }
   EXPECT_EQ(context["reset"], "duration");
+  EXPECT_EQ(context["random_interleaving"], "true (modalbench-bench's default)");
   // How busy the machine was as the run started and ended: three numbers.
   for (const char* key : {"load_average_before", "load_average_after"}) {
     ASSERT_TRUE(context.contains(key)) << key << ": " << context.dump();
@@ -167,6 +168,18 @@ TEST_F(BenchTest, ShortRunGivesJsonWithCountersAndContext) {
     EXPECT_TRUE(ran.contains(fmt::format("step/{}/paper", ev.full_name()))) << ev.full_name();
   }
   EXPECT_TRUE(ran.contains("floor/rk4/paper"));
+}
+
+// The interleaving flag given on the command line is recorded as given;
+// each repetition is a run of its own in the JSON, for the spread.
+TEST_F(BenchTest, InterleavingAsGivenIsInTheContext) {
+  const Json j =
+      short_run("^floor/rk4/paper$", dir_ / "b.json",
+                "--benchmark_repetitions=3 --benchmark_enable_random_interleaving=false");
+  EXPECT_EQ(j["context"]["random_interleaving"], "false (as given on the command line)");
+  int iterations = 0;
+  for (const Json& b : j["benchmarks"]) iterations += b["run_type"] == "iteration" ? 1 : 0;
+  EXPECT_EQ(iterations, 3) << j["benchmarks"].dump();
 }
 
 // Long enough to pass the scenario's duration (1e4 steps of `paper`) several
