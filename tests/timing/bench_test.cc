@@ -5,10 +5,12 @@
 // time.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -129,6 +131,17 @@ TEST_F(BenchTest, ShortRunGivesJsonWithCountersAndContext) {
     EXPECT_TRUE(context.contains(key)) << key;
   }
   EXPECT_EQ(context["reset"], "duration");
+  EXPECT_EQ(context["random_interleaving"], "true (modalbench-bench's default)");
+  // How busy the machine was as the run started and ended: three numbers.
+  for (const char* key : {"load_average_before", "load_average_after"}) {
+    ASSERT_TRUE(context.contains(key)) << key << ": " << context.dump();
+    std::istringstream load(context[key].get<std::string>());
+    double one = -1, five = -1, fifteen = -1;
+    std::string rest;
+    EXPECT_TRUE(load >> one >> five >> fifteen) << key << ": " << context[key];
+    EXPECT_FALSE(load >> rest) << key << ": " << context[key];
+    EXPECT_GE(std::min({one, five, fifteen}), 0.0) << key << ": " << context[key];
+  }
   for (const modalbench::Engine* e : modalbench::registered_engines()) {
     const std::string version = fmt::format("engine.{}.version", e->name);
     ASSERT_TRUE(context.contains(version)) << version;
@@ -155,6 +168,18 @@ TEST_F(BenchTest, ShortRunGivesJsonWithCountersAndContext) {
     EXPECT_TRUE(ran.contains(fmt::format("step/{}/paper", ev.full_name()))) << ev.full_name();
   }
   EXPECT_TRUE(ran.contains("floor/rk4/paper"));
+}
+
+// The interleaving flag given on the command line is recorded as given;
+// each repetition is a run of its own in the JSON, for the spread.
+TEST_F(BenchTest, InterleavingAsGivenIsInTheContext) {
+  const Json j =
+      short_run("^floor/rk4/paper$", dir_ / "b.json",
+                "--benchmark_repetitions=3 --benchmark_enable_random_interleaving=false");
+  EXPECT_EQ(j["context"]["random_interleaving"], "false (as given on the command line)");
+  int iterations = 0;
+  for (const Json& b : j["benchmarks"]) iterations += b["run_type"] == "iteration" ? 1 : 0;
+  EXPECT_EQ(iterations, 3) << j["benchmarks"].dump();
 }
 
 // Long enough to pass the scenario's duration (1e4 steps of `paper`) several
