@@ -22,7 +22,9 @@ add_library(modalbench_report STATIC
   sections_damping.cc
   sections_frf.cc
   sections_stability.cc
+  sections_verdict.cc
   system.cc
+  verdict.cc
 )
 add_library(modalbench::report ALIAS modalbench_report)
 target_link_libraries(modalbench_report

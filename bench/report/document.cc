@@ -30,7 +30,11 @@ figure { margin: 1em 0 2em; }
 figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
 figcaption { font-size: .9em; color: #333; margin-top: .3em; }
 figcaption .files { color: #666; font-size: .92em; }
-nav ul { columns: 2; }
+nav { font-size: .9em; margin: .4em 0 1em; }
+nav h2 { display: inline; font-size: 1em; border: 0; margin: 0; padding: 0; }
+nav ul { display: inline; margin: 0; padding: 0; }
+nav li { display: inline; }
+nav li + li::before { content: " \00b7  "; }
 pre { background: #f6f8fa; border: 1px solid #ddd; padding: .6em .8em; overflow-x: auto;
       font-size: .88em; line-height: 1.3; }
 code { background: #f3f3f3; padding: 0 .2em; }
@@ -177,7 +181,7 @@ std::string render_html(const Document& doc) {
       "<title>{}</title>\n<style>{}</style>\n</head>\n<body>\n<h1>{}</h1>\n",
       escape_html(doc.title()), kStyle, escape_html(doc.title()));
   // Contents: the second-level headings.
-  out += "<nav><h2 id=\"contents\">Contents</h2>\n<ul>\n";
+  out += "<nav><h2 id=\"contents\">Contents:</h2>\n<ul>\n";
   for (const Block& b : doc.blocks()) {
     if (b.kind == Block::Kind::kHeading && b.level == 2) {
       out += fmt::format("<li><a href=\"#{}\">{}</a></li>\n", escape_html(b.anchor),

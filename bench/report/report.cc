@@ -18,6 +18,7 @@
 #include "bench/report/folder.h"
 #include "bench/report/ranking.h"
 #include "bench/report/sections.h"
+#include "bench/report/verdict.h"
 #include "core/error.h"
 
 namespace modalbench::report {
@@ -25,6 +26,20 @@ namespace modalbench::report {
 namespace fs = std::filesystem;
 
 namespace {
+
+// The focus scenario's stability.json, when the sweep ran its stability
+// search; a damaged one is left out here (the stability section names it).
+std::optional<StabilityRecord> focus_stability(const Report& r) {
+  const std::filesystem::path file =
+      std::filesystem::path(r.results.dir) / "stability" / r.scenario / "stability.json";
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return std::nullopt;
+  try {
+    return read_stability_record(file.string());
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
 
 // summary.json's rows as CSV, for data/summary.csv: every field any row
 // has, in the order they first appear.
@@ -154,8 +169,9 @@ void cost_sections(Document& doc, Plotter& plot, const Report& r) {
 // Every section of the page, in order.
 void build_document(Document& doc, Plotter& plot, const Report& r, const Options& o,
                     const std::optional<compare::Comparison>& baseline,
-                    const std::vector<FrfResult>& frfs) {
+                    const std::vector<FrfResult>& frfs, const Verdict& verdict) {
   const Ranking ranking = r.work ? rank_engines(r) : Ranking{};
+  verdict_section(doc, verdict);
   doc.paragraph(
       "Every engine variant of the sweep on the two-degree-of-freedom pendulum-spring-cart of "
       "Öksüz (Vibration Analysis: Validation of the Mathematical Model and the Physical Simulink "
@@ -242,6 +258,8 @@ void write_report(const Options& o) {
   const std::string gnuplot = find_gnuplot(o.gnuplot);
   const Report r = collect(std::move(results), std::move(bench));
 
+  const Verdict verdict = make_verdict(r, focus_stability(r));
+
   ReportFolder folder(o.out);
   Plotter plot(folder.temp().string(), gnuplot);
   plot.data("summary.csv", summary_csv(r.results.summary));
@@ -251,14 +269,15 @@ void write_report(const Options& o) {
   }
   Document doc(
       fmt::format("modalbench report: {} engines on the pendulum-spring-cart", r.engines.size()));
-  build_document(doc, plot, r, o, baseline, frfs);
+  build_document(doc, plot, r, o, baseline, frfs, verdict);
   plot.draw();
 
   Json missing = Json::array();
   for (const std::string& p : r.results.problems) missing.push_back(p);
   for (const std::string& p : r.missing) missing.push_back(p);
   write_pages(folder, doc);
-  const Json report = report_json(doc, r, o, missing);
+  Json report = report_json(doc, r, o, missing);
+  report["verdict"] = to_json(verdict);
   write_json((folder.temp() / "report.json").string(), report);
   folder.commit();
 

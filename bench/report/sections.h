@@ -33,6 +33,10 @@ void about_section(Document& doc, const Report& r, const std::string& bench_path
 /// Findings computed from the run's numbers (sections_findings.cc).
 void findings_section(Document& doc, const Report& r, const Ranking& k);
 
+struct Verdict;
+/// The verdict: each engine against each need, and a sentence per need.
+void verdict_section(Document& doc, const Verdict& v);
+
 /// Every file that could not be read and every job that did not run.
 void missing_section(Document& doc, const Report& r);
 
