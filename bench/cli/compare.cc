@@ -10,6 +10,7 @@
 #include "bench/cli/commands.h"
 #include "bench/common/output_file.h"
 #include "bench/compare/compare.h"
+#include "bench/records/compare.h"
 #include "core/error.h"
 #include "core/parse.h"
 
@@ -46,7 +47,7 @@ void check_out(const fs::path& out) {
 void write_out(const fs::path& out, const compare::Comparison& c) {
   check_out(out);
   StagingFolder staging(out, "comparing");
-  write_json((staging.path() / "compare.json").string(), compare::comparison_json(c));
+  write_json((staging.path() / "compare.json").string(), to_json(c));
   OutputFile md((staging.path() / "compare.md").string());
   md.write(compare::comparison_markdown(c));
   md.commit();

@@ -13,34 +13,6 @@
 
 namespace modalbench::compare {
 
-const char* verdict_name(Verdict v) {
-  switch (v) {
-    case Verdict::kSame:
-      return "same";
-    case Verdict::kBetter:
-      return "better";
-    case Verdict::kWorse:
-      return "worse";
-    case Verdict::kChanged:
-      return "changed";
-  }
-  return "?";
-}
-
-std::string JobId::label() const {
-  if (std::isnan(dt)) return fmt::format("{}:{} {}", engine, variant, scenario);
-  return fmt::format("{}:{} {} dt {}", engine, variant, scenario, dt);
-}
-
-std::size_t Comparison::count(Verdict v) const {
-  std::size_t n = 0;
-  for (const MetricChange& m : metrics)
-    if (m.verdict == v) ++n;
-  for (const StatusChange& s : statuses)
-    if (s.verdict == v) ++n;
-  return n;
-}
-
 std::string format_number(double v) {
   if (std::isnan(v)) return "-";
   return fmt::format("{:.4g}", v);

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstddef>
-#include <initializer_list>
 #include <limits>
 #include <map>
 #include <optional>
@@ -15,7 +14,9 @@
 
 #include "bench/compare/compare.h"
 #include "bench/records/benchmark_results.h"
-#include "bench/records/json.h"
+#include "bench/records/manifest.h"
+#include "bench/records/metrics.h"
+#include "bench/records/summary.h"
 #include "bench/records/variant_info.h"
 
 namespace modalbench::compare::detail {
@@ -30,49 +31,38 @@ enum class Better {
   kNotJudged,   // reported, never judged (the distance from the linear model)
 };
 
+// What a job simulated: two jobs compare only when these are the same.
+struct JobSystem {
+  Parameters parameters;
+  InitialConditions initial;
+  double duration = 0.0;
+};
+
 // A results folder, read (run.cc).
 struct Run {
   std::string dir;
-  Json manifest;                           // null when there is none
-  std::vector<VariantInfo> variants;       // as the manifest records them
-  Json summary;                            // rows
-  std::map<std::string, Json> metrics;     // by job folder, for the jobs that ran to the end
-  std::map<std::string, Json> parameters;  // by job folder: parameters and duration
+  std::optional<Manifest> manifest;           // none when there is none
+  std::vector<VariantInfo> variants;          // as the manifest records them
+  std::vector<SummaryRow> summary;            // rows
+  std::map<std::string, JobMetrics> metrics;  // by job folder, for the jobs that ran to the end
+  std::map<std::string, JobSystem> systems;   // by job folder
 };
 
 // Reads the results folder `dir` (`which` names it in errors); files that
 // cannot be read but leave the run comparable are added to `problems`.
 Run read_run(const std::string& dir, const char* which, std::vector<std::string>& problems);
 
-inline double number_of(const Json& j) { return j.is_number() ? j.get<double>() : kNaN; }
+// A value as the tables show it: "-" for none (NaN, unknown).
+inline std::string text_of(const std::optional<std::string>& v) { return v ? *v : "-"; }
 
-// j at a path of keys ("errors", "vs_nonlinear", ...), null when absent.
-inline Json at(const Json& j, std::initializer_list<const char*> keys) {
-  const Json* p = &j;
-  for (const char* k : keys) {
-    if (!p->is_object() || !p->contains(k)) return nullptr;
-    p = &(*p)[k];
-  }
-  return *p;
-}
+// engine_info's value of `key`, none when the job does not record it.
+std::optional<std::string> info_of(const JobMetrics& m, const std::string& key);
 
-// Element i of the array j[key], NaN when absent.
-inline double element(const Json& j, const char* key, std::size_t i) {
-  const Json v = at(j, {key});
-  return v.is_array() && v.size() > i ? number_of(v[i]) : kNaN;
-}
-
-// A value as the tables show it: a string as is, "-" for null, else its JSON.
-inline std::string text_of(const Json& j) {
-  if (j.is_null()) return "-";
-  return j.is_string() ? j.get<std::string>() : j.dump();
-}
-
-JobId job_id(const Json& row);
+JobId job_id(const SummaryRow& row);
 std::string variant_of(const JobId& j);
 
 // A summary row of each run for one job.
-using JobPair = std::pair<const Json*, const Json*>;
+using JobPair = std::pair<const SummaryRow*, const SummaryRow*>;
 
 // The jobs of both runs matched by variant, scenario, dt and parameters
 // (match.cc); the jobs in one run only go to c.only.
@@ -96,8 +86,8 @@ using SeenSettings = std::set<std::tuple<std::string, std::string, std::string, 
 
 // The engine_info settings that differ between two matched jobs' metrics,
 // each listed once per variant (settings.cc).
-void compare_engine_info(Comparison& c, const JobId& id, const Json& before, const Json& after,
-                         SeenSettings& seen);
+void compare_engine_info(Comparison& c, const JobId& id, const JobMetrics& before,
+                         const JobMetrics& after, SeenSettings& seen);
 
 // The versions of both runs side by side (settings.cc).
 void compare_versions(Comparison& c, const Run& before, const Run& after);

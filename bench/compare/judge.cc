@@ -62,51 +62,44 @@ struct Metric {
 };
 
 // The accuracy metrics of one job's metrics.json (docs/compare.md lists them).
-std::vector<Metric> job_metrics(const Json& m, bool diverged) {
+std::vector<Metric> job_metrics(const JobMetrics& m, bool diverged) {
   std::vector<Metric> out;
   if (diverged) {
     // A run that diverged has errors only up to its divergence: its time is
     // what compares.
-    out.push_back({"diverged_at", "s", number_of(at(m, {"diverged_at"})), Better::kLarger});
+    out.push_back({"diverged_at", "s", m.diverged_at.value_or(kNaN), Better::kLarger});
     return out;
   }
-  const char* coords[] = {"theta", "x", "thetadot", "xdot"};
   const char* units[] = {"rad", "m", "rad/s", "m/s"};
-  for (const char* kind : {"rms", "max"}) {
-    for (int c = 0; c < 4; ++c) {
-      out.push_back({fmt::format("errors.vs_nonlinear.{}.{}", kind, coords[c]), units[c],
-                     number_of(at(m, {"errors", "vs_nonlinear", kind, coords[c]})),
-                     Better::kSmaller});
+  for (const auto& [kind, values] :
+       {std::pair{"rms", &m.vs_nonlinear.rms}, {"max", &m.vs_nonlinear.max}}) {
+    for (std::size_t c = 0; c < 4; ++c) {
+      out.push_back({fmt::format("errors.vs_nonlinear.{}.{}", kind, kCoordinateNames[c]), units[c],
+                     (*values)[c], Better::kSmaller});
     }
   }
-  for (int c = 0; c < 2; ++c) {
-    out.push_back({fmt::format("errors.vs_linear.rms.{}", coords[c]), units[c],
-                   number_of(at(m, {"errors", "vs_linear", "rms", coords[c]})),
-                   Better::kNotJudged});
+  for (std::size_t c = 0; c < 2; ++c) {
+    out.push_back({fmt::format("errors.vs_linear.rms.{}", kCoordinateNames[c]), units[c],
+                   m.vs_linear.rms[c], Better::kNotJudged});
   }
-  out.push_back(
-      {"energy_drift.final", "", number_of(at(m, {"energy_drift", "final"})), Better::kSmallerAbs});
-  out.push_back({"energy_drift.max_abs", "", number_of(at(m, {"energy_drift", "max_abs"})),
-                 Better::kSmaller});
+  out.push_back({"energy_drift.final", "", m.energy.final_value, Better::kSmallerAbs});
+  out.push_back({"energy_drift.max_abs", "", m.energy.max_abs, Better::kSmaller});
   for (std::size_t i = 0; i < 2; ++i) {
     out.push_back({fmt::format("measured_omega_{0} - reference_omega_{0}", i + 1), "rad/s",
-                   element(m, "measured_omega_rad_s", i) - element(m, "reference_omega_rad_s", i),
-                   Better::kSmallerAbs});
+                   m.measured_omega[i] - m.reference_omega[i], Better::kSmallerAbs});
   }
-  if (m.contains("measured_damping_ratio") && m.contains("reference_damping_ratio")) {
+  if (m.damping_ratios_recorded) {
     for (std::size_t i = 0; i < 2; ++i) {
-      out.push_back(
-          {fmt::format("measured_zeta_{0} - reference_zeta_{0}", i + 1), "",
-           element(m, "measured_damping_ratio", i) - element(m, "reference_damping_ratio", i),
-           Better::kSmallerAbs});
+      out.push_back({fmt::format("measured_zeta_{0} - reference_zeta_{0}", i + 1), "",
+                     m.measured_damping_ratio[i] - m.reference_damping_ratio[i],
+                     Better::kSmallerAbs});
     }
   }
-  const Json drift = at(m, {"constraint_drift"});
-  if (drift.is_object()) {
-    out.push_back({"constraint_drift.pivot_max_abs", "m",
-                   number_of(drift.value("pivot_max_abs", Json())), Better::kSmaller});
-    out.push_back({"constraint_drift.rail_max_abs", "m",
-                   number_of(drift.value("rail_max_abs", Json())), Better::kSmaller});
+  if (m.constraint_drift) {
+    out.push_back({"constraint_drift.pivot_max_abs", "m", m.constraint_drift->pivot_max_abs,
+                   Better::kSmaller});
+    out.push_back(
+        {"constraint_drift.rail_max_abs", "m", m.constraint_drift->rail_max_abs, Better::kSmaller});
   }
   return out;
 }
@@ -134,8 +127,8 @@ Verdict status_verdict(const std::string& before, const std::string& after) {
 
 // One matched job's metrics: those of the before run, each with the after
 // run's value of the same name (NaN when it has none).
-void compare_metrics(Comparison& c, const JobId& id, const Json& before, bool before_diverged,
-                     const Json& after, bool after_diverged, double tol) {
+void compare_metrics(Comparison& c, const JobId& id, const JobMetrics& before, bool before_diverged,
+                     const JobMetrics& after, bool after_diverged, double tol) {
   const std::vector<Metric> xb = job_metrics(before, before_diverged);
   const std::vector<Metric> xa = job_metrics(after, after_diverged);
   for (const Metric& b : xb) {
@@ -147,10 +140,13 @@ void compare_metrics(Comparison& c, const JobId& id, const Json& before, bool be
   }
 }
 
-// The range of time steps an observed order was fitted on.
+// The range of time steps an observed order was fitted on, each step as
+// JSON writes it.
 std::string fit_range(const ConvergenceRow& row) {
-  return fmt::format("dt {} to {} ({} points)", text_of(optional_json(row.dt_max)),
-                     text_of(optional_json(row.dt_min)), text_of(Json(row.points)));
+  auto text = [](const std::optional<double>& dt) {
+    return dt ? Json(*dt).dump() : std::string("-");
+  };
+  return fmt::format("dt {} to {} ({} points)", text(row.dt_max), text(row.dt_min), row.points);
 }
 
 }  // namespace
@@ -160,14 +156,14 @@ void compare_jobs(Comparison& c, const Run& before, const Run& after,
   SeenSettings setting_seen;
   for (const auto& [rb, ra] : pairs) {
     const JobId id = job_id(*rb);
-    const std::string sb = (*rb)["status"].get<std::string>();
-    const std::string sa = (*ra)["status"].get<std::string>();
+    const std::string& sb = rb->status;
+    const std::string& sa = ra->status;
     if (sb != sa) {
       c.statuses.push_back({id, sb, sa, status_verdict(sb, sa)});
       continue;
     }
-    const auto mb = before.metrics.find((*rb)["folder"].get<std::string>());
-    const auto ma = after.metrics.find((*ra)["folder"].get<std::string>());
+    const auto mb = before.metrics.find(rb->folder);
+    const auto ma = after.metrics.find(ra->folder);
     if (mb == before.metrics.end() || ma == after.metrics.end()) continue;
     compare_metrics(c, id, mb->second, sb == "diverged", ma->second, sa == "diverged", tol);
     compare_engine_info(c, id, mb->second, ma->second, setting_seen);
@@ -175,8 +171,10 @@ void compare_jobs(Comparison& c, const Run& before, const Run& after,
 }
 
 void compare_orders(Comparison& c, const Run& before, const Run& after, double tol) {
-  const std::vector<ConvergenceRow> cb = sweep::convergence_rows(before.summary, before.variants);
-  const std::vector<ConvergenceRow> ca = sweep::convergence_rows(after.summary, after.variants);
+  const std::vector<ConvergenceRow> cb =
+      sweep::convergence_rows(to_json(before.summary), before.variants);
+  const std::vector<ConvergenceRow> ca =
+      sweep::convergence_rows(to_json(after.summary), after.variants);
   for (const ConvergenceRow& b : cb) {
     for (const ConvergenceRow& a : ca) {
       if (!a.of(b.engine, b.variant, b.scenario)) continue;

@@ -13,64 +13,80 @@ namespace modalbench::compare::detail {
 
 namespace {
 
-// The names of the parameters that differ between two parameter objects.
-std::vector<std::string> differing(const Json& a, const Json& b) {
-  std::vector<std::string> out;
-  const Json pa = a.value("parameters", Json::object());
-  const Json pb = b.value("parameters", Json::object());
-  std::set<std::string> keys;
-  for (const auto& [k, v] : pa.items()) keys.insert(k);
-  for (const auto& [k, v] : pb.items()) keys.insert(k);
-  for (const std::string& k : keys) {
-    if (pa.value(k, Json()) != pb.value(k, Json())) out.push_back(k);
+// A system's values by the names of docs/model.md (metrics.json's
+// "parameters"), and its duration.
+std::vector<std::pair<const char*, double>> named_values(const JobSystem& s) {
+  const Parameters& p = s.parameters;
+  const InitialConditions& i = s.initial;
+  return {{"m1", p.m1},
+          {"m2", p.m2},
+          {"k", p.k},
+          {"L", p.L},
+          {"a", p.a},
+          {"g", p.g},
+          {"bob_radius", p.bob_radius},
+          {"c_theta", p.c_theta},
+          {"c_x", p.c_x},
+          {"F0", p.F0},
+          {"T0", p.T0},
+          {"Omega", p.Omega},
+          {"theta0_deg", i.theta0_deg},
+          {"x0", i.x0},
+          {"thetadot0", i.thetadot0},
+          {"xdot0", i.xdot0}};
+}
+
+// The names of the parameters that differ between two systems, in order of
+// name, then "duration".
+std::vector<std::string> differing(const JobSystem& a, const JobSystem& b) {
+  const auto va = named_values(a), vb = named_values(b);
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < va.size(); ++i) {
+    if (va[i].second != vb[i].second) names.insert(va[i].first);
   }
-  if (a.value("duration", Json()) != b.value("duration", Json())) out.push_back("duration");
+  std::vector<std::string> out(names.begin(), names.end());
+  if (a.duration != b.duration) out.push_back("duration");
   return out;
 }
 
 using Key = std::tuple<std::string, std::string, std::string, double>;
 
-Key key_of(const Json& row) {
-  return Key{row["engine"].get<std::string>(), row["variant"].get<std::string>(),
-             row["scenario"].get<std::string>(), row["dt"].get<double>()};
-}
+Key key_of(const SummaryRow& row) { return Key{row.engine, row.variant, row.scenario, row.dt}; }
 
 }  // namespace
 
 std::vector<JobPair> match_jobs(Comparison& c, const Run& before, const Run& after) {
-  std::map<Key, const Json*> in_after;
-  for (const Json& row : after.summary) in_after[key_of(row)] = &row;
+  std::map<Key, const SummaryRow*> in_after;
+  for (const SummaryRow& row : after.summary) in_after[key_of(row)] = &row;
   std::set<Key> seen;
   std::vector<JobPair> pairs;
-  for (const Json& row : before.summary) {
+  for (const SummaryRow& row : before.summary) {
     const Key k = key_of(row);
     seen.insert(k);
     const auto it = in_after.find(k);
     const JobId id = job_id(row);
     if (it == in_after.end()) {
-      c.only.push_back(
-          {id, "before", row["status"].get<std::string>(), "not in the other run's matrix"});
+      c.only.push_back({id, "before", row.status, "not in the other run's matrix"});
       continue;
     }
-    const Json& other = *it->second;
-    const auto pb = before.parameters.find(row["folder"].get<std::string>());
-    const auto pa = after.parameters.find(other["folder"].get<std::string>());
-    if (pb != before.parameters.end() && pa != after.parameters.end()) {
+    const SummaryRow& other = *it->second;
+    const auto pb = before.systems.find(row.folder);
+    const auto pa = after.systems.find(other.folder);
+    if (pb != before.systems.end() && pa != after.systems.end()) {
       const std::vector<std::string> diff = differing(pb->second, pa->second);
       if (!diff.empty()) {
         const std::string why =
             fmt::format("its parameters differ from the other run's: {}", fmt::join(diff, ", "));
-        c.only.push_back({id, "before", row["status"].get<std::string>(), why});
-        c.only.push_back({id, "after", other["status"].get<std::string>(), why});
+        c.only.push_back({id, "before", row.status, why});
+        c.only.push_back({id, "after", other.status, why});
         continue;
       }
     }
     pairs.emplace_back(&row, &other);
   }
-  for (const Json& row : after.summary) {
+  for (const SummaryRow& row : after.summary) {
     if (seen.count(key_of(row)) == 0) {
-      c.only.push_back({job_id(row), "after", row["status"].get<std::string>(),
-                        "not in the other run's matrix"});
+      c.only.push_back({job_id(row), "after", row.status, "not in the other run's matrix"});
     }
   }
   return pairs;

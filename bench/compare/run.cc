@@ -1,5 +1,6 @@
 // Reading a results folder for the comparison: the manifest, the summary's
 // rows, and each job's metrics and parameters.
+#include <cmath>
 #include <filesystem>
 #include <map>
 
@@ -16,18 +17,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The summary's rows, checked for the fields the comparison matches on.
-void check_summary(const Json& rows, const std::string& file) {
-  const JsonField s(rows, file);
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const JsonField row = s.element(i);
-    row["engine"].string();
-    row["variant"].string();
-    row["scenario"].string();
-    row["status"].string();
-    row["folder"].string();
-    row["dt"].positive();
+// A job's metrics, checked for what the comparison matches on: a duration
+// (older files may lack one, and then their job matches no other).
+JobMetrics read_job_metrics(const std::string& file) {
+  JobMetrics m = read_metrics(file);
+  if (!(m.duration > 0.0) || !std::isfinite(m.duration)) {
+    throw InputError(fmt::format("{}: duration holds {}: must be a positive number", file,
+                                 std::isnan(m.duration) ? "null" : fmt::format("{}", m.duration)));
   }
+  return m;
 }
 
 }  // namespace
@@ -58,61 +56,57 @@ Run read_run(const std::string& dir, const char* which, std::vector<std::string>
         which, dir));
   }
   if (has_manifest) {
-    sweep::Manifest m = sweep::read_manifest(path / "manifest.json");
-    run.manifest = to_json(m);
-    run.variants = std::move(m.variants);
+    run.manifest = read_manifest((path / "manifest.json").string());
+    run.variants = run.manifest->variants;
   }
   const std::string summary_file = (path / "summary.json").string();
   if (has_summary) {
-    run.summary = read_json_file(summary_file);
-    check_summary(run.summary, summary_file);
+    run.summary = read_summary(summary_file);
   } else {
     // An interrupted sweep: the rows rebuilt from the job folders.
-    run.summary = to_json(sweep::rebuild_summary(dir));
+    run.summary = sweep::rebuild_summary(dir);
     problems.push_back(
         fmt::format("{}: is missing; its rows were rebuilt from the job folders", summary_file));
   }
-  // Each job's parameters: from its metrics.json, else from the manifest's
+  // Each job's system: from its metrics.json, else from the manifest's
   // matrix (a job that did not run has no metrics).
-  std::map<std::string, Json> from_matrix;
-  if (has_manifest) {
+  std::map<std::string, JobSystem> from_matrix;
+  if (run.manifest) {
     try {
-      for (const sweep::Job& job : sweep::job_matrix(read_sweep_inputs(
-               JsonField(run.manifest["inputs"], (path / "manifest.json").string())))) {
-        from_matrix[job.folder] = {{"parameters", parameters_json(job.resolved)},
-                                   {"duration", job.resolved.duration}};
+      for (const sweep::Job& job : sweep::job_matrix(run.manifest->inputs)) {
+        from_matrix[job.folder] = {job.resolved.parameters, job.resolved.initial,
+                                   job.resolved.duration};
       }
     } catch (const InputError&) {
       // A scenario file no longer where the sweep found it: only the jobs
       // with metrics have parameters then.
     }
   }
-  for (const Json& row : run.summary) {
-    const std::string folder = row["folder"].get<std::string>();
-    const std::string status = row["status"].get<std::string>();
-    if (status == "ok" || status == "diverged") {
-      const std::string file = (path / folder / "metrics.json").string();
+  for (const SummaryRow& row : run.summary) {
+    if (row.status == "ok" || row.status == "diverged") {
+      const std::string file = (path / row.folder / "metrics.json").string();
       try {
-        const Json m = read_json_file(file);
-        const JsonField f(m, file);
-        if (!f["parameters"].json().is_object()) f["parameters"].fail("an object");
-        f["duration"].positive();
-        run.parameters[folder] = {{"parameters", m["parameters"]}, {"duration", m["duration"]}};
-        run.metrics[folder] = m;
+        JobMetrics m = read_job_metrics(file);
+        run.systems[row.folder] = {m.parameters, m.initial, m.duration};
+        run.metrics[row.folder] = std::move(m);
       } catch (const InputError& e) {
         problems.push_back(fmt::format("{} (its job's metrics are not compared)", e.what()));
       }
     }
-    if (run.parameters.count(folder) == 0 && from_matrix.count(folder) > 0) {
-      run.parameters[folder] = from_matrix[folder];
+    if (run.systems.count(row.folder) == 0 && from_matrix.count(row.folder) > 0) {
+      run.systems[row.folder] = from_matrix[row.folder];
     }
   }
   return run;
 }
 
-JobId job_id(const Json& row) {
-  return {row["engine"].get<std::string>(), row["variant"].get<std::string>(),
-          row["scenario"].get<std::string>(), row["dt"].get<double>()};
+JobId job_id(const SummaryRow& row) { return {row.engine, row.variant, row.scenario, row.dt}; }
+
+std::optional<std::string> info_of(const JobMetrics& m, const std::string& key) {
+  for (const auto& [name, value] : m.engine_info) {
+    if (name == key) return value;
+  }
+  return std::nullopt;
 }
 
 std::string variant_of(const JobId& j) { return j.engine + ":" + j.variant; }

@@ -1,7 +1,9 @@
 // What may differ between the runs besides their results, side by side: the
 // versions of the build and engines, the engine options, the engine settings.
+#include <algorithm>
 #include <map>
 #include <set>
+#include <utility>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -12,35 +14,47 @@ namespace modalbench::compare::detail {
 
 namespace {
 
-std::string options_text(const Json& options) {
-  if (!options.is_object() || options.empty()) return "none";
+std::string options_text(const EngineOptions& options) {
+  if (options.empty()) return "none";
   std::vector<std::string> items;
-  for (const auto& [k, v] : options.items()) items.push_back(fmt::format("{}={}", k, text_of(v)));
+  for (const auto& [name, value] : options) items.push_back(fmt::format("{}={}", name, value));
   return fmt::format("{}", fmt::join(items, " "));
 }
 
-// The engine options a run's manifest records, by variant.
-Json options_by_variant(const Run& r) {
-  const Json j = at(r.manifest, {"inputs", "engine_options", "by_variant"});
-  return j.is_object() ? j : Json::object();
+// The engine options a run's manifest records for `variant`: none for a
+// variant its sweep did not run.
+EngineOptions options_of(const Run& r, const std::string& variant) {
+  if (!r.manifest) return {};
+  const std::vector<std::string>& engines = r.manifest->inputs.engines;
+  if (std::find(engines.begin(), engines.end(), variant) == engines.end()) return {};
+  return options_for(r.manifest->inputs, variant);
+}
+
+// A provenance field of a run's manifest, "-" when it has none or does not say.
+std::string provenance_text(const Run& r, std::string Provenance::*field) {
+  if (!r.manifest) return "-";
+  const std::string& v = r.manifest->provenance.*field;
+  return v.empty() ? "-" : v;
 }
 
 }  // namespace
 
 // The manifests' versions, then each engine's version as its jobs recorded it.
 void compare_versions(Comparison& c, const Run& before, const Run& after) {
-  for (const char* key :
-       {"modalbench_version", "git_commit", "compiler", "build_type", "cxx_flags", "cpu", "date"}) {
-    c.versions.push_back(
-        {key, text_of(before.manifest.is_object() ? before.manifest.value(key, Json()) : Json()),
-         text_of(after.manifest.is_object() ? after.manifest.value(key, Json()) : Json())});
+  for (const auto& [key, field] : {std::pair{"modalbench_version", &Provenance::modalbench_version},
+                                   {"git_commit", &Provenance::git_commit},
+                                   {"compiler", &Provenance::compiler},
+                                   {"build_type", &Provenance::build_type},
+                                   {"cxx_flags", &Provenance::cxx_flags},
+                                   {"cpu", &Provenance::cpu},
+                                   {"date", &Provenance::date}}) {
+    c.versions.push_back({key, provenance_text(before, field), provenance_text(after, field)});
   }
   // Each engine's versions as its jobs recorded them.
   auto engine_versions = [](const Run& r) {
     std::map<std::string, std::set<std::string>> out;
     for (const auto& [folder, m] : r.metrics) {
-      const Json v = at(m, {"engine_info", "engine_version"});
-      if (v.is_string()) out[m.value("engine", std::string())].insert(v.get<std::string>());
+      if (const auto v = info_of(m, "engine_version")) out[m.engine].insert(*v);
     }
     return out;
   };
@@ -57,21 +71,15 @@ void compare_versions(Comparison& c, const Run& before, const Run& after) {
   }
 }
 
-void compare_engine_info(Comparison& c, const JobId& id, const Json& before, const Json& after,
-                         SeenSettings& seen) {
-  const Json ib = at(before, {"engine_info"});
-  const Json ia = at(after, {"engine_info"});
+void compare_engine_info(Comparison& c, const JobId& id, const JobMetrics& before,
+                         const JobMetrics& after, SeenSettings& seen) {
   std::set<std::string> keys;
-  if (ib.is_object()) {
-    for (const auto& [k, v] : ib.items()) keys.insert(k);
-  }
-  if (ia.is_object()) {
-    for (const auto& [k, v] : ia.items()) keys.insert(k);
-  }
+  for (const auto& [k, v] : before.engine_info) keys.insert(k);
+  for (const auto& [k, v] : after.engine_info) keys.insert(k);
   for (const std::string& k : keys) {
     if (k == "timestep") continue;  // the jobs' own dt, the same in matched jobs
-    const std::string vb = text_of(ib.is_object() ? ib.value(k, Json()) : Json());
-    const std::string va = text_of(ia.is_object() ? ia.value(k, Json()) : Json());
+    const std::string vb = text_of(info_of(before, k));
+    const std::string va = text_of(info_of(after, k));
     if (vb == va) continue;
     if (seen.insert({variant_of(id), k, vb, va}).second) {
       c.settings.push_back({fmt::format("{} engine_info.{}", variant_of(id), k), vb, va});
@@ -81,13 +89,12 @@ void compare_engine_info(Comparison& c, const JobId& id, const Json& before, con
 
 void compare_engine_options(Comparison& c, const Run& before, const Run& after,
                             const std::vector<JobPair>& pairs) {
-  const Json ob = options_by_variant(before), oa = options_by_variant(after);
   std::set<std::string> variants;
   for (const auto& [rb, ra] : pairs) variants.insert(variant_of(job_id(*rb)));
   std::vector<SideBySide> options;
   for (const std::string& v : variants) {
-    const std::string tb = options_text(ob.value(v, Json::object()));
-    const std::string ta = options_text(oa.value(v, Json::object()));
+    const std::string tb = options_text(options_of(before, v));
+    const std::string ta = options_text(options_of(after, v));
     if (tb != "none" || ta != "none") options.push_back({v + " engine options", tb, ta});
   }
   c.settings.insert(c.settings.begin(), options.begin(), options.end());

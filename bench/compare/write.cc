@@ -1,5 +1,5 @@
-// Writing a comparison: compare.json, compare.md and the text `modalbench
-// compare` prints.
+// Writing a comparison for a person: compare.md and the text `modalbench
+// compare` prints (compare.json is bench/records/compare.h's).
 #include <algorithm>
 #include <cstddef>
 
@@ -9,97 +9,6 @@
 #include "bench/compare/compare.h"
 
 namespace modalbench::compare {
-
-namespace {
-
-Json number_json(double v) {
-  if (std::isnan(v)) return nullptr;
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return v;
-}
-
-Json job_json(const JobId& j) {
-  return {{"engine", j.engine},
-          {"variant", j.variant},
-          {"scenario", j.scenario},
-          {"dt", number_json(j.dt)}};
-}
-
-Json side_json(const std::vector<SideBySide>& rows) {
-  Json out = Json::array();
-  for (const SideBySide& s : rows) {
-    out.push_back(
-        {{"what", s.what}, {"before", s.before}, {"after", s.after}, {"differs", s.differs()}});
-  }
-  return out;
-}
-
-}  // namespace
-
-Json comparison_json(const Comparison& c) {
-  Json metrics = Json::array();
-  for (const MetricChange& m : c.metrics) {
-    Json j = job_json(m.job);
-    j.update({{"metric", m.metric},
-              {"unit", m.unit},
-              {"before", number_json(m.before)},
-              {"after", number_json(m.after)},
-              {"change", number_json(m.change)},
-              {"relative_change", number_json(m.relative)},
-              {"decades", number_json(m.decades)},
-              {"verdict", verdict_name(m.verdict)}});
-    metrics.push_back(j);
-  }
-  Json statuses = Json::array();
-  for (const StatusChange& s : c.statuses) {
-    Json j = job_json(s.job);
-    j.update({{"before", s.before}, {"after", s.after}, {"verdict", verdict_name(s.verdict)}});
-    statuses.push_back(j);
-  }
-  Json only = Json::array();
-  for (const OnlyJob& o : c.only) {
-    Json j = job_json(o.job);
-    j.update({{"run", o.run}, {"status", o.status}, {"why", o.why}});
-    only.push_back(j);
-  }
-  Json timing = Json::array();
-  for (const TimingChange& t : c.timing) {
-    timing.push_back({{"benchmark", t.name},
-                      {"before_ns", number_json(t.before_ns)},
-                      {"after_ns", number_json(t.after_ns)},
-                      {"change_ns", number_json(t.change_ns)},
-                      {"relative_change", number_json(t.relative)},
-                      {"error", t.error}});
-  }
-  return {{"format", "modalbench-compare"},
-          {"format_version", 1},
-          {"before", c.before_dir},
-          {"after", c.after_dir},
-          {"bench_before", c.bench_before.empty() ? Json(nullptr) : Json(c.bench_before)},
-          {"bench_after", c.bench_after.empty() ? Json(nullptr) : Json(c.bench_after)},
-          {"tolerance", c.tolerance},
-          {"worse", c.worse()},
-          {"counts",
-           {{"matched_jobs", c.matched},
-            {"only_before", std::count_if(c.only.begin(), c.only.end(),
-                                          [](const OnlyJob& o) { return o.run == "before"; })},
-            {"only_after", std::count_if(c.only.begin(), c.only.end(),
-                                         [](const OnlyJob& o) { return o.run == "after"; })},
-            {"status_changes", c.statuses.size()},
-            {"metrics", c.metrics.size()},
-            {"worse", c.count(Verdict::kWorse)},
-            {"better", c.count(Verdict::kBetter)},
-            {"same", c.count(Verdict::kSame)},
-            {"changed", c.count(Verdict::kChanged)}}},
-          {"versions", side_json(c.versions)},
-          {"settings", side_json(c.settings)},
-          {"status_changes", statuses},
-          {"only", only},
-          {"metrics", metrics},
-          {"timing", timing},
-          {"notes", c.notes},
-          {"problems", c.problems}};
-}
 
 namespace {
 

@@ -4,6 +4,7 @@
 # either.
 add_library(modalbench_records STATIC
   benchmark_results.cc
+  compare.cc
   convergence.cc
   json.cc
   manifest.cc

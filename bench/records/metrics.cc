@@ -206,6 +206,7 @@ JobMetrics metrics_from_json(const Json& json, const std::string& file) {
   m.damping_ratio = read_pair(j, "damping_ratio", false);
   m.measured_damping_ratio = read_pair(j, "measured_damping_ratio", false);
   m.reference_damping_ratio = read_pair(j, "reference_damping_ratio", false);
+  m.damping_ratios_recorded = j.has("measured_damping_ratio") && j.has("reference_damping_ratio");
   if (j.has("reference")) {
     const JsonField r = j["reference"];
     m.reference_method = r.string_or_empty("method");

@@ -49,6 +49,9 @@ struct JobMetrics {
   ModePair omega{}, measured_omega{}, reference_omega{}, measured_omega_relative_error{};
   ModePair modal_damping{}, reference_modal_damping{}, modal_amplitudes{};
   ModePair damping_ratio{}, measured_damping_ratio{}, reference_damping_ratio{};
+  /// Whether the file holds measured_damping_ratio and reference_damping_ratio
+  /// (older files lack them; the writer writes them always).
+  bool damping_ratios_recorded = true;
   std::string reference_method;
   double reference_max_relative_energy_error = 0.0;
   TextFields engine_info;
