@@ -132,6 +132,10 @@ target_link_libraries(cost_test PRIVATE modalbench::cost)
 # The records every stage hands the next: written, read back, and damage named.
 modalbench_test(records_test records/records_test.cc)
 target_link_libraries(records_test PRIVATE modalbench::records)
+# compare.json and a trajectory file's header as records: round trips and damage named.
+modalbench_test(compare_record_test records/compare_record_test.cc
+  records/trajectory_header_test.cc)
+target_link_libraries(compare_record_test PRIVATE modalbench::records)
 # The stages that read results need no engine: report, compare and cost with
 # every engine off give the same bytes, and no such library links an engine.
 find_program(MODALBENCH_PYTHON3_LAYERING python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)

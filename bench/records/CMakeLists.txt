@@ -11,6 +11,7 @@ add_library(modalbench_records STATIC
   metrics.cc
   status.cc
   summary.cc
+  trajectory_header.cc
   variant_info.cc
 )
 add_library(modalbench::records ALIAS modalbench_records)

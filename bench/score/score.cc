@@ -6,11 +6,14 @@
 #include <filesystem>
 #include <fstream>
 #include <system_error>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include "bench/common/output_file.h"
+#include "bench/records/manifest.h"
+#include "bench/records/status.h"
 #include "bench/run/run_files.h"
 #include "core/error.h"
 #include "core/parse.h"
@@ -38,12 +41,6 @@ std::vector<std::string> split(const std::string& line) {
     if (comma == std::string::npos) return out;
     start = comma + 1;
   }
-}
-
-bool valid_key(const std::string& key) {
-  return !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
-  });
 }
 
 bool valid_name(const std::string& name) {
@@ -75,20 +72,6 @@ bool near_initial(double v, double v0) { return std::abs(v - v0) <= 1e-6 * std::
 
 }  // namespace
 
-std::optional<std::string> TrajectoryFile::header_value(const std::string& key) const {
-  for (const auto& [k, v] : header) {
-    if (k == key) return v;
-  }
-  return std::nullopt;
-}
-
-std::size_t TrajectoryFile::header_line(const std::string& key) const {
-  for (std::size_t i = 0; i < header.size(); ++i) {
-    if (header[i].first == key) return header_lines[i];
-  }
-  return 0;
-}
-
 namespace {
 
 // Removes a line's trailing carriage return; whether the line holds nothing
@@ -98,34 +81,25 @@ bool blank_line(std::string& line) {
   return trim(line).empty();
 }
 
-// The header: `# key: value` lines (other # lines are comments), then the
-// column names. `number` counts the lines read.
+// The header's `#` lines, then the column names. `number` counts the lines
+// read.
 void read_header(std::istream& in, const std::string& where, TrajectoryFile& f,
                  std::size_t& number) {
   std::string line;
+  std::vector<std::pair<std::size_t, std::string>> hash_lines;
   bool have_columns = false;
   while (std::getline(in, line)) {
     ++number;
     if (blank_line(line)) continue;
     if (line[0] == '#') {
-      const std::string body = trim(line.substr(1));
-      const auto colon = body.find(':');
-      if (colon == std::string::npos) continue;  // a comment
-      const std::string key = trim(body.substr(0, colon));
-      const std::string value = trim(body.substr(colon + 1));
-      if (!valid_key(key)) continue;  // prose with a colon: a comment
-      if (f.header_value(key)) {
-        throw InputError(fmt::format("{}: line {}: header key '{}' given twice (first on line {})",
-                                     where, number, key, f.header_line(key)));
-      }
-      f.header.emplace_back(key, value);
-      f.header_lines.push_back(number);
+      hash_lines.emplace_back(number, line);
       continue;
     }
     f.columns = split(line);
     have_columns = true;
     break;
   }
+  f.header = read_trajectory_header(hash_lines, where);
   if (!have_columns) {
     throw InputError(
         fmt::format("{}: no column header: the first line that is not a # line must "
@@ -134,8 +108,7 @@ void read_header(std::istream& in, const std::string& where, TrajectoryFile& f,
   }
 }
 
-// The position of each required column, each column named once, and a
-// format_version this build reads.
+// The position of each required column, each column named once.
 std::array<std::size_t, 5> check_columns(const TrajectoryFile& f, const std::string& where,
                                          std::size_t header_number) {
   std::array<std::size_t, 5> index{};
@@ -156,12 +129,6 @@ std::array<std::size_t, 5> check_columns(const TrajectoryFile& f, const std::str
       throw InputError(fmt::format("{}: line {}: column '{}' named twice", where, header_number,
                                    printable(f.columns[i])));
     }
-  }
-  if (const auto v = f.header_value("format_version");
-      v && *v != std::to_string(kTrajectoryFormatVersion)) {
-    throw InputError(
-        fmt::format("{}: line {}: format_version '{}': this modalbench reads format {}", where,
-                    f.header_line("format_version"), printable(*v), kTrajectoryFormatVersion));
   }
   return index;
 }
@@ -246,66 +213,67 @@ void name_tool(Scored& out, const TrajectoryFile& f, const ScoreSettings& settin
           printable(*settings.name)));
     }
   } else {
-    out.tool = f.header_value("tool").value_or("external");
-    out.variant = f.header_value("variant").value_or("default");
-    for (const char* key : {"tool", "variant"}) {
-      const std::string& v = std::string(key) == "tool" ? out.tool : out.variant;
-      if (!valid_name(v)) {
+    const TrajectoryHeader& h = f.header;
+    out.tool = h.tool ? h.tool->value : "external";
+    out.variant = h.variant ? h.variant->value : "default";
+    for (const auto& [key, entry, v] :
+         {std::tuple{"tool", &h.tool, &out.tool}, {"variant", &h.variant, &out.variant}}) {
+      if (!valid_name(*v)) {
         throw InputError(
             fmt::format("{}: line {}: header '{}' is '{}': must be of [A-Za-z0-9._-], "
                         "at most 64 characters (or give --name TOOL:VARIANT)",
-                        where, f.header_line(key), key, printable(v)));
+                        where, *entry ? (*entry)->line : 0, key, printable(*v)));
       }
     }
-    name_source = f.header_value("tool") ? fmt::format("{} line {}", where, f.header_line("tool"))
-                                         : "the default name";
+    name_source = h.tool ? fmt::format("{} line {}", where, h.tool->line) : "the default name";
   }
+  const std::optional<HeaderEntry>& version = f.header.version;
   for (const Engine* e : registered_engines()) {
     if (e->name == out.tool) {
       throw InputError(fmt::format(
           "{}: tool '{}' is the name of an engine this modalbench runs itself: name the external "
           "tool otherwise (e.g. '{}-{}' with its version), so that the report keeps them apart",
-          name_source, out.tool, out.tool, f.header_value("version").value_or("external")));
+          name_source, out.tool, out.tool, version ? version->value : "external"));
     }
   }
-  out.tool_version = f.header_value("version").value_or("unknown");
+  out.tool_version = version ? version->value : "unknown";
 }
 
 // The scenario: --scenario, else the header's; its dt --dt, else the
 // header's, else the interval of the first two rows.
 Scenario file_scenario(const TrajectoryFile& f, const ScoreSettings& settings,
                        const std::string& where) {
-  const std::optional<std::string> header_scenario = f.header_value("scenario");
+  const std::optional<HeaderEntry>& header_scenario = f.header.scenario;
   if (!settings.scenario && !header_scenario) {
     throw InputError(
         fmt::format("{}: names no scenario (no '# scenario:' line): give --scenario", where));
   }
   std::vector<Override> overrides = settings.overrides;
-  const std::optional<std::string> header_dt = f.header_value("dt");
+  const std::optional<HeaderEntry>& header_dt = f.header.dt;
   if (settings.dt) {
     overrides.push_back({"dt", *settings.dt, "--dt"});
     if (header_dt) {
       const auto a = parse_number(*settings.dt);
-      const auto b = parse_number(*header_dt);
+      const auto b = parse_number(header_dt->value);
       if (a && b && std::abs(*a - *b) > 1e-12 * std::abs(*a)) {
         throw InputError(fmt::format("{}: line {}: header dt {} s disagrees with --dt {} s", where,
-                                     f.header_line("dt"), printable(*header_dt), *settings.dt));
+                                     header_dt->line, printable(header_dt->value), *settings.dt));
       }
     }
   } else if (header_dt) {
     overrides.push_back(
-        {"dt", *header_dt, fmt::format("dt ({} line {})", where, f.header_line("dt"))});
+        {"dt", header_dt->value, fmt::format("dt ({} line {})", where, header_dt->line)});
   } else if (f.t.size() >= 2) {
     overrides.push_back(
         {"dt", fmt::format("{}", f.t[1] - f.t[0]),
          fmt::format("dt (the interval of {} lines {}-{})", where, f.lines[0], f.lines[1])});
   }
   const Scenario s =
-      find_scenario(settings.scenario ? *settings.scenario : *header_scenario, overrides);
-  if (settings.scenario && header_scenario && *header_scenario != s.name &&
-      *header_scenario != *settings.scenario) {
+      find_scenario(settings.scenario ? *settings.scenario : header_scenario->value, overrides);
+  if (settings.scenario && header_scenario && header_scenario->value != s.name &&
+      header_scenario->value != *settings.scenario) {
     throw InputError(fmt::format("{}: line {}: header scenario '{}' is not --scenario {} ('{}')",
-                                 where, f.header_line("scenario"), printable(*header_scenario),
+                                 where, header_scenario->line, printable(header_scenario->value),
                                  printable(*settings.scenario), s.name));
   }
   const std::int64_t planned = s.steps(s.dt);
@@ -467,11 +435,11 @@ Scored score_file(const std::string& path, const ScoreSettings& settings) {
   Scored out;
   out.file = path;
   out.rows = f.t.size();
-  out.header = f.header;
+  out.header = f.header.fields();
   name_tool(out, f, settings, where);
   const Scenario s = file_scenario(f, settings, where);
   check_first_row(f, s, where);
-  const bool dt_given = f.header_value("dt") || settings.dt;
+  const bool dt_given = f.header.dt || settings.dt;
   const Sampling sampled = sampling(f, s, dt_given, where);
   out.sample_every = sampled.every;
   const std::size_t end = divergence_row(f, where);
@@ -485,13 +453,9 @@ Json scored_metrics_json(const Scored& s) {
   m.ns_per_step.reset();
   m.truncated = s.truncated;
   if (s.truncated) m.truncated_at = s.result.trajectory.t.back();
-  m.external = ExternalSource{s.tool,
-                              s.variant,
-                              s.tool_version,
-                              s.file,
-                              static_cast<std::int64_t>(s.rows),
-                              s.sample_every,
-                              TextFields(s.header.begin(), s.header.end())};
+  m.external = ExternalSource{
+      s.tool,         s.variant, s.tool_version, s.file, static_cast<std::int64_t>(s.rows),
+      s.sample_every, s.header};
   // What a trajectory file says of its tool; the rest is unknown.
   VariantInfo v;
   v.engine = s.tool;
@@ -523,18 +487,16 @@ std::string write_scored(const Scored& s, const Json& metrics, const std::string
   }
   // A sweep's results folder: an external job beside the sweep's, with the
   // sweep's trajectory rows and digits.
-  const Json manifest = read_json_file((fs::path(dir) / "manifest.json").string());
-  const JsonField inputs = JsonField(manifest, dir + "/manifest.json")["inputs"];
-  const std::int64_t target_rows = inputs.has("trajectory_rows")
-                                       ? inputs["trajectory_rows"].integer(2, limits::kMaxSteps)
-                                       : 1000;
-  const int digits = inputs.has("trajectory_digits")
-                         ? static_cast<int>(inputs["trajectory_digits"].integer(0, 17))
-                         : 10;
+  const SweepInputs inputs = read_manifest((fs::path(dir) / "manifest.json").string()).inputs;
   const fs::path target = fs::path(dir) / external_folder_name(s);
   if (fs::exists(target, ec)) {
-    const auto status = read_json((target / "status.json").string());
-    if (!status || !status->is_object() || !status->value("external", false)) {
+    bool external = false;
+    try {
+      external = read_status((target / "status.json").string()).external;
+    } catch (const InputError&) {
+      // No status of its shape: not an external job either.
+    }
+    if (!external) {
       throw InputError(
           fmt::format("--out {}: {} exists and is not an external job: it is not replaced",
                       printable(dir), target.filename().string()));
@@ -542,21 +504,21 @@ std::string write_scored(const Scored& s, const Json& metrics, const std::string
   }
   StagingFolder staging(target, "scoring");
   write_run_files(s.result, metrics, staging.path().string(),
-                  std::max<std::int64_t>(1, rows / (target_rows - 1)), digits);
-  const Json status = {{"engine", s.tool + ":" + s.variant},
-                       {"scenario", s.result.scenario.name},
-                       {"dt", s.result.dt},
-                       {"folder", target.filename().string()},
-                       {"wall_seconds", nullptr},
-                       {"exit_code", 0},
-                       {"signal", nullptr},
-                       {"message", s.status == "ok" ? "" : s.status_text},
-                       {"status", s.status},
-                       {"external", true},
-                       {"tool", s.tool},
-                       {"tool_version", s.tool_version},
-                       {"file", s.file}};
-  write_json((staging.path() / "status.json").string(), status);
+                  std::max<std::int64_t>(1, rows / (inputs.trajectory_rows - 1)),
+                  inputs.trajectory_digits);
+  JobStatus status;
+  status.engine = s.tool + ":" + s.variant;
+  status.scenario = s.result.scenario.name;
+  status.dt = s.result.dt;
+  status.folder = target.filename().string();
+  status.exit_code = 0;
+  status.message = s.status == "ok" ? "" : s.status_text;
+  status.status = s.status;
+  status.external = true;
+  status.tool = s.tool;
+  status.tool_version = s.tool_version;
+  status.file = s.file;
+  write_json((staging.path() / "status.json").string(), to_json(status));
   if (fs::exists(target, ec)) fs::remove_all(target, ec);
   staging.commit();
   return target.string();

@@ -12,41 +12,31 @@
 #include <vector>
 
 #include "bench/records/json.h"
+#include "bench/records/metrics.h"
+#include "bench/records/trajectory_header.h"
 #include "bench/run/run.h"
 #include "core/model.h"
 #include "scenarios/scenario.h"
 
 namespace modalbench::score {
 
-/// The version of the trajectory file format; a file's `# format_version:`
-/// line, when it has one, must name it.
-inline constexpr int kTrajectoryFormatVersion = 1;
-
 /// The columns a trajectory file must have (others are ignored).
 inline constexpr const char* kRequiredColumns[5] = {"t", "theta", "x", "thetadot", "xdot"};
 
-/// A trajectory file, read: its header lines and rows, every number parsed
-/// and the times finite and increasing; nothing yet checked against a
-/// scenario.
+/// A trajectory file, read: its header and rows, every number parsed and
+/// the times finite and increasing; nothing yet checked against a scenario.
 struct TrajectoryFile {
   std::string path;
-  /// The `# key: value` lines, in order.
-  std::vector<std::pair<std::string, std::string>> header;
+  TrajectoryHeader header;
   std::vector<double> t;
   std::vector<State> q;
   std::vector<std::size_t> lines;    ///< the file's line of each row (from 1)
   std::vector<std::string> columns;  ///< the column header's names, in order
-
-  /// The header's value of `key`, if it has the key.
-  std::optional<std::string> header_value(const std::string& key) const;
-  /// The line of the header's `key` (from 1), 0 if absent.
-  std::size_t header_line(const std::string& key) const;
-  std::vector<std::size_t> header_lines;  ///< the line of each header entry
 };
 
 /// Reads `path`. Throws InputError naming the file, the line and the column
-/// for: a file that cannot be read or is not a regular file, a malformed or
-/// repeated header key, a missing or repeated column, a row with another
+/// for: a file that cannot be read or is not a regular file, a damaged
+/// header (read_trajectory_header), a missing or repeated column, a row with another
 /// number of fields, a field that is not a number, a time that is not
 /// finite or does not increase, no rows.
 TrajectoryFile read_trajectory_file(const std::string& path);
@@ -70,7 +60,7 @@ struct Scored {
   bool truncated = false;         ///< ends before the scenario's duration, not diverged
   std::string status;             ///< "ok", "diverged" or "truncated"
   std::string status_text;        ///< the status in words, with the time
-  std::vector<std::pair<std::string, std::string>> header;
+  TextFields header;              ///< every `# key: value` line of the file
 };
 
 /// Reads `path`, checks it against the scenario (resolved from `settings`
