@@ -52,7 +52,7 @@ struct Run {
 // cannot be read but leave the run comparable are added to `problems`.
 Run read_run(const std::string& dir, const char* which, std::vector<std::string>& problems);
 
-// A value as the tables show it: "-" for none (NaN, unknown).
+// A text as the tables show it: "-" for none.
 inline std::string text_of(const std::optional<std::string>& v) { return v ? *v : "-"; }
 
 // engine_info's value of `key`, none when the job does not record it.

@@ -17,8 +17,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A job's metrics, checked for what the comparison matches on: a duration
-// (older files may lack one, and then their job matches no other).
+// A job's metrics, checked for what the comparison matches jobs on: a
+// duration, which the record leaves unknown where a file lacks it.
 JobMetrics read_job_metrics(const std::string& file) {
   JobMetrics m = read_metrics(file);
   if (!(m.duration > 0.0) || !std::isfinite(m.duration)) {
