@@ -4,6 +4,7 @@
 # either.
 add_library(modalbench_records STATIC
   benchmark_results.cc
+  compare.cc
   convergence.cc
   frf.cc
   json.cc
@@ -12,6 +13,7 @@ add_library(modalbench_records STATIC
   stability.cc
   status.cc
   summary.cc
+  trajectory_header.cc
   variant_info.cc
 )
 add_library(modalbench::records ALIAS modalbench_records)
