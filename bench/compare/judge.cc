@@ -171,10 +171,8 @@ void compare_jobs(Comparison& c, const Run& before, const Run& after,
 }
 
 void compare_orders(Comparison& c, const Run& before, const Run& after, double tol) {
-  const std::vector<ConvergenceRow> cb =
-      sweep::convergence_rows(to_json(before.summary), before.variants);
-  const std::vector<ConvergenceRow> ca =
-      sweep::convergence_rows(to_json(after.summary), after.variants);
+  const std::vector<ConvergenceRow> cb = sweep::convergence_rows(before.summary, before.variants);
+  const std::vector<ConvergenceRow> ca = sweep::convergence_rows(after.summary, after.variants);
   for (const ConvergenceRow& b : cb) {
     for (const ConvergenceRow& a : ca) {
       if (!a.of(b.engine, b.variant, b.scenario)) continue;

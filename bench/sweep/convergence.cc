@@ -86,9 +86,4 @@ std::vector<ConvergenceRow> convergence_rows(const std::vector<SummaryRow>& summ
   return rows;
 }
 
-std::vector<ConvergenceRow> convergence_rows(const Json& summary,
-                                             const std::vector<VariantInfo>& variants) {
-  return convergence_rows(summary_from_json(summary, "summary.json"), variants);
-}
-
 }  // namespace modalbench::sweep

@@ -24,9 +24,4 @@ namespace modalbench::sweep {
 std::vector<ConvergenceRow> convergence_rows(const std::vector<SummaryRow>& summary,
                                              const std::vector<VariantInfo>& variants);
 
-/// The same of summary.json's rows as JSON (checked as read_summary checks
-/// them), for a reader that still holds them so.
-std::vector<ConvergenceRow> convergence_rows(const Json& summary,
-                                             const std::vector<VariantInfo>& variants);
-
 }  // namespace modalbench::sweep
