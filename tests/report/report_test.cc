@@ -126,6 +126,30 @@ void expect_one_line_error(const Result& r, const std::string& fragment) {
   EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
 }
 
+TEST_F(ReportTest, TheVerdictComesFirstAndIsInReportJson) {
+  const fs::path out = dir_ / "report";
+  const Result r = report(sweep_, out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string html = read_text(out / "index.html");
+  const auto verdict = html.find("<h2 id=\"verdict\">");
+  ASSERT_NE(verdict, std::string::npos);
+  EXPECT_LT(verdict, html.find("<figure"));
+  EXPECT_LT(verdict, html.find("<h2 id=\"system\""));
+  const Json v = Json::parse(read_text(out / "report.json"))["verdict"];
+  ASSERT_EQ(v["engines"].size(), 2u);  // mujoco and ode
+  EXPECT_EQ(v["engines"][0]["engine"], "mujoco");
+  std::vector<std::string> needs;
+  for (const Json& n : v["needs"]) {
+    needs.push_back(n["id"]);
+    EXPECT_FALSE(n["sentence"].get<std::string>().empty()) << n["id"];
+  }
+  EXPECT_EQ(needs,
+            (std::vector<std::string>{"accuracy", "cost", "energy", "stability", "precision"}));
+  // mujoco's most accurate variant at dt 1e-3 is its RK4, every variant double.
+  EXPECT_EQ(v["engines"][0]["most_accurate"], "mujoco:rk4");
+  EXPECT_EQ(v["engines"][0]["precision"], "double");
+}
+
 TEST_F(ReportTest, PageRendersInChromiumWithEveryFigureLoaded) {
   const fs::path out = dir_ / "report";
   const Result r = report(sweep_, out);
