@@ -23,6 +23,7 @@ add_library(modalbench_report STATIC
   sections_frf.cc
   sections_stability.cc
   sections_verdict.cc
+  sections_words.cc
   system.cc
   verdict.cc
 )

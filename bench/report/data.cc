@@ -18,6 +18,10 @@ namespace modalbench::report {
 
 namespace fs = std::filesystem;
 
+std::string scenario_label(const std::string& name) {
+  return name == "paper" ? "paper (the paper's configuration)" : name;
+}
+
 double measured(const SummaryRow& row, double Measured::*field) {
   return row.measured ? (*row.measured).*field : kNaN;
 }
@@ -109,7 +113,7 @@ std::vector<WorkPoint> work_points(const Report& r, const VariantData& v) {
     if (t == nullptr || !t->error.empty()) continue;
     const double cost = t->ns_per_step * 1e-9 / row.dt;
     const double err = measured(row, &Measured::rms_theta_vs_nonlinear);
-    if (cost > 0.0 && err > 0.0) out.push_back({cost, err, row.dt});
+    if (cost > 0.0 && err > 0.0) out.push_back({cost, err, row.dt, t->spread.value_or(kNaN)});
   }
   std::sort(out.begin(), out.end(),
             [](const WorkPoint& a, const WorkPoint& b) { return a.dt > b.dt; });

@@ -32,6 +32,9 @@ std::string sci(double v);
 std::string sig(double v, int digits);
 /// A time step as the sweep's folders name it.
 std::string dt_str(double dt);
+/// A scenario's name as the page shows it: "paper (the paper's
+/// configuration)", else the name.
+std::string scenario_label(const std::string& name);
 /// A table cell holding a number.
 Cell number(std::string text);
 
@@ -94,6 +97,8 @@ struct Best {
   double value = kNaN;  // cost (s/s) or error (rad)
   std::string variant;
   double dt = kNaN;
+  bool upper_bound = false;  // a cost met at the coarsest step already: at most `value`
+  double spread = kNaN;      // relative, of the cost's step timings; NaN unknown
 };
 
 struct Ranking {
@@ -128,6 +133,7 @@ const BenchmarkTiming* step_timing(const Report& r, const VariantData& v);
 /// One work-precision point of a variant.
 struct WorkPoint {
   double cost, error, dt;
+  double spread = kNaN;  ///< relative, of the step timing behind `cost`
 };
 /// The work-precision points of `v` on the focus scenario: (CPU s per
 /// simulated s, RMS theta error, dt) of its ok jobs, coarsest dt first.

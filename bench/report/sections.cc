@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -232,6 +233,8 @@ void tables_section(Document& doc, const Report& r) {
 void order_table(Document& doc, const Report& r) {
   Table t{{"variant", "nominal order"}, {}};
   for (const std::string& s : r.scenarios) t.header.push_back(s);
+  std::set<std::string> ladders;  // each fit's steps, said once below the table
+  std::vector<std::string> above;
   for (const VariantData& v : r.variants) {
     std::vector<Cell> row = {v.full, v.info && v.info->nominal_order
                                          ? number(std::to_string(*v.info->nominal_order))
@@ -248,22 +251,72 @@ void order_table(Document& doc, const Report& r) {
         continue;
       }
       const double o = *c->observed_order;
-      const std::string text =
-          fmt::format("{:.2f} ({} steps, dt {} to {})", o, c->points,
-                      dt_str(c->dt_max.value_or(kNaN)), dt_str(c->dt_min.value_or(kNaN)));
-      const bool good = c->nominal_order && std::abs(o - *c->nominal_order) <= 0.3;
-      row.push_back(Cell(text, good ? Cell::Tone::kGood : Cell::Tone::kBad));
+      ladders.insert(fmt::format("{} steps from dt {} to {} s", c->points,
+                                 dt_str(c->dt_max.value_or(kNaN)),
+                                 dt_str(c->dt_min.value_or(kNaN))));
+      const bool as_nominal = c->nominal_order && std::abs(o - *c->nominal_order) <= 0.3;
+      // Above nominal with an iterative solver that stops short: its error
+      // is the solver's, falling toward the scheme's own as dt shrinks; a
+      // cause, neither a defect nor a virtue.
+      const bool unconverged = c->nominal_order && o > *c->nominal_order + 0.3 && v.info &&
+                               v.info->unconverged_solver.value_or(false);
+      if (unconverged && (above.empty() || above.back() != v.full)) above.push_back(v.full);
+      row.push_back(unconverged ? Cell(fmt::format("{:.2f} (solver)", o), Cell::Tone::kNote)
+                                : Cell(fmt::format("{:.2f}", o),
+                                       as_nominal ? Cell::Tone::kGood : Cell::Tone::kBad));
     }
     t.rows.push_back(std::move(row));
   }
-  doc.table("Observed order of convergence on every scenario (green: within 0.3 of nominal)",
-            std::move(t));
+  doc.table(
+      "Observed order of convergence on every scenario (green: within 0.3 of nominal; red: "
+      "another order; grey: above nominal because an iterative solver stops short)",
+      std::move(t));
+  if (!ladders.empty()) {
+    doc.paragraph(
+        fmt::format("Each order is fitted on the asymptotic range of the sweep's steps: {}.",
+                    fmt::join(ladders, "; ")));
+  }
+  if (!above.empty()) {
+    doc.paragraph(fmt::format(
+        "{} converge{} faster than {} nominal order: {} iterative joint solver does not converge "
+        "at coarse steps, so {} error there is the solver's, above the scheme's own, and it falls "
+        "toward the scheme's as dt shrinks. A higher observed order here means a larger error at "
+        "coarse steps, not a better scheme.",
+        fmt::join(above, ", "), above.size() == 1 ? "s" : "", above.size() == 1 ? "its" : "their",
+        above.size() == 1 ? "its" : "each one's", above.size() == 1 ? "its" : "their"));
+  }
+}
+
+std::string busy_machine(const Report& r) {
+  if (!r.bench) return "";
+  const std::vector<ColumnDisagreement> d = column_disagreements(*r.bench);
+  if (d.empty()) return "";
+  const ColumnDisagreement* worst = &d.front();
+  for (const ColumnDisagreement& c : d) {
+    if (c.excess > worst->excess) worst = &c;
+  }
+  auto load = [](const std::optional<std::array<double, 3>>& l) {
+    return l ? fmt::format("{:.2f}", (*l)[0]) : std::string("not recorded");
+  };
+  return fmt::format(
+      "The machine was busy while the benchmark ran: in {} pair{} of columns measured in one run, "
+      "a part of a step timed above the whole beyond their spread (the most, {} at {} ns against "
+      "{} at {} ns, {:.0f} % above); the 1-minute load average was {} at the start and {} at the "
+      "end. Read its timings as rough.",
+      d.size(), d.size() == 1 ? "" : "s", worst->part, sig(worst->part_ns, 4), worst->whole,
+      sig(worst->whole_ns, 4), worst->excess * 100.0, load(r.bench->load_before),
+      load(r.bench->load_after));
 }
 
 void timing_table(Document& doc, const Report& r) {
-  Table t{{"variant", "step (ns)", "min to max over repetitions (ns)", "step + state readback (ns)",
-           "engine's own step (ns)", "CPU s per simulated second", "sweep run, wall ns per step"},
+  Table t{{"variant", "step (ns, median)", "spread (interquartile, of the median)",
+           "step + state readback (ns)", "engine's own step (ns)", "CPU s per simulated second",
+           "sweep run, wall ns per step"},
           {}};
+  auto spread = [](const BenchmarkTiming* b) {
+    return b != nullptr && b->spread ? number(fmt::format("{:.1f} %", *b->spread * 100.0))
+                                     : Cell("-");
+  };
   for (const VariantData& v : r.variants) {
     const BenchmarkTiming* s = step_timing(r, v);
     const BenchmarkTiming* rb = r.bench->find("step_readback", v.full, r.scenario);
@@ -277,26 +330,22 @@ void timing_table(Document& doc, const Report& r) {
     t.rows.push_back(
         {v.full,
          s ? number(sig(s->ns_per_step, 4)) : (any ? ns(any) : Cell("no timing", Cell::Tone::kBad)),
-         s && s->repetitions > 1
-             ? number(fmt::format("{} to {}", sig(s->ns_min, 4), sig(s->ns_max, 4)))
-             : Cell("-"),
-         ns(rb), ns(es), s ? number(sci(s->ns_per_step * 1e-9 / r.dt)) : Cell("-"),
+         spread(s), ns(rb), ns(es), s ? number(sci(s->ns_per_step * 1e-9 / r.dt)) : Cell("-"),
          v.row ? number(sig(measured(*v.row, &Measured::ns_per_step), 4)) : Cell("-")});
   }
   for (const char* f : {"rk4", "semi-implicit-euler"}) {
     const BenchmarkTiming* b = r.bench->find("floor", f, r.scenario);
     if (b == nullptr) continue;
     t.rows.push_back({Cell(fmt::format("cost floor: core's {}", f), Cell::Tone::kNote),
-                      number(sig(b->ns_per_step, 4)),
-                      b->repetitions > 1
-                          ? number(fmt::format("{} to {}", sig(b->ns_min, 4), sig(b->ns_max, 4)))
-                          : Cell("-"),
-                      "-", "-", number(sci(b->ns_per_step * 1e-9 / r.dt)), "-"});
+                      number(sig(b->ns_per_step, 4)), spread(b), "-", "-",
+                      number(sci(b->ns_per_step * 1e-9 / r.dt)), "-"});
   }
-  doc.table(fmt::format("Time per step on {} at dt = {} s (Google Benchmark; the last column is "
-                        "the sweep's own wall clock, jobs running in parallel, for comparison)",
+  doc.table(fmt::format("Time per step on {} at dt = {} s (Google Benchmark, the median over its "
+                        "repetitions; the last column is the sweep's own wall clock, jobs "
+                        "running in parallel, for comparison)",
                         r.scenario, dt_str(r.dt)),
             std::move(t));
+  if (const std::string busy = busy_machine(r); !busy.empty()) doc.paragraph(busy);
 }
 
 void jobs_section(Document& doc, const Report& r) {

@@ -33,6 +33,17 @@ void about_section(Document& doc, const Report& r, const std::string& bench_path
 /// Findings computed from the run's numbers (sections_findings.cc).
 void findings_section(Document& doc, const Report& r, const Ranking& k);
 
+/// When the benchmark's columns measured in one run contradict each other
+/// beyond their spread, a sentence saying the machine was busy, by how much
+/// and its load average; "" when they agree.
+std::string busy_machine(const Report& r);
+
+/// Each variant as its results describe it, each scenario of the sweep, and
+/// the glossary (sections_words.cc).
+void variants_section(Document& doc, const Report& r);
+void scenarios_section(Document& doc, const Report& r);
+void glossary_section(Document& doc);
+
 struct Verdict;
 /// The verdict: each engine against each need, and a sentence per need.
 void verdict_section(Document& doc, const Verdict& v);

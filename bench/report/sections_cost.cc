@@ -12,6 +12,7 @@
 
 #include "bench/cost/cost.h"
 #include "bench/report/sections.h"
+#include "bench/report/verdict.h"
 
 namespace modalbench::report {
 namespace {
@@ -50,47 +51,50 @@ int timed_points(const VariantCost& c) {
   return n;
 }
 
-// For target i: the cheapest variant and its factor over the next, in words.
+// For target i: the variants that are cheapest (those the measurements
+// cannot tell apart tie; upper bounds are named as such, never placed), in
+// words.
 std::string finding(const std::vector<const VariantCost*>& rows, std::size_t i, bool evaluations,
-                    const std::string& scenario) {
-  std::vector<std::pair<double, const VariantCost*>> reached;
+                    const std::string& scenario, const BenchmarkResults& bench) {
+  std::vector<TargetCostBound> costs;
   std::vector<std::string> not_reached;
+  std::size_t reached = 0;
   for (const VariantCost* c : rows) {
-    const double v = value_of(c->targets[i], evaluations);
-    if (std::isfinite(v)) {
-      reached.emplace_back(v, c);
+    TargetCostBound b = target_cost_bound(*c, i, bench, c->ladder.scenario);
+    // Evaluations are counted, not timed: no spread.
+    if (evaluations) b = {value_of(c->targets[i], true), b.dt, b.upper_bound, kNaN};
+    if (std::isfinite(b.cost)) {
+      ++reached;
     } else if (!evaluations) {
       not_reached.push_back(
           fmt::format("{} ({})", full_name(*c), cost::reach_text(c->targets[i].reach)));
     }
+    costs.push_back(b);
   }
   const double target = cost::kTargets[i];
   const char* unit = evaluations ? "dynamics evaluations per simulated second" : "s/s";
-  if (reached.empty()) {
-    return fmt::format("RMS theta {} rad on {}{}: no variant reaches it on this ladder.",
-                       sig(target, 2), scenario, evaluations ? ", in evaluations" : "");
+  const std::string where = fmt::format("RMS theta {} rad on {}{}", sig(target, 2), scenario,
+                                        evaluations ? ", in evaluations" : "");
+  if (reached == 0) return where + ": no variant reaches it on this ladder.";
+  std::vector<std::string> values, bounds;
+  for (std::size_t k : cheapest(costs)) {
+    (costs[k].upper_bound ? bounds : values)
+        .push_back(fmt::format("{} ({}{} {})", full_name(*rows[k]),
+                               costs[k].upper_bound ? "at most " : "", sci(costs[k].cost), unit));
   }
-  std::stable_sort(reached.begin(), reached.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  const auto& [v0, c0] = reached[0];
-  std::string s =
-      fmt::format("RMS theta {} rad on {}{}: cheapest {}, {} {}{}", sig(target, 2), scenario,
-                  evaluations ? ", in evaluations" : "", full_name(*c0), sci(v0), unit,
-                  c0->targets[i].reach == Reach::kAtCoarsest
-                      ? " (met at its coarsest step already: at most this)"
-                      : "");
-  if (reached.size() > 1) {
-    const auto& [v1, c1] = reached[1];
-    // Within 1 %: a tie, not a ranking (the same scheme at the same step).
-    s += v1 / v0 < 1.01
-             ? fmt::format(", tied (within 1 %) with the next, {} ({})", full_name(*c1), sci(v1))
-             : fmt::format(", {:.3g} times cheaper than the next, {} ({})", v1 / v0, full_name(*c1),
-                           sci(v1));
-  } else {
-    s += ", the only variant that reaches it";
+  std::string s = where + ": ";
+  if (!values.empty()) {
+    s += values.size() == 1 ? "cheapest " + values.front()
+                            : fmt::format("cheapest, tied{}: {}",
+                                          evaluations ? "" : " within their timings' spread",
+                                          fmt::join(values, ", "));
+  }
+  if (!bounds.empty()) {
+    s += fmt::format("{}met already at the coarsest step (an upper bound, not ranked): {}",
+                     values.empty() ? "" : "; ", fmt::join(bounds, ", "));
   }
   if (!evaluations) {
-    s += fmt::format("; {} of {} variants reach it", reached.size(), rows.size());
+    s += fmt::format("; {} of {} variants reach it", reached, rows.size());
     if (!not_reached.empty() && not_reached.size() <= 6) {
       s += fmt::format(" (not: {})", fmt::join(not_reached, ", "));
     }
@@ -179,7 +183,7 @@ void cost_section(Document& doc, const Report& r) {
                                   scenario),
                 std::move(t));
       for (std::size_t i = 0; i < best.size(); ++i) {
-        findings.push_back(finding(rows, i, evaluations, scenario));
+        findings.push_back(finding(rows, i, evaluations, scenario, *r.bench));
       }
     }
   }

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "bench/report/sections.h"
+#include "bench/report/verdict.h"
 
 namespace modalbench::report {
 
@@ -49,7 +50,7 @@ void accuracy_findings(std::vector<std::string>& items, const Report& r) {
 
 // The observed orders against the nominal ones.
 void order_findings(std::vector<std::string>& items, const Report& r) {
-  std::vector<std::string> as_nominal, below, no_order;
+  std::vector<std::string> as_nominal, below, no_order, solver;
   for (const VariantData& v : r.variants) {
     const ConvergenceRow* c = convergence_row(r, v, r.scenario);
     if (c == nullptr) continue;
@@ -57,6 +58,8 @@ void order_findings(std::vector<std::string>& items, const Report& r) {
       no_order.push_back(fmt::format("{} ({})", v.full, order_text(c)));
     } else if (const double o = *c->observed_order; std::abs(o - *c->nominal_order) <= 0.3) {
       as_nominal.push_back(fmt::format("{} {:.2f}", v.full, o));
+    } else if (o > *c->nominal_order && v.info && v.info->unconverged_solver.value_or(false)) {
+      solver.push_back(fmt::format("{} {:.2f} (nominal {})", v.full, o, *c->nominal_order));
     } else {
       below.push_back(fmt::format("{} {:.2f} (nominal {})", v.full, o, *c->nominal_order));
     }
@@ -68,6 +71,12 @@ void order_findings(std::vector<std::string>& items, const Report& r) {
   if (!below.empty()) {
     items.push_back(
         fmt::format("Converge at another order than nominal: {}.", fmt::join(below, ", ")));
+  }
+  if (!solver.empty()) {
+    items.push_back(fmt::format(
+        "Converge faster than nominal because an iterative joint solver stops short at coarse "
+        "steps (its error is above the scheme's own and falls toward it; see Convergence): {}.",
+        fmt::join(solver, ", ")));
   }
   if (!no_order.empty()) {
     items.push_back(fmt::format("No observed order: {}.", fmt::join(no_order, ", ")));
@@ -124,27 +133,53 @@ void failure_findings(std::vector<std::string>& items, const Report& r) {
   }
 }
 
-// The cheapest step, beside core's own, when a benchmark was given.
+// The cheapest step, and those that tie with it, beside core's own, when a
+// benchmark was given.
 void cost_findings(std::vector<std::string>& items, const Report& r) {
   if (!r.bench) return;
-  const VariantData* fastest = nullptr;
+  const BenchmarkTiming* fastest = nullptr;
+  const VariantData* fastest_variant = nullptr;
   for (const VariantData& v : r.variants) {
     const BenchmarkTiming* t = step_timing(r, v);
-    if (t != nullptr &&
-        (fastest == nullptr || t->ns_per_step < step_timing(r, *fastest)->ns_per_step)) {
-      fastest = &v;
+    if (t != nullptr && (fastest == nullptr || t->ns_per_step < fastest->ns_per_step)) {
+      fastest = t;
+      fastest_variant = &v;
     }
   }
-  const BenchmarkTiming* floor = r.bench->find("floor", "semi-implicit-euler", r.scenario);
-  if (fastest != nullptr) {
-    const double ns = step_timing(r, *fastest)->ns_per_step;
-    items.push_back(fmt::format(
-        "Cheapest step: {}, {:.3g} ns{}.", fastest->full, ns,
-        floor != nullptr && std::isfinite(floor->ns_per_step)
-            ? fmt::format(", {:.3g} times core's own semi-implicit Euler step ({:.3g} ns)",
-                          ns / floor->ns_per_step, floor->ns_per_step)
-            : ""));
+  if (fastest == nullptr) return;
+  std::vector<std::string> ties;
+  bool unknown = false;
+  for (const VariantData& v : r.variants) {
+    const BenchmarkTiming* t = step_timing(r, v);
+    if (t == nullptr || &v == fastest_variant) continue;
+    const Tie tie = timings_tie(*t, *fastest);
+    if (tie == Tie::kTie) ties.push_back(fmt::format("{} ({})", v.full, timing_text(*t)));
+    unknown = unknown || tie == Tie::kCannotTell;
   }
+  std::string s =
+      fmt::format("Cheapest step: {}, {}", fastest_variant->full, timing_text(*fastest));
+  if (!ties.empty()) {
+    s += fmt::format("; tied with it within their spread: {}", fmt::join(ties, ", "));
+  }
+  if (unknown) s += " (some timings have one repetition: whether they tie cannot be told)";
+  const BenchmarkTiming* floor = r.bench->find("floor", "semi-implicit-euler", r.scenario);
+  if (floor != nullptr && std::isfinite(floor->ns_per_step)) {
+    switch (timings_tie(*fastest, *floor)) {
+      case Tie::kDiffer:
+        s += fmt::format("; {:.3g} times core's own semi-implicit Euler step ({})",
+                         fastest->ns_per_step / floor->ns_per_step, timing_text(*floor));
+        break;
+      case Tie::kTie:
+        s += fmt::format("; as cheap as core's own semi-implicit Euler step within the spread ({})",
+                         timing_text(*floor));
+        break;
+      case Tie::kCannotTell:
+        s += fmt::format("; core's own semi-implicit Euler step: {}", timing_text(*floor));
+        break;
+    }
+  }
+  items.push_back(s + ".");
+  if (const std::string busy = busy_machine(r); !busy.empty()) items.push_back(busy);
 }
 
 // The engines in the order the ranking places them.

@@ -44,6 +44,14 @@ std::pair<double, double> band(const TargetCostBound& c) {
 
 }  // namespace
 
+bool clearly_more_accurate(double a, double b) {
+  return std::isfinite(a) && (!std::isfinite(b) || a * (1.0 + kAccuracyMargin) < b);
+}
+
+bool clearly_cheaper(const TargetCostBound& a, const TargetCostBound& b) {
+  return std::isfinite(a.cost) && (!std::isfinite(b.cost) || band(a).second < band(b).first);
+}
+
 std::vector<std::size_t> most_accurate(const std::vector<double>& errors) {
   double best = INFINITY;
   for (double e : errors) {
@@ -76,6 +84,24 @@ std::vector<std::size_t> cheapest(const std::vector<TargetCostBound>& costs) {
   return out;
 }
 
+TargetCostBound target_cost_bound(const cost::VariantCost& c, std::size_t i,
+                                  const BenchmarkResults& bench, const std::string& scenario) {
+  const cost::TargetCost& tc = c.targets.at(i);
+  if (!cost::reached(tc.reach) || !std::isfinite(tc.cost)) return {};
+  TargetCostBound b{tc.cost, tc.dt, tc.reach == cost::Reach::kAtCoarsest, kNaN};
+  const std::string full = c.ladder.engine + ":" + c.ladder.variant;
+  for (const cost::LadderPoint& p : c.ladder.points) {
+    const BenchmarkTiming* t = bench.find("step", full, scenario, p.dt);
+    if (t != nullptr && t->spread && !(*t->spread <= b.spread)) b.spread = *t->spread;
+  }
+  return b;
+}
+
+std::string timing_text(const BenchmarkTiming& t) {
+  return t.spread ? fmt::format("{} ns ± {:.0f} %", sig(t.ns_per_step, 3), *t.spread * 50.0)
+                  : fmt::format("{} ns (spread unknown)", sig(t.ns_per_step, 3));
+}
+
 namespace {
 
 // A variant's figures at the report's scenario and dt.
@@ -102,15 +128,9 @@ std::map<std::string, TargetCostBound> target_costs(const Report& r) {
   const double targets[] = {kVerdictTarget};
   for (const cost::VariantCost& c : cost::cost_table(rows, r.results.variants, *r.bench, targets,
                                                      {{r.scenario, r.default_dt}})) {
-    const cost::TargetCost& tc = c.targets.front();
-    if (!cost::reached(tc.reach) || !std::isfinite(tc.cost)) continue;
-    TargetCostBound b{tc.cost, tc.dt, tc.reach == cost::Reach::kAtCoarsest, kNaN};
-    // The spread of the step timings behind it: the largest of its ladder's.
+    const TargetCostBound b = target_cost_bound(c, 0, *r.bench, r.scenario);
+    if (!std::isfinite(b.cost)) continue;
     const std::string full = c.ladder.engine + ":" + c.ladder.variant;
-    for (const cost::LadderPoint& p : c.ladder.points) {
-      const BenchmarkTiming* t = r.bench->find("step", full, r.scenario, p.dt);
-      if (t != nullptr && t->spread && !(*t->spread <= b.spread)) b.spread = *t->spread;
-    }
     out[full] = b;
   }
   return out;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/cost/cost.h"
 #include "bench/records/json.h"
 #include "bench/records/stability.h"
 #include "bench/report/data.h"
@@ -45,6 +46,12 @@ struct TargetCostBound {
   double spread = kNaN;  ///< relative, of the step timing behind it; NaN unknown
 };
 
+/// Whether error `a` is smaller than `b` beyond kAccuracyMargin.
+bool clearly_more_accurate(double a, double b);
+
+/// Whether cost `a` lies wholly below `b`'s band (see `cheapest`).
+bool clearly_cheaper(const TargetCostBound& a, const TargetCostBound& b);
+
 /// The indices of `errors` (NaN: none) within kAccuracyMargin of the
 /// smallest, smallest first: the most accurate and those that tie with it.
 std::vector<std::size_t> most_accurate(const std::vector<double>& errors);
@@ -55,6 +62,16 @@ std::vector<std::size_t> most_accurate(const std::vector<double>& errors);
 /// B only when A's band lies wholly below B's. Values first, cheapest
 /// first, then upper bounds: a bound is listed, never placed by its value.
 std::vector<std::size_t> cheapest(const std::vector<TargetCostBound>& costs);
+
+/// Target `i` of `c` as a cost band: NaN when not reached (or without a
+/// timing), an upper bound when met at the ladder's coarsest step, with the
+/// largest spread of the variant's step timings on `scenario`.
+TargetCostBound target_cost_bound(const cost::VariantCost& c, std::size_t i,
+                                  const BenchmarkResults& bench, const std::string& scenario);
+
+/// A timing in words: "1.23e+03 ns ± 4 %" (half the spread), or with
+/// "spread unknown" for one repetition.
+std::string timing_text(const BenchmarkTiming& t);
 
 /// One engine's row of the verdict.
 struct VerdictEngine {
