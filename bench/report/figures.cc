@@ -13,13 +13,11 @@ namespace modalbench::report {
 
 namespace {
 
-// Colours: one per engine for the figures that compare engines; a
-// qualitative palette for the variants of one engine.
-const char* const kEngineColours[] = {"#1f77b4", "#2ca02c", "#d62728", "#9467bd",
-                                      "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
-const char* const kVariantColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
-                                       "#8c564b", "#e377c2", "#7f7f7f", "#17becf", "#bcbd22"};
-constexpr int kPointTypes[] = {7, 5, 9, 11, 13, 15, 1, 2, 3, 4};
+// The two models every figure draws beside the engines, in black and grey so
+// that no engine's colour is taken.
+constexpr const char* kReferenceStyle = "lc rgb 'black' dt 2";
+constexpr const char* kLinearStyle = "lc rgb '#777777' dt 4";
+constexpr const char* kRoundingStyle = "lc rgb '#000000' dt 3";
 
 std::string trajectory_csv(const TrajectoryTable& t) {
   std::string out = std::string(kTrajectoryHeader) + "\n";
@@ -39,18 +37,32 @@ std::string trajectory_csv(const TrajectoryTable& t) {
 // |error| as a positive number for a log axis, or NaN (not drawn) at zero.
 double positive(double v) { return v > 0.0 && std::isfinite(v) ? v : kNaN; }
 
-// Per time: |theta - theta_ref|, |x - x_ref|, the eigen-solution's
-// |theta_lin - theta_ref| and the relative energy drift |E - E0| / E0.
-std::string error_csv(const TrajectoryTable& t, const Parameters& p, const State& s0) {
+// A variant's errors at each time of its trajectory.
+struct ErrorSeries {
+  std::vector<double> theta, x, linear_theta, energy_drift;
+};
+
+// |theta - theta_ref|, |x - x_ref|, the eigen-solution's |theta_lin -
+// theta_ref| and the relative energy drift |E - E0| / E0.
+ErrorSeries error_series(const TrajectoryTable& t, const Parameters& p, const State& s0) {
   const double e0 = energy(p, s0);
-  std::string out = "t,theta_error,x_error,linear_theta_error,energy_drift\n";
+  ErrorSeries s;
   for (std::size_t k = 0; k < t.t.size(); ++k) {
     const double drift = std::abs(energy(p, t.engine[k]) - e0) / (e0 != 0.0 ? std::abs(e0) : 1.0);
-    out += fmt::format("{},{},{},{},{}\n", csv_number(t.t[k]),
-                       csv_number(positive(std::abs(t.engine[k].theta - t.reference[k].theta))),
-                       csv_number(positive(std::abs(t.engine[k].x - t.reference[k].x))),
-                       csv_number(positive(std::abs(t.linear[k].theta - t.reference[k].theta))),
-                       csv_number(positive(drift)));
+    s.theta.push_back(positive(std::abs(t.engine[k].theta - t.reference[k].theta)));
+    s.x.push_back(positive(std::abs(t.engine[k].x - t.reference[k].x)));
+    s.linear_theta.push_back(positive(std::abs(t.linear[k].theta - t.reference[k].theta)));
+    s.energy_drift.push_back(positive(drift));
+  }
+  return s;
+}
+
+std::string error_csv(const TrajectoryTable& t, const ErrorSeries& s) {
+  std::string out = "t,theta_error,x_error,linear_theta_error,energy_drift\n";
+  for (std::size_t k = 0; k < t.t.size(); ++k) {
+    out += fmt::format("{},{},{},{},{}\n", csv_number(t.t[k]), csv_number(s.theta[k]),
+                       csv_number(s.x[k]), csv_number(s.linear_theta[k]),
+                       csv_number(s.energy_drift[k]));
   }
   return out;
 }
@@ -72,81 +84,25 @@ std::string rounding_note(const Report& r) {
       r.trajectory_digits, sci(0.5 * std::pow(10.0, 1 - r.trajectory_digits) * r.theta_peak));
 }
 
-}  // namespace
-
-// The paper's Figures 7 to 10 for one variant: four panels.
-FigureRef paper_figure(Plotter& plot, const Report& r, const VariantData& v) {
-  const std::string data = plot.data(v.id + "_trajectory.csv", trajectory_csv(*v.trajectory));
-  const char* names[4] = {"theta", "x", "thetadot", "xdot"};
-  const char* titles[4] = {"Pendulum angle theta(t) (paper Fig. 7)",
-                           "Cart position x(t) (paper Fig. 8)",
-                           "Pendulum angular velocity thetadot(t) (paper Fig. 9)",
-                           "Cart velocity xdot(t) (paper Fig. 10)"};
-  const char* units[4] = {"theta (rad)", "x (m)", "thetadot (rad/s)", "xdot (m/s)"};
-  const bool diverged = v.status == "diverged";
-  std::string body = fmt::format(
-      "set multiplot layout 2,2 title {} noenhanced font ',13' margins 0.07,0.98,0.07,0.87 "
-      "spacing 0.08,0.11\n"
-      "set key at screen 0.5,0.925 center horizontal noenhanced font ',12' samplen 4 width 2\n"
-      "set xlabel 'time t (s)'\n",
-      gp_quote(fmt::format("{} on {}, dt = {} s: the engine, the nonlinear reference and the "
-                           "eigen-solution{}",
-                           v.full, r.scenario, dt_str(r.dt),
-                           diverged ? fmt::format(" (DIVERGED at t = {} s)",
-                                                  sig(measured(*v.row, &Measured::diverged_at), 4))
-                                    : "")));
-  for (int c = 0; c < 4; ++c) {
-    // The references' range, so that a diverging engine leaves the axes readable.
-    const double peak = peak_of(*v.trajectory, c);
-    body += fmt::format(
-        "set title {} noenhanced\nset ylabel {} noenhanced\nset yrange [{}:{}]\n"
-        "plot '{}' using 't':'{}' with lines lw 2.2 lc rgb 'black' title {} noenhanced, \\\n"
-        "     '' using 't':'{}_ref' with lines lw 1.6 dt 2 lc rgb '#1f4fd8' title 'nonlinear "
-        "reference', \\\n"
-        "     '' using 't':'{}_lin' with lines lw 1.3 dt 4 lc rgb '#d62728' title "
-        "'eigen-solution (linear)'\n",
-        gp_quote(titles[c]), gp_quote(units[c]), csv_number(-1.35 * peak), csv_number(1.35 * peak),
-        data, names[c], gp_quote("engine: " + v.full), names[c], names[c]);
-    if (c == 0) body += "unset key\n";  // one legend for the four panels
-  }
-  body += "unset multiplot\n";
-  return plot.figure(
-      v.id + "_paper", 1300, 900,
-      fmt::format("{}: theta, x, thetadot and xdot against both models", v.full),
-      fmt::format(
-          "The paper's Figures 7 to 10 for {} on {} at dt = {} s: the engine (solid black), "
-          "the nonlinear reference (dashed blue) and the eigen-solution of the linearised model "
-          "(dash-dot red), as the paper draws its physical, nonlinear and linear models.{}",
-          v.full, r.scenario, dt_str(r.dt),
-          diverged ? " The run diverged; the axes keep the references' range." : ""),
-      body, {data});
+// The grid of one panel per engine: two columns, a key beside each panel.
+Grid engine_grid(const Report& r) {
+  const int rows = std::max(1, (static_cast<int>(r.engines.size()) + 1) / 2);
+  return {1300, 50 + rows * 330, rows, 2, 50, 0, 75, 250, 30, 52};
 }
 
-std::string error_data(Plotter& plot, const Report& r, const VariantData& v) {
-  return plot.data(v.id + "_errors.csv", error_csv(*v.trajectory, r.parameters, r.initial));
+// The start of a figure of one panel per engine.
+std::string panels_start(const std::string& title) {
+  return fmt::format(
+      "set multiplot title {} noenhanced font ',13'\nset key font ',9' samplen 3 spacing 0.9\n"
+      "set title font ',11' offset 0,-0.4\nset tics font ',9'\n"
+      "set xlabel font ',10' offset 0,0.6\nset ylabel font ',10' offset 1.5,0\n",
+      gp_quote(title));
 }
 
-// A figure of one engine's variants on a log axis, from each variant's
-// error file: the error against the nonlinear reference, or the energy drift.
-FigureRef engine_error_figure(Plotter& plot, const Report& r, const EngineData& e,
-                              const std::map<std::size_t, std::string>& error_files,
-                              bool energy_figure, std::vector<std::string>& left_out) {
-  std::string plots;
-  std::vector<std::string> files;
-  std::vector<std::size_t> drawn;
-  for (std::size_t i : e.variants) {
-    const VariantData& v = r.variants[i];
-    if (error_files.find(i) == error_files.end()) {
-      left_out.push_back(fmt::format("{} ({})", v.full, v.row ? status_text(*v.row) : "absent"));
-      continue;
-    }
-    drawn.push_back(i);
-  }
-  // Variants whose trajectories are the same to within round-off draw one
-  // curve: the later one is dashed, so that the earlier shows through, and
-  // the caption says so.
+// Pairs of an engine's variants whose trajectories are the same to within
+// round-off, as caption text.
+std::vector<std::string> coinciding(const Report& r, const std::vector<std::size_t>& drawn) {
   std::vector<std::string> same;
-  std::set<std::size_t> dashed;
   for (std::size_t a = 0; a < drawn.size(); ++a) {
     for (std::size_t b = a + 1; b < drawn.size(); ++b) {
       const TrajectoryTable& ta = *r.variants[drawn[a]].trajectory;
@@ -158,60 +114,179 @@ FigureRef engine_error_figure(Plotter& plot, const Report& r, const EngineData& 
         peak = std::max(peak, std::abs(ta.engine[k].theta));
       }
       if (diff <= 1e-9 * peak) {
-        same.push_back(fmt::format("{} and {} ({})", r.variants[drawn[a]].variant,
+        same.push_back(fmt::format("{} and {} ({})", r.variants[drawn[a]].full,
                                    r.variants[drawn[b]].variant,
                                    diff == 0.0 ? std::string("identical")
                                                : fmt::format("theta within {} rad", sci(diff))));
-        dashed.insert(drawn[b]);
       }
     }
   }
-  for (std::size_t i : drawn) {
-    const VariantData& v = r.variants[i];
-    const std::string& file = error_files.at(i);
-    plots += fmt::format(
-        "{}'{}' using 't':'{}' with lines lw 2 {}lc rgb '{}' title {} noenhanced",
-        plots.empty() ? "" : ", \\\n     ", file, energy_figure ? "energy_drift" : "theta_error",
-        dashed.count(i) != 0 ? "dt (6,6) " : "", kVariantColours[v.index_in_engine % 10],
-        gp_quote(v.variant + (v.status == "diverged" ? " (diverged)" : "") +
-                 (dashed.count(i) != 0 ? " (dashed: coincides)" : "")));
-    files.push_back(file);
+  return same;
+}
+
+}  // namespace
+
+void register_series(Plotter& plot, const Report& r) {
+  for (const EngineData& e : r.engines) {
+    for (std::size_t i : e.variants) plot.add_series(r.variants[i].engine, r.variants[i].variant);
   }
-  if (energy_figure && !files.empty() && r.trajectory_digits > 0) {
-    plots += fmt::format(
-        ", \\\n     {} with lines lw 1 dt 3 lc rgb '#555555' title 'rounding of trajectory.csv'",
-        csv_number(std::pow(10.0, 1 - r.trajectory_digits)));
-  }
-  if (!energy_figure && !files.empty()) {
-    plots += fmt::format(
-        ", \\\n     '{}' using 't':'linear_theta_error' with lines lw 1.2 dt 4 lc rgb '#999999' "
-        "title 'eigen-solution (linearisation error)'",
-        files.front());
-    if (r.trajectory_digits > 0 && std::isfinite(r.theta_peak)) {
-      plots += fmt::format(
-          ", \\\n     {} with lines lw 1 dt 3 lc rgb '#555555' title 'rounding "
-          "of trajectory.csv'",
-          csv_number(0.5 * std::pow(10.0, 1 - r.trajectory_digits) * r.theta_peak));
+}
+
+// The paper's Figures 7 to 10 for an engine's variants: a row of four panels
+// per variant, the same axes in every row.
+FigureRef paper_figure(Plotter& plot, const Report& r, const EngineData& e,
+                       const std::vector<std::size_t>& drawn) {
+  const char* names[4] = {"theta", "x", "thetadot", "xdot"};
+  const char* units[4] = {"theta (rad)", "x (m)", "thetadot (rad/s)", "xdot (m/s)"};
+  const char* figs[4] = {"Fig. 7", "Fig. 8", "Fig. 9", "Fig. 10"};
+  const int rows = std::max<int>(1, static_cast<int>(drawn.size()));
+  const Grid grid{1300, 75 + rows * 190 + 30, rows, 4, 75, 30, 62, 14, 22, 16};
+  std::string body = fmt::format(
+      "set multiplot title {} noenhanced font ',13'\n"
+      "set key at screen 0.5,{:.4f} center top horizontal noenhanced font ',11' samplen 4\n"
+      "set tics font ',8'\nset title font ',10' offset 0,-0.6\nset format y '%.2g'\n",
+      gp_quote(fmt::format("{} on {}, dt = {} s: each variant against the nonlinear reference "
+                           "and the eigen-solution",
+                           e.name, r.scenario, dt_str(r.dt))),
+      1.0 - 30.0 / grid.height);
+  std::vector<std::string> files, diverged;
+  double t_end = 0.0;
+  for (std::size_t i : drawn) t_end = std::max(t_end, r.variants[i].trajectory->t.back());
+  body += fmt::format("set xrange [0:{}]\n", csv_number(t_end));
+  for (int row = 0; row < static_cast<int>(drawn.size()); ++row) {
+    const VariantData& v = r.variants[drawn[static_cast<std::size_t>(row)]];
+    const std::string data = plot.data(v.id + "_trajectory.csv", trajectory_csv(*v.trajectory));
+    files.push_back(data);
+    const std::string style = plot.style(v.engine, v.variant).gnuplot();
+    std::string mark;
+    if (v.status == "diverged") {
+      mark =
+          fmt::format(" (DIVERGED at t = {} s)", sig(measured(*v.row, &Measured::diverged_at), 4));
+      diverged.push_back(v.full);
     }
+    for (int c = 0; c < 4; ++c) {
+      // The references' range, so that a diverging engine leaves the axes readable.
+      const double peak = peak_of(*v.trajectory, c);
+      body += grid.place(row, c);
+      body += row + 1 == rows ? "set xlabel 'time t (s)' font ',9' offset 0,0.8\nset format x\n"
+                              : "unset xlabel\nset format x ''\n";
+      body += fmt::format(
+          "set title {} noenhanced\nset yrange [{}:{}]\n"
+          "plot '{}' using 't':'{}' with lines lw 1.8 {} title {} noenhanced, \\\n"
+          "     '' using 't':'{}_ref' with lines lw 1.4 {} title 'nonlinear reference', \\\n"
+          "     '' using 't':'{}_lin' with lines lw 1.2 {} title 'eigen-solution (linear)'\n",
+          gp_quote(c == 0 ? fmt::format("{}{}: {} ({})", v.full, mark, units[c], figs[c])
+                          : fmt::format("{} ({})", units[c], figs[c])),
+          csv_number(-1.35 * peak), csv_number(1.35 * peak), data, names[c], style,
+          gp_quote("the engine variant named over each row (its colour and line style)"), names[c],
+          kReferenceStyle, names[c], kLinearStyle);
+      if (row == 0 && c == 0) body += "unset key\n";  // one legend for every panel
+    }
+  }
+  body += "unset multiplot\n";
+  return plot.figure(
+      e.id + "_paper", grid.width, grid.height,
+      fmt::format("{}: theta, x, thetadot and xdot against both models", e.name),
+      fmt::format(
+          "The paper's Figures 7 to 10 for every variant of {} on {} at dt = {} s, a row per "
+          "variant: the engine (its colour and line style, as in every figure), the nonlinear "
+          "reference (dashed black) and the eigen-solution of the linearised model (dash-dot "
+          "grey), as the paper draws its physical, nonlinear and linear models. Each column "
+          "has the same axes in every row.{}",
+          e.name, r.scenario, dt_str(r.dt),
+          diverged.empty() ? std::string()
+                           : fmt::format(" {} diverged; the axes keep the references' range.",
+                                         fmt::join(diverged, ", "))),
+      body, files);
+}
+
+std::string error_data(Plotter& plot, const Report& r, const VariantData& v) {
+  const ErrorSeries s = error_series(*v.trajectory, r.parameters, r.initial);
+  return plot.data(v.id + "_errors.csv", error_csv(*v.trajectory, s));
+}
+
+// Every engine's variants over time on one log axis shared by all panels:
+// the error against the nonlinear reference, or the energy drift.
+FigureRef error_figure(Plotter& plot, const Report& r,
+                       const std::map<std::size_t, std::string>& error_files, bool energy_figure,
+                       std::vector<std::string>& left_out) {
+  Extent extent;
+  double t_end = 0.0;
+  std::vector<std::vector<std::size_t>> drawn(r.engines.size());
+  for (std::size_t k = 0; k < r.engines.size(); ++k) {
+    for (std::size_t i : r.engines[k].variants) {
+      const VariantData& v = r.variants[i];
+      if (error_files.find(i) == error_files.end()) {
+        left_out.push_back(fmt::format("{} ({})", v.full, v.row ? status_text(*v.row) : "absent"));
+        continue;
+      }
+      drawn[k].push_back(i);
+      const ErrorSeries s = error_series(*v.trajectory, r.parameters, r.initial);
+      extent.add(energy_figure ? s.energy_drift : s.theta);
+      if (!energy_figure) extent.add(s.linear_theta);
+      t_end = std::max(t_end, v.trajectory->t.back());
+    }
+  }
+  double rounding = kNaN;
+  if (r.trajectory_digits > 0) {
+    rounding = energy_figure ? std::pow(10.0, 1 - r.trajectory_digits)
+                             : 0.5 * std::pow(10.0, 1 - r.trajectory_digits) * r.theta_peak;
+    extent.add(rounding);
   }
   const std::string what = energy_figure ? "relative energy drift" : "theta error";
   const std::string title =
-      fmt::format("{}: {} over time, {} at dt = {} s", e.name, what, r.scenario, dt_str(r.dt));
-  std::string body = fmt::format(
-      "set title {} noenhanced\nset logscale y\nset format y '10^{{%L}}'\n"
-      "set xlabel 'time t (s)'\nset ylabel {} noenhanced\n"
-      "set key outside right top Left reverse noenhanced\n",
-      gp_quote(title),
-      gp_quote(energy_figure ? "|E(t) - E(0)| / E(0) (relative)" : "|theta - theta_ref| (rad)"));
-  body += plots.empty() ? "set label 1 'no variant of this engine ran' at graph 0.3,0.5\n"
-                          "plot [0:1] [1:10] NaN notitle\n"
-                        : "plot " + plots + "\n";
+      fmt::format("{} over time, {} at dt = {} s, every engine on the same axes", what, r.scenario,
+                  dt_str(r.dt));
+  const Grid grid = engine_grid(r);
+  std::string body = panels_start(title);
+  body += fmt::format(
+      "set logscale y\nset format y '10^{{%L}}'\nset xlabel 'time t (s)'\nset ylabel {} "
+      "noenhanced\nset xrange [0:{}]\n",
+      gp_quote(energy_figure ? "|E(t) - E(0)| / E(0)" : "|theta - theta_ref| (rad)"),
+      csv_number(t_end > 0.0 ? t_end : 1.0));
+  body += log_axis('y', extent, 14.0);
+  std::vector<std::string> files, same;
+  for (std::size_t k = 0; k < r.engines.size(); ++k) {
+    const EngineData& e = r.engines[k];
+    body += grid.place(static_cast<int>(k) / 2, static_cast<int>(k) % 2) +
+            fmt::format("set title {} noenhanced\n", gp_quote(e.name));
+    std::vector<std::string> plots;
+    for (std::size_t i : drawn[k]) {
+      const VariantData& v = r.variants[i];
+      const std::string& file = error_files.at(i);
+      const int every = std::max<int>(1, static_cast<int>(v.trajectory->t.size() / 8));
+      plots.push_back(fmt::format(
+          "'{}' using 't':'{}' with linespoints lw 1.6 pi {} ps 0.9 {} title {} noenhanced", file,
+          energy_figure ? "energy_drift" : "theta_error", every,
+          plot.style(v.engine, v.variant).gnuplot(),
+          gp_quote(v.variant + (v.status == "diverged" ? " (diverged)" : ""))));
+      files.push_back(file);
+    }
+    if (!energy_figure && !drawn[k].empty()) {
+      plots.push_back(fmt::format(
+          "'{}' using 't':'linear_theta_error' with lines lw 1.2 {} title 'eigen-solution'",
+          error_files.at(drawn[k].front()), kLinearStyle));
+    }
+    if (!plots.empty() && std::isfinite(rounding)) {
+      plots.push_back(fmt::format("{} with lines lw 1 {} title 'rounding of trajectory.csv'",
+                                  csv_number(rounding), kRoundingStyle));
+    }
+    if (plots.empty()) {
+      body +=
+          "set label 1 'no variant of this engine ran' at graph 0.2,0.5\nplot NaN notitle\n"
+          "unset label 1\n";
+    } else {
+      body += fmt::format("plot {}\n", fmt::join(plots, ", \\\n     "));
+    }
+    const std::vector<std::string> s = coinciding(r, drawn[k]);
+    same.insert(same.end(), s.begin(), s.end());
+  }
+  body += "unset multiplot\n";
   std::string caption =
       energy_figure
           ? fmt::format(
-                "|E(t) - E(0)| / E(0), with E = T + U on the engine's state, every "
-                "variant of {}.{}",
-                e.name,
+                "|E(t) - E(0)| / E(0), with E = T + U on the engine's state, every variant, a "
+                "panel per engine with the same axes.{}",
                 r.trajectory_digits > 0
                     ? fmt::format(" The energy is computed from trajectory.csv's {} significant "
                                   "digits, so a drift below about {} (the dotted line) is their "
@@ -219,74 +294,83 @@ FigureRef engine_error_figure(Plotter& plot, const Report& r, const EngineData& 
                                   r.trajectory_digits, sci(std::pow(10.0, 1 - r.trajectory_digits)))
                     : std::string())
           : fmt::format(
-                "|theta_engine(t) - theta_reference(t)| for every variant of {}, with the "
-                "eigen-solution's distance from the nonlinear reference (grey) for "
-                "scale.{}",
-                e.name, rounding_note(r));
+                "|theta_engine(t) - theta_reference(t)| for every variant, a panel per engine "
+                "with the same axes, with the eigen-solution's distance from the nonlinear "
+                "reference (grey) for scale.{}",
+                rounding_note(r));
+  caption += " Colours are engines and line styles variants, as in every figure.";
   if (!same.empty()) {
     caption +=
         fmt::format(" Coinciding curves, drawn one over the other: {}.", fmt::join(same, "; "));
   }
-  if (!left_out.empty()) {
-    caption += fmt::format(" Not drawn: {}.", fmt::join(left_out, ", "));
-  }
-  return plot.figure(fmt::format("{}_{}", e.id, energy_figure ? "energy" : "error"), 1100, 560,
-                     title, caption, body, files);
+  if (!left_out.empty()) caption += fmt::format(" Not drawn: {}.", fmt::join(left_out, ", "));
+  return plot.figure(energy_figure ? "energy_time" : "error_time", grid.width, grid.height, title,
+                     caption, body, files);
 }
 
-FigureRef convergence_figure(Plotter& plot, const Report& r, const EngineData& e) {
-  std::string plots;
+// Every engine's convergence, a panel each on the same log-log axes.
+FigureRef convergence_figure(Plotter& plot, const Report& r) {
   std::vector<std::string> files, left_out;
-  for (std::size_t i : e.variants) {
-    const VariantData& v = r.variants[i];
-    std::string csv = "dt,rms_theta_error\n";
-    int points = 0;
-    std::vector<std::string> bad;
-    for (const SummaryRow& row : r.results.summary) {
-      if (row.engine != v.engine || row.variant != v.variant || row.scenario != r.scenario)
-        continue;
-      const double err = measured(row, &Measured::rms_theta_vs_nonlinear);
-      if (row.status == "ok" && err > 0.0) {
-        csv += fmt::format("{},{}\n", csv_number(row.dt), csv_number(err));
-        ++points;
-      } else {
-        bad.push_back(fmt::format("dt {} {}", dt_str(row.dt), status_text(row)));
+  std::vector<std::vector<std::string>> plots(r.engines.size());
+  Extent dts, errors;
+  for (std::size_t k = 0; k < r.engines.size(); ++k) {
+    for (std::size_t i : r.engines[k].variants) {
+      const VariantData& v = r.variants[i];
+      std::string csv = "dt,rms_theta_error\n";
+      int points = 0;
+      std::vector<std::string> bad;
+      for (const SummaryRow& row : r.results.summary) {
+        if (row.engine != v.engine || row.variant != v.variant || row.scenario != r.scenario)
+          continue;
+        const double err = measured(row, &Measured::rms_theta_vs_nonlinear);
+        if (row.status == "ok" && err > 0.0) {
+          csv += fmt::format("{},{}\n", csv_number(row.dt), csv_number(err));
+          dts.add(row.dt);
+          errors.add(err);
+          ++points;
+        } else {
+          bad.push_back(fmt::format("dt {} {}", dt_str(row.dt), status_text(row)));
+        }
       }
+      if (!bad.empty()) left_out.push_back(fmt::format("{} ({})", v.full, fmt::join(bad, ", ")));
+      if (points == 0) continue;
+      const std::string file = plot.data(v.id + "_convergence.csv", csv);
+      files.push_back(file);
+      const ConvergenceRow* c = convergence_row(r, v, r.scenario);
+      const std::string nominal = v.info && v.info->nominal_order
+                                      ? fmt::format(", nominal {}", *v.info->nominal_order)
+                                      : "";
+      plots[k].push_back(fmt::format(
+          "'{}' using 'dt':'rms_theta_error' with linespoints lw 1.6 ps 1.1 {} title {} "
+          "noenhanced",
+          file, plot.style(v.engine, v.variant).gnuplot(),
+          gp_quote(fmt::format("{}: {}{}", v.variant, order_text(c), nominal))));
     }
-    if (!bad.empty()) left_out.push_back(fmt::format("{} ({})", v.full, fmt::join(bad, ", ")));
-    if (points == 0) continue;
-    const std::string file = plot.data(v.id + "_convergence.csv", csv);
-    files.push_back(file);
-    const ConvergenceRow* c = convergence_row(r, v, r.scenario);
-    std::string nominal =
-        v.info && v.info->nominal_order ? fmt::format(", nominal {}", *v.info->nominal_order) : "";
-    plots += fmt::format(
-        "{}'{}' using 'dt':'rms_theta_error' with linespoints lw 1.6 pt {} ps 1.3 lc rgb '{}' "
-        "title {} noenhanced",
-        plots.empty() ? "" : ", \\\n     ", file, kPointTypes[v.index_in_engine % 10],
-        kVariantColours[v.index_in_engine % 10],
-        gp_quote(fmt::format("{}: {}{}", v.variant, order_text(c), nominal)));
   }
-  const std::string title =
-      fmt::format("{}: convergence, RMS theta error against dt on {}", e.name, r.scenario);
-  std::string body = fmt::format(
-      "set title {} noenhanced\nset logscale xy\nset format x '10^{{%L}}'\n"
-      "set format y '10^{{%L}}'\nset xlabel 'time step dt (s)'\n"
-      "set ylabel 'RMS theta error vs nonlinear reference (rad)'\n"
-      "set key outside right top Left reverse noenhanced\n"
-      "set xrange [{}:{}]\n",
-      gp_quote(title), csv_number(r.dts.empty() ? 1e-4 : r.dts.front() / 1.5),
-      csv_number(r.dts.empty() ? 1e-2 : r.dts.back() * 1.5));
-  body += plots.empty() ? "set label 1 'no job of this engine ran to the end' at graph 0.3,0.5\n"
-                          "plot [] [1:10] NaN notitle\n"
-                        : "plot " + plots + "\n";
+  const std::string title = fmt::format(
+      "Convergence: RMS theta error against dt on {}, every engine on the same axes", r.scenario);
+  const Grid grid = engine_grid(r);
+  std::string body = panels_start(title) +
+                     "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\n"
+                     "set xlabel 'time step dt (s)'\nset ylabel 'RMS theta error (rad)'\n" +
+                     log_axis('x', dts, 30.0) + log_axis('y', errors, 30.0);
+  for (std::size_t k = 0; k < r.engines.size(); ++k) {
+    body += grid.place(static_cast<int>(k) / 2, static_cast<int>(k) % 2) +
+            fmt::format("set title {} noenhanced\n", gp_quote(r.engines[k].name));
+    body += plots[k].empty()
+                ? "set label 1 'no job of this engine ran to the end' at graph 0.2,0.5\n"
+                  "plot NaN notitle\nunset label 1\n"
+                : fmt::format("plot {}\n", fmt::join(plots[k], ", \\\n     "));
+  }
+  body += "unset multiplot\n";
   std::string caption = fmt::format(
-      "RMS error of theta against the nonlinear reference at each time step of the sweep, "
-      "every variant of {} on {}. The legend gives the observed order: the least-squares slope "
-      "over the steps in the asymptotic range (convergence.csv).",
-      e.name, r.scenario);
+      "RMS error of theta against the nonlinear reference at each time step of the sweep on "
+      "{}, a panel per engine with the same axes (colours are engines and line styles variants, "
+      "as in every figure). The legend gives the observed order: the least-squares slope over "
+      "the steps in the asymptotic range (convergence.csv).",
+      r.scenario);
   if (!left_out.empty()) caption += fmt::format(" Not drawn: {}.", fmt::join(left_out, "; "));
-  return plot.figure(e.id + "_convergence", 1100, 600, title, caption, body, files);
+  return plot.figure("convergence", grid.width, grid.height, title, caption, body, files);
 }
 
 // The paper's Figure 6: the system drawn in each mode shape.
@@ -380,11 +464,9 @@ FigureRef time_figure(Plotter& plot, const Report& r) {
       std::string label = v.full;
       std::replace(label.begin(), label.end(), ',', ' ');
       std::replace(label.begin(), label.end(), '"', '\'');
-      const auto colour_index = static_cast<std::size_t>(&e - r.engines.data()) % 8;
-      csv +=
-          fmt::format("\"{}\",{},{},{},{}\n", label, csv_number(t->ns_per_step),
-                      csv_number(t->ns_min), csv_number(t->ns_max),
-                      std::stoi(std::string(kEngineColours[colour_index]).substr(1), nullptr, 16));
+      csv += fmt::format("\"{}\",{},{},{},{}\n", label, csv_number(t->ns_per_step),
+                         csv_number(t->ns_min), csv_number(t->ns_max),
+                         std::stoi(plot.colour(v.engine).substr(1), nullptr, 16));
       ++bars;
       spread = spread || t->repetitions > 1;
     }
@@ -433,6 +515,7 @@ FigureRef time_figure(Plotter& plot, const Report& r) {
 FigureRef work_figure(Plotter& plot, const Report& r) {
   std::string plots;
   std::vector<std::string> files, left_out;
+  Extent costs, errors;
   for (std::size_t ei = 0; ei < r.engines.size(); ++ei) {
     for (std::size_t i : r.engines[ei].variants) {
       const VariantData& v = r.variants[i];
@@ -444,14 +527,16 @@ FigureRef work_figure(Plotter& plot, const Report& r) {
       std::string csv = "cost_s_per_s,rms_theta_error,dt\n";
       for (const WorkPoint& w : p) {
         csv += fmt::format("{},{},{}\n", csv_number(w.cost), csv_number(w.error), csv_number(w.dt));
+        costs.add(w.cost);
+        errors.add(w.error);
       }
       const std::string file = plot.data(v.id + "_work_precision.csv", csv);
       files.push_back(file);
       plots += fmt::format(
-          "{}'{}' using 'cost_s_per_s':'rms_theta_error' with linespoints lw 1.5 pt {} ps 1.3 "
-          "lc rgb '{}' title {} noenhanced",
-          plots.empty() ? "" : ", \\\n     ", file, kPointTypes[v.index_in_engine % 10],
-          kEngineColours[ei % 8], gp_quote(v.full));
+          "{}'{}' using 'cost_s_per_s':'rms_theta_error' with linespoints lw 1.5 ps 1.3 {} "
+          "title {} noenhanced",
+          plots.empty() ? "" : ", \\\n     ", file, plot.style(v.engine, v.variant).gnuplot(),
+          gp_quote(v.full));
     }
   }
   const std::string title = fmt::format("Work-precision on {}: error against cost", r.scenario);
@@ -462,13 +547,15 @@ FigureRef work_figure(Plotter& plot, const Report& r) {
       "set ylabel 'RMS theta error vs nonlinear reference (rad)'\n"
       "set key outside right top Left reverse noenhanced font ',10'\n",
       gp_quote(title));
+  body += log_axis('x', costs, 30.0) + log_axis('y', errors, 30.0);
   body += plots.empty() ? "set label 1 'no variant has both a timing and an accuracy' at graph "
                           "0.2,0.5\nplot [1e-4:1] [1:10] NaN notitle\n"
                         : "plot " + plots + "\n";
   std::string caption = fmt::format(
       "Each point is one time step of the sweep on {}: its RMS theta error (sweep) against the "
       "benchmark's median CPU time per step divided by dt, the CPU time one simulated second "
-      "costs; colours are engines, markers variants. Down and to the left is better.",
+      "costs; colours are engines, line styles and markers variants, as in every figure. Down and "
+      "to the left is better.",
       r.scenario);
   if (!left_out.empty()) {
     caption += fmt::format(" Not drawn (no job that ran to the end with a timing): {}.",

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <fcntl.h>
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -47,6 +48,107 @@ std::string file_id(const std::string& text) {
     out += keep ? c : '-';
   }
   return out;
+}
+
+namespace {
+
+// Paul Tol's colour-blind-safe "muted" and "bright" schemes, with Okabe and
+// Ito's orange and blue: distinct for the common colour vision deficiencies
+// and legible on white.
+const char* const kPalette[kEngineColourCount] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
+                                                  "#E69F00", "#332288", "#882255", "#56B4E9",
+                                                  "#999933", "#44AA99", "#AA4499", "#661100"};
+
+// Dash patterns a reader can tell apart at a line width of 2.
+const char* const kDashes[] = {
+    "1",     "(10,5)",     "(2,4)", "(12,4,2,4)",        "(20,6)", "(8,4,2,4,2,4)",
+    "(5,5)", "(20,5,5,5)", "(1,8)", "(14,4,2,4,2,4,2,4)"};
+constexpr std::size_t kDashCount = sizeof(kDashes) / sizeof(kDashes[0]);
+constexpr int kPoints[] = {7, 5, 9, 11, 13, 15, 1, 2, 3, 4, 6, 8, 10, 12, 14};
+constexpr std::size_t kPointCount = sizeof(kPoints) / sizeof(kPoints[0]);
+
+}  // namespace
+
+std::string SeriesStyle::gnuplot() const {
+  return fmt::format("lc rgb '{}' dt {} pt {}", colour, dash, point);
+}
+
+std::string engine_colour(std::size_t slot) { return kPalette[slot % kEngineColourCount]; }
+
+std::string variant_dash(std::size_t index) {
+  if (index < kDashCount) return kDashes[index];
+  // Past the table, a dash of its own length: still unique to the index.
+  return fmt::format("({},4,1,4)", 2 + index);
+}
+
+int variant_point(std::size_t index) { return kPoints[index % kPointCount]; }
+
+std::pair<double, double> log_range(double lo, double hi) {
+  if (!(lo > 0.0) || !(hi > 0.0) || !std::isfinite(lo) || !std::isfinite(hi)) return {1.0, 10.0};
+  if (lo > hi) std::swap(lo, hi);
+  const double margin = lo == hi ? 1.25 : std::pow(hi / lo, 0.05);
+  return {lo / margin, hi * margin};
+}
+
+void Extent::add(double v) {
+  if (!(v > 0.0) || !std::isfinite(v)) return;
+  lo = std::isnan(lo) ? v : std::min(lo, v);
+  hi = std::isnan(hi) ? v : std::max(hi, v);
+}
+
+void Extent::add(const std::vector<double>& vs) {
+  for (double v : vs) add(v);
+}
+
+std::string log_axis(char axis, Extent e, double decades) {
+  if (e.hi > 0.0) e.lo = std::max(e.lo, e.hi * std::pow(10.0, -decades));
+  const auto [lo, hi] = log_range(e.lo, e.hi);
+  return fmt::format("set {}range [{}:{}]\n", axis, csv_number(lo), csv_number(hi));
+}
+
+std::string Grid::place(int row, int col) const {
+  const double cell_w = static_cast<double>(width) / cols;
+  const double cell_h = static_cast<double>(height - top - bottom) / rows;
+  const double x0 = col * cell_w, y1 = height - top - row * cell_h;  // px from the bottom
+  std::string out = fmt::format(
+      "set lmargin at screen {:.4f}\nset rmargin at screen {:.4f}\n"
+      "set tmargin at screen {:.4f}\nset bmargin at screen {:.4f}\n",
+      (x0 + left) / width, (x0 + cell_w - right) / width, (y1 - cell_top) / height,
+      (y1 - cell_h + cell_bottom) / height);
+  if (right > 40) {
+    out += fmt::format("set key at screen {:.4f},{:.4f} left top Left reverse noenhanced\n",
+                       (x0 + cell_w - right + 10) / width, (y1 - cell_top) / height);
+  }
+  return out;
+}
+
+void Plotter::add_series(const std::string& engine, const std::string& variant) {
+  if (std::find(engines_.begin(), engines_.end(), engine) == engines_.end()) {
+    engines_.push_back(engine);
+  }
+  std::vector<std::string>& v = variants_[engine];
+  if (std::find(v.begin(), v.end(), variant) == v.end()) v.push_back(variant);
+}
+
+std::string Plotter::colour(const std::string& engine) {
+  auto it = std::find(engines_.begin(), engines_.end(), engine);
+  if (it == engines_.end()) {
+    engines_.push_back(engine);
+    it = engines_.end() - 1;
+  }
+  return engine_colour(static_cast<std::size_t>(it - engines_.begin()));
+}
+
+SeriesStyle Plotter::style(const std::string& engine, const std::string& variant) {
+  add_series(engine, variant);
+  const auto slot = static_cast<std::size_t>(std::find(engines_.begin(), engines_.end(), engine) -
+                                             engines_.begin());
+  const std::vector<std::string>& v = variants_[engine];
+  const auto index = static_cast<std::size_t>(std::find(v.begin(), v.end(), variant) - v.begin());
+  // Engines past the palette share a colour with an earlier one: their
+  // variants take dash types after any engine's.
+  const std::size_t dash = index + (slot / kEngineColourCount) * 16;
+  return {engine_colour(slot), variant_dash(dash), variant_point(index)};
 }
 
 Plotter::Plotter(std::string folder, std::string gnuplot)

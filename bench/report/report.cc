@@ -103,19 +103,20 @@ std::optional<compare::Comparison> baseline_comparison(const Options& o) {
   return compare::compare_runs(c);
 }
 
-// The paper's Figures 7 to 10 for each variant; returns the error data file
-// of each variant drawn, by its index.
+// The paper's Figures 7 to 10 for each variant, a figure per engine; returns
+// the error data file of each variant drawn, by its index.
 std::map<std::size_t, std::string> paper_figures_section(Document& doc, Plotter& plot,
                                                          const Report& r) {
   std::map<std::size_t, std::string> error_files;
   doc.heading(2, "Each variant against both models (the paper's Figures 7 to 10)", "paper-figures");
   doc.paragraph(fmt::format(
       "For each engine variant on {} at dt = {} s: theta(t), x(t), thetadot(t) and xdot(t) of "
-      "the engine, the nonlinear reference and the eigen-solution, one panel each.",
+      "the engine, the nonlinear reference and the eigen-solution, a row of four panels per "
+      "variant and a figure per engine.",
       r.scenario, dt_str(r.dt)));
+  std::vector<std::string> absent;
   for (const EngineData& e : r.engines) {
-    doc.heading(3, e.name, "paper-" + e.id);
-    std::vector<std::string> absent;
+    std::vector<std::size_t> drawn;
     for (std::size_t i : e.variants) {
       const VariantData& v = r.variants[i];
       if (!v.trajectory || !r.have_parameters) {
@@ -126,30 +127,25 @@ std::map<std::size_t, std::string> paper_figures_section(Document& doc, Plotter&
                                          : status_text(*v.row)));
         continue;
       }
-      doc.figure(paper_figure(plot, r, v));
+      drawn.push_back(i);
       error_files[i] = error_data(plot, r, v);
     }
-    if (!absent.empty()) {
-      doc.paragraph(fmt::format("No figure for {}.", fmt::join(absent, ", ")));
-    }
+    if (!drawn.empty()) doc.figure(paper_figure(plot, r, e, drawn));
   }
+  if (!absent.empty()) doc.paragraph(fmt::format("No figure for {}.", fmt::join(absent, ", ")));
   return error_files;
 }
 
-// Each engine's errors and energy drift over time, around the error tables.
+// Every engine's errors and energy drift over time, around the error tables.
 void error_time_section(Document& doc, Plotter& plot, const Report& r,
                         const std::map<std::size_t, std::string>& error_files) {
   doc.heading(2, "Error over time", "error-time");
-  for (const EngineData& e : r.engines) {
-    std::vector<std::string> left_out;
-    doc.figure(engine_error_figure(plot, r, e, error_files, false, left_out));
-  }
+  std::vector<std::string> left_out;
+  doc.figure(error_figure(plot, r, error_files, false, left_out));
   tables_section(doc, r);
   doc.heading(3, "Energy drift over time", "energy-time");
-  for (const EngineData& e : r.engines) {
-    std::vector<std::string> left_out;
-    doc.figure(engine_error_figure(plot, r, e, error_files, true, left_out));
-  }
+  left_out.clear();
+  doc.figure(error_figure(plot, r, error_files, true, left_out));
 }
 
 // The cost: time per step and work-precision, when a benchmark was given.
@@ -190,7 +186,7 @@ void build_document(Document& doc, Plotter& plot, const Report& r, const Options
   error_time_section(doc, plot, r, error_files);
 
   doc.heading(2, "Convergence", "convergence");
-  for (const EngineData& e : r.engines) doc.figure(convergence_figure(plot, r, e));
+  doc.figure(convergence_figure(plot, r));
   order_table(doc, r);
 
   damping_section(doc, r, plot);
@@ -262,6 +258,7 @@ void write_report(const Options& o) {
 
   ReportFolder folder(o.out);
   Plotter plot(folder.temp().string(), gnuplot);
+  register_series(plot, r);
   plot.data("summary.csv", summary_csv(r.results.summary));
   if (r.bench) {
     Json rows = r.work->rows;

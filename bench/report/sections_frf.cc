@@ -1,9 +1,11 @@
 // The report's frequency response section, from `modalbench frf` results
-// folders (`modalbench report --frf DIR...`): Bode plots of each variant
-// beside the exact receptance and the nonlinear reference, and a table of
+// folders (`modalbench report --frf DIR...`): Bode plots of each variant's
+// difference from the exact receptance, beside the nonlinear reference's,
+// and a table of
 // the resonance peaks' frequency shifts and height errors.
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -45,6 +47,51 @@ std::size_t column(const FrfResult& f, const std::string& name) {
 double forcing_amplitude(const FrfResult& f) {
   const Parameters& p = f.info.parameters;
   return std::isfinite(p.F0) && p.F0 != 0.0 ? std::abs(p.F0) : std::abs(p.T0);
+}
+
+// Phase differences in (-pi, pi], continued along the rows without jumps
+// of 2 pi (a NaN leaves the continuation where it was).
+void unwrap(std::vector<double>& phase) {
+  const double two_pi = 2.0 * std::numbers::pi;
+  double previous = kNaN;
+  for (double& p : phase) {
+    if (!std::isfinite(p)) continue;
+    p = std::remainder(p, two_pi);
+    if (std::isfinite(previous)) p += two_pi * std::round((previous - p) / two_pi);
+    previous = p;
+  }
+}
+
+// The data file of one response's difference from the exact one: dB and
+// unwrapped phase difference of the variant and of the nonlinear reference,
+// by omega; widens [w_lo, w_hi] to its frequencies.
+std::string difference_csv(const FrfResult& f, double& w_lo, double& w_hi) {
+  const std::size_t w = column(f, "omega"), a = column(f, "theta_amp"),
+                    ph = column(f, "theta_phase"), al = column(f, "theta_amp_lin"),
+                    pl = column(f, "theta_phase_lin"), ar = column(f, "theta_amp_ref"),
+                    pr = column(f, "theta_phase_ref");
+  auto db = [](double amp, double exact) {
+    return amp > 0.0 && exact > 0.0 ? 20.0 * std::log10(amp / exact) : kNaN;
+  };
+  std::vector<double> dphase, dphase_ref;
+  for (const auto& r : f.rows) {
+    dphase.push_back(r[ph] - r[pl]);
+    dphase_ref.push_back(r[pr] - r[pl]);
+  }
+  unwrap(dphase);
+  unwrap(dphase_ref);
+  std::ostringstream csv;
+  csv << "omega,db,dphase,db_ref,dphase_ref\n";
+  for (std::size_t k = 0; k < f.rows.size(); ++k) {
+    const auto& r = f.rows[k];
+    if (r[w] > 0.0 && std::isfinite(r[w])) {
+      w_lo = std::isfinite(w_lo) ? std::min(w_lo, r[w]) : r[w];
+      w_hi = std::isfinite(w_hi) ? std::max(w_hi, r[w]) : r[w];
+    }
+    csv << csv_number(r[w]) << ',' << csv_number(db(r[a], r[al])) << ',' << csv_number(dphase[k])
+        << ',' << csv_number(db(r[ar], r[al])) << ',' << csv_number(dphase_ref[k]) << '\n';
+  }
+  return csv.str();
 }
 
 }  // namespace
@@ -104,55 +151,64 @@ void frf_section(Document& doc, const std::vector<FrfResult>& frfs, Plotter& plo
       "({}), phases relative to the forcing's sin(Omega t).",
       first.info.peak_of));
 
-  std::vector<std::string> data_files, mag_curves, phase_curves;
+  std::vector<std::string> data_files, mag_curves, phase_curves, marks;
+  double w_lo = kNaN, w_hi = kNaN;
   for (std::size_t i = 0; i < frfs.size(); ++i) {
     const FrfResult& f = frfs[i];
-    const double scale = forcing_amplitude(f);
-    const std::size_t w = column(f, "omega"), a = column(f, "theta_amp"),
-                      ph = column(f, "theta_phase"), al = column(f, "theta_amp_lin"),
-                      pl = column(f, "theta_phase_lin"), ar = column(f, "theta_amp_ref"),
-                      pr = column(f, "theta_phase_ref");
-    std::ostringstream csv;
-    csv << "omega,amp,phase,amp_lin,phase_lin,amp_ref,phase_ref\n";
-    for (const auto& r : f.rows) {
-      csv << csv_number(r[w]) << ',' << csv_number(r[a] / scale) << ',' << csv_number(r[ph]) << ','
-          << csv_number(r[al] / scale) << ',' << csv_number(r[pl]) << ','
-          << csv_number(r[ar] / scale) << ',' << csv_number(r[pr]) << '\n';
-    }
-    const std::string file =
-        plot.data(fmt::format("frf-{}-{}.csv", i + 1, file_id(f.variant())), csv.str());
+    const std::string file = plot.data(fmt::format("frf-{}-{}.csv", i + 1, file_id(f.variant())),
+                                       difference_csv(f, w_lo, w_hi));
     data_files.push_back(file);
+    const std::string style = plot.style(f.info.engine, f.info.variant).gnuplot();
     const std::string title = gp_quote(fmt::format("{} (dt {})", f.variant(), f.info.dt));
-    mag_curves.push_back(
-        fmt::format("'{}' using 1:2 with points pt 7 ps 0.6 title {}", file, title));
+    mag_curves.push_back(fmt::format(
+        "'{}' using 'omega':'db' with linespoints lw 1.4 ps 0.7 {} title {}", file, style, title));
     phase_curves.push_back(
-        fmt::format("'{}' using 1:3 with points pt 7 ps 0.6 title {}", file, title));
+        fmt::format("'{}' using 'omega':'dphase' with linespoints lw 1.4 ps 0.7 {} title {}", file,
+                    style, title));
     if (i == 0) {
-      mag_curves.push_back(
-          fmt::format("'{}' using 1:4 with lines lw 2 lc 'black' title 'exact, H(Omega)'", file));
-      mag_curves.push_back(fmt::format(
-          "'{}' using 1:6 with lines dt 2 lc 'gray40' title 'nonlinear reference'", file));
-      phase_curves.push_back(
-          fmt::format("'{}' using 1:5 with lines lw 2 lc 'black' title 'exact, H(Omega)'", file));
-      phase_curves.push_back(fmt::format(
-          "'{}' using 1:7 with lines dt 2 lc 'gray40' title 'nonlinear reference'", file));
+      for (auto* curves : {&mag_curves, &phase_curves}) {
+        curves->push_back(fmt::format(
+            "'{}' using 'omega':'{}' with points pt 6 ps 0.8 lc rgb 'black' title 'nonlinear "
+            "reference'",
+            file, curves == &mag_curves ? "db_ref" : "dphase_ref"));
+        curves->push_back("0 with lines lw 1 lc rgb '#777777' title 'exact, H(Omega)'");
+      }
+      for (const FrfModePeaks& peak : f.info.peaks) {
+        if (!std::isfinite(peak.exact.omega)) continue;
+        marks.push_back(
+            fmt::format("set arrow from {0},graph 0 to {0},graph 1 nohead lc rgb '#bbbbbb' dt 3\n",
+                        csv_number(peak.exact.omega)));
+      }
     }
   }
-  const std::string axes =
-      "set logscale x\nset xlabel 'Omega (rad/s)'\nset key outside right noenhanced\n";
+  std::string axes =
+      "set logscale x\nset xlabel 'forcing frequency Omega (rad/s)'\n"
+      "set key outside right noenhanced font ',10'\n";
+  if (std::isfinite(w_lo)) {
+    const auto [lo, hi] = log_range(w_lo, w_hi);
+    axes += fmt::format("set xrange [{}:{}]\n", csv_number(lo), csv_number(hi));
+  }
+  axes += fmt::format("{}", fmt::join(marks, ""));
+  const std::string colours =
+      " Colours are engines and line styles variants, as in every figure; the dotted vertical "
+      "lines are the exact resonances.";
   doc.figure(plot.figure(
-      "bode-magnitude", 1100, 550, "Bode plot: |theta| per unit forcing",
-      "The steady-state amplitude of theta per unit of the forcing against the forcing "
-      "frequency (log axes): each variant's fitted points, the exact receptance (line) and the "
-      "nonlinear reference (dashed).",
-      axes + "set logscale y\nset ylabel '|theta| / forcing'\nplot " +
+      "bode-magnitude", 1100, 480,
+      "Bode plot of the difference from the exact response: amplitude, dB",
+      "20 log10(|theta| / |theta_exact|): each variant's steady-state amplitude against the "
+      "exact receptance's at each forcing frequency, in dB (0: exact; 1 dB is 12 %), and the "
+      "nonlinear reference's, whose difference is the nonlinearity at this forcing." +
+          colours,
+      axes + "set ylabel 'amplitude difference (dB)'\nplot " +
           fmt::format("{}\n", fmt::join(mag_curves, ", \\\n     ")),
       data_files));
   doc.figure(plot.figure(
-      "bode-phase", 1100, 450, "Bode plot: phase of theta",
-      "The phase of theta relative to the forcing's sin(Omega t), rad, against the forcing "
-      "frequency (log axis).",
-      axes + "set ylabel 'phase (rad)'\nset yrange [-3.3:3.3]\nplot " +
+      "bode-phase", 1100, 440, "Bode plot of the difference from the exact response: phase",
+      "The phase of theta minus the exact receptance's, rad, unwrapped along the frequency "
+      "axis (each difference is first taken within (-pi, pi], then continued without jumps of "
+      "2 pi), for each variant and the nonlinear reference." +
+          colours,
+      axes + "set ylabel 'phase difference (rad)'\nplot " +
           fmt::format("{}\n", fmt::join(phase_curves, ", \\\n     ")),
       data_files));
 
