@@ -87,7 +87,7 @@ std::string rounding_note(const Report& r) {
 // The grid of one panel per engine: two columns, a key beside each panel.
 Grid engine_grid(const Report& r) {
   const int rows = std::max(1, (static_cast<int>(r.engines.size()) + 1) / 2);
-  return {1300, 50 + rows * 330, rows, 2, 50, 0, 75, 250, 30, 52};
+  return {1300, 50 + rows * 280, rows, 2, 50, 0, 75, 215, 30, 52};
 }
 
 // The start of a figure of one panel per engine.
@@ -140,10 +140,11 @@ FigureRef paper_figure(Plotter& plot, const Report& r, const EngineData& e,
   const char* units[4] = {"theta (rad)", "x (m)", "thetadot (rad/s)", "xdot (m/s)"};
   const char* figs[4] = {"Fig. 7", "Fig. 8", "Fig. 9", "Fig. 10"};
   const int rows = std::max<int>(1, static_cast<int>(drawn.size()));
-  const Grid grid{1300, 75 + rows * 190 + 30, rows, 4, 75, 30, 62, 14, 22, 16};
+  const Grid grid{1300, 75 + rows * 150 + 30, rows, 4, 75, 30, 62, 14, 22, 16};
   std::string body = fmt::format(
       "set multiplot title {} noenhanced font ',13'\n"
-      "set key at screen 0.5,{:.4f} center top horizontal noenhanced font ',11' samplen 4\n"
+      "set key at screen 0.5,{:.4f} center top horizontal maxrows 1 noenhanced font ',11' samplen "
+      "4 width 2\n"
       "set tics font ',8'\nset title font ',10' offset 0,-0.6\nset format y '%.2g'\n",
       gp_quote(fmt::format("{} on {}, dt = {} s: each variant against the nonlinear reference "
                            "and the eigen-solution",
@@ -188,11 +189,9 @@ FigureRef paper_figure(Plotter& plot, const Report& r, const EngineData& e,
       e.id + "_paper", grid.width, grid.height,
       fmt::format("{}: theta, x, thetadot and xdot against both models", e.name),
       fmt::format(
-          "The paper's Figures 7 to 10 for every variant of {} on {} at dt = {} s, a row per "
-          "variant: the engine (its colour and line style, as in every figure), the nonlinear "
-          "reference (dashed black) and the eigen-solution of the linearised model (dash-dot "
-          "grey), as the paper draws its physical, nonlinear and linear models. Each column "
-          "has the same axes in every row.{}",
+          "Every variant of {} on {} at dt = {} s, a row each: the engine (its colour and line "
+          "style), the nonlinear reference (dashed black), the eigen-solution (dash-dot grey); "
+          "each column has the same axes in every row.{}",
           e.name, r.scenario, dt_str(r.dt),
           diverged.empty() ? std::string()
                            : fmt::format(" {} diverged; the axes keep the references' range.",

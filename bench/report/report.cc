@@ -111,8 +111,9 @@ std::map<std::size_t, std::string> paper_figures_section(Document& doc, Plotter&
   doc.heading(2, "Each variant against both models (the paper's Figures 7 to 10)", "paper-figures");
   doc.paragraph(fmt::format(
       "For each engine variant on {} at dt = {} s: theta(t), x(t), thetadot(t) and xdot(t) of "
-      "the engine, the nonlinear reference and the eigen-solution, a row of four panels per "
-      "variant and a figure per engine.",
+      "the engine, the nonlinear reference and the eigen-solution, as the paper draws its "
+      "physical, nonlinear and linear models: a row of four panels per variant, a figure per "
+      "engine.",
       r.scenario, dt_str(r.dt)));
   std::vector<std::string> absent;
   for (const EngineData& e : r.engines) {

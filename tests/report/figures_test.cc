@@ -80,7 +80,8 @@ std::string match(const std::string& text, const std::regex& re) {
 std::vector<Series> series_of(const std::string& command) {
   static const std::regex file(R"(^\s*'([^']*)')"), column(R"(using\s+\S+?:'([^']+)')"),
       colour(R"(lc\s+(?:rgb\s+)?'([^']+)')"), variable(R"(lc\s+rgb\s+(variable))"),
-      dash(R"(\bdt\s+(\([0-9,]+\)|[0-9]+))"), title(R"(title\s+'((?:[^']|'')*)')");
+      dash(R"(\bdt\s+(\([0-9,]+\)|[0-9]+))"), point(R"(\bpt\s+([0-9]+))"),
+      points(R"(with\s+points)"), title(R"(title\s+'((?:[^']|'')*)')");
   std::vector<Series> out;
   std::string last_file;
   for (const std::string& item : top_level_split(command.substr(command.find("plot ") + 5))) {
@@ -92,8 +93,11 @@ std::vector<Series> series_of(const std::string& command) {
     s.column = match(item, column);
     s.colour = match(item, colour);
     if (s.colour.empty()) s.colour = match(item, variable);
+    // A line's style is its dash type; points alone have none, their
+    // point type instead.
     s.dash = match(item, dash);
     if (s.dash.empty()) s.dash = "1";
+    if (std::regex_search(item, points)) s.dash = "points pt " + match(item, point);
     if (item.find("notitle") == std::string::npos) s.title = match(item, title);
     out.push_back(s);
   }
@@ -209,7 +213,10 @@ TEST_F(FiguresTest, EachVariantLooksTheSameInEveryFigure) {
   }
   // The frequency response's variant (mujoco:rk4) in its own style too.
   bool bode = false;
-  for (const auto& panel : plots()["bode-phase.gp"]) {
+  const auto figures = plots();
+  ASSERT_EQ(figures.count("bode-phase.gp"), 1u);
+  ASSERT_EQ(styles.count("v02-mujoco-rk4"), 1u);
+  for (const auto& panel : figures.at("bode-phase.gp")) {
     for (const Series& s : panel) {
       if (s.title.rfind("mujoco:rk4", 0) != 0) continue;
       bode = true;

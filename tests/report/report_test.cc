@@ -32,9 +32,10 @@ using modalbench::testing::read_text;
 const fs::path kBench = fs::path(MODALBENCH_SOURCE_DIR) / "tests/report/data/report_bench.json";
 
 // The page's height bound at 1400 px wide: a fixed part and a part per
-// variant of the sweep (PageHeightAtAScreenWidthScalesWithTheVariants).
-constexpr double kPageFixedPx = 0;
-constexpr double kPagePerVariantPx = 0;
+// variant of the sweep (PageHeightAtAScreenWidthScalesWithTheVariants),
+// chosen so that a main job's 21 variants come to 25,000 px.
+constexpr double kPageFixedPx = 12600;
+constexpr double kPagePerVariantPx = 590;
 
 struct Result {
   int exit_code;
@@ -165,17 +166,12 @@ TEST_F(ReportTest, PageRendersInChromiumWithEveryFigureLoaded) {
   // Every figure the issue asks for, for every variant and engine.
   std::vector<std::string> images;
   for (const Json& f : manifest["figures"]) images.push_back(f["image"]);
-  std::vector<std::string> expected = {"figures/modes.png", "figures/time_per_step.png",
-                                       "figures/work_precision.png"};
-  for (const char* v :
-       {"v01-mujoco-euler", "v02-mujoco-rk4", "v03-mujoco-implicit", "v04-ode-step"}) {
-    expected.push_back(fmt::format("figures/{}_paper.png", v));
-  }
-  for (const char* e : {"e1-mujoco", "e2-ode"}) {
-    for (const char* kind : {"error", "energy", "convergence"}) {
-      expected.push_back(fmt::format("figures/{}_{}.png", e, kind));
-    }
-  }
+  // The paper's figures one per engine (a row per variant), the errors,
+  // energy and convergence one each (a panel per engine).
+  const std::vector<std::string> expected = {
+      "figures/modes.png",           "figures/time_per_step.png", "figures/work_precision.png",
+      "figures/e1-mujoco_paper.png", "figures/e2-ode_paper.png",  "figures/error_time.png",
+      "figures/energy_time.png",     "figures/convergence.png"};
   for (const std::string& e : expected) {
     EXPECT_NE(std::find(images.begin(), images.end(), e), images.end()) << e;
   }
