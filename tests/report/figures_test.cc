@@ -1,11 +1,16 @@
 // Tests the report's figures as a reader compares them: each engine has one
 // colour and each variant one line style in every figure, no two series of
-// one figure are drawn alike, and the axes end where the data end. The
+// one figure are drawn alike, the axes end where the data end, and the page
+// stays short at a screen's width. The
 // gnuplot scripts the report writes under plots/ are read back and parsed.
+#include <unistd.h>
 #include <cmath>
+
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <optional>
 #include <regex>
 #include <set>
 #include <string>
@@ -14,6 +19,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "bench/report/plot.h"
 #include "tests/support.h"
@@ -24,8 +30,29 @@ namespace fs = std::filesystem;
 using modalbench::report::Plotter;
 using modalbench::report::SeriesStyle;
 using modalbench::testing::read_text;
+using Json = nlohmann::json;
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+// The value of the first `name="..."` attribute in `html`, or nullopt.
+std::optional<std::string> attribute(const std::string& html, const std::string& name) {
+  const std::string key = name + "=\"";
+  const auto at = html.find(key);
+  if (at == std::string::npos) return std::nullopt;
+  const auto begin = at + key.size();
+  return html.substr(begin, html.find('"', begin) - begin);
+}
 
 const fs::path kBench = fs::path(MODALBENCH_SOURCE_DIR) / "tests/report/data/report_bench.json";
+
+// The page's height bound at 1400 px wide: a fixed part and a part per
+// variant of the sweep (PageHeightAtAScreenWidthScalesWithTheVariants),
+// chosen so that a main job's 21 variants come to 25,000 px.
+constexpr double kPageFixedPx = 12600;
+constexpr double kPagePerVariantPx = 590;
 
 // One series of a plot command: its file (resolved for ''), the column it
 // draws, its colour and dash type, its title ("" for notitle).
@@ -263,6 +290,56 @@ TEST_F(FiguresTest, BodePlotsDrawDifferencesWithThePhaseUnwrapped) {
   for (std::size_t k = 1; k < phase.size(); ++k) {
     EXPECT_LT(std::abs(phase[k] - phase[k - 1]), 3.14159) << k;
   }
+}
+
+// The page's height at 1400 px wide, and its tables within the width. The
+// bound is per variant of the sweep, so that it scales to a main job's: see
+// docs/reports.md (Figures) for what it allows there.
+TEST_F(FiguresTest, PageHeightAtAScreenWidthScalesWithTheVariants) {
+  const fs::path dir = fs::temp_directory_path() / fmt::format("modalbench-height-{}", ::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path out = dir / "report";
+  fs::copy(report_, out, fs::copy_options::recursive);
+  const std::string checker = R"(<script>
+window.addEventListener('load', () => {
+  const wide = [];
+  for (const t of document.querySelectorAll('div.table'))
+    if (t.scrollWidth > t.clientWidth + 1) wide.push(t.querySelector('caption').innerText.slice(0, 60));
+  document.body.setAttribute('data-height', String(document.documentElement.scrollHeight));
+  document.body.setAttribute('data-page-width', String(document.documentElement.scrollWidth));
+  document.body.setAttribute('data-wide', wide.join(' | '));
+});
+</script>)";
+  std::string page = read_text(out / "index.html");
+  page.insert(page.rfind("</body>"), checker);
+  write_text(out / "height.html", page);
+  const std::string dump = (dir / "dom.html").string();
+  const std::string command = fmt::format(
+      "'{}' --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking "
+      "--disable-component-update --disable-sync --user-data-dir='{}' "
+      "--virtual-time-budget=10000 --window-size=1400,900 --dump-dom 'file://{}' >'{}' 2>'{}'",
+      MODALBENCH_CHROMIUM, (dir / "chromium-profile").string(), (out / "height.html").string(),
+      dump, (dir / "chromium.log").string());
+  ASSERT_EQ(std::system(command.c_str()), 0) << read_text(dir / "chromium.log");
+  const std::string dom = read_text(dump);
+  const std::optional<std::string> height = attribute(dom, "data-height");
+  const std::optional<std::string> width = attribute(dom, "data-page-width");
+  const std::optional<std::string> wide = attribute(dom, "data-wide");
+  ASSERT_TRUE(height && width && wide) << dom.substr(0, 500);
+  std::set<std::string> names;
+  for (const Json& row : Json::parse(read_text(report_.parent_path() / "sweep" / "summary.json"))) {
+    names.insert(row["engine"].get<std::string>() + ":" + row["variant"].get<std::string>());
+  }
+  const std::size_t variants = names.size();
+  ASSERT_EQ(variants, 4u);  // the fixture: MuJoCo's three variants and ode:step
+  // A page of fixed sections plus a share per variant (its row of the
+  // paper's figures, its rows of the tables and its lines in the text).
+  const double bound = kPageFixedPx + kPagePerVariantPx * static_cast<double>(variants);
+  EXPECT_LT(std::stod(*height), bound) << "page height at 1400 px wide";
+  EXPECT_LE(std::stod(*width), 1400.0);  // nothing wider than the window
+  EXPECT_EQ(*wide, "") << "tables wider than the page";
+  fs::remove_all(dir);
 }
 
 TEST(SeriesStyles, DistinctForManyEnginesAndVariantsAndStable) {

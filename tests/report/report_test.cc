@@ -13,7 +13,6 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -30,12 +29,6 @@ using Json = nlohmann::json;
 using modalbench::testing::read_text;
 
 const fs::path kBench = fs::path(MODALBENCH_SOURCE_DIR) / "tests/report/data/report_bench.json";
-
-// The page's height bound at 1400 px wide: a fixed part and a part per
-// variant of the sweep (PageHeightAtAScreenWidthScalesWithTheVariants),
-// chosen so that a main job's 21 variants come to 25,000 px.
-constexpr double kPageFixedPx = 12600;
-constexpr double kPagePerVariantPx = 590;
 
 struct Result {
   int exit_code;
@@ -251,53 +244,6 @@ window.addEventListener('load', () => {
                   MODALBENCH_CHROMIUM, flags, shot.string(), (out / "index.html").string());
   EXPECT_EQ(std::system(screenshot.c_str()), 0);
   EXPECT_GT(fs::file_size(shot), 10000u);
-}
-
-// The page's height at 1400 px wide, and its tables within the width. The
-// bound is per variant of the sweep, so that it scales to a main job's: see
-// docs/reports.md (Figures) for what it allows there.
-TEST_F(ReportTest, PageHeightAtAScreenWidthScalesWithTheVariants) {
-  const fs::path out = dir_ / "report";
-  const Result r = report(sweep_, out);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string checker = R"(<script>
-window.addEventListener('load', () => {
-  const wide = [];
-  for (const t of document.querySelectorAll('div.table'))
-    if (t.scrollWidth > t.clientWidth + 1) wide.push(t.querySelector('caption').innerText.slice(0, 60));
-  document.body.setAttribute('data-height', String(document.documentElement.scrollHeight));
-  document.body.setAttribute('data-page-width', String(document.documentElement.scrollWidth));
-  document.body.setAttribute('data-wide', wide.join(' | '));
-});
-</script>)";
-  std::string page = read_text(out / "index.html");
-  page.insert(page.rfind("</body>"), checker);
-  write_text(out / "height.html", page);
-  const std::string dump = (dir_ / "dom.html").string();
-  const std::string command = fmt::format(
-      "'{}' --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking "
-      "--disable-component-update --disable-sync --user-data-dir='{}' "
-      "--virtual-time-budget=10000 --window-size=1400,900 --dump-dom 'file://{}' >'{}' 2>'{}'",
-      MODALBENCH_CHROMIUM, (dir_ / "chromium-profile").string(), (out / "height.html").string(),
-      dump, (dir_ / "chromium.log").string());
-  ASSERT_EQ(std::system(command.c_str()), 0) << read_text(dir_ / "chromium.log");
-  const std::string dom = read_text(dump);
-  const std::optional<std::string> height = attribute(dom, "data-height");
-  const std::optional<std::string> width = attribute(dom, "data-page-width");
-  const std::optional<std::string> wide = attribute(dom, "data-wide");
-  ASSERT_TRUE(height && width && wide) << dom.substr(0, 500);
-  std::set<std::string> names;
-  for (const Json& row : Json::parse(read_text(sweep_ / "summary.json"))) {
-    names.insert(row["engine"].get<std::string>() + ":" + row["variant"].get<std::string>());
-  }
-  const std::size_t variants = names.size();
-  ASSERT_EQ(variants, 4u);  // the fixture: MuJoCo's three variants and ode:step
-  // A page of fixed sections plus a share per variant (its row of the
-  // paper's figures, its rows of the tables and its lines in the text).
-  const double bound = kPageFixedPx + kPagePerVariantPx * static_cast<double>(variants);
-  EXPECT_LT(std::stod(*height), bound) << "page height at 1400 px wide";
-  EXPECT_LE(std::stod(*width), 1400.0);  // nothing wider than the window
-  EXPECT_EQ(*wide, "") << "tables wider than the page";
 }
 
 TEST_F(ReportTest, ReadmeHasTheSameFiguresAndTables) {
