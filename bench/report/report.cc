@@ -180,6 +180,8 @@ void build_document(Document& doc, Plotter& plot, const Report& r, const Options
   about_section(doc, r, o.bench);
   findings_section(doc, r, ranking);
   missing_section(doc, r);
+  variants_section(doc, r);
+  scenarios_section(doc, r);
   if (baseline) baseline_section(doc, *baseline);
   eigen_section(doc, r, r.have_parameters ? std::optional(mode_figure(plot, r)) : std::nullopt);
 
@@ -197,6 +199,7 @@ void build_document(Document& doc, Plotter& plot, const Report& r, const Options
   cost_sections(doc, plot, r);
   ranking_section(doc, r, ranking);
   jobs_section(doc, r);
+  glossary_section(doc);
 
   doc.heading(2, "Files", "files");
   doc.paragraph(
