@@ -167,12 +167,24 @@ void tables_section(Document& doc, const Report& r) {
       "Measured by projecting each trajectory onto the modal coordinates and fitting damped "
       "sinusoids (docs/model.md); the same estimator on the nonlinear reference gives the "
       "nonlinear system's own frequencies at this amplitude, which differ from the "
-      "eigen-solution's by the linearisation. The growth rate is the numerical damping "
-      "(negative) or excitation (positive) of each mode.");
-  Table f{{"variant", "status", "omega 1 measured (rad/s)", "omega 1 reference", "omega 1 eigen",
-           "rel. to reference", "omega 2 measured (rad/s)", "omega 2 reference", "omega 2 eigen",
-           "rel. to reference", "growth 1 (1/s)", "growth 2 (1/s)"},
-          {}};
+      "eigen-solution's by the linearisation.");
+  std::vector<const SummaryRow*> focus_rows;
+  for (const VariantData& v : r.variants) {
+    if (v.row != nullptr && v.row->status == "ok") focus_rows.push_back(v.row);
+  }
+  const double resolution = damping_resolution(focus_rows);
+  doc.paragraph(fmt::format(
+      "The numerical damping of each mode is the engine's fitted damping ratio minus the "
+      "reference's by the same estimator, positive where the engine damps more than the "
+      "reference (the Damping section's sign). The estimator's resolution here, its own error "
+      "on the reference against the exact damping ratio (the largest over both modes and these "
+      "jobs), is {}; a difference no larger reads \"below resolution\".",
+      sci(resolution)));
+  Table f{
+      {"variant", "status", "omega 1 measured (rad/s)", "omega 1 reference", "omega 1 eigen",
+       "rel. to reference", "omega 2 measured (rad/s)", "omega 2 reference", "omega 2 eigen",
+       "rel. to reference", "numerical damping 1 (zeta minus reference)", "numerical damping 2"},
+      {}};
   Table e{{"variant", "status", "RMS theta (rad)", "of peak", "max theta (rad)", "RMS x (m)",
            "RMS thetadot (rad/s)", "RMS xdot (m/s)", "RMS theta vs eigen-solution (rad)"},
           {}};
@@ -198,7 +210,8 @@ void tables_section(Document& doc, const Report& r) {
     f.rows.push_back({v.full, status_cell(v), number(sig(w1, 9)), number(sig(r1, 9)),
                       number(sig(m.omega[0], 9)), number(rel(w1, r1)), number(sig(w2, 9)),
                       number(sig(r2, 9)), number(sig(m.omega[1], 9)), number(rel(w2, r2)),
-                      number(sci(m.modal_damping[0])), number(sci(m.modal_damping[1]))});
+                      v.row ? damping_cell(numerical_damping(*v.row, 0), resolution) : Cell("-"),
+                      v.row ? damping_cell(numerical_damping(*v.row, 1), resolution) : Cell("-")});
     const ErrorStats& n = m.vs_nonlinear;
     e.rows.push_back({v.full, status_cell(v), number(sci(n.rms[0])),
                       number(sci(n.rms_normalized[0])), number(sci(n.max[0])),

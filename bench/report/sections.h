@@ -63,6 +63,21 @@ void ranking_section(Document& doc, const Report& r, const Ranking& k);
 /// Every job that did not run to the end normally.
 void jobs_section(Document& doc, const Report& r);
 
+/// The damping estimator's resolution over `rows` (the ok jobs of one
+/// scenario): its own error on the nonlinear reference against the exact
+/// damping ratio, |reference - exact|, the largest over both modes and the
+/// jobs (docs/reports.md); NaN where no job measured it.
+double damping_resolution(const std::vector<const SummaryRow*>& rows);
+
+/// Numerical damping of mode `mode` (0 or 1) of `row`: its measured damping
+/// ratio minus the reference's by the same estimator, positive where the
+/// engine damps more than the reference; NaN where not measured.
+double numerical_damping(const SummaryRow& row, std::size_t mode);
+
+/// A numerical damping as a table cell: signed, or "below resolution" where
+/// its magnitude is at most `resolution`; "-" where not measured.
+Cell damping_cell(double difference, double resolution);
+
 class Plotter;
 /// The damping section (sections_damping.cc): numerical damping on
 /// `damped`, per variant and dt, with a figure and findings; the error on

@@ -1,9 +1,9 @@
 // The report's damping section: on the `damped` scenario, each variant's
-// measured damping ratio per mode beside the nonlinear reference's (the same
-// estimator, docs/model.md section 7) and the exact one, the numerical
-// damping (their difference) at every dt, a figure of it, and findings
-// computed from it; and the `resonance` scenario's error against the
-// reference as the response grows.
+// numerical damping per mode (its measured damping ratio minus the nonlinear
+// reference's by the same estimator, docs/model.md section 7) at every dt,
+// against the estimator's resolution, a figure of it, and findings computed
+// from it; and the `resonance` scenario's error against the reference as the
+// response grows. The damping helpers the frequencies table shares are here.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -33,11 +33,13 @@ std::map<double, const SummaryRow*> rows_of(const Report& r, const VariantData& 
   return out;
 }
 
-// Numerical damping of mode i (1 or 2): measured minus the reference's.
-double numerical_damping(const SummaryRow& row, int mode) {
-  if (row.status != "ok") return kNaN;
-  const std::size_t i = static_cast<std::size_t>(mode - 1);
-  return measured(row, &Measured::measured_zeta, i) - measured(row, &Measured::reference_zeta, i);
+// The ok jobs of `scenario`, at every dt.
+std::vector<const SummaryRow*> ok_rows(const Report& r, const std::string& scenario) {
+  std::vector<const SummaryRow*> out;
+  for (const SummaryRow& row : r.results.summary) {
+    if (row.scenario == scenario && row.status == "ok") out.push_back(&row);
+  }
+  return out;
 }
 
 // The time steps the sweep ran `scenario` at (a sweep file can give a
@@ -88,11 +90,18 @@ struct NumericalDamping {
     double value = 0.0;
     std::string variant;
   };
-  std::map<double, Worst> most;  // by dt: the largest |numerical damping| of mode 1
+  double resolution = kNaN;
+  std::map<double, Worst> most;  // by dt: the largest |numerical damping| of mode 1, resolved
   std::vector<std::string> negative;
+  int shown = 0, below = 0;  // values shown, and of those below the resolution
 };
 
+bool resolved(double d, double resolution) {
+  return std::isfinite(d) && !(std::isfinite(resolution) && std::abs(d) <= resolution);
+}
+
 void fill_numerical_damping(NumericalDamping& n, const Report& r) {
+  n.resolution = damping_resolution(ok_rows(r, kDamped));
   const std::vector<double> damped_dts = dts_of(r, kDamped);
   for (double dt : damped_dts) {
     n.table.header.push_back(fmt::format("dt {} s: mode 1, mode 2", dt_str(dt)));
@@ -111,27 +120,39 @@ void fill_numerical_damping(NumericalDamping& n, const Report& r) {
         row.push_back(Cell(status_text(*it->second), Cell::Tone::kBad));
         continue;
       }
-      const double d1 = numerical_damping(*it->second, 1);
-      const double d2 = numerical_damping(*it->second, 2);
-      row.push_back(number(fmt::format("{}, {}", sci(d1), sci(d2))));
+      const double d1 = numerical_damping(*it->second, 0);
+      const double d2 = numerical_damping(*it->second, 1);
+      const Cell c1 = damping_cell(d1, n.resolution), c2 = damping_cell(d2, n.resolution);
+      row.push_back(number(fmt::format("{}, {}", c1.text, c2.text)));
       n.csv << v.full << ',' << csv_number(dt) << ',' << csv_number(d1) << ',' << csv_number(d2)
             << '\n';
-      if (std::isfinite(d1) && std::abs(d1) > std::abs(n.most[dt].value)) {
+      for (double d : {d1, d2}) {
+        n.shown += std::isfinite(d) ? 1 : 0;
+        n.below += std::isfinite(d) && !resolved(d, n.resolution) ? 1 : 0;
+      }
+      if (resolved(d1, n.resolution) && std::abs(d1) > std::abs(n.most[dt].value)) {
         n.most[dt] = {d1, v.full};
       }
-      if (dt == r.dt && d1 < 0.0) n.negative.push_back(fmt::format("{} ({})", v.full, sci(d1)));
+      if (dt == r.dt && resolved(d1, n.resolution) && d1 < 0.0) {
+        n.negative.push_back(fmt::format("{} ({:+.2e})", v.full, d1));
+      }
     }
     n.table.rows.push_back(std::move(row));
   }
 }
 
-FigureRef numerical_damping_figure(Plotter& plot, const Report& r, const std::string& csv) {
+FigureRef numerical_damping_figure(Plotter& plot, const Report& r, const std::string& csv,
+                                   double resolution) {
   const std::string data = plot.data("numerical_damping.csv", csv);
   std::string body = fmt::format(
       "set logscale xy\nset format x '10^{{%L}}'\nset format y '10^{{%L}}'\n"
-      "set xlabel 'dt (s)'\nset ylabel '|numerical damping ratio| of mode 1'\n"
+      "set xlabel 'dt (s)'\nset ylabel '|numerical damping| of mode 1 (damping ratio)'\n"
       "set key outside right noenhanced\nplot ");
   std::vector<std::string> curves;
+  if (std::isfinite(resolution) && resolution > 0.0) {
+    curves.push_back(fmt::format("{} with lines dt 2 lw 2 lc rgb 'gray40' title {}",
+                                 csv_number(resolution), gp_quote("the estimator's resolution")));
+  }
   for (const VariantData& v : r.variants) {
     curves.push_back(fmt::format(
         "'{}' using (stringcolumn(1) eq {} ? $2 : NaN):(abs($3)) with linespoints title {}", data,
@@ -140,25 +161,32 @@ FigureRef numerical_damping_figure(Plotter& plot, const Report& r, const std::st
   body += fmt::format("{}\n", fmt::join(curves, ", \\\n     "));
   return plot.figure(
       "numerical-damping", 1100, 600, "Numerical damping against the step, on damped",
-      "Each variant's |measured minus reference damping ratio| of mode 1 on damped, at every "
-      "dt of the sweep (log axes; the table above has the sign and mode 2).",
+      "Each variant's |damping ratio minus the reference's| of mode 1 on damped, at every dt of "
+      "the sweep (log axes; the table above has the sign and mode 2). Points under the dashed "
+      "line, the estimator's resolution, cannot be told from the estimator's own error.",
       body, {data});
 }
 
 std::vector<std::string> damping_findings(const NumericalDamping& n, const Report& r,
                                           double exact_zeta_1) {
   std::vector<std::string> items;
+  if (n.shown > 0 && std::isfinite(n.resolution)) {
+    items.push_back(
+        fmt::format("{} of the {} numerical dampings measured (both modes, every dt) are below the "
+                    "estimator's resolution, {}: no finding is drawn from them.",
+                    n.below, n.shown, sci(n.resolution)));
+  }
   for (const auto& [dt, w] : n.most) {
     if (w.variant.empty()) continue;
     items.push_back(
         fmt::format("At dt = {} s the largest numerical damping of mode 1 in size is "
-                    "{}'s: {} ({} of the exact damping ratio).",
-                    dt_str(dt), w.variant, sci(w.value), sci(w.value / exact_zeta_1)));
+                    "{}'s: {:+.2e} ({} of the exact damping ratio).",
+                    dt_str(dt), w.variant, w.value, sci(w.value / exact_zeta_1)));
   }
   if (!n.negative.empty()) {
     items.push_back(fmt::format(
-        "At dt = {} s these variants damp mode 1 less than the system does (negative numerical "
-        "damping, energy the scheme adds): {}.",
+        "At dt = {} s these variants damp mode 1 less than the reference does, by more than the "
+        "resolution (negative numerical damping, energy the scheme adds): {}.",
         dt_str(r.dt), fmt::join(n.negative, ", ")));
   }
   return items;
@@ -196,6 +224,32 @@ void resonance_section(Document& doc, const Report& r) {
 
 }  // namespace
 
+double damping_resolution(const std::vector<const SummaryRow*>& rows) {
+  double out = kNaN;
+  for (const SummaryRow* row : rows) {
+    for (std::size_t m = 0; m < 2; ++m) {
+      const double d = std::abs(measured(*row, &Measured::reference_zeta, m) -
+                                measured(*row, &Measured::exact_zeta, m));
+      if (std::isfinite(d) && !(d <= out)) out = d;
+    }
+  }
+  return out;
+}
+
+double numerical_damping(const SummaryRow& row, std::size_t mode) {
+  if (row.status != "ok") return kNaN;
+  return measured(row, &Measured::measured_zeta, mode) -
+         measured(row, &Measured::reference_zeta, mode);
+}
+
+Cell damping_cell(double difference, double resolution) {
+  if (!std::isfinite(difference)) return Cell("-");
+  if (std::isfinite(resolution) && std::abs(difference) <= resolution) {
+    return Cell("below resolution", Cell::Tone::kNote);
+  }
+  return number(fmt::format("{:+.2e}", difference));
+}
+
 void damping_section(Document& doc, const Report& r, Plotter& plot) {
   doc.heading(2, "Damping", "damping");
   if (!has_scenario(r, kDamped)) {
@@ -205,21 +259,24 @@ void damping_section(Document& doc, const Report& r, Plotter& plot) {
     return;
   }
   const Ratios z = damping_ratios(r);
+  NumericalDamping n;
+  fill_numerical_damping(n, r);
   doc.paragraph(fmt::format(
       "On damped (free decay with hinge and cart damping): each mode's damping ratio as the "
       "modal fit measures it, zeta = -sigma / omega from the fitted decay rate sigma, for the "
-      "engine and, with the same estimator, for the nonlinear reference; their difference is "
-      "the numerical damping the variant adds (positive) or removes (negative). The exact "
-      "damping ratios of the linearised system are {} and {}; the estimator gives {} and {} "
-      "on the nonlinear reference (the difference is the estimator's own, on a nonlinear "
-      "response with complex modes, and cancels in the numerical damping).",
-      sig(z.exact[0], 6), sig(z.exact[1], 6), sig(z.reference[0], 6), sig(z.reference[1], 6)));
-
-  NumericalDamping n;
-  fill_numerical_damping(n, r);
-  doc.table("Numerical damping on damped: measured minus reference damping ratio, per mode",
+      "engine and, with the same estimator, for the nonlinear reference. The numerical damping "
+      "is their difference, the engine's minus the reference's: positive where the engine "
+      "damps more than the reference, negative where it damps less (energy the scheme adds), "
+      "the sign the whole report uses. The exact damping ratios of the linearised system are "
+      "{} and {}; the estimator gives {} and {} on the nonlinear reference. The larger of "
+      "those two errors of the estimator, over every job on damped, is its resolution, {} (a "
+      "cautious one: it holds the nonlinearity's share too): a difference no larger is shown "
+      "as \"below resolution\", not as a finding.",
+      sig(z.exact[0], 6), sig(z.exact[1], 6), sig(z.reference[0], 6), sig(z.reference[1], 6),
+      sci(n.resolution)));
+  doc.table("Numerical damping on damped: damping ratio minus the reference's, per mode",
             std::move(n.table));
-  doc.figure(numerical_damping_figure(plot, r, n.csv.str()));
+  doc.figure(numerical_damping_figure(plot, r, n.csv.str(), n.resolution));
   const std::vector<std::string> items = damping_findings(n, r, z.exact[0]);
   if (!items.empty()) doc.list(items);
 

@@ -91,8 +91,9 @@ void system_section(Document& doc, const Report& r) {
       "Measured frequencies: each mode's frequency from a least-squares fit of damped sinusoids "
       "to the trajectory projected on the mode shapes, beside the eigen-solution's and the same "
       "fit of the nonlinear reference.",
-      "Growth rate (numerical damping): the same fit's decay rate sigma per mode, 1/s; negative "
-      "is numerical damping, positive numerical excitation.",
+      "Numerical damping: the same fit's damping ratio per mode, the engine's minus the "
+      "reference's; positive where the engine damps more than the reference, \"below "
+      "resolution\" where it is within the estimator's own error on the reference.",
       "Diverged: the state became non-finite or |theta| or |x| passed 1e3.",
       "Observed order: the least-squares slope of log RMS theta error on log dt over the time "
       "steps in the asymptotic range (error below a tenth of the peak, above the round-off "
