@@ -3,8 +3,8 @@
 # every scenario of scenarios/main-sweep.toml, at its own duration and four
 # time steps: the default sweep without dt = 1e-4),
 # the timing benchmark of the steps the report plots, the frequency
-# responses, the stability boundary of every variant on paper, stiff and
-# damped, and the report of them all. Prints where the report is and how long each part took.
+# responses, the stability boundary of every variant on every scenario of
+# the sweep, and the report of them all. Prints where the report is and how long each part took.
 #
 #   scripts/report.sh [OUT_DIR]     (default: results/<UTC date and time>)
 #
@@ -77,15 +77,21 @@ for ev in $first_order; do
 done
 frf_s=$(seconds_since "$t")
 
-# 4. The stability boundary of every variant on the three scenarios the
-#    report compares it on (undamped, stiff, damped): about 40 s on 2 cores.
-#    Into the sweep's folder, where the report reads it (as sweep --stability
-#    writes it, which would search every scenario of the sweep).
+# 4. The stability boundary of every variant on every scenario the sweep ran
+#    (read from its job folders, <variant>__<scenario>__dt<dt>), each over
+#    its scenario's full duration (docs/stability.md says what a cheaper
+#    search would trade). Into the sweep's folder, where the report reads it
+#    (as sweep --stability writes it). Each scenario's time goes to
+#    stability-times.txt.
 t=$(now_ms)
 mkdir -p "$out/sweep/stability"
-for s in paper stiff damped; do
+scenarios=$(find "$out/sweep" -mindepth 1 -maxdepth 1 -type d -name '*__*__dt*' -printf '%f\n' |
+  awk -F'__' '!seen[$2]++ { print $2 }')
+for s in $scenarios; do
+  ts=$(now_ms)
   "$bin/modalbench" stability --engine '*:*' --scenario "$s" --jobs "$jobs" \
     --out "$out/sweep/stability/$s" >"$out/stability-$s.txt"
+  echo "$s $(seconds_since "$ts") s" >>"$out/stability-times.txt"
 done
 stability_s=$(seconds_since "$t")
 
