@@ -9,6 +9,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -313,9 +315,10 @@ TEST_F(ReportTest, ConclusionsComeFromTheRun) {
   EXPECT_NE(html.find("Cheapest step: mujoco:euler, 900 ns"), std::string::npos);
 }
 
-// The damping section's numbers are the sweep's: each variant's measured
-// minus reference damping ratio, per mode and dt; without a damped job it
-// says so.
+// The damping section's numbers are the sweep's: each variant's damping
+// ratio minus the reference's, per mode and dt, signed (positive damps
+// more), or "below resolution" within the estimator's error on the
+// reference; without a damped job it says so.
 TEST_F(ReportTest, TheDampingSectionIsComputedFromTheDampedJobs) {
   const fs::path out = dir_ / "report";
   ASSERT_EQ(report(sweep_, out).exit_code, 0);
@@ -324,7 +327,20 @@ TEST_F(ReportTest, TheDampingSectionIsComputedFromTheDampedJobs) {
   ASSERT_NE(section, std::string::npos);
   const std::string damping = md.substr(section, md.find("\n## ", section + 4) - section);
   const Json summary = Json::parse(read_text(sweep_ / "summary.json"));
-  int checked = 0;
+  double resolution = 0.0;
+  for (const Json& row : summary) {
+    if (row["scenario"] != "damped" || row["status"] != "ok") continue;
+    for (const char* m : {"1", "2"}) {
+      resolution =
+          std::max(resolution, std::abs(row[std::string("reference_zeta_") + m].get<double>() -
+                                        row[std::string("exact_zeta_") + m].get<double>()));
+    }
+  }
+  ASSERT_GT(resolution, 0.0);
+  const auto cell_of = [&](double d) {
+    return std::abs(d) <= resolution ? std::string("below resolution") : fmt::format("{:+.2e}", d);
+  };
+  int checked = 0, resolved = 0, below = 0;
   for (const Json& row : summary) {
     if (row["scenario"] != "damped" || row["status"] != "ok") continue;
     const std::string variant = fmt::format("| {}:{} |", row["engine"].get<std::string>(),
@@ -332,13 +348,16 @@ TEST_F(ReportTest, TheDampingSectionIsComputedFromTheDampedJobs) {
     const auto line_at = damping.find(variant);
     ASSERT_NE(line_at, std::string::npos) << variant;
     const std::string line = damping.substr(line_at, damping.find('\n', line_at) - line_at);
-    const std::string cell =
-        fmt::format("{:.3e}, {:.3e}",
-                    row["measured_zeta_1"].get<double>() - row["reference_zeta_1"].get<double>(),
-                    row["measured_zeta_2"].get<double>() - row["reference_zeta_2"].get<double>());
+    const double d1 = row["measured_zeta_1"].get<double>() - row["reference_zeta_1"].get<double>();
+    const double d2 = row["measured_zeta_2"].get<double>() - row["reference_zeta_2"].get<double>();
+    const std::string cell = cell_of(d1) + ", " + cell_of(d2);
     EXPECT_NE(line.find(cell), std::string::npos) << line << " lacks " << cell;
+    for (double d : {d1, d2}) (std::abs(d) <= resolution ? below : resolved) += 1;
     ++checked;
   }
+  // Both kinds of cell are checked, a difference and one below resolution.
+  EXPECT_GT(resolved, 0);
+  EXPECT_GT(below, 0);
   EXPECT_EQ(checked, 12);  // four variants at three steps
   EXPECT_NE(damping.find("figures/numerical-damping.png"), std::string::npos);
 

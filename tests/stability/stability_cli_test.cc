@@ -149,7 +149,7 @@ TEST_F(StabilityCliTest, SweepStabilityAndTheReport) {
   ASSERT_NE(at, std::string::npos);
   const std::string section = md.substr(at, 4000);
   EXPECT_NE(section.find("mujoco:euler"), std::string::npos) << section;
-  EXPECT_NE(section.find("(2)"), std::string::npos) << section;  // the theory beside it
+  EXPECT_NE(section.find("; theory 2)"), std::string::npos) << section;  // the theory beside it
   EXPECT_NE(section.find("unstable at every dt tried"), std::string::npos) << section;
   // The findings, computed: mujoco:euler is the only boundary found on each
   // scenario, and semi-implicit Euler's is within 2 % of its theory.
