@@ -34,6 +34,8 @@ nav { font-size: .9em; margin: .4em 0 1em; }
 nav h2 { display: inline; font-size: 1em; border: 0; margin: 0; padding: 0; }
 nav ul { display: inline; margin: 0; padding: 0; }
 nav li { display: inline; }
+details { margin: .5em 0 1em; }
+summary { cursor: pointer; color: #1a4f8a; }
 nav li + li::before { content: " \00b7  "; }
 pre { background: #f6f8fa; border: 1px solid #ddd; padding: .6em .8em; overflow-x: auto;
       font-size: .88em; line-height: 1.3; }
@@ -109,6 +111,28 @@ void Document::table(std::string caption, Table t) {
   b.text = std::move(caption);
   b.table = std::move(t);
   blocks_.push_back(std::move(b));
+}
+
+void Document::fold(std::string summary) {
+  Block b;
+  b.kind = Block::Kind::kFoldBegin;
+  b.text = std::move(summary);
+  blocks_.push_back(std::move(b));
+}
+
+void Document::unfold() {
+  Block b;
+  b.kind = Block::Kind::kFoldEnd;
+  blocks_.push_back(std::move(b));
+}
+
+void Document::fold_since(std::size_t first, std::string summary) {
+  if (first >= blocks_.size()) return;
+  Block b;
+  b.kind = Block::Kind::kFoldBegin;
+  b.text = std::move(summary);
+  blocks_.insert(blocks_.begin() + static_cast<std::ptrdiff_t>(first), std::move(b));
+  unfold();
 }
 
 void Document::figure(FigureRef f) {
@@ -243,6 +267,12 @@ std::string render_html(const Document& doc) {
             escape_html(f.caption), files);
         break;
       }
+      case Block::Kind::kFoldBegin:
+        out += fmt::format("<details><summary>{}</summary>\n", escape_html(b.text));
+        break;
+      case Block::Kind::kFoldEnd:
+        out += "</details>\n";
+        break;
     }
   }
   out += "</body>\n</html>\n";
@@ -321,6 +351,12 @@ std::string render_markdown(const Document& doc) {
                            f.image, escape_markdown(f.title), escape_markdown(f.caption), files);
         break;
       }
+      case Block::Kind::kFoldBegin:
+        out += fmt::format("<details><summary>{}</summary>\n\n", escape_html(b.text));
+        break;
+      case Block::Kind::kFoldEnd:
+        out += "</details>\n\n";
+        break;
     }
   }
   return out;

@@ -41,7 +41,9 @@ struct Block {
     kList,
     kTable,
     kFigure,
-    kPreformatted
+    kPreformatted,
+    kFoldBegin,  ///< the start of reference material shown on request; `text` says what it is
+    kFoldEnd
   } kind = Kind::kParagraph;
   int level = 2;                   ///< heading level
   std::string text;                ///< heading, paragraph or preformatted; a table's caption
@@ -65,6 +67,13 @@ class Document {
   void list(std::vector<std::string> items);
   void table(std::string caption, Table t);
   void figure(FigureRef f);
+  /// The blocks until `unfold` are reference material: folded away on the
+  /// page behind a line saying what they are (`summary`), so that the page
+  /// reads in one pass; README.md folds them the same way.
+  void fold(std::string summary);
+  void unfold();
+  /// Folds the blocks from index `first` (of blocks()) to the end.
+  void fold_since(std::size_t first, std::string summary);
 
   const std::string& title() const { return title_; }
   const std::vector<Block>& blocks() const { return blocks_; }

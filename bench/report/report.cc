@@ -163,6 +163,16 @@ void cost_sections(Document& doc, Plotter& plot, const Report& r) {
   }
 }
 
+// Runs `section`, which writes one section, and folds what it wrote after
+// its heading behind `summary`: reference material the verdict and the
+// findings summarise.
+template <typename Section>
+void folded(Document& doc, const std::string& summary, Section&& section) {
+  const std::size_t heading = doc.blocks().size();
+  section();
+  doc.fold_since(heading + 1, summary);
+}
+
 // Every section of the page, in order.
 void build_document(Document& doc, Plotter& plot, const Report& r, const Options& o,
                     const std::optional<compare::Comparison>& baseline,
@@ -176,28 +186,36 @@ void build_document(Document& doc, Plotter& plot, const Report& r, const Options
       "(see The system): the paper's Figures 6 to 10 for every variant, then the engines "
       "against each other. Every number and every statement here is computed from the results "
       "named below.");
-  system_section(doc, r);
+  folded(doc, "The system: its sketch, equations and parameters (show)",
+         [&] { system_section(doc, r); });
   about_section(doc, r, o.bench);
   findings_section(doc, r, ranking);
   missing_section(doc, r);
   variants_section(doc, r);
   scenarios_section(doc, r);
   if (baseline) baseline_section(doc, *baseline);
-  eigen_section(doc, r, r.have_parameters ? std::optional(mode_figure(plot, r)) : std::nullopt);
+  folded(doc, "The natural frequencies and mode shapes against the paper's (show)", [&] {
+    eigen_section(doc, r, r.have_parameters ? std::optional(mode_figure(plot, r)) : std::nullopt);
+  });
 
-  const std::map<std::size_t, std::string> error_files = paper_figures_section(doc, plot, r);
-  error_time_section(doc, plot, r, error_files);
+  std::map<std::size_t, std::string> error_files;
+  folded(doc, "The paper's Figures 7 to 10 for every variant, one figure per engine (show)",
+         [&] { error_files = paper_figures_section(doc, plot, r); });
+  folded(doc, "Error and energy over time, and each variant's numbers (show)",
+         [&] { error_time_section(doc, plot, r, error_files); });
 
   doc.heading(2, "Convergence", "convergence");
   doc.figure(convergence_figure(plot, r));
   order_table(doc, r);
 
-  damping_section(doc, r, plot);
-  precision_section(doc, r, plot);
+  folded(doc, "Numerical damping of every variant (show)", [&] { damping_section(doc, r, plot); });
+  folded(doc, "Float against double: the same schemes in both precisions (show)",
+         [&] { precision_section(doc, r, plot); });
   stability_section(doc, r, plot);
   frf_section(doc, frfs, plot);
   cost_sections(doc, plot, r);
-  ranking_section(doc, r, ranking);
+  folded(doc, "The engines ranked on every accuracy target and cost budget (show)",
+         [&] { ranking_section(doc, r, ranking); });
   jobs_section(doc, r);
   glossary_section(doc);
 

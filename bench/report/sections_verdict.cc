@@ -1,4 +1,5 @@
 // The report's first section: the verdict, engine against need.
+#include <cctype>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -11,10 +12,13 @@ namespace modalbench::report {
 
 namespace {
 
+// The pick, and how many tie with it (the sentences below the table, and
+// report.json, name them).
 std::string with_ties(const std::string& best, const std::vector<std::string>& ties) {
   if (best.empty()) return "-";
   if (ties.empty()) return best;
-  return fmt::format("{} (ties: {})", best, fmt::join(ties, ", "));
+  if (ties.size() == 1) return fmt::format("{} (tie: {})", best, ties.front());
+  return fmt::format("{} (+{} tied)", best, ties.size());
 }
 
 std::string dt_max_text(const VerdictEngine& e) {
@@ -26,13 +30,17 @@ std::string dt_max_text(const VerdictEngine& e) {
 
 std::string ns_text(const VerdictEngine& e) {
   if (!std::isfinite(e.ns_per_step)) return "-";
-  return e.spread ? fmt::format("{} ± {:.0f} %", sig(e.ns_per_step, 3), *e.spread * 50.0)
-                  : fmt::format("{} (spread unknown)", sig(e.ns_per_step, 3));
+  const std::string ns =
+      e.ns_per_step >= 100.0 ? fmt::format("{:.0f}", e.ns_per_step) : sig(e.ns_per_step, 3);
+  return e.spread ? fmt::format("{} ± {:.0f} %", ns, *e.spread * 50.0)
+                  : fmt::format("{} (spread unknown)", ns);
 }
 
 std::string damping_text(const VerdictEngine& e, double resolution) {
   std::vector<std::string> modes;
+  bool below = true;
   for (double d : e.damping_difference) {
+    below = below && std::isfinite(d) && std::isfinite(resolution) && std::abs(d) <= resolution;
     if (!std::isfinite(d)) {
       modes.push_back("-");
     } else if (std::isfinite(resolution) && std::abs(d) <= resolution) {
@@ -41,7 +49,7 @@ std::string damping_text(const VerdictEngine& e, double resolution) {
       modes.push_back(fmt::format("{:+.2e}", d));
     }
   }
-  return fmt::format("{}", fmt::join(modes, " / "));
+  return below ? std::string("below resolution") : fmt::format("{}", fmt::join(modes, " / "));
 }
 
 }  // namespace
@@ -49,15 +57,13 @@ std::string damping_text(const VerdictEngine& e, double resolution) {
 void verdict_section(Document& doc, const Verdict& v) {
   doc.heading(2, "Verdict", "verdict");
   doc.paragraph(fmt::format(
-      "Which variant of each engine to choose, computed from this run on {} at dt = {} s. "
-      "Errors within {:.0f} % of each other tie, and so do timings within their spread; a cost "
-      "known only as an upper bound is not ranked. The figures are of each engine's most "
-      "accurate variant.",
-      v.scenario, dt_str(v.dt), kAccuracyMargin * 100.0));
+      "Which variant of each engine to choose, from this run on {} at dt = {} s; the figures "
+      "are of each engine's most accurate variant. Errors within {:.0f} % tie, so do timings "
+      "within their spread, and an upper bound is not ranked.",
+      scenario_label(v.scenario), dt_str(v.dt), kAccuracyMargin * 100.0));
   Table t{{"engine", "most accurate variant", "RMS theta error (rad)",
-           fmt::format("cheapest to {} rad", sci(v.target)), "energy", "largest stable dt",
-           "ns per step (± half the spread)", "precision",
-           "damping ratio minus the reference's (mode 1 / 2)"},
+           fmt::format("cheapest to {} rad", sig(v.target, 2)), "energy", "largest stable dt",
+           "ns per step", "precision", "numerical damping (mode 1 / 2)"},
           {}};
   for (const VerdictEngine& e : v.engines) {
     t.rows.push_back({Cell(e.engine), Cell(with_ties(e.accurate, e.accurate_ties)),
@@ -74,7 +80,10 @@ void verdict_section(Document& doc, const Verdict& v) {
   doc.table("The verdict: each engine against each need", std::move(t));
   std::vector<std::string> items;
   for (const VerdictNeed& n : v.needs) {
-    items.push_back(fmt::format("For {}: {}", n.need, n.sentence));
+    std::string need = n.need;
+    if (!need.empty())
+      need[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(need[0])));
+    items.push_back(fmt::format("{}: {}", need, n.sentence));
   }
   doc.list(std::move(items));
 }

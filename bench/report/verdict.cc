@@ -198,7 +198,7 @@ VerdictNeed accuracy_need(const Verdict& out, const std::vector<const Candidate*
 }
 
 VerdictNeed cost_need(const Report& r, const std::vector<const Candidate*>& all) {
-  VerdictNeed n{"cost", fmt::format("least cost to {} rad", sci(kVerdictTarget)), "", {}};
+  VerdictNeed n{"cost", fmt::format("least cost to {} rad", sig(kVerdictTarget, 2)), "", {}};
   if (!r.bench) {
     n.sentence = "No timing benchmark was given (report --bench): cost is not compared.";
     return n;
@@ -209,7 +209,7 @@ VerdictNeed cost_need(const Report& r, const std::vector<const Candidate*>& all)
     n.sentence = fmt::format(
         "No variant reaches an RMS theta error of {} rad on {} at the "
         "sweep's steps.",
-        sci(kVerdictTarget), r.scenario);
+        sig(kVerdictTarget, 2), r.scenario);
     return n;
   }
   std::vector<std::string> values, bounds;
@@ -220,7 +220,7 @@ VerdictNeed cost_need(const Report& r, const std::vector<const Candidate*>& all)
   n.sentence = fmt::format(
       "Least CPU time per simulated second to an RMS theta error of {} rad "
       "on {}: ",
-      sci(kVerdictTarget), r.scenario);
+      sig(kVerdictTarget, 2), r.scenario);
   if (!values.empty()) {
     n.sentence += values.size() == 1
                       ? values.front()

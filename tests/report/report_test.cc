@@ -416,7 +416,9 @@ TEST_F(ReportTest, TheCostToAccuracySectionIsTheCostTable) {
   EXPECT_GT(reached, 0);
   EXPECT_GT(unreached, 0);                        // first order at 1e-9 rad on these steps
   EXPECT_NE(text.find("**"), std::string::npos);  // the cheapest, in bold
-  EXPECT_NE(text.find("times cheaper than the next"), std::string::npos) << text;
+  // The cheapest named; no factor over the next (ties are told by spreads).
+  EXPECT_NE(text.find("rad on paper: cheapest "), std::string::npos) << text;
+  EXPECT_EQ(text.find("times cheaper"), std::string::npos) << text;
   EXPECT_NE(text.find("Dynamics evaluations per simulated second"), std::string::npos);
   // The ranking says it uses these numbers.
   EXPECT_NE(md.find("as Cost to accuracy interpolates it"), std::string::npos);
