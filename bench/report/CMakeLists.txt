@@ -18,6 +18,7 @@ add_library(modalbench_report STATIC
   sections_findings.cc
   sections_baseline.cc
   sections_cost.cc
+  sections_coverage.cc
   sections_precision.cc
   sections_damping.cc
   sections_frf.cc

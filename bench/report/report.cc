@@ -190,7 +190,7 @@ void build_document(Document& doc, Plotter& plot, const Report& r, const Options
          [&] { system_section(doc, r); });
   about_section(doc, r, o.bench);
   findings_section(doc, r, ranking);
-  missing_section(doc, r);
+  missing_section(doc, r, frfs.size());
   variants_section(doc, r);
   scenarios_section(doc, r);
   if (baseline) baseline_section(doc, *baseline);

@@ -80,18 +80,23 @@ void about_section(Document& doc, const Report& r, const std::string& bench_path
   doc.table("The run this report is about", std::move(t));
 }
 
-void missing_section(Document& doc, const Report& r) {
+void missing_section(Document& doc, const Report& r, std::size_t frf_variants) {
   doc.heading(2, "What is missing", "missing");
   std::vector<std::string> items;
   for (const std::string& p : r.results.problems) items.push_back(p);
   for (const std::string& p : r.missing) items.push_back(p);
   if (items.empty()) {
     doc.paragraph(
-        fmt::format("Nothing: every job of the sweep ran, every file it wrote was "
+        fmt::format("No job or file: every job of the sweep ran, every file it wrote was "
                     "read, and the timings cover the figures ({}).",
                     status_counts(r.results.summary)));
   } else {
     doc.list(std::move(items));
+  }
+  const std::vector<std::string> coverage = coverage_items(r, frf_variants);
+  if (!coverage.empty()) {
+    doc.paragraph("What each part of the page covers, and why not the rest:");
+    doc.list(coverage);
   }
 }
 

@@ -44,12 +44,17 @@ void variants_section(Document& doc, const Report& r);
 void scenarios_section(Document& doc, const Report& r);
 void glossary_section(Document& doc);
 
+/// What each part of the page covers of the sweep, and why the rest is not
+/// there, one sentence each (sections_coverage.cc); `frf_variants`: the
+/// variants with a frequency response.
+std::vector<std::string> coverage_items(const Report& r, std::size_t frf_variants);
+
 struct Verdict;
 /// The verdict: each engine against each need, and a sentence per need.
 void verdict_section(Document& doc, const Verdict& v);
 
 /// Every file that could not be read and every job that did not run.
-void missing_section(Document& doc, const Report& r);
+void missing_section(Document& doc, const Report& r, std::size_t frf_variants);
 
 /// The paper's printed values beside the eigen-solution, the errata, the
 /// focus scenario's eigen-solution and the mode-shape figure `modes`.
