@@ -25,6 +25,14 @@ inline std::optional<double> parse_number(const std::string& text) {
   return value;
 }
 
+/// `text` without its leading and trailing spaces and tabs.
+inline std::string trim(std::string_view text) {
+  const auto b = text.find_first_not_of(" \t");
+  if (b == std::string_view::npos) return "";
+  const auto e = text.find_last_not_of(" \t");
+  return std::string(text.substr(b, e - b + 1));
+}
+
 /// `text` as it may appear inside a one-line message: control characters
 /// (line breaks, tabs, escape codes) spelled as \n, \r, \t or \xNN, and text
 /// longer than `max_length` bytes cut there and ended with "...".

@@ -13,33 +13,11 @@ namespace modalbench::compare::detail {
 
 namespace {
 
-// A system's values by the names of docs/model.md (metrics.json's
-// "parameters"), and its duration.
-std::vector<std::pair<const char*, double>> named_values(const JobSystem& s) {
-  const Parameters& p = s.parameters;
-  const InitialConditions& i = s.initial;
-  return {{"m1", p.m1},
-          {"m2", p.m2},
-          {"k", p.k},
-          {"L", p.L},
-          {"a", p.a},
-          {"g", p.g},
-          {"bob_radius", p.bob_radius},
-          {"c_theta", p.c_theta},
-          {"c_x", p.c_x},
-          {"F0", p.F0},
-          {"T0", p.T0},
-          {"Omega", p.Omega},
-          {"theta0_deg", i.theta0_deg},
-          {"x0", i.x0},
-          {"thetadot0", i.thetadot0},
-          {"xdot0", i.xdot0}};
-}
-
 // The names of the parameters that differ between two systems, in order of
 // name, then "duration".
 std::vector<std::string> differing(const JobSystem& a, const JobSystem& b) {
-  const auto va = named_values(a), vb = named_values(b);
+  const auto va = parameter_values(a.parameters, a.initial);
+  const auto vb = parameter_values(b.parameters, b.initial);
   std::set<std::string> names;
   for (std::size_t i = 0; i < va.size(); ++i) {
     if (va[i].second != vb[i].second) names.insert(va[i].first);

@@ -113,30 +113,6 @@ FrfModePeaks read_mode(const JsonField& j) {
   return m;
 }
 
-void read_parameters(const JsonField& p, Parameters& q, InitialConditions& i) {
-  for (auto [key, field] : {std::pair{"m1", &q.m1},
-                            {"m2", &q.m2},
-                            {"k", &q.k},
-                            {"L", &q.L},
-                            {"a", &q.a},
-                            {"g", &q.g},
-                            {"bob_radius", &q.bob_radius},
-                            {"theta0_deg", &i.theta0_deg},
-                            {"x0", &i.x0},
-                            {"thetadot0", &i.thetadot0},
-                            {"xdot0", &i.xdot0}}) {
-    *field = p[key].number();
-  }
-  // Older files may not name the damping and forcing: unknown, not zero.
-  for (auto [key, field] :
-       {std::pair{"c_theta", &q.c_theta}, {"c_x", &q.c_x}, {"F0", &q.F0}, {"T0", &q.T0}}) {
-    *field = p.has(key) ? p[key].number() : kNaN;
-  }
-  // Each point has its own Omega; the file's is null.
-  if (p.json().contains("Omega")) p["Omega"].number_or_null();
-  q.Omega = kNaN;
-}
-
 }  // namespace
 
 Json to_json(const FrfRecord& f) {
@@ -172,7 +148,9 @@ FrfRecord frf_from_json(const Json& json, const std::string& file) {
   f.scenario = j["scenario"].string();
   f.scenario_source = j.string_or_empty("scenario_source");
   f.dt = j["dt"].positive();
-  read_parameters(j["parameters"], f.parameters, f.initial);
+  // Older files may not name the damping and forcing: unknown, not zero.
+  read_parameters(j["parameters"], f.parameters, f.initial, kNaN);
+  f.parameters.Omega = kNaN;  // each point has its own; the file's is null
   const JsonField grid = j["grid"];
   f.grid_source = grid["source"].string();
   if (f.grid_source != "default" && f.grid_source != "--omega") {

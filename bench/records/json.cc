@@ -18,23 +18,64 @@ namespace modalbench {
 
 Json parameters_json(const Scenario& s) { return parameters_json(s.parameters, s.initial); }
 
+namespace {
+
+// One value of "parameters": a member of Parameters or of InitialConditions.
+struct ParameterField {
+  const char* name;
+  double Parameters::*parameter;
+  double InitialConditions::*initial;
+  bool damping_or_forcing;  // absent from older files
+};
+
+constexpr ParameterField kParameterFields[] = {
+    {"m1", &Parameters::m1, nullptr, false},
+    {"m2", &Parameters::m2, nullptr, false},
+    {"k", &Parameters::k, nullptr, false},
+    {"L", &Parameters::L, nullptr, false},
+    {"a", &Parameters::a, nullptr, false},
+    {"g", &Parameters::g, nullptr, false},
+    {"bob_radius", &Parameters::bob_radius, nullptr, false},
+    {"c_theta", &Parameters::c_theta, nullptr, true},
+    {"c_x", &Parameters::c_x, nullptr, true},
+    {"F0", &Parameters::F0, nullptr, true},
+    {"T0", &Parameters::T0, nullptr, true},
+    {"Omega", &Parameters::Omega, nullptr, true},
+    {"theta0_deg", nullptr, &InitialConditions::theta0_deg, false},
+    {"x0", nullptr, &InitialConditions::x0, false},
+    {"thetadot0", nullptr, &InitialConditions::thetadot0, false},
+    {"xdot0", nullptr, &InitialConditions::xdot0, false},
+};
+
+}  // namespace
+
+std::vector<std::pair<const char*, double>> parameter_values(const Parameters& p,
+                                                             const InitialConditions& initial) {
+  std::vector<std::pair<const char*, double>> out;
+  for (const ParameterField& f : kParameterFields) {
+    out.emplace_back(f.name, f.parameter != nullptr ? p.*f.parameter : initial.*f.initial);
+  }
+  return out;
+}
+
+void read_parameters(const JsonField& j, Parameters& p, InitialConditions& initial,
+                     std::optional<double> absent) {
+  for (const ParameterField& f : kParameterFields) {
+    double& value = f.parameter != nullptr ? p.*f.parameter : initial.*f.initial;
+    if (!f.damping_or_forcing) {
+      value = j[f.name].number();
+    } else if (j.has(f.name)) {
+      value = j[f.name].number();
+    } else if (absent) {
+      value = *absent;
+    }
+  }
+}
+
 Json parameters_json(const Parameters& p, const InitialConditions& initial) {
-  return {{"m1", p.m1},
-          {"m2", p.m2},
-          {"k", p.k},
-          {"L", p.L},
-          {"a", p.a},
-          {"g", p.g},
-          {"bob_radius", p.bob_radius},
-          {"c_theta", p.c_theta},
-          {"c_x", p.c_x},
-          {"F0", p.F0},
-          {"T0", p.T0},
-          {"Omega", p.Omega},
-          {"theta0_deg", initial.theta0_deg},
-          {"x0", initial.x0},
-          {"thetadot0", initial.thetadot0},
-          {"xdot0", initial.xdot0}};
+  Json j = Json::object();
+  for (const auto& [name, value] : parameter_values(p, initial)) j[name] = value;
+  return j;
 }
 
 Json per_coordinate_json(const PerCoordinate& v) {

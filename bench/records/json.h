@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -15,10 +16,24 @@ namespace modalbench {
 
 using Json = nlohmann::ordered_json;
 
+class JsonField;
+
 /// The version of the results format (docs/results-format.md) that the
 /// records carry as `format_version`: raised when a field is renamed,
 /// removed or changes its meaning, not when one is added.
 inline constexpr int kResultsFormatVersion = 1;
+
+/// The system's parameters and initial conditions by the names of
+/// docs/model.md, in the order the records write them.
+std::vector<std::pair<const char*, double>> parameter_values(const Parameters& p,
+                                                             const InitialConditions& initial);
+
+/// Reads a "parameters" object as parameters_json writes it: the mechanical
+/// parameters and the initial conditions must be numbers; the damping and
+/// forcing (c_theta, c_x, F0, T0, Omega), which older files lack, are
+/// `absent` where missing or null (none: left as they are).
+void read_parameters(const JsonField& j, Parameters& p, InitialConditions& initial,
+                     std::optional<double> absent);
 
 /// The scenario's parameters and initial conditions, by the names of docs/model.md.
 Json parameters_json(const Scenario& s);

@@ -151,32 +151,8 @@ JobMetrics metrics_from_json(const Json& json, const std::string& file) {
   m.variant = j["variant"].string();
   m.scenario = j["scenario"].string();
   m.scenario_source = j.string_or_empty("scenario_source");
-  {
-    const JsonField p = j["parameters"];
-    Parameters& q = m.parameters;
-    InitialConditions& i = m.initial;
-    for (auto [key, field] : {std::pair{"m1", &q.m1},
-                              {"m2", &q.m2},
-                              {"k", &q.k},
-                              {"L", &q.L},
-                              {"a", &q.a},
-                              {"g", &q.g},
-                              {"bob_radius", &q.bob_radius},
-                              {"theta0_deg", &i.theta0_deg},
-                              {"x0", &i.x0},
-                              {"thetadot0", &i.thetadot0},
-                              {"xdot0", &i.xdot0}}) {
-      *field = p[key].number();
-    }
-    // Older files lack damping and forcing: the system had none.
-    for (auto [key, field] : {std::pair{"c_theta", &q.c_theta},
-                              {"c_x", &q.c_x},
-                              {"F0", &q.F0},
-                              {"T0", &q.T0},
-                              {"Omega", &q.Omega}}) {
-      if (p.has(key)) *field = p[key].number();
-    }
-  }
+  // Older files lack damping and forcing: the system had none.
+  read_parameters(j["parameters"], m.parameters, m.initial, std::nullopt);
   m.dt = j["dt"].positive();
   m.duration = j.number_or_nan("duration");
   m.simulated_seconds = j.number_or_nan("simulated_seconds");

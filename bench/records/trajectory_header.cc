@@ -11,13 +11,6 @@ namespace modalbench {
 
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t");
-  return s.substr(b, e - b + 1);
-}
-
 // The entry of `key`, if the header has one.
 const HeaderEntry* find_entry(const std::vector<HeaderEntry>& entries, const std::string& key) {
   const auto it = std::find_if(entries.begin(), entries.end(),

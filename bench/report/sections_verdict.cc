@@ -36,20 +36,11 @@ std::string ns_text(const VerdictEngine& e) {
                   : fmt::format("{} (spread unknown)", ns);
 }
 
+// Both modes' numerical damping, or "below resolution" once for both.
 std::string damping_text(const VerdictEngine& e, double resolution) {
-  std::vector<std::string> modes;
-  bool below = true;
-  for (double d : e.damping_difference) {
-    below = below && std::isfinite(d) && std::isfinite(resolution) && std::abs(d) <= resolution;
-    if (!std::isfinite(d)) {
-      modes.push_back("-");
-    } else if (std::isfinite(resolution) && std::abs(d) <= resolution) {
-      modes.push_back("below resolution");
-    } else {
-      modes.push_back(fmt::format("{:+.2e}", d));
-    }
-  }
-  return below ? std::string("below resolution") : fmt::format("{}", fmt::join(modes, " / "));
+  const std::string m1 = damping_cell(e.damping_difference[0], resolution).text;
+  const std::string m2 = damping_cell(e.damping_difference[1], resolution).text;
+  return m1 == m2 ? m1 : fmt::format("{} / {}", m1, m2);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include "bench/cost/cost.h"
+#include "bench/report/sections.h"
 
 namespace modalbench::report {
 
@@ -346,15 +347,11 @@ Verdict make_verdict(const Report& r, const std::optional<StabilityRecord>& stab
     if (const auto it = costs.find(c.v->full); it != costs.end()) c.cost = it->second;
     all.push_back(&c);
   }
-  double resolution = kNaN;
+  std::vector<const SummaryRow*> rows;
   for (const VariantData& v : r.variants) {
-    if (v.row == nullptr || !v.row->measured) continue;
-    for (std::size_t m = 0; m < 2; ++m) {
-      const double d = std::abs(measured(*v.row, &Measured::reference_zeta, m) -
-                                measured(*v.row, &Measured::exact_zeta, m));
-      if (std::isfinite(d) && !(d <= resolution)) resolution = d;
-    }
+    if (v.row != nullptr) rows.push_back(v.row);
   }
+  const double resolution = damping_resolution(rows);
   out.damping_resolution = resolution;
   for (const EngineData& e : r.engines) {
     std::vector<const Candidate*> mine;
@@ -377,10 +374,7 @@ Verdict make_verdict(const Report& r, const std::optional<StabilityRecord>& stab
       row.energy_final = measured(*v.row, &Measured::energy_drift_final);
       row.energy =
           energy_behaviour(row.energy_final, measured(*v.row, &Measured::energy_drift_max_abs));
-      for (std::size_t m = 0; m < 2; ++m) {
-        row.damping_difference[m] = measured(*v.row, &Measured::measured_zeta, m) -
-                                    measured(*v.row, &Measured::reference_zeta, m);
-      }
+      for (std::size_t m = 0; m < 2; ++m) row.damping_difference[m] = numerical_damping(*v.row, m);
     }
     if (stability) {
       for (const StabilityVariant& s : stability->variants) {
