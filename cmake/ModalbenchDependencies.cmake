@@ -31,6 +31,14 @@ modalbench_require(tomlplusplus_FOUND "toml++" libtomlplusplus-dev)
 find_package(CLI11 2 QUIET)
 modalbench_require(CLI11_FOUND "CLI11" libcli11-dev)
 
+# The report renders docs/model.md as model.html with md4c's HTML renderer;
+# md4c-html.h is in libmd4c-dev, libmd4c-html0-dev holds md4c-html.pc.
+find_package(PkgConfig QUIET)
+modalbench_require(PKG_CONFIG_FOUND "pkg-config" pkg-config)
+pkg_check_modules(MD4C_HTML QUIET IMPORTED_TARGET md4c-html)
+modalbench_require(MD4C_HTML_FOUND "md4c's HTML renderer (pkg-config module md4c-html)"
+  "libmd4c-html0-dev libmd4c-dev")
+
 # modalbench report draws its figures with gnuplot, run as a program.
 find_program(GNUPLOT_EXECUTABLE gnuplot)
 modalbench_require(GNUPLOT_EXECUTABLE "gnuplot (modalbench report draws its figures with it)"

@@ -14,6 +14,7 @@ packages=(
   nlohmann-json3-dev
   libtomlplusplus-dev  # scenario files
   libfmt-dev
+  libmd4c-html0-dev libmd4c-dev  # the report's model.html (md4c-html.pc; its header)
   # tests and timing
   libgtest-dev libbenchmark-dev
   libbenchmark-tools python3-scipy  # Google Benchmark's compare.py, and what it imports

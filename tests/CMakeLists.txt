@@ -74,7 +74,8 @@ target_compile_definitions(score_test PRIVATE MODALBENCH_PYTHON3="${MODALBENCH_D
 # their own.
 modalbench_cli_test(report_test report/report_test.cc report/document_test.cc
   report/precision_section_test.cc report/verdict_test.cc report/figures_test.cc
-  report/damping_section_test.cc report/stability_section_test.cc)
+  report/damping_section_test.cc report/stability_section_test.cc
+  report/model_page_test.cc)
 target_link_libraries(report_test PRIVATE modalbench::report)
 target_compile_definitions(report_test PRIVATE MODALBENCH_CHROMIUM="${CHROMIUM_EXECUTABLE}")
 

@@ -10,6 +10,7 @@ add_library(modalbench_report STATIC
   document.cc
   figures.cc
   folder.cc
+  model_page.cc
   plot.cc
   ranking.cc
   report.cc
@@ -31,6 +32,7 @@ add_library(modalbench::report ALIAS modalbench_report)
 target_link_libraries(modalbench_report
   PUBLIC modalbench::records
   PRIVATE modalbench::compare modalbench::cost modalbench::sweep fmt::fmt
+          PkgConfig::MD4C_HTML
           modalbench::warnings)
 # Includes the header of the commit built.
 add_dependencies(modalbench_report modalbench_build_info)

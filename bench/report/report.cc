@@ -16,6 +16,7 @@
 #include "bench/report/data.h"
 #include "bench/report/figures.h"
 #include "bench/report/folder.h"
+#include "bench/report/model_page.h"
 #include "bench/report/ranking.h"
 #include "bench/report/sections.h"
 #include "bench/report/verdict.h"
@@ -259,6 +260,9 @@ void write_pages(const ReportFolder& folder, const Document& doc) {
   OutputFile model((folder.temp() / "model.md").string());
   model.write(model_specification_file());
   model.commit();
+  OutputFile model_page((folder.temp() / "model.html").string());
+  model_page.write(model_html(model_specification(), build_info::kGitCommit));
+  model_page.commit();
 }
 
 }  // namespace

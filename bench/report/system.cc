@@ -106,7 +106,7 @@ void system_section(Document& doc, const Report& r) {
                             "numbers, the paper's errata, every metric), docs/model.md of "
                             "modalbench commit {}, is beside this page:",
                             build_info::kGitCommit),
-                "model.md", "model.md");
+                "model.html", "model.html");
 }
 
 std::string model_specification_file() {

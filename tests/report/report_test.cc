@@ -282,8 +282,9 @@ TEST_F(ReportTest, CopiedAnywhereTheFolderSaysWhatTheSystemIs) {
     EXPECT_NE(page.find("Observed order:"), std::string::npos);
   }
   EXPECT_NE(html.find("<pre>"), std::string::npos);
-  EXPECT_NE(html.find("<a href=\"model.md\">model.md</a>"), std::string::npos);
-  EXPECT_NE(md.find("[model.md](model.md)"), std::string::npos);
+  EXPECT_NE(html.find("<a href=\"model.html\">model.html</a>"), std::string::npos);
+  EXPECT_NE(md.find("[model.html](model.html)"), std::string::npos);
+  EXPECT_TRUE(read_text(copy / "model.html").starts_with("<!DOCTYPE html>"));
   // model.md is the project's specification, whole, under a line naming its commit.
   const std::string model = read_text(copy / "model.md");
   const std::string spec = read_text(fs::path(MODALBENCH_SOURCE_DIR) / "docs/model.md");
