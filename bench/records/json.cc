@@ -65,7 +65,7 @@ void read_parameters(const JsonField& j, Parameters& p, InitialConditions& initi
     if (!f.damping_or_forcing) {
       value = j[f.name].number();
     } else if (j.has(f.name)) {
-      value = j[f.name].number();
+      value = j[f.name].number_or_null().get<double>();  // may be absent or null
     } else if (absent) {
       value = *absent;
     }

@@ -200,7 +200,7 @@ void findings_section(Document& doc, const Report& r, const Ranking& k) {
   doc.heading(2, "Findings", "findings");
   doc.paragraph(
       fmt::format("Computed from this run's numbers, on {} at dt = {} s unless said otherwise.",
-                  r.scenario, dt_str(r.dt)));
+                  scenario_label(r.scenario), dt_str(r.dt)));
   std::vector<std::string> items;
   accuracy_findings(items, r);
   order_findings(items, r);
