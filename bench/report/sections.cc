@@ -307,8 +307,34 @@ void order_table(Document& doc, const Report& r) {
 
 std::string busy_machine(const Report& r) {
   if (!r.bench) return "";
-  const std::vector<ColumnDisagreement> d = column_disagreements(*r.bench);
-  if (d.empty()) return "";
+  // A variant that chooses its own steps costs more or less per step
+  // depending on which part of the run its steps cover, and the columns
+  // restart the run at different step counts: its columns need not agree.
+  std::vector<ColumnDisagreement> d;
+  std::set<std::string> adaptive;
+  for (const ColumnDisagreement& c : column_disagreements(*r.bench)) {
+    const auto v = std::find_if(r.variants.begin(), r.variants.end(),
+                                [&](const VariantData& x) { return x.full == c.subject; });
+    if (v != r.variants.end() && v->info && v->info->accuracy_controlled().value_or(false)) {
+      adaptive.insert(c.subject);
+    } else {
+      d.push_back(c);
+    }
+  }
+  const std::string left_out =
+      adaptive.empty()
+          ? ""
+          : fmt::format(
+                " Left out of this check: {}, which choose{} {} own steps, so that its cost per "
+                "step depends on which part of the run a benchmark's steps cover, and the "
+                "columns restart the run at different step counts.",
+                fmt::join(adaptive, ", "), adaptive.size() == 1 ? "s" : "",
+                adaptive.size() == 1 ? "its" : "their");
+  if (d.empty()) {
+    return adaptive.empty()
+               ? ""
+               : "The columns measured in one run agree within their spread." + left_out;
+  }
   const ColumnDisagreement* worst = &d.front();
   for (const ColumnDisagreement& c : d) {
     if (c.excess > worst->excess) worst = &c;
@@ -317,13 +343,14 @@ std::string busy_machine(const Report& r) {
     return l ? fmt::format("{:.2f}", (*l)[0]) : std::string("not recorded");
   };
   return fmt::format(
-      "The machine was busy while the benchmark ran: in {} pair{} of columns measured in one run, "
-      "a part of a step timed above the whole beyond their spread (the most, {} at {} ns against "
-      "{} at {} ns, {:.0f} % above); the 1-minute load average was {} at the start and {} at the "
-      "end. Read its timings as rough.",
-      d.size(), d.size() == 1 ? "" : "s", worst->part, sig(worst->part_ns, 4), worst->whole,
-      sig(worst->whole_ns, 4), worst->excess * 100.0, load(r.bench->load_before),
-      load(r.bench->load_after));
+             "The machine was busy while the benchmark ran: in {} pair{} of columns measured in "
+             "one run, a part of a step timed above the whole beyond their spread (the most, {} "
+             "at {} ns against {} at {} ns, {:.0f} % above); the 1-minute load average was {} at "
+             "the start and {} at the end. Read its timings as rough.",
+             d.size(), d.size() == 1 ? "" : "s", worst->part, sig(worst->part_ns, 4), worst->whole,
+             sig(worst->whole_ns, 4), worst->excess * 100.0, load(r.bench->load_before),
+             load(r.bench->load_after)) +
+         left_out;
 }
 
 void timing_table(Document& doc, const Report& r) {

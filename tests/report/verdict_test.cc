@@ -3,10 +3,14 @@
 // by its value, and energy behaviour is read as a trend, not a wobble.
 #include "bench/report/verdict.h"
 
+#include <string>
+
 #include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "bench/report/sections.h"
 
 namespace {
 
@@ -85,6 +89,62 @@ TEST(VerdictTest, EnergyIsReadAsATrend) {
   EXPECT_EQ(energy_behaviour(1e-4, 8e-3), Energy::kBounded);
   EXPECT_EQ(energy_behaviour(5e-4, 6e-4), Energy::kBounded);  // below the limit
   EXPECT_EQ(energy_behaviour(kNaN, 1e-3), Energy::kUnknown);
+}
+
+}  // namespace
+
+namespace {
+
+using modalbench::BenchmarkTiming;
+using modalbench::VariantInfo;
+using modalbench::report::Report;
+using modalbench::report::VariantData;
+
+BenchmarkTiming timing(const std::string& kind, const std::string& subject, double ns) {
+  BenchmarkTiming t;
+  t.name = kind + "/" + subject + "/paper";
+  t.kind = kind;
+  t.subject = subject;
+  t.scenario = "paper";
+  t.ns_per_step = ns;
+  t.repetitions = 7;
+  t.spread = 0.01;
+  return t;
+}
+
+// A report whose benchmark times `subject`'s engine step 10 % above its
+// step with read-back, far beyond a 1 % spread.
+Report contradicting(const std::string& subject, double accuracy) {
+  Report r;
+  r.bench.emplace();
+  r.bench->timings = {timing("engine_step", subject, 1100.0),
+                      timing("step_readback", subject, 1000.0)};
+  VariantData v;
+  v.full = subject;
+  VariantInfo info;
+  info.accuracy = accuracy;
+  v.info = info;
+  r.variants.push_back(v);
+  return r;
+}
+
+TEST(BusyMachineTest, AFixedStepVariantsContradictionSaysTheMachineWasBusy) {
+  const std::string s = modalbench::report::busy_machine(contradicting("e:fixed", 0.0));
+  EXPECT_EQ(s.rfind("The machine was busy", 0), 0u) << s;
+  EXPECT_NE(s.find("10 % above"), std::string::npos) << s;
+}
+
+TEST(BusyMachineTest, AnAccuracyControlledVariantIsLeftOutAndSaidSo) {
+  const std::string s = modalbench::report::busy_machine(contradicting("e:adaptive", 1e-6));
+  EXPECT_EQ(s.find("busy"), std::string::npos) << s;
+  EXPECT_NE(s.find("agree within their spread"), std::string::npos) << s;
+  EXPECT_NE(s.find("Left out of this check: e:adaptive"), std::string::npos) << s;
+}
+
+TEST(BusyMachineTest, AgreeingColumnsSayNothing) {
+  Report r = contradicting("e:fixed", 0.0);
+  r.bench->timings[0].ns_per_step = 1005.0;  // within the spreads
+  EXPECT_EQ(modalbench::report::busy_machine(r), "");
 }
 
 }  // namespace
