@@ -9,6 +9,9 @@ namespace modalbench::report {
 namespace {
 
 // The page's style: readable tables and figures that fit the window.
+// Number cells longer than this (a value with its variant and step) may wrap.
+constexpr std::size_t kLongCell = 16;
+
 constexpr const char* kStyle = R"(
 body { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; max-width: 1250px;
        margin: 1.5em auto; padding: 0 1em; color: #222; line-height: 1.45; }
@@ -22,6 +25,7 @@ th, td { border: 1px solid #ccc; padding: .22em .5em; vertical-align: top; }
 th { background: #eef1f5; text-align: left; }
 tr:nth-child(even) td { background: #fafafa; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+td.long { white-space: normal; }
 td.good { background: #e5f5e0 !important; }
 td.bad { background: #fde0dd !important; color: #8b0000; font-weight: bold; }
 td.note { color: #555; font-size: .95em; }
@@ -246,7 +250,12 @@ std::string render_html(const Document& doc) {
         for (const auto& row : b.table.rows) {
           out += "<tr>";
           for (const Cell& c : row) {
-            out += fmt::format("<td{}>{}</td>", html_cell_class(c.tone), escape_html(c.text));
+            // A long number cell may wrap, so that a wide table fits the page.
+            const bool long_number = c.tone == Cell::Tone::kNumber && c.text.size() > kLongCell;
+            out += fmt::format(
+                "<td{}>{}</td>",
+                long_number ? std::string(" class=\"num long\"") : html_cell_class(c.tone),
+                escape_html(c.text));
           }
           out += "</tr>\n";
         }
