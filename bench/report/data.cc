@@ -307,6 +307,14 @@ Report collect(Results results, std::optional<BenchmarkResults> bench) {
   }
   collect_variants(r);
   note_missing_timings(r);
+  if (r.bench) {
+    std::vector<SummaryRow> rows;
+    for (const SummaryRow& row : r.results.summary) {
+      if (row.scenario == r.scenario) rows.push_back(row);
+    }
+    r.focus_costs = cost::cost_table(rows, r.results.variants, *r.bench, cost::kTargets,
+                                     {{r.scenario, r.default_dt}});
+  }
   return r;
 }
 

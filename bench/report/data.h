@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/cost/cost.h"
 #include "bench/records/benchmark_results.h"
 #include "bench/records/convergence.h"
 #include "bench/records/json.h"
@@ -80,8 +81,12 @@ struct Report {
   double default_dt = 0.0;                  // that scenario's own dt
   double dt = 0.0;                          // the sweep's step nearest it
   std::vector<ConvergenceRow> convergence;  // convergence_rows(summary)
-  std::vector<std::string> scenarios;       // of the sweep, in order
-  std::vector<double> dts;                  // of the sweep, ascending
+  // The cost to each of cost::kTargets of every variant on the focus
+  // scenario at its own dt, with a benchmark; what the ranking, the verdict
+  // and the coverage read.
+  std::vector<cost::VariantCost> focus_costs;
+  std::vector<std::string> scenarios;  // of the sweep, in order
+  std::vector<double> dts;             // of the sweep, ascending
   std::vector<VariantData> variants;
   std::vector<EngineData> engines;
   std::vector<std::string> missing;  // shown in "What is missing"

@@ -26,12 +26,7 @@ Ranking rank_engines(const Report& r) {
   // sweep's steps happens to land below it. Only targets some variant
   // reaches place the engines. Cost budgets: the decades the measured
   // costs span.
-  std::vector<SummaryRow> rows;
-  for (const SummaryRow& row : r.results.summary) {
-    if (row.scenario == r.scenario) rows.push_back(row);
-  }
-  const std::vector<cost::VariantCost> costs = cost::cost_table(
-      rows, r.results.variants, *r.bench, cost::kTargets, {{r.scenario, r.default_dt}});
+  const std::vector<cost::VariantCost>& costs = r.focus_costs;
   const std::size_t n = r.engines.size();
   std::vector<std::vector<Best>> fastest(n, std::vector<Best>(std::size(cost::kTargets)));
   std::vector<bool> reached(std::size(cost::kTargets), false);

@@ -40,12 +40,7 @@ std::vector<std::string> timed_scenarios(const Report& r) {
 // The accuracies some variants do not reach on the focus scenario's ladder.
 void reach_items(std::vector<std::string>& items, const Report& r) {
   if (!r.bench || r.dts.empty()) return;
-  std::vector<SummaryRow> rows;
-  for (const SummaryRow& row : r.results.summary) {
-    if (row.scenario == r.scenario) rows.push_back(row);
-  }
-  const std::vector<cost::VariantCost> costs = cost::cost_table(
-      rows, r.results.variants, *r.bench, cost::kTargets, {{r.scenario, r.default_dt}});
+  const std::vector<cost::VariantCost>& costs = r.focus_costs;
   for (std::size_t i = 0; i < std::size(cost::kTargets); ++i) {
     std::vector<std::string> not_reached;
     for (const cost::VariantCost& c : costs) {

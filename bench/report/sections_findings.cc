@@ -100,8 +100,7 @@ void energy_findings(std::vector<std::string>& items, const Report& r) {
     if (steadiest == nullptr || m < measured(*steadiest->row, &Measured::energy_drift_max_abs)) {
       steadiest = &v;
     }
-    // A drift is a trend: the final value near the largest, not an oscillation around 0.
-    if (std::abs(f) > 1e-3 && std::abs(f) > 0.5 * m) {
+    if (const Energy e = energy_behaviour(f, m); e == Energy::kLosing || e == Energy::kGaining) {
       drifting.push_back(fmt::format("{} ({} after {} s: {} energy)", v.full, sci(f),
                                      sig(steps(*v.row) * v.row->dt, 4), f < 0 ? "loses" : "gains"));
     }

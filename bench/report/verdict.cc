@@ -122,14 +122,8 @@ double error_of(const VariantData& v) {
 std::map<std::string, TargetCostBound> target_costs(const Report& r) {
   std::map<std::string, TargetCostBound> out;
   if (!r.bench) return out;
-  std::vector<SummaryRow> rows;
-  for (const SummaryRow& row : r.results.summary) {
-    if (row.scenario == r.scenario) rows.push_back(row);
-  }
-  const double targets[] = {kVerdictTarget};
-  for (const cost::VariantCost& c : cost::cost_table(rows, r.results.variants, *r.bench, targets,
-                                                     {{r.scenario, r.default_dt}})) {
-    const TargetCostBound b = target_cost_bound(c, 0, *r.bench, r.scenario);
+  for (const cost::VariantCost& c : r.focus_costs) {
+    const TargetCostBound b = target_cost_bound(c, kVerdictTargetIndex, *r.bench, r.scenario);
     if (!std::isfinite(b.cost)) continue;
     const std::string full = c.ladder.engine + ":" + c.ladder.variant;
     out[full] = b;
@@ -237,8 +231,7 @@ VerdictNeed cost_need(const Report& r, const std::vector<const Candidate*>& all)
   return n;
 }
 
-VerdictNeed energy_need(const std::vector<VerdictEngine>& engines,
-                        const std::vector<const Candidate*>& all) {
+VerdictNeed energy_need(const std::vector<const Candidate*>& all) {
   VerdictNeed n{"energy", "energy behaviour", "", {}};
   std::vector<std::string> bounded, losing, gaining;
   for (const Candidate* c : all) {
@@ -249,7 +242,6 @@ VerdictNeed energy_need(const std::vector<VerdictEngine>& engines,
     if (e == Energy::kLosing) losing.push_back(c->v->full);
     if (e == Energy::kGaining) gaining.push_back(c->v->full);
   }
-  (void)engines;
   n.variants = bounded;
   std::vector<std::string> parts;
   if (!bounded.empty()) {
@@ -393,7 +385,7 @@ Verdict make_verdict(const Report& r, const std::optional<StabilityRecord>& stab
   }
   out.needs.push_back(accuracy_need(out, all));
   out.needs.push_back(cost_need(r, all));
-  out.needs.push_back(energy_need(out.engines, all));
+  out.needs.push_back(energy_need(all));
   out.needs.push_back(stability_need(out, stability, all));
   out.needs.push_back(precision_need(all));
   return out;

@@ -21,8 +21,10 @@ namespace modalbench::report {
 /// Errors within this relative margin of each other tie.
 inline constexpr double kAccuracyMargin = 0.10;
 
-/// The error the verdict's cost column is at, rad RMS theta.
-inline constexpr double kVerdictTarget = 1e-3;
+/// The error the verdict's cost column is at, rad RMS theta: the first of
+/// the cost-to-accuracy table's targets.
+inline constexpr std::size_t kVerdictTargetIndex = 0;
+inline constexpr double kVerdictTarget = cost::kTargets[kVerdictTargetIndex];
 
 /// An energy drift larger than this, relative to E(0), that is also a trend
 /// (its final value more than half its largest) is drifting or growing.

@@ -14,6 +14,7 @@
 #include "bench/records/compare.h"
 #include "bench/records/metrics.h"
 #include "core/error.h"
+#include "tests/records/support.h"
 
 namespace modalbench {
 namespace {
@@ -25,15 +26,7 @@ using compare::Verdict;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-template <typename F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using modalbench::testing::error_of;
 
 // A comparison with one of everything compare.json holds.
 Comparison comparison() {

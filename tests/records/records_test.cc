@@ -13,29 +13,17 @@
 #include "bench/records/summary.h"
 #include "bench/records/variant_info.h"
 #include "core/error.h"
+#include "tests/records/support.h"
 
 namespace modalbench {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path temp_file(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "modalbench-records-test";
-  fs::create_directories(dir);
-  const fs::path p = dir / name;
-  std::ofstream(p) << text;
-  return p;
-}
+using modalbench::testing::error_of;
 
-// The message of the InputError `f` throws, or "" if it throws none.
-template <typename F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+fs::path temp_file(const std::string& name, const std::string& text) {
+  return modalbench::testing::temp_file("modalbench-records-test", name, text);
 }
 
 VariantInfo rk4() {
