@@ -57,6 +57,10 @@ find_package(Git REQUIRED)
 target_compile_definitions(sweep_test PRIVATE MODALBENCH_GIT="${GIT_EXECUTABLE}")
 # Two runs compared: modalbench compare and the report's baseline section.
 modalbench_cli_test(compare_test compare/compare_test.cc)
+# The adversarial suite (tests/adversarial/): the tool run as a careless or
+# hostile user would, one binary per class of input; each test asserts the
+# exit code, the one-line message, and that every file the user had is still
+# there.
 
 # The frequency response: its library directly and the command through the binary.
 modalbench_cli_test(frf_test frf/frf_test.cc frf/frf_cli_test.cc)
