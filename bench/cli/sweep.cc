@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "bench/cli/commands.h"
+#include "bench/common/folder_lock.h"
 #include "bench/records/json.h"
 #include "bench/stability/command.h"
 #include "bench/sweep/engines.h"
@@ -91,8 +92,15 @@ int run_sweep(const SweepOptions& o) {
   std::vector<sweep::Job> jobs = sweep::job_matrix(spec);
   if (o.shard) jobs = sweep::shard_jobs(jobs, shard);
   const fs::path out(o.out);
+  // One writer per results folder: a folder another sweep is writing is
+  // refused at once, and one that cannot be this sweep's before anything is
+  // made in it; then the lock is taken (the folder made if new) and only
+  // then is the folder checked again and written, so that of two sweeps
+  // started together into one new folder exactly one runs.
+  refuse_if_locked(out);
   sweep::check_results_folder(out, spec, shard, o.resume);
-  fs::create_directories(out);
+  const FolderLock lock(out, o.resume ? "sweep --resume" : "sweep");
+  sweep::check_results_folder(out, spec, shard, o.resume);
   const std::vector<VariantInfo> variants = sweep::variant_list(spec);
   write_json((out / "manifest.json").string(),
              to_json(sweep::manifest(spec, shard, sweep::engine_list(), variants)));
@@ -102,7 +110,7 @@ int run_sweep(const SweepOptions& o) {
   std::vector<sweep::Job> pending;
   for (const sweep::Job& job : jobs) {
     std::string why;
-    if (!o.resume || !sweep::job_done(out / job.folder, why)) {
+    if (!o.resume || !sweep::job_done(out / job.folder, job, why)) {
       if (o.resume && why != "not run") {
         fmt::print(stderr, "sweep: {} runs again: {}\n", job.folder, why);
       }

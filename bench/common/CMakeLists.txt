@@ -21,6 +21,7 @@ add_custom_target(modalbench_build_info
   VERBATIM)
 
 add_library(modalbench_bench_common STATIC
+  folder_lock.cc
   job_pool.cc
   output_file.cc
   process.cc

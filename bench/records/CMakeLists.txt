@@ -7,6 +7,7 @@ add_library(modalbench_records STATIC
   compare.cc
   convergence.cc
   frf.cc
+  job_identity.cc
   json.cc
   manifest.cc
   metrics.cc

@@ -24,7 +24,39 @@ Json to_json(const JobStatus& s) {
     j["tool_version"] = s.tool_version;
     j["file"] = s.file;
   }
+  if (s.identity) j["identity"] = to_json(*s.identity);
   return j;
+}
+
+std::string external_identity_problem(const std::string& file, const JobStatus& s,
+                                      const SweepInputs& inputs) {
+  const std::string sweep = sweep_digest(inputs);
+  if (!s.identity) {
+    JobIdentity expected;
+    expected.engine = s.engine;
+    expected.scenario = s.scenario;
+    expected.dt = s.dt;
+    expected.sweep = sweep;
+    return identity_problem(file, s.identity, expected);
+  }
+  const JobIdentity& id = *s.identity;
+  if (id.engine != s.engine || id.scenario != s.scenario || id.dt != s.dt || id.sweep != sweep) {
+    JobIdentity expected = id;
+    expected.engine = s.engine;
+    expected.scenario = s.scenario;
+    expected.dt = s.dt;
+    expected.sweep = sweep;
+    return identity_problem(file, s.identity, expected);
+  }
+  if (const auto ours = sweep_scenario(inputs, id.scenario)) {
+    if (const std::string a = scenario_digest(*ours); a != id.scenario_digest) {
+      return fmt::format(
+          "{}: records scenario '{}' with parameters {}, not this sweep's '{}' (parameters {}): "
+          "scored against other values",
+          file, id.scenario, id.scenario_digest, ours->name, a);
+    }
+  }
+  return "";
 }
 
 JobStatus read_status(const std::string& path) {
@@ -52,6 +84,7 @@ JobStatus read_status(const std::string& path) {
     s.tool_version = j.string_or_empty("tool_version");
     s.file = j.string_or_empty("file");
   }
+  if (j.has("identity")) s.identity = read_identity(j["identity"]);
   return s;
 }
 

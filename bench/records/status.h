@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/records/job_identity.h"
 #include "bench/records/json.h"
 
 namespace modalbench {
@@ -27,10 +28,21 @@ struct JobStatus {
   std::string status;                  ///< one of kJobStatuses
   bool external = false;
   std::string tool, tool_version, file;  ///< an external job's
+  /// Which job of which sweep the folder's files belong to; none in files
+  /// written before it was recorded (damage to every reader that checks it).
+  std::optional<JobIdentity> identity;
 };
 
 /// status.json's object for `s`.
 Json to_json(const JobStatus& s);
+
+/// "" when the external job `s` (read from `file`) records the identity
+/// of an external job of the sweep of `inputs`: its own engine, scenario
+/// and dt, that sweep's digest, and (for a scenario the sweep has) that
+/// scenario's values. Else why not, naming both. Throws InputError when a
+/// scenario of the sweep cannot be read.
+std::string external_identity_problem(const std::string& file, const JobStatus& s,
+                                      const SweepInputs& inputs);
 
 /// Reads a status.json. Throws InputError naming the file and the field
 /// when it is missing, not JSON, or of another shape.

@@ -32,6 +32,51 @@ std::string without_file(const InputError& e, const std::string& path) {
   return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
 }
 
+// Why an external job's files are not an external job of this sweep
+// (another sweep's, or scored against other values of its scenario); "".
+std::string external_problem(const Results& r, const std::string& file, const JobStatus& s) {
+  if (!r.manifest) return "";  // nothing to check against: the report says so
+  try {
+    return external_identity_problem(file, s, r.manifest->inputs);
+  } catch (const InputError& e) {
+    return fmt::format("{}: cannot be checked against the sweep ({})", file, e.what());
+  }
+}
+
+// Each job row checked against the job its folder stands for (the
+// identity its status.json records, the manifest's matrix says which): a
+// folder copied from another job's, or written before identities were, is
+// damage, never that job's result.
+void check_job_identities(Results& r) {
+  if (!r.manifest) return;
+  std::vector<sweep::Job> matrix;
+  try {
+    matrix = sweep::job_matrix(r.manifest->inputs);
+  } catch (const InputError& e) {
+    r.problems.push_back(fmt::format("{}: its jobs cannot be checked to be the sweep's ({})",
+                                     (fs::path(r.dir) / "manifest.json").string(), e.what()));
+    return;
+  }
+  for (SummaryRow& row : r.summary) {
+    if (row.external || row.status == "not_run" || row.status == "damaged") continue;
+    const auto job = std::find_if(matrix.begin(), matrix.end(),
+                                  [&](const sweep::Job& j) { return j.folder == row.folder; });
+    if (job == matrix.end()) continue;
+    const std::string path = (fs::path(r.dir) / row.folder / "status.json").string();
+    std::string problem;
+    try {
+      problem = identity_problem(path, read_status(path).identity, job->identity);
+    } catch (const InputError& e) {
+      problem = e.what();
+    }
+    if (problem.empty()) continue;
+    row.status = "damaged";
+    row.message = problem;
+    row.measured.reset();
+    r.problems.push_back(problem);
+  }
+}
+
 // The external jobs `modalbench score --out` wrote into the results folder
 // (a status.json marked external, in a folder the summary does not list),
 // each added to the summary as a row of its own, marked external.
@@ -57,6 +102,11 @@ void add_external_jobs(Results& r) {
       continue;  // not an external job's
     }
     if (!s.external) continue;
+    if (const std::string problem = external_problem(r, status_path.string(), s);
+        !problem.empty()) {
+      r.problems.push_back(problem + ": left out");
+      continue;
+    }
     if (s.engine.find(':') == std::string::npos || s.scenario.empty() || !(s.dt > 0.0)) {
       r.problems.push_back(fmt::format(
           "{}: an external job's status needs 'engine' (tool:variant), 'scenario' and a positive "
@@ -152,6 +202,7 @@ Results read_results(const std::string& dir) {
     summary_problem = without_file(e, summary_path.string());
   }
   if (summary_problem.empty()) {
+    check_job_identities(r);
     add_external_jobs(r);
     return r;
   }

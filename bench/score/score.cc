@@ -11,7 +11,9 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "bench/common/folder_lock.h"
 #include "bench/common/output_file.h"
+#include "bench/records/job_identity.h"
 #include "bench/records/manifest.h"
 #include "bench/records/status.h"
 #include "bench/run/run_files.h"
@@ -463,6 +465,42 @@ std::string external_folder_name(const Scored& s) {
                      s.result.dt);
 }
 
+namespace {
+
+// Whether the scored trajectory may go into the sweep of `inputs` as
+// `target`: its scenario has the values of the sweep's scenario of that
+// name, and `target`, if it exists, is an earlier external job of the same
+// tool, variant, scenario and dt (a native job's folder, or another tool's,
+// is never replaced; the tool's name is never an engine's, name_tool). Throws InputError otherwise.
+void check_external_job(const Scored& s, const SweepInputs& inputs, const std::string& dir,
+                        const fs::path& target) {
+  const std::string name = s.tool + ":" + s.variant;
+  if (const std::string m = scenario_mismatch(s.result.scenario, inputs); !m.empty()) {
+    throw InputError(
+        fmt::format("--out {}: {}: scored against {}: not filed under the sweep's "
+                    "'{}'; score it into a folder of its own",
+                    printable(dir), printable(s.file), m, s.result.scenario.name));
+  }
+  std::error_code ec;
+  if (!fs::exists(target, ec)) return;
+  std::optional<JobStatus> earlier;
+  try {
+    earlier = read_status((target / "status.json").string());
+  } catch (const InputError&) {
+    // No status of its shape: not an external job either.
+  }
+  if (!earlier || !earlier->external || earlier->engine != name ||
+      earlier->scenario != s.result.scenario.name || earlier->dt != s.result.dt) {
+    throw InputError(fmt::format(
+        "--out {}: {} exists and is not an earlier external job of {} on '{}' at dt {}: it is "
+        "not replaced",
+        printable(dir), target.filename().string(), printable(name), s.result.scenario.name,
+        s.result.dt));
+  }
+}
+
+}  // namespace
+
 std::string write_scored(const Scored& s, const Json& metrics, const std::string& dir) {
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
@@ -479,26 +517,14 @@ std::string write_scored(const Scored& s, const Json& metrics, const std::string
     return dir;
   }
   // A sweep's results folder: an external job beside the sweep's, with the
-  // sweep's trajectory rows and digits.
+  // sweep's trajectory rows and digits, written by one writer at a time.
+  const FolderLock lock(dir, "score --out");
   const SweepInputs inputs = read_manifest((fs::path(dir) / "manifest.json").string()).inputs;
   const fs::path target = fs::path(dir) / external_folder_name(s);
-  if (fs::exists(target, ec)) {
-    bool external = false;
-    try {
-      external = read_status((target / "status.json").string()).external;
-    } catch (const InputError&) {
-      // No status of its shape: not an external job either.
-    }
-    if (!external) {
-      throw InputError(
-          fmt::format("--out {}: {} exists and is not an external job: it is not replaced",
-                      printable(dir), target.filename().string()));
-    }
-  }
+  check_external_job(s, inputs, dir, target);
   StagingFolder staging(target, "scoring");
-  write_run_files(s.result, metrics, staging.path().string(),
-                  std::max<std::int64_t>(1, rows / (inputs.trajectory_rows - 1)),
-                  inputs.trajectory_digits);
+  const std::int64_t row_every = std::max<std::int64_t>(1, rows / (inputs.trajectory_rows - 1));
+  write_run_files(s.result, metrics, staging.path().string(), row_every, inputs.trajectory_digits);
   JobStatus status;
   status.engine = s.tool + ":" + s.variant;
   status.scenario = s.result.scenario.name;
@@ -511,6 +537,13 @@ std::string write_scored(const Scored& s, const Json& metrics, const std::string
   status.tool = s.tool;
   status.tool_version = s.tool_version;
   status.file = s.file;
+  status.identity = JobIdentity{status.engine,
+                                status.scenario,
+                                scenario_digest(s.result.scenario),
+                                s.result.dt,
+                                s.result.scenario.duration,
+                                s.sample_every * row_every,
+                                sweep_digest(inputs)};
   write_json((staging.path() / "status.json").string(), to_json(status));
   if (fs::exists(target, ec)) fs::remove_all(target, ec);
   staging.commit();

@@ -97,10 +97,8 @@ int run_job(const Job& job, const Spec& spec, const fs::path& dir,
     const RunResult r = run(ev, job.resolved, settings);
     // The engine's own chatter belongs to the job's log, whole.
     std::fputs(r.engine_output.c_str(), stderr);
-    const std::int64_t every =
-        spec.output_every > 0 ? spec.output_every
-                              : std::max<std::int64_t>(1, job.steps / (spec.trajectory_rows - 1));
-    write_run_files(r, metrics_json(r), dir.string(), every, spec.trajectory_digits);
+    write_run_files(r, metrics_json(r), dir.string(), job.identity.output_every,
+                    spec.trajectory_digits);
   } catch (const InputError& e) {
     std::fprintf(stderr, "modalbench: %s\n", e.what());
     code = 2;
@@ -124,6 +122,7 @@ JobStatus finish_job(const Job& job, const JobEnd& end, const fs::path& out) {
   s.dt = job.dt;
   s.folder = job.folder;
   s.wall_seconds = end.wall_seconds;
+  s.identity = job.identity;
   if (end.kind == JobEnd::Kind::kTimedOut) {
     s.status = "timed_out";
     s.message = "stopped after the time limit";

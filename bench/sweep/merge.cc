@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "bench/common/folder_lock.h"
 #include "bench/common/output_file.h"
 #include "bench/common/process.h"
 #include "bench/records/json.h"
@@ -25,6 +26,7 @@ void merge(const std::vector<std::string>& inputs, const std::string& out_dir) {
     if (!fs::is_directory(in, ec)) {
       throw InputError(fmt::format("{}: is not a folder (give the shards' results folders)", in));
     }
+    refuse_if_locked(in);  // a shard a sweep is still writing is not whole yet
     shards.push_back(read_manifest(fs::path(in) / "manifest.json"));
     if (to_json(shards.back().inputs) != to_json(shards.front().inputs)) {
       throw InputError(
@@ -36,12 +38,20 @@ void merge(const std::vector<std::string>& inputs, const std::string& out_dir) {
   fs::path out = fs::path(out_dir).lexically_normal();
   if (out.filename().empty() && out.has_parent_path()) out = out.parent_path();
   std::error_code ec;
-  if (fs::exists(out, ec)) {
-    if (!fs::is_directory(out, ec) || fs::directory_iterator(out, ec) != fs::directory_iterator()) {
+  refuse_if_locked(out);
+  const auto check_out = [&] {
+    if (fs::exists(out, ec) && (!fs::is_directory(out, ec) || !empty_but_lock(out))) {
       throw InputError(
           fmt::format("--out {}: holds files already: merge into a new or empty folder", out_dir));
     }
-  }
+  };
+  check_out();
+  // One writer per results folder: --out is locked (made if new) and only
+  // then checked again; the lock file moves into the merged folder before
+  // it is renamed into place, so that folder is locked from its first
+  // moment.
+  FolderLock lock(out, "merge");
+  check_out();
 
   // Built beside --out and renamed onto it at the end: a merge that fails
   // (a full disk, a damaged shard) leaves nothing and can be run again.
@@ -54,7 +64,7 @@ void merge(const std::vector<std::string>& inputs, const std::string& out_dir) {
     for (const std::string& in : inputs) {
       const fs::path from = fs::path(in) / job.folder;
       std::string why;
-      if (job_done(from, why)) {
+      if (job_done(from, job, why)) {
         fs::copy(from, staging.path() / job.folder, fs::copy_options::recursive);
         break;
       }
@@ -81,6 +91,7 @@ void merge(const std::vector<std::string>& inputs, const std::string& out_dir) {
   m.merged_from = inputs;
   write_json((staging.path() / "manifest.json").string(), to_json(m));
   write_summary(jobs, staging.path(), shards.front().variants);
+  lock.move_into(staging.path());
   staging.commit();
   for (const std::string& d : damaged) {
     fmt::print(stderr, "merge: left out (not run in the summary): {}\n", d);

@@ -27,6 +27,13 @@ std::string folder_name(const std::string& engine, const std::string& scenario, 
   return fmt::format("{}__{}__dt{}", e, scenario, dt_text(dt));
 }
 
+// Steps of dt between trajectory.csv's rows: the sweep's output_every, or
+// about trajectory_rows rows.
+std::int64_t output_stride(const Spec& spec, std::int64_t steps) {
+  return spec.output_every > 0 ? spec.output_every
+                               : std::max<std::int64_t>(1, steps / (spec.trajectory_rows - 1));
+}
+
 }  // namespace
 
 std::vector<std::string> split_list(const std::string& text, const char* option) {
@@ -284,6 +291,7 @@ const std::vector<double>& dts_of(const Spec& spec, const std::string& scenario)
 std::vector<Job> job_matrix(const Spec& spec) {
   std::vector<Job> jobs;
   std::map<std::string, std::size_t> by_folder;  // folder -> job
+  const std::string sweep = sweep_digest(spec);
   for (const std::string& engine : spec.engines) {
     for (const std::string& scenario : spec.scenarios) {
       for (double dt : dts_of(spec, scenario)) {
@@ -297,7 +305,9 @@ std::vector<Job> job_matrix(const Spec& spec) {
                 dt,
                 s.steps(dt),
                 folder_name(engine, s.name, dt),
-                options_for(spec, engine)};
+                options_for(spec, engine),
+                {engine, s.name, scenario_digest(s), dt, s.duration,
+                 output_stride(spec, s.steps(dt)), sweep}};
         // Two jobs of one folder would overwrite each other, the survivor
         // depending on --jobs: the matrix is refused, naming both.
         const auto [it, fresh] = by_folder.emplace(job.folder, jobs.size());

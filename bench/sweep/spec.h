@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "bench/records/job_identity.h"
 #include "bench/records/json.h"
 #include "bench/records/manifest.h"
 #include "scenarios/scenario.h"
@@ -37,6 +38,9 @@ struct Job {
   std::int64_t steps = 0;
   std::string folder;     ///< under the results folder
   EngineOptions options;  ///< the sweep's engine options for this variant (options_for)
+  /// What its status.json must record (identity.output_every is the stride
+  /// its trajectory.csv is written with).
+  JobIdentity identity;
 };
 
 /// scenarios/default-sweep.toml, compiled in.

@@ -8,6 +8,7 @@
 #include <fmt/ranges.h>
 
 #include "bench/common/build_info.h"
+#include "bench/common/folder_lock.h"
 #include "bench/common/process.h"
 #include "bench/records/metrics.h"
 #include "bench/records/status.h"
@@ -61,10 +62,21 @@ JobFiles read_job(const fs::path& dir) {
   return f;
 }
 
+// The job's files checked against the job they stand for (its status.json's
+// identity): a folder copied from another job or left by another sweep is
+// damage, never that job's result.
+JobFiles read_job_of(const fs::path& dir, const Job& job) {
+  JobFiles f = read_job(dir);
+  if (f.problem.empty() && f.status && !job.identity.engine.empty()) {
+    f.problem = identity_problem((dir / "status.json").string(), f.status->identity, job.identity);
+  }
+  return f;
+}
+
 }  // namespace
 
-bool job_done(const fs::path& dir, std::string& why) {
-  const JobFiles f = read_job(dir);
+bool job_done(const fs::path& dir, const Job& job, std::string& why) {
+  const JobFiles f = read_job_of(dir, job);
   if (!f.problem.empty()) {
     why = f.problem;
     return false;
@@ -89,7 +101,7 @@ std::vector<SummaryRow> summary_rows(const std::vector<Job>& jobs, const fs::pat
     row.scenario = job.scenario_name;
     row.dt = job.dt;
     row.folder = job.folder;
-    const JobFiles f = read_job(out / job.folder);
+    const JobFiles f = read_job_of(out / job.folder, job);
     if (!f.problem.empty()) {
       // Never a row marked ok without its results: the damage is the result
       // (and --resume runs the job again).
@@ -142,7 +154,7 @@ void check_results_folder(const fs::path& out, const Spec& spec, const std::stri
     throw InputError(fmt::format("--out {}: is not a folder", out.string()));
   }
   if (!fs::exists(out / "manifest.json", ec)) {
-    if (fs::directory_iterator(out, ec) != fs::directory_iterator()) {
+    if (!empty_but_lock(out)) {
       throw InputError(fmt::format(
           "--out {}: holds files but no sweep's manifest.json: choose an empty or new folder",
           out.string()));

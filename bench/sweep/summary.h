@@ -17,7 +17,9 @@ namespace modalbench::sweep {
 
 /// One row per job of `jobs`, read from its folder under `out`: its status
 /// ("not_run" without a status.json) and, when it has a metrics.json, the
-/// errors, energy drift, measured frequencies, cost and engine version.
+/// errors, energy drift, measured frequencies, cost and engine version;
+/// "damaged" when its files are not whole or not the job's (a job with an
+/// identity: its status.json must record it).
 std::vector<SummaryRow> summary_rows(const std::vector<Job>& jobs,
                                      const std::filesystem::path& out);
 
@@ -34,12 +36,14 @@ using modalbench::read_manifest;
 /// is unreadable or its inputs do not resolve.
 std::vector<SummaryRow> rebuild_summary(const std::string& results_dir);
 
-/// Whether the job folder `dir` holds a finished job whose files are whole:
-/// a status.json of its shape, and for a job that ran to the end (ok,
-/// diverged) a metrics.json of its shape and a complete trajectory.csv. A
-/// job that failed (exit 1: the harness, not the engine, as on a full disk)
-/// is not done. Otherwise `why` says what is missing or damaged.
-bool job_done(const std::filesystem::path& dir, std::string& why);
+/// Whether the job folder `dir` holds a finished job whose files are whole
+/// and are `job`'s: a status.json of its shape recording `job.identity`,
+/// and for a job that ran to the end (ok, diverged) a metrics.json of its
+/// shape and a complete trajectory.csv. A job that failed (exit 1: the
+/// harness, not the engine, as on a full disk) is not done. Otherwise `why`
+/// says what is missing or damaged (another job's identity, or none: both
+/// named).
+bool job_done(const std::filesystem::path& dir, const Job& job, std::string& why);
 
 /// What the results of this binary depend on: its version, commit,
 /// compiler and flags, and the machine's CPU and the date now.
