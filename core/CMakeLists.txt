@@ -2,6 +2,7 @@
 # nonlinear reference. Knows nothing of engines or scenarios files.
 add_library(modalbench_core
   model.cc
+  names.cc
   metrics.cc
   modal.cc
   paper.cc

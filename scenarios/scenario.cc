@@ -22,6 +22,7 @@
 
 #include "core/error.h"
 #include "core/modal.h"
+#include "core/names.h"
 #include "core/parse.h"
 #include "scenarios/fields.h"
 
@@ -41,12 +42,6 @@ void check_rule(const Field& f, const Value& v) {
                                  std::isfinite(x) ? "" : "a finite number ", range_text(f),
                                  f.meaning));
   }
-}
-
-bool valid_name(std::string_view name) {
-  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-';
-  });
 }
 
 // Every field: present if required, and within its range.
@@ -167,13 +162,14 @@ void set_name(bool name_given, const std::string& source, std::string_view sourc
     throw InputError(fmt::format(
         "{}: name = \"\": must not be empty (leave it out to use the file name)", source));
   }
-  if (s.name.empty()) {
-    s.name = std::filesystem::path(std::string(source_text)).stem().string();
-  }
-  if (!valid_name(s.name)) {
-    throw InputError(fmt::format(
-        "{}: name = \"{}\": must be letters, digits, '.', '_' or '-' (it names result folders)",
-        source, printable(s.name, 80)));
+  // A file "...toml" has the stem "..": refused below like a name "..".
+  const bool from_file = s.name.empty();
+  if (from_file) s.name = std::filesystem::path(std::string(source_text)).stem().string();
+  if (!is_name(s.name)) {
+    throw InputError(
+        fmt::format("{}: {} \"{}\": must be {} (it names result folders){}", source,
+                    from_file ? "the file's name gives the name" : "name =", printable(s.name, 80),
+                    kNameRule, from_file ? "; give a name = line" : ""));
   }
   if (s.name.size() > kMaxNameLength) {
     throw InputError(fmt::format(

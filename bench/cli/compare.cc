@@ -9,6 +9,7 @@
 
 #include "bench/cli/commands.h"
 #include "bench/common/output_file.h"
+#include "bench/common/output_folder.h"
 #include "bench/compare/compare.h"
 #include "bench/records/compare.h"
 #include "core/error.h"
@@ -20,49 +21,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// --out: absent, empty, or an earlier comparison's (compare.md and
-// compare.json, nothing else), which is replaced whole.
-void check_out(const fs::path& out) {
-  std::error_code ec;
-  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  if (!fs::is_directory(parent, ec)) {
-    throw InputError(
-        fmt::format("--out {}: its folder {} does not exist", out.string(), parent.string()));
-  }
-  if (!fs::exists(out, ec)) return;
-  if (!fs::is_directory(out, ec)) {
-    throw InputError(fmt::format("--out {}: is not a folder", out.string()));
-  }
-  for (const auto& entry : fs::directory_iterator(out, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name != "compare.md" && name != "compare.json") {
-      throw InputError(fmt::format(
-          "--out {}: holds {}, which no comparison wrote: choose a new or empty folder, or one "
-          "an earlier modalbench compare wrote",
-          out.string(), name));
-    }
-  }
-}
-
-void write_out(const fs::path& out, const compare::Comparison& c) {
-  check_out(out);
-  StagingFolder staging(out, "comparing");
-  write_json((staging.path() / "compare.json").string(), to_json(c));
-  OutputFile md((staging.path() / "compare.md").string());
+// --out: absent, empty, or an earlier comparison's, replaced whole only
+// when the new one is (bench/common/output_folder.h).
+void write_out(const std::string& out, const compare::Comparison& c) {
+  OutputFolder folder(out, "compare");
+  write_json((folder.path() / "compare.json").string(), to_json(c));
+  OutputFile md((folder.path() / "compare.md").string());
   md.write(compare::comparison_markdown(c));
   md.commit();
-  std::error_code ec;
-  if (fs::exists(out, ec) && !fs::is_empty(out, ec)) {
-    // An earlier comparison: moved aside, the new one renamed in, the old
-    // one removed; a reader finds one or the other whole.
-    const fs::path old = staging_path(out, "replaced");
-    fs::remove_all(old, ec);
-    fs::rename(out, old);
-    staging.commit();
-    fs::remove_all(old, ec);
-    return;
-  }
-  staging.commit();
+  folder.commit();
 }
 
 }  // namespace
@@ -80,7 +47,7 @@ int run_compare(const CompareOptions& o) {
   }
   options.tolerance = tolerance;
   if (o.limit < 0) throw InputError(fmt::format("--limit {}: must be >= 0 (0: all)", o.limit));
-  if (!o.out.empty()) check_out(o.out);  // before the work
+  if (!o.out.empty()) check_output_folder(o.out, "compare");  // before the work
   const compare::Comparison c = compare::compare_runs(options);
   std::fputs(compare::comparison_text(c, static_cast<std::size_t>(o.limit)).c_str(), stdout);
   if (!o.out.empty()) {

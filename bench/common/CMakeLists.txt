@@ -23,6 +23,7 @@ add_custom_target(modalbench_build_info
 add_library(modalbench_bench_common STATIC
   job_pool.cc
   output_file.cc
+  output_folder.cc
   process.cc
 )
 add_library(modalbench::bench_common ALIAS modalbench_bench_common)

@@ -19,6 +19,7 @@
 
 #include "bench/common/job_pool.h"
 #include "bench/common/output_file.h"
+#include "bench/common/output_folder.h"
 #include "bench/frf/frf.h"
 #include "bench/records/frf.h"
 #include "bench/records/json.h"
@@ -170,21 +171,6 @@ std::pair<double, double> peak_errors(const Peak& sampled, const Peak& exact) {
           (sampled.height - exact.height) / exact.height};
 }
 
-void check_out(const std::string& out) {
-  if (out.empty()) throw InputError("--out '': give the results folder");
-  std::error_code ec;
-  const fs::file_status st = fs::status(out, ec);
-  if (!fs::exists(st)) return;
-  if (!fs::is_directory(st)) {
-    throw InputError(fmt::format("--out {}: exists and is not a folder; give a new or empty folder",
-                                 printable(out)));
-  }
-  if (fs::directory_iterator(out, ec) != fs::directory_iterator() || ec) {
-    throw InputError(fmt::format(
-        "--out {}: is a folder that is not empty; give a new or empty folder", printable(out)));
-  }
-}
-
 // The scenario and grid, checked before anything runs: a damped, forced
 // system whose every point fits in the step and reference limits. Returns
 // the slowest decay time.
@@ -243,19 +229,6 @@ void check_engine_builds(const Settings& s) {
   if (const std::string line = one_line_summary(chatter); !line.empty()) {
     fmt::print(stderr, "frf: {} says: {}\n", s.engine.full_name(), line);
   }
-}
-
-// The results folder --out names (a trailing slash dropped), in a folder
-// that exists.
-fs::path results_folder(const std::string& out_text) {
-  const fs::path out(out_text);
-  const fs::path target = out.filename().empty() && out.has_parent_path() ? out.parent_path() : out;
-  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  if (!fs::is_directory(parent)) {
-    throw InputError(fmt::format("--out {}: its folder {} does not exist",
-                                 printable(target.string()), printable(parent.string())));
-  }
-  return target;
 }
 
 void write_frf_csv(const Settings& s, const std::vector<Point>& points, const fs::path& path) {
@@ -364,11 +337,10 @@ FrfRecord frf_record(const Settings& s, const std::vector<Point>& points, double
 
 int run(const Settings& s) {
   const double tau = check_scenario(s);
-  check_out(s.out);
+  check_output_folder(s.out, "frf");
   check_engine_builds(s);
 
-  const fs::path target = results_folder(s.out);
-  StagingFolder staging(target, "partial");
+  OutputFolder staging(s.out, "frf");
   fs::create_directories(staging.path() / "logs");
   fmt::print(stderr, "frf: {} on {}, dt {} s: {} points, {} at a time, into {}\n",
              s.engine.full_name(), s.scenario.name, s.scenario.dt, s.omega.size(), s.jobs, s.out);
@@ -376,6 +348,7 @@ int run(const Settings& s) {
 
   write_frf_csv(s, points, staging.path() / "frf.csv");
   write_json((staging.path() / "frf.json").string(), to_json(frf_record(s, points, tau)));
+  // The points' logs, made here in the staging folder, are not kept.
   fs::remove_all(staging.path() / "logs");
   staging.commit();
 

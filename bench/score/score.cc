@@ -16,6 +16,7 @@
 #include "bench/records/status.h"
 #include "bench/run/run_files.h"
 #include "core/error.h"
+#include "core/names.h"
 #include "core/parse.h"
 #include "engines/registry.h"
 
@@ -36,12 +37,9 @@ std::vector<std::string> split(const std::string& line) {
   }
 }
 
-bool valid_name(const std::string& name) {
-  return !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
-           c == '_' || c == '-';
-  });
-}
+// The rule of every name (core/names.h), at most 64 bytes: a tool or
+// variant name becomes part of a job folder's name.
+bool valid_name(const std::string& name) { return is_name(name) && name.size() <= 64; }
 
 // One state value as a cell names it.
 double coordinate(const State& s, std::size_t i) {
@@ -201,9 +199,9 @@ void name_tool(Scored& out, const TrajectoryFile& f, const ScoreSettings& settin
     out.tool = settings.name->substr(0, colon);
     out.variant = colon == std::string::npos ? "" : settings.name->substr(colon + 1);
     if (colon == std::string::npos || !valid_name(out.tool) || !valid_name(out.variant)) {
-      throw InputError(fmt::format(
-          "--name {}: must be TOOL:VARIANT, each of [A-Za-z0-9._-], at most 64 characters",
-          printable(*settings.name)));
+      throw InputError(
+          fmt::format("--name {}: must be TOOL:VARIANT, each {}, at most 64 characters",
+                      printable(*settings.name), kNameRule));
     }
   } else {
     const TrajectoryHeader& h = f.header;
@@ -213,9 +211,9 @@ void name_tool(Scored& out, const TrajectoryFile& f, const ScoreSettings& settin
          {std::tuple{"tool", &h.tool, &out.tool}, {"variant", &h.variant, &out.variant}}) {
       if (!valid_name(*v)) {
         throw InputError(
-            fmt::format("{}: line {}: header '{}' is '{}': must be of [A-Za-z0-9._-], "
-                        "at most 64 characters (or give --name TOOL:VARIANT)",
-                        where, *entry ? (*entry)->line : 0, key, printable(*v)));
+            fmt::format("{}: line {}: header '{}' is '{}': must be {}, at most 64 "
+                        "characters (or give --name TOOL:VARIANT)",
+                        where, *entry ? (*entry)->line : 0, key, printable(*v), kNameRule));
       }
     }
     name_source = h.tool ? fmt::format("{} line {}", where, h.tool->line) : "the default name";

@@ -14,10 +14,12 @@
 
 #include "bench/common/job_pool.h"
 #include "bench/common/output_file.h"
+#include "bench/common/output_folder.h"
 #include "bench/run/run.h"
 #include "bench/run/run_files.h"
 #include "core/error.h"
 #include "core/modal.h"
+#include "core/names.h"
 #include "core/parse.h"
 
 namespace modalbench::stability {
@@ -356,6 +358,11 @@ std::size_t sweep_stability(const std::vector<std::string>& variants,
                             std::size_t jobs) {
   const fs::path root = fs::path(out) / "stability";
   fs::create_directories(root);
+  // Every scenario's folder checked before any search runs: an earlier
+  // run's is replaced once the new one is whole, anything else refused.
+  for (const Scenario& scenario : scenarios) {
+    check_out(child_path(root, scenario.name, "scenario").string(), "sweep --stability");
+  }
   std::size_t failed = 0;
   for (const Scenario& scenario : scenarios) {
     Settings s;
@@ -364,9 +371,8 @@ std::size_t sweep_stability(const std::vector<std::string>& variants,
     s.jobs = jobs;
     const auto start = std::chrono::steady_clock::now();
     const std::vector<VariantResult> results = run_searches(s);
-    const fs::path target = root / scenario.name;
-    fs::remove_all(target);  // an earlier run's, replaced whole
-    write_results(target.string(), scenario, results);
+    const fs::path target = child_path(root, scenario.name, "scenario");
+    write_results(target.string(), scenario, results, "sweep --stability");
     for (const VariantResult& r : results)
       if (r.status == "failed") ++failed;
     fmt::print(stderr, "sweep: stability on {}: {} variants in {:.1f} s, into {}\n", scenario.name,
@@ -379,33 +385,12 @@ std::size_t sweep_stability(const std::vector<std::string>& variants,
 
 void check_out(const std::string& out, const std::string& option) {
   if (out.empty()) throw InputError(fmt::format("{} '': give a results folder", option));
-  std::error_code ec;
-  const fs::file_status st = fs::status(out, ec);
-  if (fs::exists(st)) {
-    if (!fs::is_directory(st)) {
-      throw InputError(fmt::format("{} {}: exists and is not a folder; give a new or empty folder",
-                                   option, printable(out)));
-    }
-    if (fs::directory_iterator(out, ec) != fs::directory_iterator() || ec) {
-      throw InputError(
-          fmt::format("{} {}: is a folder that is not empty; give a new or empty folder", option,
-                      printable(out)));
-    }
-  }
-  fs::path target = fs::absolute(fs::path(out)).lexically_normal();
-  if (target.filename().empty()) target = target.parent_path();
-  const fs::path parent = target.parent_path();
-  if (!fs::is_directory(parent, ec)) {
-    throw InputError(
-        fmt::format("{} {}: its parent folder does not exist", option, printable(out)));
-  }
+  check_output_folder(out, "stability", option);
 }
 
 void write_results(const std::string& out, const Scenario& scenario,
-                   const std::vector<VariantResult>& results) {
-  fs::path target = fs::absolute(fs::path(out)).lexically_normal();
-  if (target.filename().empty()) target = target.parent_path();
-  StagingFolder folder(target, "stability");
+                   const std::vector<VariantResult>& results, const std::string& option) {
+  OutputFolder folder(out, "stability", option);
   write_json((folder.path() / "stability.json").string(), results_json(scenario, results));
   OutputFile csv((folder.path() / "stability.csv").string());
   csv.write(results_csv(scenario, results));

@@ -65,10 +65,11 @@ std::string results_csv(const Scenario& scenario, const std::vector<VariantResul
 /// The table printed on stdout.
 std::string results_table(const Scenario& scenario, const std::vector<VariantResult>& results);
 
-/// Writes stability.json and stability.csv into `out` (created, or an empty
-/// folder), built beside it and renamed into place.
+/// Writes stability.json and stability.csv into `out` (created, an empty
+/// folder or an earlier stability output), built beside it and renamed into
+/// place (OutputFolder); `option` names `out` in messages.
 void write_results(const std::string& out, const Scenario& scenario,
-                   const std::vector<VariantResult>& results);
+                   const std::vector<VariantResult>& results, const std::string& option = "--out");
 
 /// The sweep's stability search (`sweep --stability`): every variant of
 /// `variants` on each of `scenarios`, `jobs` variants at a time, into
@@ -78,7 +79,9 @@ std::size_t sweep_stability(const std::vector<std::string>& variants,
                             const std::vector<Scenario>& scenarios, const std::string& out,
                             std::size_t jobs);
 
-/// Throws InputError unless `out` is a new or empty folder whose parent exists.
+/// Throws InputError unless `out` is a new or empty folder whose parent
+/// exists, or an earlier stability output as it was written
+/// (check_output_folder).
 void check_out(const std::string& out, const std::string& option);
 
 }  // namespace modalbench::stability

@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "bench/common/output_file.h"
+#include "bench/common/output_folder.h"
 #include "bench/common/process.h"
 #include "bench/records/json.h"
 #include "bench/sweep/spec.h"
@@ -32,21 +32,14 @@ void merge(const std::vector<std::string>& inputs, const std::string& out_dir) {
                       in, inputs.front()));
     }
   }
-  if (out_dir.empty()) throw InputError("--out '': give the folder to merge into");
+  // Built beside --out and renamed onto it at the end: a merge that fails
+  // (a full disk, a damaged shard) leaves nothing and can be run again, and
+  // an earlier merge there is replaced only when the new one is whole.
   fs::path out = fs::path(out_dir).lexically_normal();
   if (out.filename().empty() && out.has_parent_path()) out = out.parent_path();
   std::error_code ec;
-  if (fs::exists(out, ec)) {
-    if (!fs::is_directory(out, ec) || fs::directory_iterator(out, ec) != fs::directory_iterator()) {
-      throw InputError(
-          fmt::format("--out {}: holds files already: merge into a new or empty folder", out_dir));
-    }
-  }
-
-  // Built beside --out and renamed onto it at the end: a merge that fails
-  // (a full disk, a damaged shard) leaves nothing and can be run again.
-  fs::create_directories(out.has_parent_path() ? out.parent_path() : fs::path("."));
-  StagingFolder staging(out, "merging");
+  if (out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
+  OutputFolder staging(out_dir, "merge");
   const Spec& spec = shards.front().inputs;
   const std::vector<Job> jobs = job_matrix(spec);
   std::vector<std::string> damaged;
