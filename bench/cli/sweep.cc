@@ -87,6 +87,7 @@ int run_sweep(const SweepOptions& o) {
   const std::size_t parallel = o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores;
 
   if (o.out.empty()) throw InputError("--out '': give the results folder");
+  if (o.stability) stability::check_sweep_stability(o.out, spec.scenarios);  // before any job
   const std::string shard = o.shard.value_or("");
   std::vector<sweep::Job> jobs = sweep::job_matrix(spec);
   if (o.shard) jobs = sweep::shard_jobs(jobs, shard);

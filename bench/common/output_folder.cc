@@ -219,9 +219,8 @@ fs::path check_output_folder(const std::string& out, std::string_view kind,
   }
   if (!conflict.empty()) {
     throw InputError(
-        fmt::format("{} {}: {}: nothing there is replaced; give a new or empty folder, or an "
-                    "earlier modalbench "
-                    "{} folder as it wrote it",
+        fmt::format("{} {}: {}: refused, nothing replaced (give a new or empty folder, or "
+                    "an earlier modalbench {} output as it was written)",
                     option, shown, conflict, kind));
   }
   return target;

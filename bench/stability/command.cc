@@ -383,6 +383,19 @@ std::size_t sweep_stability(const std::vector<std::string>& variants,
   return failed;
 }
 
+void check_sweep_stability(const std::string& out, const std::vector<std::string>& scenarios) {
+  const fs::path root = fs::path(out) / "stability";
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(root, ec))) return;  // made by the sweep
+  if (!fs::is_directory(fs::symlink_status(root, ec))) {
+    throw InputError(fmt::format("sweep --stability: {} is not a folder: it is not replaced",
+                                 printable(root.string())));
+  }
+  for (const std::string& name : scenarios) {
+    check_out(child_path(root, find_scenario(name).name, "scenario").string(), "sweep --stability");
+  }
+}
+
 void check_out(const std::string& out, const std::string& option) {
   if (out.empty()) throw InputError(fmt::format("{} '': give a results folder", option));
   check_output_folder(out, "stability", option);

@@ -79,6 +79,11 @@ std::size_t sweep_stability(const std::vector<std::string>& variants,
                             const std::vector<Scenario>& scenarios, const std::string& out,
                             std::size_t jobs);
 
+/// Checks, before a sweep's jobs run, that `sweep --stability` may write
+/// `out`/stability/<name> for each of `scenarios` (names or paths): absent,
+/// empty or an earlier stability output. Throws InputError otherwise.
+void check_sweep_stability(const std::string& out, const std::vector<std::string>& scenarios);
+
 /// Throws InputError unless `out` is a new or empty folder whose parent
 /// exists, or an earlier stability output as it was written
 /// (check_output_folder).

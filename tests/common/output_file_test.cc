@@ -2,8 +2,11 @@
 // (committed, abandoned, failed on a full disk, refused in a read-only or
 // missing folder, killed), an existing file is replaced only by a whole
 // one, and a StagingFolder is renamed onto its target or removed, with what
-// killed runs left cleared.
+// killed runs left cleared; an OutputFolder replaces only an earlier output
+// of its kind as the tool wrote it; staging and temporary names fit in 255
+// bytes.
 #include "bench/common/output_file.h"
+#include "bench/common/output_folder.h"
 
 #include <fcntl.h>
 #include <linux/capability.h>
@@ -19,6 +22,8 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -349,6 +354,189 @@ TEST(StagingFolderTest, StaleFoldersOfKilledRunsAreRemoved) {
   ::waitpid(live, nullptr, 0);
   ::close(ready[0]);
   EXPECT_EQ(names_in(folder.path()), (Names{live_name, own, dead_other_kind.said}));
+}
+
+// A staging-named folder that holds files and no staging marker is not the
+// tool's: it is kept.
+TEST(StagingFolderTest, AFolderOnlyNamedLikeStagingIsKept) {
+  const TestFolder folder;
+  const fs::path target = folder / "report";
+  const testing::ChildEnd dead = in_child([&] {
+    const fs::path path = staging_path(target, "partial");
+    fs::create_directories(path);
+    write_text(path / "thesis.tex", "mine\n");
+    return path.filename().string();
+  });
+  ASSERT_TRUE(dead.exited_zero()) << dead.said;
+  remove_stale_staging(target, "partial");
+  EXPECT_EQ(text_of(folder / dead.said / "thesis.tex"), "mine\n");
+}
+
+// Temporary and staging names of a 255-byte name fit in 255 bytes, stay
+// apart for two names that differ only at the end, and work.
+TEST(StagingFolderTest, LongNamesFit) {
+  const TestFolder folder;
+  const std::string a(255, 'a');
+  const std::string b = std::string(254, 'a') + "b";
+  for (const char* kind : {"partial", "old"}) {
+    EXPECT_LE(staging_path(folder / a, kind).filename().string().size(), kMaxNameBytes);
+    EXPECT_NE(staging_path(folder / a, kind), staging_path(folder / b, kind));
+  }
+  EXPECT_EQ(fitting_name("short", 10), "short");
+  EXPECT_EQ(fitting_name(a, 40).size(), 40u);
+  OutputFile out((folder / a).string());
+  out.write("x\n");
+  out.commit();
+  {
+    OutputFolder report((folder / b).string(), "report");
+    write_text(report.path() / "README.md", "# report\n");
+    report.commit();
+  }
+  EXPECT_EQ(names_in(folder.path()), (Names{a, b}));
+  EXPECT_EQ(text_of(folder / a), "x\n");
+  EXPECT_EQ(text_of(folder / b / "README.md"), "# report\n");
+}
+
+// Builds an output of `kind` at `target` holding `files` (path, text).
+void make_output(const fs::path& target, const std::string& kind,
+                 const std::vector<std::pair<std::string, std::string>>& files) {
+  OutputFolder out(target.string(), kind);
+  for (const auto& [rel, text] : files) {
+    fs::create_directories((out.path() / rel).parent_path());
+    write_text(out.path() / rel, text);
+  }
+  out.commit();
+}
+
+/// What check_output_folder threw ("" if nothing).
+std::string folder_refusal(const fs::path& target, const std::string& kind) {
+  try {
+    check_output_folder(target.string(), kind);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// An earlier output of the same kind, as written, is replaced whole: what
+// the new one does not write is gone, nothing is left beside it.
+TEST(OutputFolderTest, AnEarlierOutputIsReplacedWhole) {
+  const TestFolder folder;
+  const fs::path target = folder / "report";
+  make_output(target, "report", {{"README.md", "old\n"}, {"data/old.csv", "1\n"}});
+  EXPECT_EQ(folder_refusal(target, "report"), "");
+  make_output(target, "report", {{"README.md", "new\n"}});
+  EXPECT_EQ(names_in(folder.path()), Names{"report"});
+  EXPECT_EQ(names_in(target), (Names{kOutputMarker, "README.md"}));
+  EXPECT_EQ(text_of(target / "README.md"), "new\n");
+}
+
+// A new folder and an empty one are used; '.', '..', a file, a missing
+// parent and a link are refused.
+TEST(OutputFolderTest, NewOrEmptyIsUsedAndNonFoldersRefused) {
+  const TestFolder folder;
+  fs::create_directory(folder / "empty");
+  make_output(folder / "empty", "compare", {{"compare.md", "x\n"}});
+  make_output(folder / "new/", "compare", {{"compare.md", "x\n"}});
+  EXPECT_EQ(text_of(folder / "new" / "compare.md"), "x\n");
+  write_text(folder / "file", "mine\n");
+  fs::create_directory_symlink(folder / "empty", folder / "link");
+  for (const auto& [target, why] :
+       std::vector<std::pair<fs::path, std::string>>{{".", "not '', '.' or '..'"},
+                                                     {"a/../..", "not '', '.' or '..'"},
+                                                     {folder / "file", "is a file"},
+                                                     {folder / "no" / "such", "does not exist"},
+                                                     {folder / "link", "symbolic link"}}) {
+    const std::string e = folder_refusal(target, "compare");
+    EXPECT_NE(e.find(why), std::string::npos) << target << ": " << e;
+  }
+  EXPECT_EQ(text_of(folder / "file"), "mine\n");
+}
+
+// A file the tool did not write, one edited since, a marker of another kind
+// or none: refused, naming the folder and the first such file, and every
+// file left as it was.
+TEST(OutputFolderTest, AnythingElseIsRefusedNamingTheFirstForeignFile) {
+  const TestFolder folder;
+  const fs::path target = folder / "report";
+  make_output(target, "report", {{"README.md", "ours\n"}, {"data/a.csv", "1\n"}});
+  write_text(target / "data" / "raw.csv", "mine\n");
+  write_text(target / "thesis.tex", "mine\n");
+  std::string e = folder_refusal(target, "report");
+  EXPECT_NE(e.find(target.string() + ": holds data/raw.csv, which modalbench report did not write"),
+            std::string::npos)
+      << e;
+  EXPECT_THROW(make_output(target, "report", {{"README.md", "new\n"}}), InputError);
+  EXPECT_EQ(text_of(target / "thesis.tex"), "mine\n");
+  EXPECT_EQ(text_of(target / "data" / "raw.csv"), "mine\n");
+  EXPECT_EQ(text_of(target / "README.md"), "ours\n");
+  EXPECT_EQ(names_in(folder.path()), Names{"report"});
+
+  fs::remove(target / "thesis.tex");
+  fs::remove(target / "data" / "raw.csv");
+  write_text(target / "README.md", "edited\n");
+  e = folder_refusal(target, "report");
+  EXPECT_NE(e.find("holds README.md, changed since"), std::string::npos) << e;
+  write_text(target / "README.md", "ours\n");
+  EXPECT_EQ(folder_refusal(target, "report"), "");
+  e = folder_refusal(target, "compare");
+  EXPECT_NE(e.find("is a modalbench report output, not a modalbench compare's"), std::string::npos)
+      << e;
+  fs::remove(target / kOutputMarker);
+  e = folder_refusal(target, "report");
+  EXPECT_NE(e.find("holds README.md and is no earlier modalbench report's output"),
+            std::string::npos)
+      << e;
+}
+
+// A failure while the new folder is built, or once the old one is moved
+// aside, leaves the old one as it was and nothing beside it.
+TEST(OutputFolderTest, AFailureLeavesTheOldOutputAsItWas) {
+  const TestFolder folder;
+  const fs::path target = folder / "frf";
+  make_output(target, "frf", {{"frf.csv", "old\n"}});
+  for (const char* stage : {"output=build", "output=swap"}) {
+    const testing::ChildEnd child = in_child([&] {
+      ::setenv("MODALBENCH_TEST_FAULT", stage, 1);
+      make_output(target, "frf", {{"frf.csv", "new\n"}});
+      return std::string("committed");
+    });
+    EXPECT_NE(child.said.find("threw: test fault"), std::string::npos) << child.said;
+    EXPECT_EQ(names_in(folder.path()), Names{"frf"}) << stage;
+    EXPECT_EQ(text_of(target / "frf.csv"), "old\n") << stage;
+    EXPECT_EQ(folder_refusal(target, "frf"), "") << stage;
+  }
+  // An unwritable parent: the staging folder cannot be made.
+  const testing::ChildEnd child = in_child([&] {
+    ::chmod(folder.path().c_str(), 0555);
+    if (!drop_permission_override()) return std::string("threw: no capabilities to drop");
+    make_output(target, "frf", {{"frf.csv", "new\n"}});
+    return std::string("committed");
+  });
+  ::chmod(folder.path().c_str(), 0755);
+  EXPECT_NE(child.said.find("threw: "), std::string::npos) << child.said;
+  EXPECT_EQ(names_in(folder.path()), Names{"frf"});
+  EXPECT_EQ(text_of(target / "frf.csv"), "old\n");
+}
+
+// A commit killed between moving the old output aside and renaming the new
+// one in: the next run puts the old one back before it starts.
+TEST(OutputFolderTest, AKilledSwapIsPutBack) {
+  const TestFolder folder;
+  const fs::path target = folder / "stability";
+  make_output(target, "stability", {{"stability.json", "{}\n"}});
+  const testing::ChildEnd dead = in_child([&] {
+    const fs::path aside = staging_path(target, "old");
+    fs::rename(target, aside);
+    return aside.filename().string();
+  });
+  ASSERT_TRUE(dead.exited_zero()) << dead.said;
+  ASSERT_FALSE(fs::exists(target));
+  {
+    const OutputFolder again(target.string(), "stability");  // abandoned
+  }
+  EXPECT_EQ(names_in(folder.path()), Names{"stability"});
+  EXPECT_EQ(text_of(target / "stability.json"), "{}\n");
 }
 
 }  // namespace

@@ -158,7 +158,7 @@ TEST_F(FrfCliTest, OutMustBeNewOrAnEmptyFolder) {
   const std::string e = "frf --engine mujoco:euler --dt 1e-2 --omega 4.5 --out ";
   fs::create_directories(dir_ / "full");
   std::ofstream(dir_ / "full" / "keep.txt") << "mine\n";
-  expect_one_line_error(run(e + "'" + (dir_ / "full").string() + "'"), "not empty");
+  expect_one_line_error(run(e + "'" + (dir_ / "full").string() + "'"), "holds keep.txt");
   EXPECT_EQ(read_text(dir_ / "full" / "keep.txt"), "mine\n");
   std::ofstream(dir_ / "file") << "mine\n";
   expect_one_line_error(run(e + "'" + (dir_ / "file").string() + "'"), "not a folder");

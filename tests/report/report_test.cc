@@ -488,7 +488,7 @@ TEST_F(ReportTest, BadInputIsNamed) {
   // An --out that holds something else is left alone.
   fs::create_directories(dir_ / "mine");
   write_text(dir_ / "mine" / "notes.txt", "keep");
-  expect_one_line_error(report(sweep_, dir_ / "mine"), "no report.json");
+  expect_one_line_error(report(sweep_, dir_ / "mine"), "holds notes.txt");
   EXPECT_EQ(read_text(dir_ / "mine" / "notes.txt"), "keep");
   EXPECT_FALSE(fs::exists(dir_ / "r"));
 }

@@ -113,7 +113,7 @@ TEST_F(StabilityCliTest, BadInputIsOneLineExit2) {
   fs::create_directories(full);
   std::ofstream(full / "x") << "x";
   expect_one_line_error(run("stability --engine mujoco:euler --out '" + full.string() + "'"),
-                        "not empty");
+                        "holds x");
   expect_one_line_error(run("stability"), "--engine");
 }
 

@@ -568,9 +568,12 @@ TEST_F(ContractTest, AKilledReportOrMergeLeavesNothingTheNextOneKeeps) {
   if (dead == 0) ::_exit(0);
   ::waitpid(dead, nullptr, 0);
   const fs::path stale_report = dir_ / fmt::format(".report.partial-{}", dead);
-  const fs::path stale_merge = dir_ / fmt::format(".merged.merging-{}", dead);
+  const fs::path stale_merge = dir_ / fmt::format(".merged.partial-{}", dead);
   fs::create_directories(stale_report / "figures");
   fs::create_directories(stale_merge);
+  // Each carries the marker of a folder being built, which makes it the tool's.
+  write_staging_marker(stale_report, "report");
+  write_staging_marker(stale_merge, "merge");
   const CommandResult r =
       cli(fmt::format("report '{}' --out '{}'", good.string(), (dir_ / "report").string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
