@@ -25,6 +25,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "bench/common/output_file.h"
 #include "engines/registry.h"
 #include "tests/support.h"
 
@@ -572,8 +573,8 @@ TEST_F(ContractTest, AKilledReportOrMergeLeavesNothingTheNextOneKeeps) {
   fs::create_directories(stale_report / "figures");
   fs::create_directories(stale_merge);
   // Each carries the marker of a folder being built, which makes it the tool's.
-  write_staging_marker(stale_report, "report");
-  write_staging_marker(stale_merge, "merge");
+  modalbench::write_staging_marker(stale_report, "report");
+  modalbench::write_staging_marker(stale_merge, "merge");
   const CommandResult r =
       cli(fmt::format("report '{}' --out '{}'", good.string(), (dir_ / "report").string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
