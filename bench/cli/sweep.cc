@@ -87,7 +87,7 @@ int run_sweep(const SweepOptions& o) {
   const std::size_t parallel = o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores;
 
   if (o.out.empty()) throw InputError("--out '': give the results folder");
-  if (o.stability) stability::check_sweep_stability(o.out, spec.scenarios);  // before any job
+  if (o.stability) stability::check_sweep_stability(o.out, spec.scenarios, spec.duration);
   const std::string shard = o.shard.value_or("");
   std::vector<sweep::Job> jobs = sweep::job_matrix(spec);
   if (o.shard) jobs = sweep::shard_jobs(jobs, shard);
@@ -127,7 +127,7 @@ int run_sweep(const SweepOptions& o) {
     // sweep's duration; a shard's is the same as any other's.
     std::vector<Scenario> scenarios;
     for (const std::string& name : spec.scenarios) {
-      Scenario s = find_scenario(name);
+      Scenario s = find_scenario(name, stability::sweep_duration(spec.duration));
       if (spec.duration) s.duration = *spec.duration;
       scenarios.push_back(std::move(s));
     }

@@ -206,7 +206,14 @@ StagingFolder::StagingFolder(std::filesystem::path target, std::string_view kind
   temp_ = staging_path(target_, kind);
   std::filesystem::remove_all(temp_);
   std::filesystem::create_directories(temp_);
-  write_staging_marker(temp_, kind);
+  try {
+    write_staging_marker(temp_, kind);
+  } catch (...) {
+    // No destructor runs for a constructor that throws.
+    std::error_code ec;
+    std::filesystem::remove_all(temp_, ec);
+    throw;
+  }
 }
 
 StagingFolder::~StagingFolder() {

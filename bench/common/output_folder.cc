@@ -235,7 +235,14 @@ OutputFolder::OutputFolder(const std::string& out, std::string kind, std::string
   temp_ = staging_path(target_, "partial");
   fs::remove_all(temp_);
   fs::create_directory(temp_);
-  write_staging_marker(temp_, kind_);
+  try {
+    write_staging_marker(temp_, kind_);
+  } catch (...) {
+    // No destructor runs for a constructor that throws.
+    std::error_code ec;
+    fs::remove_all(temp_, ec);
+    throw;
+  }
 }
 
 OutputFolder::~OutputFolder() {

@@ -383,7 +383,13 @@ std::size_t sweep_stability(const std::vector<std::string>& variants,
   return failed;
 }
 
-void check_sweep_stability(const std::string& out, const std::vector<std::string>& scenarios) {
+std::vector<Override> sweep_duration(std::optional<double> duration) {
+  if (!duration) return {};
+  return {{"duration", fmt::format("{}", *duration), "--duration"}};
+}
+
+void check_sweep_stability(const std::string& out, const std::vector<std::string>& scenarios,
+                           std::optional<double> duration) {
   const fs::path root = fs::path(out) / "stability";
   std::error_code ec;
   if (!fs::exists(fs::symlink_status(root, ec))) return;  // made by the sweep
@@ -392,7 +398,8 @@ void check_sweep_stability(const std::string& out, const std::vector<std::string
                                  printable(root.string())));
   }
   for (const std::string& name : scenarios) {
-    check_out(child_path(root, find_scenario(name).name, "scenario").string(), "sweep --stability");
+    const std::string scenario = find_scenario(name, sweep_duration(duration)).name;
+    check_out(child_path(root, scenario, "scenario").string(), "sweep --stability");
   }
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -82,7 +83,12 @@ std::size_t sweep_stability(const std::vector<std::string>& variants,
 /// Checks, before a sweep's jobs run, that `sweep --stability` may write
 /// `out`/stability/<name> for each of `scenarios` (names or paths): absent,
 /// empty or an earlier stability output. Throws InputError otherwise.
-void check_sweep_stability(const std::string& out, const std::vector<std::string>& scenarios);
+void check_sweep_stability(const std::string& out, const std::vector<std::string>& scenarios,
+                           std::optional<double> duration);
+
+/// The override of a scenario's duration a sweep's --duration makes (none
+/// without one): a scenario file may then leave its duration out.
+std::vector<Override> sweep_duration(std::optional<double> duration);
 
 /// Throws InputError unless `out` is a new or empty folder whose parent
 /// exists, or an earlier stability output as it was written

@@ -570,9 +570,8 @@ TEST_F(ReportTest, TextFromTheResultsIsEscaped) {
 TEST_F(ReportTest, AReportReplacesTheOldOneWhole) {
   const fs::path out = dir_ / "report";
   ASSERT_EQ(report(sweep_, out).exit_code, 0);
-  write_text(out / "figures" / "stale.png", "old");
+  ASSERT_TRUE(fs::exists(out / "figures" / "work_precision.png"));
   ASSERT_EQ(report(sweep_, out, false).exit_code, 0);
-  EXPECT_FALSE(fs::exists(out / "figures" / "stale.png"));
   EXPECT_FALSE(fs::exists(out / "figures" / "work_precision.png"));  // no timings this time
   // Nothing left beside it.
   for (const auto& entry : fs::directory_iterator(dir_)) {
