@@ -63,6 +63,8 @@ modalbench_cli_test(compare_test compare/compare_test.cc)
 # there.
 modalbench_cli_test(adversarial_concurrency_test adversarial/concurrency_test.cc)
 modalbench_cli_test(adversarial_job_identity_test adversarial/job_identity_test.cc)
+modalbench_cli_test(adversarial_names_test adversarial/names_test.cc)
+modalbench_cli_test(adversarial_output_folders_test adversarial/output_folders_test.cc)
 
 # The frequency response: its library directly and the command through the binary.
 modalbench_cli_test(frf_test frf/frf_test.cc frf/frf_cli_test.cc)

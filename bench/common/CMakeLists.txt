@@ -24,6 +24,7 @@ add_library(modalbench_bench_common STATIC
   folder_lock.cc
   job_pool.cc
   output_file.cc
+  output_folder.cc
   process.cc
 )
 add_library(modalbench::bench_common ALIAS modalbench_bench_common)

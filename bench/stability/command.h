@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,10 +66,11 @@ std::string results_csv(const Scenario& scenario, const std::vector<VariantResul
 /// The table printed on stdout.
 std::string results_table(const Scenario& scenario, const std::vector<VariantResult>& results);
 
-/// Writes stability.json and stability.csv into `out` (created, or an empty
-/// folder), built beside it and renamed into place.
+/// Writes stability.json and stability.csv into `out` (created, an empty
+/// folder or an earlier stability output), built beside it and renamed into
+/// place (OutputFolder); `option` names `out` in messages.
 void write_results(const std::string& out, const Scenario& scenario,
-                   const std::vector<VariantResult>& results);
+                   const std::vector<VariantResult>& results, const std::string& option = "--out");
 
 /// The sweep's stability search (`sweep --stability`): every variant of
 /// `variants` on each of `scenarios`, `jobs` variants at a time, into
@@ -78,7 +80,19 @@ std::size_t sweep_stability(const std::vector<std::string>& variants,
                             const std::vector<Scenario>& scenarios, const std::string& out,
                             std::size_t jobs);
 
-/// Throws InputError unless `out` is a new or empty folder whose parent exists.
+/// Checks, before a sweep's jobs run, that `sweep --stability` may write
+/// `out`/stability/<name> for each of `scenarios` (names or paths): absent,
+/// empty or an earlier stability output. Throws InputError otherwise.
+void check_sweep_stability(const std::string& out, const std::vector<std::string>& scenarios,
+                           std::optional<double> duration);
+
+/// The override of a scenario's duration a sweep's --duration makes (none
+/// without one): a scenario file may then leave its duration out.
+std::vector<Override> sweep_duration(std::optional<double> duration);
+
+/// Throws InputError unless `out` is a new or empty folder whose parent
+/// exists, or an earlier stability output as it was written
+/// (check_output_folder).
 void check_out(const std::string& out, const std::string& option);
 
 }  // namespace modalbench::stability

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 
 #include "bench/common/folder_lock.h"
-#include "bench/common/output_file.h"
+#include "bench/common/output_folder.h"
 #include "bench/common/process.h"
 #include "bench/records/json.h"
 #include "bench/sweep/spec.h"
@@ -34,29 +34,20 @@ void merge(const std::vector<std::string>& inputs, const std::string& out_dir) {
                       in, inputs.front()));
     }
   }
-  if (out_dir.empty()) throw InputError("--out '': give the folder to merge into");
+  // Built beside --out and renamed onto it at the end: a merge that fails
+  // (a full disk, a damaged shard) leaves nothing and can be run again, and
+  // an earlier merge there is replaced only when the new one is whole.
   fs::path out = fs::path(out_dir).lexically_normal();
   if (out.filename().empty() && out.has_parent_path()) out = out.parent_path();
   std::error_code ec;
   refuse_if_locked(out);
-  const auto check_out = [&] {
-    if (fs::exists(out, ec) && (!fs::is_directory(out, ec) || !empty_but_lock(out))) {
-      throw InputError(
-          fmt::format("--out {}: holds files already: merge into a new or empty folder", out_dir));
-    }
-  };
-  check_out();
-  // One writer per results folder: --out is locked (made if new) and only
-  // then checked again; the lock file moves into the merged folder before
-  // it is renamed into place, so that folder is locked from its first
-  // moment.
+  // One writer per results folder: --out is locked (made if new) before it
+  // is checked; the lock file moves into the merged folder before it is
+  // renamed into place, so that folder is locked from its first moment.
+  if (out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
+  check_output_folder(out_dir, "merge");
   FolderLock lock(out, "merge");
-  check_out();
-
-  // Built beside --out and renamed onto it at the end: a merge that fails
-  // (a full disk, a damaged shard) leaves nothing and can be run again.
-  fs::create_directories(out.has_parent_path() ? out.parent_path() : fs::path("."));
-  StagingFolder staging(out, "merging");
+  OutputFolder staging(out_dir, "merge");
   const Spec& spec = shards.front().inputs;
   const std::vector<Job> jobs = job_matrix(spec);
   std::vector<std::string> damaged;

@@ -488,7 +488,7 @@ TEST_F(ReportTest, BadInputIsNamed) {
   // An --out that holds something else is left alone.
   fs::create_directories(dir_ / "mine");
   write_text(dir_ / "mine" / "notes.txt", "keep");
-  expect_one_line_error(report(sweep_, dir_ / "mine"), "no report.json");
+  expect_one_line_error(report(sweep_, dir_ / "mine"), "holds notes.txt");
   EXPECT_EQ(read_text(dir_ / "mine" / "notes.txt"), "keep");
   EXPECT_FALSE(fs::exists(dir_ / "r"));
 }
@@ -570,9 +570,8 @@ TEST_F(ReportTest, TextFromTheResultsIsEscaped) {
 TEST_F(ReportTest, AReportReplacesTheOldOneWhole) {
   const fs::path out = dir_ / "report";
   ASSERT_EQ(report(sweep_, out).exit_code, 0);
-  write_text(out / "figures" / "stale.png", "old");
+  ASSERT_TRUE(fs::exists(out / "figures" / "work_precision.png"));
   ASSERT_EQ(report(sweep_, out, false).exit_code, 0);
-  EXPECT_FALSE(fs::exists(out / "figures" / "stale.png"));
   EXPECT_FALSE(fs::exists(out / "figures" / "work_precision.png"));  // no timings this time
   // Nothing left beside it.
   for (const auto& entry : fs::directory_iterator(dir_)) {
