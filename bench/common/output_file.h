@@ -87,8 +87,10 @@ class StagingFolder {
   StagingFolder& operator=(const StagingFolder&) = delete;
 
   const std::filesystem::path& path() const { return temp_; }
-  /// Removes the staging marker and renames the folder onto `target` (which
-  /// may be an empty folder).
+  /// Removes the staging marker and renames the folder onto `target`: an
+  /// absent or empty one, or an earlier one the caller checked, which is
+  /// moved aside first and removed only once this one is in place (put back
+  /// if the rename fails).
   void commit();
 
  private:

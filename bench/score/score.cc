@@ -543,7 +543,6 @@ std::string write_scored(const Scored& s, const Json& metrics, const std::string
                                 s.sample_every * row_every,
                                 sweep_digest(inputs)};
   write_json((staging.path() / "status.json").string(), to_json(status));
-  if (fs::exists(target, ec)) fs::remove_all(target, ec);
   staging.commit();
   return target.string();
 }
