@@ -61,6 +61,13 @@ modalbench_cli_test(compare_test compare/compare_test.cc)
 # hostile user would, one binary per class of input; each test asserts the
 # exit code, the one-line message, and that every file the user had is still
 # there.
+modalbench_cli_test(adversarial_children_test adversarial/children_test.cc)
+modalbench_cli_test(adversarial_exit_codes_test adversarial/exit_codes_test.cc)
+if(MODALBENCH_BUILD_BENCHMARKS)
+  target_compile_definitions(adversarial_exit_codes_test PRIVATE
+    MODALBENCH_BENCH="$<TARGET_FILE:modalbench-bench>")
+  add_dependencies(adversarial_exit_codes_test modalbench-bench)
+endif()
 
 # The frequency response: its library directly and the command through the binary.
 modalbench_cli_test(frf_test frf/frf_test.cc frf/frf_cli_test.cc)

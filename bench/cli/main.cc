@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench/cli/commands.h"
+#include "bench/common/process.h"
 #include "core/error.h"
 #include "core/parse.h"
 
@@ -93,6 +94,10 @@ int main(int argc, char** argv) {
   } catch (const modalbench::InputError& e) {
     std::fprintf(stderr, "modalbench: %s\n", one_line(e.what()).c_str());
     return 2;
+  } catch (const modalbench::Interrupted& e) {
+    // Its children killed and its temporaries removed on the way here.
+    std::fprintf(stderr, "modalbench: %s; nothing was written\n", one_line(e.what()).c_str());
+    return 128 + e.signal();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "modalbench: error: %s\n", one_line(e.what()).c_str());
     return 1;

@@ -48,8 +48,9 @@ struct Run {
   std::map<std::string, JobSystem> systems;   // by job folder
 };
 
-// Reads the results folder `dir` (`which` names it in errors); files that
-// cannot be read but leave the run comparable are added to `problems`.
+// Reads the results folder `dir` (`which` names it in errors). A damaged or
+// missing file is an InputError naming it; a missing summary.json (a killed
+// sweep) is rebuilt from the job folders and listed in `problems`.
 Run read_run(const std::string& dir, const char* which, std::vector<std::string>& problems);
 
 // A text as the tables show it: "-" for none.
@@ -75,7 +76,8 @@ double relative_change(double before, double after);
 void compare_jobs(Comparison& c, const Run& before, const Run& after,
                   const std::vector<JobPair>& pairs, double tol);
 
-// The observed orders of both runs' convergence rows (judge.cc).
+// The observed orders of both runs' convergence rows, each judged only when
+// every job it is fitted on was matched (judge.cc; after match_jobs).
 void compare_orders(Comparison& c, const Run& before, const Run& after, double tol);
 
 // c.metrics sorted largest change first (judge.cc).

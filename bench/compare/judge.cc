@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <string>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -173,12 +176,23 @@ void compare_jobs(Comparison& c, const Run& before, const Run& after,
 void compare_orders(Comparison& c, const Run& before, const Run& after, double tol) {
   const std::vector<ConvergenceRow> cb = sweep::convergence_rows(before.summary, before.variants);
   const std::vector<ConvergenceRow> ca = sweep::convergence_rows(after.summary, after.variants);
+  // A job in one run only is reported, never judged: nor is an order fitted
+  // on it (the variant and scenario of each, with how many).
+  std::map<std::tuple<std::string, std::string, std::string>, int> unmatched;
+  for (const OnlyJob& o : c.only) ++unmatched[{o.job.engine, o.job.variant, o.job.scenario}];
   for (const ConvergenceRow& b : cb) {
     for (const ConvergenceRow& a : ca) {
       if (!a.of(b.engine, b.variant, b.scenario)) continue;
       const double ob_ = b.observed_order.value_or(kNaN), oa_ = a.observed_order.value_or(kNaN);
       if (std::isnan(ob_) && std::isnan(oa_)) continue;
       const JobId id{b.engine, b.variant, b.scenario, kNaN};
+      if (const auto it = unmatched.find({b.engine, b.variant, b.scenario});
+          it != unmatched.end()) {
+        c.notes.push_back(fmt::format(
+            "{}: observed order not compared: {} of the jobs it is fitted on are in one run only",
+            id.label(), it->second));
+        continue;
+      }
       // A slope over other steps is another measurement (the order of a
       // first-order scheme drifts with the range it is fitted on): compared
       // only when both runs fitted it on the same steps.

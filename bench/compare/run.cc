@@ -85,12 +85,17 @@ Run read_run(const std::string& dir, const char* which, std::vector<std::string>
   for (const SummaryRow& row : run.summary) {
     if (row.status == "ok" || row.status == "diverged") {
       const std::string file = (path / row.folder / "metrics.json").string();
+      // The summary says the job ran: its metrics missing or damaged is a
+      // damaged run, never a job quietly left out of the verdict.
       try {
         JobMetrics m = read_job_metrics(file);
         run.systems[row.folder] = {m.parameters, m.initial, m.duration};
         run.metrics[row.folder] = std::move(m);
       } catch (const InputError& e) {
-        problems.push_back(fmt::format("{} (its job's metrics are not compared)", e.what()));
+        throw InputError(fmt::format(
+            "{} {}: {} (the summary says the job is {}; run it again with modalbench sweep "
+            "--resume)",
+            which, dir, e.what(), row.status));
       }
     }
     if (run.systems.count(row.folder) == 0 && from_matrix.count(row.folder) > 0) {

@@ -9,10 +9,10 @@
 
 namespace modalbench {
 
-const std::vector<std::string> kTrialOutcomes = {"stable", "growing", "diverged", "crashed",
-                                                 "failed"};
-const std::vector<std::string> kSearchStatuses = {"found", "stable_at_cap", "unstable_everywhere",
-                                                  "refused", "failed"};
+const std::vector<std::string> kTrialOutcomes = {"stable",  "growing", "diverged",
+                                                 "crashed", "failed",  "undecided"};
+const std::vector<std::string> kSearchStatuses = {"found",   "stable_at_cap", "unstable_everywhere",
+                                                  "refused", "failed",        "undecided"};
 
 namespace {
 

@@ -151,8 +151,8 @@ SeriesStyle Plotter::style(const std::string& engine, const std::string& variant
   return {engine_colour(slot), variant_dash(dash), variant_point(index)};
 }
 
-Plotter::Plotter(std::string folder, std::string gnuplot)
-    : folder_(std::move(folder)), gnuplot_(std::move(gnuplot)) {}
+Plotter::Plotter(std::string folder, std::string gnuplot, double timeout)
+    : folder_(std::move(folder)), gnuplot_(std::move(gnuplot)), timeout_(timeout) {}
 
 std::string Plotter::data(const std::string& name, const std::string& csv) {
   const std::string relative = "data/" + name;
@@ -192,7 +192,9 @@ namespace {
 // The scripts name their files relative to the report folder.
 pid_t spawn_gnuplot(const std::string& gnuplot, const std::string& folder,
                     const std::string& script, const std::string& log) {
-  return spawn_logged(gnuplot, {gnuplot, script}, log, {.working_dir = folder, .own_group = false},
+  // A group of its own, so that a time-out or an interruption kills what it
+  // started too; the report handles Ctrl-C for it.
+  return spawn_logged(gnuplot, {gnuplot, script}, log, {.working_dir = folder, .own_group = true},
                       fmt::format("gnuplot ({})", gnuplot));
 }
 
@@ -207,34 +209,48 @@ std::string read_all(const fs::path& path) {
 
 void Plotter::draw() const {
   const fs::path logs = fs::path(folder_) / "plots";
-  std::map<pid_t, std::string> running;
-  std::size_t next = 0;
-  auto wait_one = [&] {
-    int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
-    const auto it = running.find(pid);
-    if (it == running.end()) return;
-    const std::string script = it->second;
-    running.erase(it);
-    const fs::path log = logs / (fs::path(script).stem().string() + ".log");
-    const std::string message = read_all(log);
-    fs::remove(log);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      for (const auto& [child, s] : running) ::waitpid(child, nullptr, 0);
-      std::string last = message;
+  auto log_of = [&](const std::string& script) {
+    return logs / (fs::path(script).stem().string() + ".log");
+  };
+  std::vector<Child> running;
+  std::vector<std::string> drawing;  // the script of each running child
+  try {
+    std::size_t next = 0;
+    while (next < scripts_.size() || !running.empty()) {
+      if (next < scripts_.size() && running.size() < 2) {
+        const std::string& script = scripts_[next++];
+        running.push_back({spawn_gnuplot(gnuplot_, folder_, script, log_of(script).string()),
+                           steady_seconds()});
+        drawing.push_back(script);
+        continue;
+      }
+      const ChildEnd end = wait_any(running, timeout_);
+      const std::string script = drawing[end.index];
+      running.erase(running.begin() + static_cast<long>(end.index));
+      drawing.erase(drawing.begin() + static_cast<long>(end.index));
+      if (end.kind == ChildEnd::Kind::kTimedOut) {
+        running.clear();  // wait_any killed them all
+        throw std::runtime_error(fmt::format(
+            "gnuplot ({}) did not finish {} within {} s: killed (set the limit with "
+            "--gnuplot-timeout)",
+            gnuplot_, script, timeout_));
+      }
+      const fs::path log = log_of(script);
+      std::string last = read_all(log);
+      fs::remove(log);
+      if (end.kind == ChildEnd::Kind::kExited && end.code == 0) continue;
       while (!last.empty() && last.back() == '\n') last.pop_back();
       if (const auto nl = last.rfind('\n'); nl != std::string::npos) last = last.substr(nl + 1);
+      if (end.kind == ChildEnd::Kind::kSignaled && last.empty()) {
+        last = fmt::format("killed by {}", strsignal(end.code));
+      }
       throw std::runtime_error(fmt::format("gnuplot failed on {}: {}", script, last));
     }
-  };
-  while (next < scripts_.size() || !running.empty()) {
-    if (next < scripts_.size() && running.size() < 2) {
-      const std::string& script = scripts_[next++];
-      const fs::path log = logs / (fs::path(script).stem().string() + ".log");
-      running[spawn_gnuplot(gnuplot_, folder_, script, log.string())] = script;
-      continue;
-    }
-    wait_one();
+  } catch (const Interrupted&) {
+    throw;  // wait_any killed them all
+  } catch (...) {
+    kill_children(running);
+    throw;
   }
 }
 

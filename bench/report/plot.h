@@ -78,11 +78,16 @@ struct Grid {
   std::string place(int row, int col) const;
 };
 
+/// The seconds one gnuplot run may take by default before it is killed and
+/// the report fails (a figure takes gnuplot well under a second).
+inline constexpr double kGnuplotTimeout = 120.0;
+
 class Plotter {
  public:
   /// Writes into `folder` (the report being built), which has data/,
-  /// plots/ and figures/ beside each other.
-  Plotter(std::string folder, std::string gnuplot);
+  /// plots/ and figures/ beside each other; each gnuplot run is killed after
+  /// `timeout` seconds (0: no limit).
+  Plotter(std::string folder, std::string gnuplot, double timeout = kGnuplotTimeout);
 
   /// Writes data/<name> and returns its path relative to the report folder.
   std::string data(const std::string& name, const std::string& csv);
@@ -94,8 +99,11 @@ class Plotter {
                    const std::string& caption, const std::string& body,
                    std::vector<std::string> data_files);
 
-  /// Runs gnuplot on every script, two at a time. Throws std::runtime_error
-  /// naming the script and gnuplot's message when one fails.
+  /// Runs gnuplot on every script, two at a time, each in a process group of
+  /// its own that dies with the report. Throws std::runtime_error naming the
+  /// script and gnuplot's message when one fails or runs past the time-out
+  /// (the others are killed then), and Interrupted (after killing them) when
+  /// an InterruptGuard records SIGINT or SIGTERM.
   void draw() const;
 
   /// Registers an engine and its variants in the report's order; the
@@ -113,6 +121,7 @@ class Plotter {
  private:
   std::string folder_;
   std::string gnuplot_;
+  double timeout_;
   std::vector<std::string> scripts_;
   std::vector<std::string> engines_;  // in the order registered
   std::map<std::string, std::vector<std::string>> variants_;

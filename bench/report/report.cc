@@ -282,8 +282,11 @@ void write_report(const Options& o) {
 
   const Verdict verdict = make_verdict(r, focus_stability(r));
 
+  // Held while the folder is being built, so that SIGINT or SIGTERM kill
+  // gnuplot and remove the folder (its destructor) on the way out.
+  const InterruptGuard interrupts;
   ReportFolder folder(o.out);
-  Plotter plot(folder.temp().string(), gnuplot);
+  Plotter plot(folder.temp().string(), gnuplot, o.gnuplot_timeout);
   register_series(plot, r);
   plot.data("summary.csv", summary_csv(r.results.summary));
   if (r.bench) {
@@ -302,6 +305,7 @@ void write_report(const Options& o) {
   Json report = report_json(doc, r, o, missing);
   report["verdict"] = to_json(verdict);
   write_json((folder.temp() / "report.json").string(), report);
+  InterruptGuard::check();
   folder.commit();
 
   for (const Json& m : missing) fmt::print(stderr, "report: missing: {}\n", m.get<std::string>());

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "bench/report/plot.h"
+
 namespace modalbench::report {
 
 struct Options {
@@ -15,6 +17,7 @@ struct Options {
   std::string bench;             ///< modalbench-bench's JSON, or empty
   std::string out;               ///< the report folder (replaced whole)
   std::string gnuplot;           ///< gnuplot's path; empty: the one found at configuration
+  double gnuplot_timeout = kGnuplotTimeout;  ///< seconds one gnuplot run may take; 0: no limit
   std::vector<std::string> frf;  ///< `modalbench frf` results folders, for the Bode plots
   std::string baseline;          ///< an earlier run's results folder, for "What changed"; or empty
   std::string baseline_bench;    ///< its modalbench-bench JSON, or empty
@@ -22,7 +25,9 @@ struct Options {
 
 /// Writes the report. Throws InputError for unusable inputs (nothing to
 /// report, a damaged benchmark file, an --out that is not a report's) and
-/// std::runtime_error when gnuplot is missing or fails.
+/// std::runtime_error when gnuplot is missing, fails or runs past its
+/// time-out. SIGINT and SIGTERM while it works kill its gnuplot runs, remove
+/// the folder being built and throw Interrupted.
 void write_report(const Options& o);
 
 }  // namespace modalbench::report

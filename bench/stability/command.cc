@@ -42,7 +42,7 @@ StabilityTrial trial_record(const Trial& t) {
 
 Outcome outcome_of(const std::string& name) {
   for (Outcome o : {Outcome::kStable, Outcome::kGrowing, Outcome::kDiverged, Outcome::kCrashed,
-                    Outcome::kFailed}) {
+                    Outcome::kFailed, Outcome::kUndecided}) {
     if (name == outcome_name(o)) return o;
   }
   return Outcome::kFailed;
@@ -179,7 +179,8 @@ StabilitySearch variant_search(const Settings& s, const EngineVariant& ev) {
     r = search(
         s.scenario, [&](double dt) { return forked_trial(s, ev, dt); }, s.search);
     out.status = status_name(r.status);
-    if (r.status == SearchStatus::kFailed && !r.trials.empty()) {
+    if ((r.status == SearchStatus::kFailed || r.status == SearchStatus::kUndecided) &&
+        !r.trials.empty()) {
       out.message = r.trials.back().message;
     }
   } catch (const RefusedError& e) {

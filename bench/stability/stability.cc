@@ -4,6 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <Eigen/Dense>
@@ -65,12 +69,16 @@ class MapFit {
     b_.noalias() += b * a.transpose() / n2;
   }
 
-  // The spectral radius of the fitted map, on the subspace the data spans.
-  double spectral_radius() const {
+  // The spectral radius of the fitted map, on the subspace the data spans,
+  // and its resolution from `states` (the trajectory fitted): the largest
+  // change of the map the residuals allow, |E| / sqrt(lambda_min(G)) (E the
+  // weighted residuals, lambda_min the least-spanned direction's weight),
+  // which bounds the radius' error whatever the residuals' correlation.
+  std::pair<double, double> spectral_radius(const std::vector<State>& states) const {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eg(g_);
     const Eigen::VectorXd& lam = eg.eigenvalues();
     const double top = lam.maxCoeff();
-    if (!(top > 0.0)) return 0.0;
+    if (!(top > 0.0)) return {0.0, 0.0};
     std::vector<Eigen::Index> keep;
     for (Eigen::Index i = 0; i < lam.size(); ++i) {
       if (lam(i) > 1e-12 * top) keep.push_back(i);
@@ -88,7 +96,17 @@ class MapFit {
     for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
       rho = std::max(rho, std::abs(es.eigenvalues()(i)));
     }
-    return rho;
+    const Eigen::MatrixXd map = b_ * q * inv.asDiagonal() * q.transpose();
+    double residual = 0.0;
+    for (std::size_t k = 0; k + 1 < states.size(); ++k) {
+      const auto kk = static_cast<std::int64_t>(k);
+      const Eigen::VectorXd a = vec(kk, states[k]);
+      const double n2 = a.squaredNorm();
+      if (n2 > 0.0) residual += (vec(kk + 1, states[k + 1]) - map * a).squaredNorm() / n2;
+    }
+    double least = top;
+    for (const Eigen::Index i : keep) least = std::min(least, lam(i));
+    return {rho, std::sqrt(residual / least)};
   }
 
   double energy_norm(const State& s) const {
@@ -120,10 +138,15 @@ class MapFit {
   Eigen::MatrixXd g_, b_;
 };
 
-Growth finish(const MapFit& fit, const std::vector<double>& energy, std::int64_t steps) {
+Growth finish(const MapFit& fit, const std::vector<State>& states, std::int64_t steps) {
+  std::vector<double> energy;
+  energy.reserve(states.size());
+  for (const State& s : states) energy.push_back(fit.energy_norm(s));
   Growth g;
-  g.spectral_radius = fit.spectral_radius();
+  double resolution = 0.0;
+  std::tie(g.spectral_radius, resolution) = fit.spectral_radius(states);
   g.run_growth = std::pow(g.spectral_radius, static_cast<double>(steps));
+  g.resolution = static_cast<double>(steps) * resolution;
   const std::size_t n = energy.size();
   const std::size_t quarter = std::max<std::size_t>(1, n / 4);
   if (n >= 2) {
@@ -133,7 +156,22 @@ Growth finish(const MapFit& fit, const std::vector<double>& energy, std::int64_t
     g.envelope_ratio = first > 0.0 ? last / first : std::numeric_limits<double>::infinity();
   }
   g.growing = !(g.run_growth <= kGrowthLimit);
+  // Growth above the limit by less than the fit can resolve is no verdict.
+  g.undecided = g.growing && std::isfinite(g.run_growth) &&
+                g.run_growth - g.resolution <= kGrowthLimit;
   return g;
+}
+
+// Why a trial is no verdict: its growth and the fit's resolution, per step
+// and over the run.
+std::string undecided_message(const Growth& g, std::int64_t steps, double duration) {
+  const auto n = static_cast<double>(steps);
+  return fmt::format(
+      "undecided: run too short to resolve growth: {:.3g} per step ({:.3g} over {} steps) is "
+      "within the fit's resolution of {:.3g} per step ({:.3g} over the run) of the limit {:.3g}; "
+      "search over a longer duration than {} s",
+      g.spectral_radius - 1.0, g.run_growth - 1.0, steps, g.resolution / n, g.resolution,
+      kGrowthLimit - 1.0, duration);
 }
 
 }  // namespace
@@ -156,6 +194,8 @@ const char* outcome_name(Outcome o) {
       return "crashed";
     case Outcome::kFailed:
       return "failed";
+    case Outcome::kUndecided:
+      return "undecided";
   }
   return "failed";
 }
@@ -170,19 +210,18 @@ const char* status_name(SearchStatus s) {
       return "unstable_everywhere";
     case SearchStatus::kFailed:
       return "failed";
+    case SearchStatus::kUndecided:
+      return "undecided";
   }
   return "found";
 }
 
 Growth measure_growth(const Parameters& p, const std::vector<State>& states, double dt) {
   MapFit fit(p, dt);
-  std::vector<double> energy;
-  energy.reserve(states.size());
-  for (std::size_t k = 0; k < states.size(); ++k) {
-    energy.push_back(fit.energy_norm(states[k]));
-    if (k + 1 < states.size()) fit.add(static_cast<std::int64_t>(k), states[k], states[k + 1]);
+  for (std::size_t k = 0; k + 1 < states.size(); ++k) {
+    fit.add(static_cast<std::int64_t>(k), states[k], states[k + 1]);
   }
-  return finish(fit, energy, static_cast<std::int64_t>(states.size()) - 1);
+  return finish(fit, states, static_cast<std::int64_t>(states.size()) - 1);
 }
 
 Scenario scaled(const Scenario& s, double scale) {
@@ -207,10 +246,9 @@ Trial run_trial(const Scenario& scenario, const StepperFactory& factory, double 
   }
   std::unique_ptr<Stepper> stepper = factory(scenario, dt);
   MapFit fit(scenario.parameters, dt);
-  std::vector<double> energy;
-  energy.reserve(static_cast<std::size_t>(n) + 1);
-  State s = scenario.initial_state();
-  energy.push_back(fit.energy_norm(s));
+  std::vector<State> states;
+  states.reserve(static_cast<std::size_t>(n) + 1);
+  states.push_back(scenario.initial_state());
   for (std::int64_t k = 0; k < n; ++k) {
     const State next = stepper->step();
     ++t.steps;
@@ -218,14 +256,18 @@ Trial run_trial(const Scenario& scenario, const StepperFactory& factory, double 
       t.outcome = Outcome::kDiverged;
       t.message =
           fmt::format("diverged at t = {:.6g} s (step {})", static_cast<double>(k + 1) * dt, k + 1);
-      t.growth = finish(fit, energy, t.steps - 1);
+      t.growth = finish(fit, states, t.steps - 1);
       return t;
     }
-    fit.add(k, s, next);
-    energy.push_back(fit.energy_norm(next));
-    s = next;
+    fit.add(k, states.back(), next);
+    states.push_back(next);
   }
-  t.growth = finish(fit, energy, t.steps);
+  t.growth = finish(fit, states, t.steps);
+  if (t.growth.undecided) {
+    t.outcome = Outcome::kUndecided;
+    t.message = undecided_message(t.growth, t.steps, scenario.duration);
+    return t;
+  }
   t.outcome = t.growth.growing ? Outcome::kGrowing : Outcome::kStable;
   return t;
 }
@@ -235,11 +277,15 @@ SearchResult search(const Scenario& scenario, const TrialFunction& trial,
   SearchResult r;
   const double hi_cap = scenario.duration / static_cast<double>(settings.min_steps);
   const double lo_cap = scenario.duration / static_cast<double>(settings.max_steps);
-  // A failed trial says nothing of stability: the search stops there.
-  struct Stop {};
+  // A failed or undecided trial says nothing of stability: the search
+  // stops there.
+  struct Stop {
+    SearchStatus status;
+  };
   auto run_at = [&](double dt) {
     r.trials.push_back(trial(dt));
-    if (r.trials.back().outcome == Outcome::kFailed) throw Stop{};
+    if (r.trials.back().outcome == Outcome::kFailed) throw Stop{SearchStatus::kFailed};
+    if (r.trials.back().outcome == Outcome::kUndecided) throw Stop{SearchStatus::kUndecided};
     return is_stable(r.trials.back().outcome);
   };
   try {
@@ -290,8 +336,8 @@ SearchResult search(const Scenario& scenario, const TrialFunction& trial,
     r.dt_max = lo;
     r.dt_unstable = hi;
     return r;
-  } catch (const Stop&) {
-    r.status = SearchStatus::kFailed;
+  } catch (const Stop& stop) {
+    r.status = stop.status;
     r.dt_max.reset();
     r.dt_unstable.reset();
     return r;

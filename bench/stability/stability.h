@@ -45,6 +45,9 @@ enum class Outcome {
   kDiverged,  ///< a non-finite state or |theta|, |x| beyond kDivergenceLimit
   kCrashed,   ///< the engine's process died of a signal (an engine blow-up)
   kFailed,    ///< the engine refused, threw or its process failed otherwise
+  /// grows past the limit by less than the fit resolves (a run too short):
+  /// no verdict
+  kUndecided,
 };
 
 const char* outcome_name(Outcome o);
@@ -64,6 +67,13 @@ struct Growth {
   /// scheme's swing alone moves it).
   double envelope_ratio = 0.0;
   bool growing = false;  ///< run_growth above kGrowthLimit
+  /// The resolution of run_growth: N times the largest error of the fitted
+  /// radius that the fit's residuals allow (residual norm over the square
+  /// root of the normal matrix's least eigenvalue on the spanned subspace).
+  double resolution = 0.0;
+  /// growing, but run_growth - resolution is within the limit: the run is
+  /// too short for the fit to tell growth from its own error.
+  bool undecided = false;
 };
 
 /// A trial is growing when its fitted map grows the fastest component by
@@ -119,6 +129,9 @@ enum class SearchStatus {
   kStableAtCap,         ///< stable up to duration / min_steps: dt_max is that cap
   kUnstableEverywhere,  ///< unstable at every dt tried, down to the lower limit or tries
   kFailed,              ///< a trial failed (not a verdict on stability): the search stopped
+  /// a trial's growth was within the fit's resolution (a run too short to
+  /// decide): the search stopped, its message says by how much
+  kUndecided,
 };
 
 const char* status_name(SearchStatus s);

@@ -11,11 +11,13 @@
 // depends on: the commit, the build, the CPU, each engine's version and
 // precision, and how busy the machine was: the load average at the start
 // and, in the --benchmark_out file, at the end.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -32,6 +34,7 @@
 #include "bench/timing/floor_bench.h"
 #include "bench/timing/step_bench.h"
 #include "core/error.h"
+#include "core/parse.h"
 #include "engines/registry.h"
 
 namespace {
@@ -81,28 +84,80 @@ std::string with_context(std::string json, const std::string& key, const std::st
 }
 
 // Both reporters of a run: what the terminal shows, and what the output
-// file gets.
+// file gets (none without --benchmark_out). Google Benchmark writes why it
+// ran nothing to this reporter's error stream.
 class TeeReporter : public benchmark::BenchmarkReporter {
  public:
   TeeReporter(benchmark::BenchmarkReporter* display, benchmark::BenchmarkReporter* file)
       : display_(display), file_(file) {}
   bool ReportContext(const Context& context) override {
     const bool go_on = display_->ReportContext(context);
-    return file_->ReportContext(context) && go_on;
+    return (file_ == nullptr || file_->ReportContext(context)) && go_on;
   }
   void ReportRuns(const std::vector<Run>& runs) override {
     display_->ReportRuns(runs);
-    file_->ReportRuns(runs);
+    if (file_ != nullptr) file_->ReportRuns(runs);
   }
   void Finalize() override {
     display_->Finalize();
-    file_->Finalize();
+    if (file_ != nullptr) file_->Finalize();
   }
 
  private:
   benchmark::BenchmarkReporter* display_;
   benchmark::BenchmarkReporter* file_;
 };
+
+// Why a Google Benchmark flag's value is refused, or empty: the values it
+// would abort on (a repetition count below 1), print its usage and exit 0
+// on (an unknown format), or run nothing with (a minimum time <= 0).
+std::string refused_flag(std::string_view arg) {
+  auto value_of = [&](std::string_view flag) -> std::optional<std::string> {
+    if (!arg.starts_with(flag)) return std::nullopt;
+    return std::string(arg.substr(flag.size()));
+  };
+  if (const auto v = value_of("--benchmark_format=")) {
+    if (*v == "console" || *v == "json" || *v == "csv") return "";
+    return fmt::format("--benchmark_format: '{}' is not a format; allowed: console, json, csv",
+                       modalbench::printable(*v, 40));
+  }
+  if (const auto v = value_of("--benchmark_repetitions=")) {
+    const std::optional<double> n = modalbench::parse_number(*v);
+    if (n && *n >= 1.0 && *n <= 1e6 && *n == std::floor(*n) &&
+        v->find_first_not_of("0123456789") == std::string::npos) {
+      return "";
+    }
+    return fmt::format(
+        "--benchmark_repetitions: '{}' is not a repetition count; allowed: a whole number from 1 "
+        "to 1000000",
+        modalbench::printable(*v, 40));
+  }
+  if (const auto v = value_of("--benchmark_min_time=")) {
+    const std::optional<double> t = modalbench::parse_number(*v);
+    if (t && std::isfinite(*t) && *t > 0.0) return "";
+    return fmt::format("--benchmark_min_time: '{}' is not a time; allowed: seconds > 0, e.g. 0.5",
+                       modalbench::printable(*v, 40));
+  }
+  return "";
+}
+
+// The one-line reason Google Benchmark ran no benchmark (what it wrote to
+// `why`), for the filter given.
+std::string nothing_ran(const std::string& why, const std::string& filter) {
+  const std::string line = why.substr(0, why.find('\n'));
+  constexpr std::string_view kBadRegex = "Could not compile benchmark re: ";
+  if (line.starts_with(kBadRegex)) {
+    return fmt::format("--benchmark_filter={}: not a regular expression (POSIX extended): {}",
+                       modalbench::printable(filter, 80), line.substr(kBadRegex.size()));
+  }
+  if (line.starts_with("Failed to match any benchmarks")) {
+    return fmt::format(
+        "--benchmark_filter={}: matches no benchmark (list them with "
+        "--benchmark_list_tests=true)",
+        modalbench::printable(filter, 80));
+  }
+  return fmt::format("no benchmark ran: {}", modalbench::printable(line, 200));
+}
 
 }  // namespace
 
@@ -117,7 +172,8 @@ int main(int argc, char** argv) {
   // and exit 0); modalbench-bench writes it whole or not at all.
   constexpr std::string_view kOutFlag = "--benchmark_out=";
   constexpr std::string_view kOutFormatFlag = "--benchmark_out_format=";
-  std::string out_path, out_format = "json";
+  constexpr std::string_view kFilterFlag = "--benchmark_filter=";
+  std::string out_path, out_format = "json", filter = ".";
   bool interleave_given = false;
   std::string interleave_value;  // as given: "true", "false", ...
   std::vector<char*> args(argv, argv + argc);
@@ -129,6 +185,7 @@ int main(int argc, char** argv) {
       const std::string_view value = arg.substr(kInterleaveFlag.size());
       interleave_value = value.starts_with('=') ? std::string(value.substr(1)) : "true";
     }
+    if (arg.starts_with(kFilterFlag)) filter = std::string(arg.substr(kFilterFlag.size()));
     if (arg.starts_with(kOutFlag)) {
       out_path = std::string(arg.substr(kOutFlag.size()));
       if (out_path.empty()) {
@@ -144,6 +201,9 @@ int main(int argc, char** argv) {
                      out_format.c_str());
         return 2;
       }
+    } else if (const std::string refused = refused_flag(arg); !refused.empty()) {
+      std::fprintf(stderr, "modalbench-bench: %s\n", refused.c_str());
+      return 2;
     } else if (arg.starts_with(kResetFlag)) {
       reset_name = std::string(arg.substr(kResetFlag.size()));
       if (reset_name == "never") {
@@ -187,8 +247,16 @@ int main(int argc, char** argv) {
 
   modalbench::timing::register_step_benchmarks(default_sweep_dts(), reset);
   modalbench::timing::register_floor_check_benchmarks();
+  // Google Benchmark's reason when it runs nothing: a filter that matches
+  // no benchmark or is no regular expression is an error, not an empty run.
+  std::ostringstream why;
   if (out_path.empty()) {
-    benchmark::RunSpecifiedBenchmarks();
+    TeeReporter display(benchmark::CreateDefaultDisplayReporter(), nullptr);
+    display.SetErrorStream(&why);
+    if (benchmark::RunSpecifiedBenchmarks(&display) == 0) {
+      std::fprintf(stderr, "modalbench-bench: %s\n", nothing_ran(why.str(), filter).c_str());
+      return 2;
+    }
     benchmark::Shutdown();
     return 0;
   }
@@ -205,7 +273,11 @@ int main(int argc, char** argv) {
     file->SetOutputStream(&text);
     file->SetErrorStream(&std::cerr);
     TeeReporter tee(benchmark::CreateDefaultDisplayReporter(), file.get());
-    benchmark::RunSpecifiedBenchmarks(&tee);
+    tee.SetErrorStream(&why);
+    if (benchmark::RunSpecifiedBenchmarks(&tee) == 0) {
+      throw modalbench::InputError(
+          fmt::format("{}; nothing written to {}", nothing_ran(why.str(), filter), out_path));
+    }
     out.write(out_format == "json" ? with_context(text.str(), "load_average_after", load_average())
                                    : text.str());
     out.commit();
