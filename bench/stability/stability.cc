@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -70,10 +71,12 @@ class MapFit {
   }
 
   // The spectral radius of the fitted map, on the subspace the data spans,
-  // and its resolution from `states` (the trajectory fitted): the largest
-  // change of the map the residuals allow, |E| / sqrt(lambda_min(G)) (E the
-  // weighted residuals, lambda_min the least-spanned direction's weight),
-  // which bounds the radius' error whatever the residuals' correlation.
+  // and its standard error from `states` (the trajectory fitted): the least
+  // squares' variance of the map, sigma^2 G^-1 (sigma^2 the weighted
+  // residuals' per coordinate), carried to the largest eigenvalue by its
+  // first-order perturbation u^T dA v / u^T v (u, v its left and right
+  // eigenvectors). A run that spans the direction of the growing mode
+  // poorly (a short one) has a large error there.
   std::pair<double, double> spectral_radius(const std::vector<State>& states) const {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eg(g_);
     const Eigen::VectorXd& lam = eg.eigenvalues();
@@ -91,11 +94,24 @@ class MapFit {
       inv(j) = 1.0 / lam(keep[static_cast<std::size_t>(j)]);
     }
     const Eigen::MatrixXd reduced = q.transpose() * b_ * q * inv.asDiagonal();
-    Eigen::EigenSolver<Eigen::MatrixXd> es(reduced, false);
-    double rho = 0.0;
+    Eigen::EigenSolver<Eigen::MatrixXd> es(reduced, true);
+    Eigen::Index top_i = 0;
     for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
-      rho = std::max(rho, std::abs(es.eigenvalues()(i)));
+      if (std::abs(es.eigenvalues()(i)) > std::abs(es.eigenvalues()(top_i))) top_i = i;
     }
+    const std::complex<double> top_lambda = es.eigenvalues()(top_i);
+    const double rho = std::abs(top_lambda);
+    // The left eigenvector: the eigenvector of the transpose of the same value.
+    Eigen::EigenSolver<Eigen::MatrixXd> left(reduced.transpose(), true);
+    Eigen::Index left_i = 0;
+    for (Eigen::Index i = 0; i < left.eigenvalues().size(); ++i) {
+      if (std::abs(left.eigenvalues()(i) - top_lambda) <
+          std::abs(left.eigenvalues()(left_i) - top_lambda)) {
+        left_i = i;
+      }
+    }
+    const Eigen::VectorXcd v = es.eigenvectors().col(top_i);
+    const Eigen::VectorXcd u = left.eigenvectors().col(left_i);
     const Eigen::MatrixXd map = b_ * q * inv.asDiagonal() * q.transpose();
     double residual = 0.0;
     for (std::size_t k = 0; k + 1 < states.size(); ++k) {
@@ -104,9 +120,16 @@ class MapFit {
       const double n2 = a.squaredNorm();
       if (n2 > 0.0) residual += (vec(kk + 1, states[k + 1]) - map * a).squaredNorm() / n2;
     }
-    double least = top;
-    for (const Eigen::Index i : keep) least = std::min(least, lam(i));
-    return {rho, std::sqrt(residual / least)};
+    const double pairs = static_cast<double>(states.size()) - 1.0;
+    const double dof = std::max(1.0, pairs - static_cast<double>(r));
+    const double sigma2 = residual / (static_cast<double>(g_.rows()) * dof);
+    double spread = 0.0;  // v^H G^-1 v in the reduced coordinates, where G is diagonal
+    for (Eigen::Index j = 0; j < r; ++j) spread += std::norm(v(j)) * inv(j);
+    const double overlap = std::abs(u.cwiseProduct(v).sum());
+    const double error =
+        overlap > 0.0 ? std::sqrt(sigma2 * u.squaredNorm() * spread) / overlap
+                      : std::numeric_limits<double>::infinity();
+    return {rho, error};
   }
 
   double energy_norm(const State& s) const {
@@ -156,8 +179,11 @@ Growth finish(const MapFit& fit, const std::vector<State>& states, std::int64_t 
     g.envelope_ratio = first > 0.0 ? last / first : std::numeric_limits<double>::infinity();
   }
   g.growing = !(g.run_growth <= kGrowthLimit);
-  // Growth above the limit by less than the fit can resolve is no verdict.
+  // Growth above the limit from a fit that cannot resolve growth of the
+  // limit's size (a run too short to span the growing mode) is no verdict,
+  // unless it is above the limit by more than that resolution.
   g.undecided = g.growing && std::isfinite(g.run_growth) &&
+                !(g.resolution <= kGrowthLimit - 1.0) &&
                 g.run_growth - g.resolution <= kGrowthLimit;
   return g;
 }
@@ -167,8 +193,8 @@ Growth finish(const MapFit& fit, const std::vector<State>& states, std::int64_t 
 std::string undecided_message(const Growth& g, std::int64_t steps, double duration) {
   const auto n = static_cast<double>(steps);
   return fmt::format(
-      "undecided: run too short to resolve growth: {:.3g} per step ({:.3g} over {} steps) is "
-      "within the fit's resolution of {:.3g} per step ({:.3g} over the run) of the limit {:.3g}; "
+      "undecided: run too short to resolve growth of {:.3g} per step ({:.3g} over {} steps): the "
+      "fit's resolution is {:.3g} per step ({:.3g} over the run), above the growth limit {:.3g}; "
       "search over a longer duration than {} s",
       g.spectral_radius - 1.0, g.run_growth - 1.0, steps, g.resolution / n, g.resolution,
       kGrowthLimit - 1.0, duration);

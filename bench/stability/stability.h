@@ -67,12 +67,13 @@ struct Growth {
   /// scheme's swing alone moves it).
   double envelope_ratio = 0.0;
   bool growing = false;  ///< run_growth above kGrowthLimit
-  /// The resolution of run_growth: N times the largest error of the fitted
-  /// radius that the fit's residuals allow (residual norm over the square
-  /// root of the normal matrix's least eigenvalue on the spanned subspace).
+  /// The resolution of run_growth: N times the standard error of the
+  /// fitted radius (the least squares' variance of the map, from its
+  /// residuals, carried to the largest eigenvalue by its perturbation).
   double resolution = 0.0;
-  /// growing, but run_growth - resolution is within the limit: the run is
-  /// too short for the fit to tell growth from its own error.
+  /// growing, but resolution above kGrowthLimit - 1 and run_growth within
+  /// it of the limit: the run is too short for the fit to tell growth of the
+  /// limit's size from its own error.
   bool undecided = false;
 };
 
