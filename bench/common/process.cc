@@ -125,7 +125,8 @@ Interrupted::Interrupted(int signal)
     : std::runtime_error(fmt::format("interrupted by {}", signal_name(signal))), signal_(signal) {}
 
 namespace {
-struct sigaction g_old_int {}, g_old_term{};
+struct sigaction g_old_int {
+}, g_old_term{};
 int g_guards = 0;
 }  // namespace
 
@@ -150,8 +151,7 @@ void InterruptGuard::check() {
 }
 
 double steady_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 void kill_children(const std::vector<Child>& children) {

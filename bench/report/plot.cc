@@ -219,8 +219,8 @@ void Plotter::draw() const {
     while (next < scripts_.size() || !running.empty()) {
       if (next < scripts_.size() && running.size() < 2) {
         const std::string& script = scripts_[next++];
-        running.push_back({spawn_gnuplot(gnuplot_, folder_, script, log_of(script).string()),
-                           steady_seconds()});
+        running.push_back(
+            {spawn_gnuplot(gnuplot_, folder_, script, log_of(script).string()), steady_seconds()});
         drawing.push_back(script);
         continue;
       }
@@ -230,10 +230,10 @@ void Plotter::draw() const {
       drawing.erase(drawing.begin() + static_cast<long>(end.index));
       if (end.kind == ChildEnd::Kind::kTimedOut) {
         running.clear();  // wait_any killed them all
-        throw std::runtime_error(fmt::format(
-            "gnuplot ({}) did not finish {} within {} s: killed (set the limit with "
-            "--gnuplot-timeout)",
-            gnuplot_, script, timeout_));
+        throw std::runtime_error(
+            fmt::format("gnuplot ({}) did not finish {} within {} s: killed (set the limit with "
+                        "--gnuplot-timeout)",
+                        gnuplot_, script, timeout_));
       }
       const fs::path log = log_of(script);
       std::string last = read_all(log);

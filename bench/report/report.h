@@ -13,10 +13,10 @@
 namespace modalbench::report {
 
 struct Options {
-  std::string results;           ///< a sweep's results folder
-  std::string bench;             ///< modalbench-bench's JSON, or empty
-  std::string out;               ///< the report folder (replaced whole)
-  std::string gnuplot;           ///< gnuplot's path; empty: the one found at configuration
+  std::string results;  ///< a sweep's results folder
+  std::string bench;    ///< modalbench-bench's JSON, or empty
+  std::string out;      ///< the report folder (replaced whole)
+  std::string gnuplot;  ///< gnuplot's path; empty: the one found at configuration
   double gnuplot_timeout = kGnuplotTimeout;  ///< seconds one gnuplot run may take; 0: no limit
   std::vector<std::string> frf;  ///< `modalbench frf` results folders, for the Bode plots
   std::string baseline;          ///< an earlier run's results folder, for "What changed"; or empty

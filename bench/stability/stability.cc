@@ -20,6 +20,10 @@ namespace modalbench::stability {
 
 namespace {
 
+// A growth above the limit by at most this many times the limit is one a
+// run too short may leave undecided (finish()).
+constexpr double kUndecidedBand = 10.0;
+
 class CoreStepper final : public Stepper {
  public:
   CoreStepper(CoreStep scheme, const Scenario& s, double dt)
@@ -126,9 +130,8 @@ class MapFit {
     double spread = 0.0;  // v^H G^-1 v in the reduced coordinates, where G is diagonal
     for (Eigen::Index j = 0; j < r; ++j) spread += std::norm(v(j)) * inv(j);
     const double overlap = std::abs(u.cwiseProduct(v).sum());
-    const double error =
-        overlap > 0.0 ? std::sqrt(sigma2 * u.squaredNorm() * spread) / overlap
-                      : std::numeric_limits<double>::infinity();
+    const double error = overlap > 0.0 ? std::sqrt(sigma2 * u.squaredNorm() * spread) / overlap
+                                       : std::numeric_limits<double>::infinity();
     return {rho, error};
   }
 
@@ -179,12 +182,14 @@ Growth finish(const MapFit& fit, const std::vector<State>& states, std::int64_t 
     g.envelope_ratio = first > 0.0 ? last / first : std::numeric_limits<double>::infinity();
   }
   g.growing = !(g.run_growth <= kGrowthLimit);
-  // Growth above the limit from a fit that cannot resolve growth of the
-  // limit's size (a run too short to span the growing mode) is no verdict,
-  // unless it is above the limit by more than that resolution.
-  g.undecided = g.growing && std::isfinite(g.run_growth) &&
-                !(g.resolution <= kGrowthLimit - 1.0) &&
-                g.run_growth - g.resolution <= kGrowthLimit;
+  // Growth just above the limit from a fit that cannot resolve growth of
+  // the limit's size (a run too short to span the growing mode) is no
+  // verdict. Growth of many times the limit is one whatever the estimate
+  // says: at the onset of an instability the map is far from constant over
+  // the run and the residuals overstate the error.
+  g.undecided = g.growing && std::isfinite(g.run_growth) && !(g.resolution <= kGrowthLimit - 1.0) &&
+                g.run_growth - g.resolution <= kGrowthLimit &&
+                g.run_growth - 1.0 <= kUndecidedBand * (kGrowthLimit - 1.0);
   return g;
 }
 

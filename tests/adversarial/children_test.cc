@@ -174,8 +174,9 @@ TEST_F(ChildrenTest, ReportGivenSigtermKillsGnuplotAndRemovesItsStaging) {
 // and nothing is half-built.
 TEST_F(ChildrenTest, GnuplotThatNeverReturnsEndsTheReportAtTheTimeout) {
   const auto start = std::chrono::steady_clock::now();
-  const Result r = run(fmt::format("report results --out report --gnuplot '{}' --gnuplot-timeout 1",
-                                   gnuplot_.string()));
+  const Result r =
+      run(fmt::format("report '{}' --out '{}' --gnuplot '{}' --gnuplot-timeout 1",
+                      (dir_ / "results").string(), (dir_ / "report").string(), gnuplot_.string()));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_LT(seconds, 50.0);  // far below the script's 60 s sleep
@@ -194,8 +195,8 @@ TEST_F(ChildrenTest, GnuplotThatNeverReturnsEndsTheReportAtTheTimeout) {
 // A time-out that is not a number of seconds >= 0 is refused before any work.
 TEST_F(ChildrenTest, ABadGnuplotTimeoutIsRefused) {
   for (const char* bad : {"-1", "soon", "nan", "1e999"}) {
-    const Result r = run(fmt::format("report results --out report --gnuplot '{}' "
-                                     "--gnuplot-timeout {}",
+    const Result r = run(fmt::format("report '{}' --out '{}' --gnuplot '{}' --gnuplot-timeout {}",
+                                     (dir_ / "results").string(), (dir_ / "report").string(),
                                      gnuplot_.string(), bad));
     modalbench::testing::expect_one_line_error(r, "--gnuplot-timeout");
   }

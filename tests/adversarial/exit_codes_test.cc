@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -76,7 +77,8 @@ class ExitCodesTest : public AdversarialTest {
 // judged: not their metrics, not an observed order fitted on them.
 TEST_F(ExitCodesTest, CompareJudgesOnlyTheJobsItMatched) {
   const auto before = snapshot(dir_);
-  const Result r = run("compare a b --out a-vs-b");
+  const Result r = run(fmt::format("compare '{}' '{}' --out '{}'", (dir_ / "a").string(),
+                                   (dir_ / "b").string(), (dir_ / "a-vs-b").string()));
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("jobs in one run only"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("its parameters differ from the other run's: k"), std::string::npos)
@@ -103,10 +105,12 @@ TEST_F(ExitCodesTest, CompareOfARunWithAMetricsFileMissingOrDamagedExitsTwoNamin
     } else {
       std::ofstream(metrics, std::ios::trunc) << text.substr(0, text.size() / 2);
     }
+    for (const char* captured : {"stdout", "stderr"}) fs::remove(dir_ / captured);  // the runs'
     const auto before = snapshot(dir_);
-    for (const char* args : {"compare whole b --out out", "compare b whole --out out"}) {
-      const Result r = run(args);
-      SCOPED_TRACE(args);
+    for (const auto& [first, second] : {std::pair{"whole", "b"}, std::pair{"b", "whole"}}) {
+      const Result r = run(fmt::format("compare '{}' '{}' --out '{}'", (dir_ / first).string(),
+                                       (dir_ / second).string(), (dir_ / "out").string()));
+      SCOPED_TRACE(fmt::format("{} against {}", first, second));
       expect_one_line_error(r, name);
       EXPECT_FALSE(fs::exists(dir_ / "out"));
     }
@@ -135,7 +139,9 @@ TEST_F(ExitCodesTest, BenchBadFlagsExitTwoWithOneLineAndNoJson) {
     for (const char* out : {"new.json", "earlier.json"}) {
       const Result r = modalbench::testing::run_command(
           MODALBENCH_BENCH,
-          fmt::format("{} --benchmark_min_time=0.001 --benchmark_out={}", c.flag, out), dir_);
+          fmt::format("{} --benchmark_min_time=0.001 '--benchmark_out={}'", c.flag,
+                      (dir_ / out).string()),
+          dir_);
       SCOPED_TRACE(fmt::format("{} into {}", c.flag, out));
       expect_one_line_error(r, c.fragment);
       EXPECT_FALSE(fs::exists(dir_ / "new.json"));
