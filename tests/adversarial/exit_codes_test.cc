@@ -77,16 +77,21 @@ class ExitCodesTest : public AdversarialTest {
 // judged: not their metrics, not an observed order fitted on them.
 TEST_F(ExitCodesTest, CompareJudgesOnlyTheJobsItMatched) {
   const auto before = snapshot(dir_);
-  const Result r = run(fmt::format("compare '{}' '{}' --out '{}'", (dir_ / "a").string(),
-                                   (dir_ / "b").string(), (dir_ / "a-vs-b").string()));
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("jobs in one run only"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("its parameters differ from the other run's: k"), std::string::npos)
-      << r.out;
-  const std::string json = read_text(dir_ / "a-vs-b" / "compare.json");
-  EXPECT_NE(json.find("\"matched_jobs\": 0"), std::string::npos) << json;
-  EXPECT_NE(json.find("\"worse\": false"), std::string::npos) << json;
-  EXPECT_NE(json.find("observed order not compared"), std::string::npos) << json;
+  // Either way round: one of them has the lower observed order.
+  for (const auto& [first, second] : {std::pair{"a", "b"}, std::pair{"b", "a"}}) {
+    SCOPED_TRACE(fmt::format("{} against {}", first, second));
+    const fs::path out = dir_ / fmt::format("{}-vs-{}", first, second);
+    const Result r = run(fmt::format("compare '{}' '{}' --out '{}'", (dir_ / first).string(),
+                                     (dir_ / second).string(), out.string()));
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("jobs in one run only"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("its parameters differ from the other run's: k"), std::string::npos)
+        << r.out;
+    const std::string json = read_text(out / "compare.json");
+    EXPECT_NE(json.find("\"matched_jobs\": 0"), std::string::npos) << json;
+    EXPECT_NE(json.find("\"worse\": false"), std::string::npos) << json;
+    EXPECT_NE(json.find("observed order not compared"), std::string::npos) << json;
+  }
   expect_all_still_there(before, dir_);
 }
 
