@@ -162,4 +162,27 @@ TEST_F(StabilityCliTest, SweepStabilityAndTheReport) {
   EXPECT_TRUE(fs::exists(report / "data" / "stability.csv"));
 }
 
+// A run too short for the growth test to resolve growth of the limit's size
+// (Simbody's adaptive RKM over 0.5 s) is undecided, saying by how much,
+// never unstable at every step; over 2 s the same variant decides as before.
+TEST_F(StabilityCliTest, ARunTooShortToResolveGrowthIsUndecided) {
+  const CommandResult r = run("stability --engine simbody:rkm-adaptive --set duration=0.5 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json* v = variant(Json::parse(r.out), "simbody:rkm-adaptive");
+  ASSERT_NE(v, nullptr);
+  EXPECT_EQ((*v)["status"], "undecided");
+  EXPECT_TRUE((*v)["dt_max"].is_null());
+  const std::string message = (*v)["message"].get<std::string>();
+  EXPECT_NE(message.find("run too short to resolve growth of"), std::string::npos) << message;
+  EXPECT_NE(message.find("the fit's resolution is"), std::string::npos) << message;
+  EXPECT_EQ((*v)["trial_log"].back()["outcome"], "undecided");
+  const CommandResult longer =
+      run("stability --engine simbody:rkm-adaptive --set duration=2 --json");
+  ASSERT_EQ(longer.exit_code, 0) << longer.err;
+  const Json* decided = variant(Json::parse(longer.out), "simbody:rkm-adaptive");
+  ASSERT_NE(decided, nullptr);
+  EXPECT_EQ((*decided)["status"], "stable_at_cap");
+  for (const Json& t : (*decided)["trial_log"]) EXPECT_EQ(t["outcome"], "stable") << t.dump();
+}
+
 }  // namespace
