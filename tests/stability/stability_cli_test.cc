@@ -168,7 +168,8 @@ TEST_F(StabilityCliTest, SweepStabilityAndTheReport) {
 TEST_F(StabilityCliTest, ARunTooShortToResolveGrowthIsUndecided) {
   const CommandResult r = run("stability --engine simbody:rkm-adaptive --set duration=0.5 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const Json* v = variant(Json::parse(r.out), "simbody:rkm-adaptive");
+  const Json j = Json::parse(r.out);
+  const Json* v = variant(j, "simbody:rkm-adaptive");
   ASSERT_NE(v, nullptr);
   EXPECT_EQ((*v)["status"], "undecided");
   EXPECT_TRUE((*v)["dt_max"].is_null());
@@ -179,7 +180,8 @@ TEST_F(StabilityCliTest, ARunTooShortToResolveGrowthIsUndecided) {
   const CommandResult longer =
       run("stability --engine simbody:rkm-adaptive --set duration=2 --json");
   ASSERT_EQ(longer.exit_code, 0) << longer.err;
-  const Json* decided = variant(Json::parse(longer.out), "simbody:rkm-adaptive");
+  const Json k = Json::parse(longer.out);
+  const Json* decided = variant(k, "simbody:rkm-adaptive");
   ASSERT_NE(decided, nullptr);
   EXPECT_EQ((*decided)["status"], "stable_at_cap");
   for (const Json& t : (*decided)["trial_log"]) EXPECT_EQ(t["outcome"], "stable") << t.dump();
