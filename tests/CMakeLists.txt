@@ -65,6 +65,13 @@ modalbench_cli_test(adversarial_concurrency_test adversarial/concurrency_test.cc
 modalbench_cli_test(adversarial_job_identity_test adversarial/job_identity_test.cc)
 modalbench_cli_test(adversarial_names_test adversarial/names_test.cc)
 modalbench_cli_test(adversarial_output_folders_test adversarial/output_folders_test.cc)
+modalbench_cli_test(adversarial_children_test adversarial/children_test.cc)
+modalbench_cli_test(adversarial_exit_codes_test adversarial/exit_codes_test.cc)
+if(MODALBENCH_BUILD_BENCHMARKS)
+  target_compile_definitions(adversarial_exit_codes_test PRIVATE
+    MODALBENCH_BENCH="$<TARGET_FILE:modalbench-bench>")
+  add_dependencies(adversarial_exit_codes_test modalbench-bench)
+endif()
 
 # The frequency response: its library directly and the command through the binary.
 modalbench_cli_test(frf_test frf/frf_test.cc frf/frf_cli_test.cc)

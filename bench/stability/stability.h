@@ -45,6 +45,9 @@ enum class Outcome {
   kDiverged,  ///< a non-finite state or |theta|, |x| beyond kDivergenceLimit
   kCrashed,   ///< the engine's process died of a signal (an engine blow-up)
   kFailed,    ///< the engine refused, threw or its process failed otherwise
+  /// grows past the limit by less than the fit resolves (a run too short):
+  /// no verdict
+  kUndecided,
 };
 
 const char* outcome_name(Outcome o);
@@ -64,6 +67,14 @@ struct Growth {
   /// scheme's swing alone moves it).
   double envelope_ratio = 0.0;
   bool growing = false;  ///< run_growth above kGrowthLimit
+  /// The resolution of run_growth: N times the standard error of the
+  /// fitted radius (the least squares' variance of the map, from its
+  /// residuals, carried to the largest eigenvalue by its perturbation).
+  double resolution = 0.0;
+  /// growing, but resolution above kGrowthLimit - 1 and run_growth within
+  /// it of the limit: the run is too short for the fit to tell growth of the
+  /// limit's size from its own error.
+  bool undecided = false;
 };
 
 /// A trial is growing when its fitted map grows the fastest component by
@@ -119,6 +130,9 @@ enum class SearchStatus {
   kStableAtCap,         ///< stable up to duration / min_steps: dt_max is that cap
   kUnstableEverywhere,  ///< unstable at every dt tried, down to the lower limit or tries
   kFailed,              ///< a trial failed (not a verdict on stability): the search stopped
+  /// a trial's growth was within the fit's resolution (a run too short to
+  /// decide): the search stopped, its message says by how much
+  kUndecided,
 };
 
 const char* status_name(SearchStatus s);
