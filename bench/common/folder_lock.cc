@@ -137,6 +137,11 @@ void FolderLock::move_into(const fs::path& folder) {
   fs::rename(folder_ / kFolderLockName, folder / kFolderLockName);
 }
 
+void FolderLock::move_back(const fs::path& folder) {
+  std::error_code ec;
+  fs::rename(folder / kFolderLockName, folder_ / kFolderLockName, ec);
+}
+
 void refuse_if_locked(const fs::path& folder) {
   const fs::path path = folder / kFolderLockName;
   const int fd = ::open(path.c_str(), O_RDWR | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);

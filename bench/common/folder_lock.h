@@ -34,6 +34,9 @@ class FolderLock {
   /// about to be renamed onto the locked one), so that the folder renamed
   /// into place is locked from its first moment.
   void move_into(const std::filesystem::path& folder);
+  /// Undoes move_into(`folder`) when that folder was not renamed into
+  /// place after all, so the locked folder keeps its lock file.
+  void move_back(const std::filesystem::path& folder);
 
  private:
   std::filesystem::path folder_;

@@ -222,24 +222,28 @@ StagingFolder::~StagingFolder() {
 }
 
 void StagingFolder::commit() {
+  std::error_code ec;
+  std::filesystem::remove(temp_ / kOutputMarker, ec);
+  std::filesystem::remove(target_, ec);  // an empty folder given as the target
+  std::filesystem::rename(temp_, target_);
+  committed_ = true;
+}
+
+void StagingFolder::replace() {
   namespace fs = std::filesystem;
   std::error_code ec;
+  if (!fs::exists(fs::symlink_status(target_, ec))) return commit();
   fs::remove(temp_ / kOutputMarker, ec);
-  fs::remove(target_, ec);  // an empty folder given as the target
-  // An earlier one the caller checked goes only once this one is in place.
-  fs::path old;
-  if (fs::exists(fs::symlink_status(target_, ec))) {
-    old = staging_path(target_, "old");
-    fs::rename(target_, old);
-  }
+  const fs::path old = staging_path(target_, "old");
+  fs::rename(target_, old);
   try {
     fs::rename(temp_, target_);
   } catch (...) {
-    if (!old.empty()) fs::rename(old, target_, ec);
+    fs::rename(old, target_, ec);
     throw;
   }
   committed_ = true;
-  if (!old.empty()) fs::remove_all(old, ec);
+  fs::remove_all(old, ec);
 }
 
 }  // namespace modalbench

@@ -87,11 +87,13 @@ class StagingFolder {
   StagingFolder& operator=(const StagingFolder&) = delete;
 
   const std::filesystem::path& path() const { return temp_; }
-  /// Removes the staging marker and renames the folder onto `target`: an
-  /// absent or empty one, or an earlier one the caller checked, which is
-  /// moved aside first and removed only once this one is in place (put back
-  /// if the rename fails).
+  /// Removes the staging marker and renames the folder onto `target` (which
+  /// may be an empty folder; one that holds files is never replaced).
   void commit();
+  /// commit(), onto an earlier folder the caller checked is its to replace:
+  /// that one is moved aside first and removed only once this one is in
+  /// place (put back if the rename fails).
+  void replace();
 
  private:
   std::filesystem::path target_, temp_;

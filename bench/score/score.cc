@@ -543,7 +543,7 @@ std::string write_scored(const Scored& s, const Json& metrics, const std::string
                                 s.sample_every * row_every,
                                 sweep_digest(inputs)};
   write_json((staging.path() / "status.json").string(), to_json(status));
-  staging.commit();
+  staging.replace();  // an earlier external job check_external_job allowed
   return target.string();
 }
 

@@ -83,7 +83,12 @@ void merge(const std::vector<std::string>& inputs, const std::string& out_dir) {
   write_json((staging.path() / "manifest.json").string(), to_json(m));
   write_summary(jobs, staging.path(), shards.front().variants);
   lock.move_into(staging.path());
-  staging.commit();
+  try {
+    staging.commit();
+  } catch (...) {
+    lock.move_back(staging.path());
+    throw;
+  }
   for (const std::string& d : damaged) {
     fmt::print(stderr, "merge: left out (not run in the summary): {}\n", d);
   }

@@ -15,12 +15,16 @@ namespace modalbench::adversarial {
 
 using Result = modalbench::testing::CommandResult;
 
-/// Every regular file under `root` (relative path) with its contents, and
-/// every folder (relative path, contents "<folder>").
+/// What the user has under `root`: every regular file (relative path) with
+/// its contents, and every folder (relative path, contents "<folder>"); but
+/// not the fixture's captured output (stdout, stderr) nor a results folder's
+/// lock file, which is the tool's own and holds its last writer's pid.
 inline std::map<std::string, std::string> snapshot(const std::filesystem::path& root) {
   std::map<std::string, std::string> files;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
     const std::string rel = std::filesystem::relative(entry.path(), root).string();
+    const std::string name = entry.path().filename().string();
+    if (name == ".modalbench-lock" || rel == "stdout" || rel == "stderr") continue;
     if (entry.is_directory()) {
       files[rel] = "<folder>";
     } else if (entry.is_regular_file()) {
@@ -45,10 +49,19 @@ inline void expect_all_still_there(const std::map<std::string, std::string>& bef
   }
 }
 
+/// A fresh folder dir_, the current folder while the test runs (so that the
+/// commands' relative paths are dir_'s).
 class AdversarialTest : public ::testing::Test {
  protected:
-  void SetUp() override { dir_ = modalbench::testing::fresh_test_dir("modalbench-adversarial"); }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
+  void SetUp() override {
+    home_ = std::filesystem::current_path();
+    dir_ = modalbench::testing::fresh_test_dir("modalbench-adversarial");
+    std::filesystem::current_path(dir_);
+  }
+  void TearDown() override {
+    std::filesystem::current_path(home_);
+    std::filesystem::remove_all(dir_);
+  }
 
   /// Runs `modalbench <args>` in dir_ with stdout and stderr captured.
   Result run(const std::string& args) {
@@ -56,6 +69,9 @@ class AdversarialTest : public ::testing::Test {
   }
 
   std::filesystem::path dir_;
+
+ private:
+  std::filesystem::path home_;
 };
 
 }  // namespace modalbench::adversarial

@@ -47,15 +47,9 @@ bool wait_for(const fs::path& path) {
 
 class ConcurrencyTest : public AdversarialTest {
  protected:
-  // The commands' relative paths are dir_'s.
-  void SetUp() override {
-    AdversarialTest::SetUp();
-    fs::current_path(dir_);
-  }
   // A sweep left hanging by a failed assertion is killed, not waited for.
   void TearDown() override {
     if (sweep_ > 0) kill_sweep(sweep_);
-    fs::current_path(dir_.parent_path());
     AdversarialTest::TearDown();
   }
 

@@ -23,26 +23,12 @@ const char* const kSweep =
 const char* const kEuler = "mujoco-euler__paper__dt0.001";
 const char* const kRk4 = "mujoco-rk4__paper__dt0.001";
 
-// What the user has under `root`, but the results folder's lock file, which
-// every writer rewrites with its own pid.
-std::map<std::string, std::string> user_files(const fs::path& root) {
-  auto files = snapshot(root);
-  files.erase(".modalbench-lock");
-  return files;
-}
-
 class JobIdentityTest : public AdversarialTest {
  protected:
   void SetUp() override {
     AdversarialTest::SetUp();
-    fs::current_path(dir_);  // the commands' relative paths are dir_'s
     const auto r = run(fmt::format("{} --out r", kSweep));
     ASSERT_EQ(r.exit_code, 0) << r.err;
-  }
-
-  void TearDown() override {
-    fs::current_path(dir_.parent_path());
-    AdversarialTest::TearDown();
   }
 
   Json status(const std::string& job) {
@@ -143,7 +129,7 @@ class ScoreIntoSweepTest : public JobIdentityTest {
 };
 
 TEST_F(ScoreIntoSweepTest, OtherScenarioValuesAreRefused) {
-  const auto before = user_files(dir_ / "r");
+  const auto before = snapshot(dir_ / "r");
   const auto r = score("--set k=200 --name tool:x");
   expect_one_line_error(r,
                         "scored against scenario 'paper' with other values than this sweep's: "
@@ -167,7 +153,7 @@ TEST_F(ScoreIntoSweepTest, ANativeJobIsNeverReplaced) {
   // name that claims a native variant: neither is replaced.
   fs::copy(dir_ / "r" / kRk4, dir_ / "r" / "external-tool-x__paper__dt0.001",
            fs::copy_options::recursive);
-  const auto before = user_files(dir_ / "r");
+  const auto before = snapshot(dir_ / "r");
   expect_one_line_error(score("--name tool:x"),
                         "external-tool-x__paper__dt0.001 exists and is not an earlier external "
                         "job of tool:x on 'paper' at dt 0.001: it is not replaced");

@@ -23,14 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 using modalbench::testing::expect_one_line_error;
 
-// What the user has in `root`: every file but the fixture's captured output.
-std::map<std::string, std::string> users_files(const fs::path& root) {
-  std::map<std::string, std::string> files = snapshot(root);
-  files.erase("stdout");
-  files.erase("stderr");
-  return files;
-}
-
 // A scenario file with `name_line` (none if empty) and paper's parameters.
 std::string scenario_text(const std::string& name_line) {
   return name_line +
@@ -41,23 +33,13 @@ std::string scenario_text(const std::string& name_line) {
 
 class NamesTest : public AdversarialTest {
  protected:
-  fs::path home_;
   // An earlier sweep's results, which a bad name must never touch.
   void SetUp() override {
     AdversarialTest::SetUp();
-    // The fixture's run() does not change folder: the relative names below
-    // are dir_'s.
-    home_ = fs::current_path();
-    fs::current_path(dir_);
     const Result r =
         run("sweep --engines mujoco:euler --scenarios paper --dt 1e-2 --duration 0.05 "
             "--out results");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-  }
-
-  void TearDown() override {
-    fs::current_path(home_);
-    AdversarialTest::TearDown();
   }
 
   std::string sweep_with(const std::string& file) {
@@ -71,7 +53,7 @@ class NamesTest : public AdversarialTest {
 // name = ".", "..", "...", with a '/', or empty: refused with the rule,
 // naming the file, and the results folder left as it was.
 TEST_F(NamesTest, AScenarioNameThatIsNoNameIsRefused) {
-  const auto before = users_files(dir_);
+  const auto before = snapshot(dir_);
   for (const std::string name : {".", "..", "...", "a/b", "../results", "/tmp", "a b"}) {
     SCOPED_TRACE(name);
     std::ofstream(dir_ / "bad.toml") << scenario_text(fmt::format("name = \"{}\"", name));
@@ -88,7 +70,7 @@ TEST_F(NamesTest, AScenarioNameThatIsNoNameIsRefused) {
 TEST_F(NamesTest, AFileStemThatIsNoNameIsRefused) {
   std::ofstream(dir_ / "...toml") << scenario_text("");
   std::ofstream(dir_ / "..toml") << scenario_text("");
-  const auto before = users_files(dir_);
+  const auto before = snapshot(dir_);
   for (const char* file : {"...toml", "..toml"}) {
     SCOPED_TRACE(file);
     const Result r = run(sweep_with(file));
@@ -108,7 +90,7 @@ TEST_F(NamesTest, AFileStemThatIsNoNameIsRefused) {
 // score's tool and variant names follow the same rule.
 TEST_F(NamesTest, AToolNameThatIsNoNameIsRefused) {
   std::ofstream(dir_ / "t.csv") << "t,theta,x,thetadot,xdot\n0,0.0872664626,0.02,0,0\n";
-  const auto before = users_files(dir_);
+  const auto before = snapshot(dir_);
   for (const char* name : {"..:x", "tool:..", "a/b:x", "tool:."}) {
     SCOPED_TRACE(name);
     const Result r = run(

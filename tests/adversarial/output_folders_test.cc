@@ -21,14 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 using modalbench::testing::expect_one_line_error;
 
-// What the user has in `root`: every file but the fixture's captured output.
-std::map<std::string, std::string> users_files(const fs::path& root) {
-  std::map<std::string, std::string> files = snapshot(root);
-  files.erase("stdout");
-  files.erase("stderr");
-  return files;
-}
-
 // One command writing one output folder: `args` with {} for the folder.
 struct Writer {
   std::string name, args, folder;
@@ -62,21 +54,11 @@ std::set<std::string> names_under(const fs::path& root) {
 
 class OutputFoldersTest : public AdversarialTest {
  protected:
-  fs::path home_;
   // A tiny sweep with its stability search: the input of the others.
   void SetUp() override {
     AdversarialTest::SetUp();
-    // The fixture's run() does not change folder: the relative names below
-    // are dir_'s.
-    home_ = fs::current_path();
-    fs::current_path(dir_);
     const Result r = run(kSweep + " --out results");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-  }
-
-  void TearDown() override {
-    fs::current_path(home_);
-    AdversarialTest::TearDown();
   }
 
   Result write(const Writer& w) { return run(fmt::format(fmt::runtime(w.args), w.folder)); }
@@ -105,7 +87,7 @@ TEST_F(OutputFoldersTest, AForeignFileIsRefused) {
     for (const std::string foreign : {"thesis.tex", "data/raw.csv"}) {
       fs::create_directories((folder / foreign).parent_path());
       std::ofstream(folder / foreign) << "mine\n";
-      const auto before = users_files(dir_);
+      const auto before = snapshot(dir_);
       // The first thing the tool did not write: data/ itself where it
       // writes no data/, else the file.
       const Result r = write(w);
@@ -138,7 +120,7 @@ TEST_F(OutputFoldersTest, AnEditedFileIsRefused) {
     }
     ASSERT_FALSE(written.empty());
     std::ofstream(written, std::ios::app) << "my note\n";
-    const auto before = users_files(dir_);
+    const auto before = snapshot(dir_);
     expect_one_line_error(
         write(w), fmt::format("holds {}, changed since modalbench", written.filename().string()));
     expect_all_still_there(before, dir_);
@@ -153,7 +135,7 @@ TEST_F(OutputFoldersTest, AUsersFolderIsRefused) {
     fs::remove_all(folder);
     fs::create_directories(folder);
     std::ofstream(folder / "report.json") << "{}\n";
-    const auto before = users_files(dir_);
+    const auto before = snapshot(dir_);
     expect_one_line_error(write(w), "holds report.json and is no earlier modalbench");
     expect_all_still_there(before, dir_);
     fs::remove_all(folder);
