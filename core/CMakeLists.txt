@@ -1,6 +1,7 @@
 # modalbench::core: the model of docs/model.md, its eigen-solution and the
 # nonlinear reference. Knows nothing of engines or scenarios files.
 add_library(modalbench_core
+  input_file.cc
   model.cc
   metrics.cc
   modal.cc

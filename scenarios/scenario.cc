@@ -3,16 +3,11 @@
 // from: a built-in or a file.
 #include "scenarios/scenario.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <numbers>
@@ -21,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/modal.h"
 #include "core/parse.h"
 #include "scenarios/fields.h"
@@ -252,49 +248,7 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source_text
 }
 
 Scenario load_scenario_file(const std::string& path, std::span<const Override> overrides) {
-  const std::string shown = printable(path);
-  // What the path is, from stat alone: a FIFO is never opened (it would
-  // block), a folder or a device never read (they hang or never end).
-  if (const std::string kind = non_regular_file_kind(path); !kind.empty()) {
-    throw InputError(
-        fmt::format("{}: is {}, not a scenario file (a regular .toml file)", shown, kind));
-  }
-  // O_NONBLOCK: should the path have become a FIFO since, open does not wait.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
-  if (fd < 0) {
-    throw InputError(
-        fmt::format("{}: cannot read scenario file ({})", shown, std::strerror(errno)));
-  }
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    throw InputError(fmt::format("{}: is not a regular file, not a scenario file", shown));
-  }
-  if (static_cast<std::uintmax_t>(st.st_size) > kMaxFileBytes) {
-    throw InputError(fmt::format("{}: is {} bytes, more than the {} a scenario file may hold",
-                                 shown, st.st_size, kMaxFileBytes));
-  }
-  // Read at most one byte past the limit (a file that grows, or one whose
-  // size stat does not tell, such as those of /proc).
-  std::string text;
-  char buffer[1 << 14];
-  for (;;) {
-    const ssize_t n = ::read(fd, buffer, sizeof buffer);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw InputError(
-          fmt::format("{}: cannot read scenario file ({})", shown, std::strerror(errno)));
-    }
-    if (n == 0) break;
-    text.append(buffer, static_cast<std::size_t>(n));
-    if (text.size() > kMaxFileBytes) {
-      throw InputError(fmt::format("{}: holds more than the {} bytes a scenario file may hold",
-                                   shown, kMaxFileBytes));
-    }
-  }
+  const std::string text = read_input_file(path, input_kinds::kScenario);
   return parse_scenario(text, path, overrides);
 }
 

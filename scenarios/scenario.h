@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/input_file.h"
 #include "core/model.h"
 
 namespace modalbench {
@@ -45,7 +46,7 @@ inline constexpr std::int64_t kMaxSteps = 25'000'000;
 inline constexpr double kMaxReferenceRadians = 1e5;
 inline constexpr std::size_t kMaxNameLength = 64;          ///< name, bytes
 inline constexpr std::size_t kMaxDescriptionLength = 200;  ///< description, bytes
-inline constexpr std::size_t kMaxFileBytes = 1 << 20;      ///< a scenario file
+inline constexpr std::size_t kMaxFileBytes = input_kinds::kScenario.max_bytes;  ///< a scenario file
 }  // namespace limits
 
 /// An upper bound on how fast the system can move from `s0`, rad/s: the

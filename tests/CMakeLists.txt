@@ -61,6 +61,7 @@ modalbench_cli_test(compare_test compare/compare_test.cc)
 # hostile user would, one binary per class of input; each test asserts the
 # exit code, the one-line message, and that every file the user had is still
 # there.
+modalbench_cli_test(adversarial_readers_test adversarial/readers_test.cc)
 
 # The frequency response: its library directly and the command through the binary.
 modalbench_cli_test(frf_test frf/frf_test.cc frf/frf_cli_test.cc)

@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "bench/cli/commands.h"
 #include "core/error.h"
@@ -93,8 +95,26 @@ int main(int argc, char** argv) {
   } catch (const modalbench::InputError& e) {
     std::fprintf(stderr, "modalbench: %s\n", one_line(e.what()).c_str());
     return 2;
+  } catch (const std::bad_alloc&) {
+    // The readers refuse inputs past their caps and name the file when
+    // memory runs out; this is the last resort for any other allocation.
+    std::fprintf(stderr,
+                 "modalbench: error: out of memory (the inputs or the run asked for more than "
+                 "this machine has)\n");
+    return 1;
+  } catch (const nlohmann::json::exception& e) {
+    // Every reader checks a value's type before it takes it; should one
+    // not, the library's words are kept without its tag.
+    std::string why = e.what();
+    if (const auto at = why.find("] "); at != std::string::npos) why = why.substr(at + 2);
+    std::fprintf(stderr, "modalbench: error: a JSON value of an unexpected kind (%s)\n",
+                 one_line(why.c_str()).c_str());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "modalbench: error: %s\n", one_line(e.what()).c_str());
+    return 1;
+  } catch (...) {
+    std::fprintf(stderr, "modalbench: error: an unknown failure\n");
     return 1;
   }
 }

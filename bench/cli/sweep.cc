@@ -18,6 +18,7 @@
 #include "bench/sweep/spec.h"
 #include "bench/sweep/summary.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/parse.h"
 
 namespace modalbench::cli {
@@ -35,19 +36,11 @@ sweep::Spec sweep_spec(const SweepOptions& o) {
     sweep::read_sweep_file(sweep::default_sweep_toml(), "scenarios/default-sweep.toml (built in)",
                            spec, engine_patterns);
   } else {
-    // A folder, a FIFO or a device is refused before it is opened (a FIFO
-    // would block, a device never end).
-    if (const std::string kind = non_regular_file_kind(o.config); !kind.empty()) {
-      throw InputError(fmt::format("--config {}: is {}, not a sweep file", o.config, kind));
-    }
-    std::ifstream in(o.config);
-    if (!in) {
-      throw InputError(
-          fmt::format("--config {}: cannot read ({})", o.config, std::strerror(errno)));
-    }
-    std::stringstream text;
-    text << in.rdbuf();
-    sweep::read_sweep_file(text.str(), o.config, spec, engine_patterns);
+    // Read as every input is (core/input_file.h): a folder, a FIFO or a
+    // device is refused, never waited on.
+    const std::string text =
+        read_input_file(o.config, input_kinds::kSweep, "--config " + printable(o.config));
+    sweep::read_sweep_file(text, o.config, spec, engine_patterns);
   }
   if (o.engines) engine_patterns = sweep::split_list(*o.engines, "--engines");
   if (o.scenarios) {

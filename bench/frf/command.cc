@@ -24,6 +24,7 @@
 #include "bench/records/json.h"
 #include "bench/run/run.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/modal.h"
 #include "core/parse.h"
 
@@ -90,14 +91,7 @@ int child(const Settings& s, double omega, int pipe_fd) {
   return 0;
 }
 
-std::string last_line(const fs::path& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line)) {
-    if (!line.empty()) last = line;
-  }
-  return printable(last);
-}
+std::string last_line(const fs::path& path) { return printable(last_log_line(path.string())); }
 
 // How a point's process ended, with what it sent.
 Point finish(const Settings& s, std::size_t index, const JobEnd& end, const fs::path& log) {

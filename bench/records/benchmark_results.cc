@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <set>
@@ -12,6 +11,8 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/input_file.h"
+#include "core/parse.h"
 
 namespace modalbench {
 namespace {
@@ -173,63 +174,65 @@ const BenchmarkTiming* BenchmarkResults::find(std::string_view kind, std::string
 }
 
 BenchmarkResults read_benchmark_results(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open the benchmark results", path));
+  const std::string label = printable(path);
   // Google Benchmark writes a NaN or infinite value (a counter's
   // coefficient of variation when its mean is 0) as a bare NaN, inf or
   // -inf, which JSON does not have: read those values as null.
-  std::stringstream text;
-  text << in.rdbuf();
   Json j;
   try {
-    j = Json::parse(non_finite_as_null(text.str()));
-  } catch (const Json::exception& e) {
-    throw InputError(
-        fmt::format("{}: not JSON ({}); write it with modalbench-bench "
-                    "--benchmark_format=json or --benchmark_out=FILE",
-                    path, e.what()));
+    j = parse_json_text(non_finite_as_null(read_input_file(path, input_kinds::kBenchmark)), label);
+  } catch (const InputError& e) {
+    if (std::string_view(e.what()).find(": is not JSON (") == std::string_view::npos) throw;
+    throw InputError(fmt::format("{}; write it with modalbench-bench --benchmark_format=json or "
+                                 "--benchmark_out=FILE",
+                                 e.what()));
   }
-  if (!j.is_object()) throw InputError(fmt::format("{}: not Google Benchmark's JSON", path));
+  if (!j.is_object()) throw InputError(fmt::format("{}: not Google Benchmark's JSON", label));
+  const JsonField top(j, label);
   BenchmarkResults r;
   r.path = path;
-  const Json& context = field(j, "context", path, "the top level");
+  const Json& context = field(j, "context", label, "the top level");
   for (const auto& [key, value] : context.items()) {
     if (value.is_string()) {
       r.context[key] = value.get<std::string>();
     } else if (value.is_primitive()) {
-      r.context[key] = value.dump();
+      r.context[key] = value.dump(-1, ' ', false, Json::error_handler_t::replace);
     }
   }
-  const Json& benchmarks = field(j, "benchmarks", path, "the top level");
-  if (!benchmarks.is_array()) {
-    throw InputError(fmt::format("{}: 'benchmarks' is not an array", path));
+  field(j, "benchmarks", label, "the top level");
+  const JsonField benchmarks = top["benchmarks"];
+  if (!benchmarks.json().is_array()) {
+    throw InputError(fmt::format("{}: 'benchmarks' is not an array", label));
   }
 
   std::vector<std::string> order;  // first appearance
   std::map<std::string, Runs> runs;
   for (std::size_t i = 0; i < benchmarks.size(); ++i) {
-    const Json& b = benchmarks[i];
+    const JsonField b = benchmarks.element(i);
     const std::string where = fmt::format("benchmarks[{}]", i);
-    const std::string name = b.contains("run_name")
-                                 ? b["run_name"].get<std::string>()
-                                 : field(b, "name", path, where).get<std::string>();
+    if (!b.json().is_object()) b.fail("an object");
+    if (!b.has("run_name")) field(b.json(), "name", label, where);
+    const std::string name = b.has("run_name") ? b["run_name"].string() : b["name"].string();
     if (!runs.contains(name)) order.push_back(name);
     Runs& run = runs[name];
-    if (b.value("error_occurred", false)) {
-      run.error = b.value("error_message", "error");
+    if (b.has("error_occurred") && b["error_occurred"].boolean()) {
+      run.error = b.has("error_message") ? b["error_message"].string() : "error";
       continue;
     }
-    const std::string unit = b.value("time_unit", "ns");
-    const double ns =
-        field(b, "cpu_time", path, where).get<double>() * ns_per_unit(path, name, unit);
-    const bool aggregate = b.value("run_type", "iteration") == "aggregate";
+    const std::string unit = b.has("time_unit") ? b["time_unit"].string() : "ns";
+    field(b.json(), "cpu_time", label, where);
+    const double ns = b["cpu_time"].number() * ns_per_unit(label, name, unit);
+    const bool aggregate = b.has("run_type") && b["run_type"].string() == "aggregate";
     // The step from an iteration run's counter: an aggregate's "dt" is that
     // statistic of the counter (the coefficient of variation's is 0).
-    if (!aggregate && b.contains("dt") && b["dt"].is_number()) run.dt = b["dt"].get<double>();
-    const bool median_run = aggregate && b.value("aggregate_name", "") == "median";
+    if (!aggregate && b.has("dt") && b.json()["dt"].is_number()) run.dt = b["dt"].number();
+    const bool median_run =
+        aggregate && b.has("aggregate_name") && b["aggregate_name"].string() == "median";
     if (median_run) run.median_ns = ns;
     if (aggregate) {
-      run.repetitions = std::max(run.repetitions, b.value("repetitions", 0));
+      const int repetitions =
+          b.has("repetitions") ? static_cast<int>(b["repetitions"].integer(0, 1'000'000'000)) : 0;
+      run.repetitions = std::max(run.repetitions, repetitions);
     } else {
       run.ns.push_back(ns);
     }
@@ -238,7 +241,7 @@ BenchmarkResults read_benchmark_results(const std::string& path) {
                                                   "repetitions",  "repetition_index",
                                                   "threads",      "iterations",
                                                   "real_time",    "cpu_time"};
-    for (const auto& [key, value] : b.items()) {
+    for (const auto& [key, value] : b.json().items()) {
       if (!value.is_number() || kFields.contains(key)) continue;
       if (median_run) {
         run.median_counters[key] = value.get<double>();

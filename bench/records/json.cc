@@ -6,13 +6,13 @@
 #include <filesystem>
 #include <limits>
 
-#include <fstream>
-
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include "bench/common/output_file.h"
 #include "core/error.h"
+#include "core/input_file.h"
+#include "core/parse.h"
 
 namespace modalbench {
 
@@ -92,43 +92,77 @@ void write_json(const std::string& path, const Json& j) {
   out.commit();
 }
 
-std::optional<Json> read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
+namespace {
+
+// Where `text` first nests deeper than kMaxJsonDepth arrays and objects, or
+// npos: one pass over the bytes, strings skipped.
+std::size_t too_deep_at(std::string_view text) {
+  std::size_t depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth) return i;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return std::string_view::npos;
+}
+
+}  // namespace
+
+Json parse_json_text(const std::string& text, const std::string& label) {
+  // nlohmann's parser keeps its own stack, but copying, comparing and
+  // writing a value recurse: a file nested past any record's shape is
+  // refused before it is parsed.
+  if (const std::size_t at = too_deep_at(text); at != std::string_view::npos) {
+    const TextPosition p = position_of(text, at);
+    throw InputError(fmt::format(
+        "{}: line {}, column {}: arrays and objects nested more than {} deep (no record is)",
+        label, p.line, p.column, kMaxJsonDepth));
+  }
   try {
-    return Json::parse(in);
-  } catch (const Json::exception&) {
+    return Json::parse(text);
+  } catch (const Json::exception& e) {
+    // nlohmann's message names the byte; the file is ours to name.
+    std::string why = e.what();
+    if (const auto at = why.find("] "); at != std::string::npos) why = why.substr(at + 2);
+    throw InputError(fmt::format("{}: is not JSON ({})", label, printable(why)));
+  } catch (const std::bad_alloc&) {
+    throw InputError(fmt::format("{}: not enough memory to parse its {} bytes of JSON", label,
+                                 text.size()));
+  }
+}
+
+std::optional<Json> read_json(const std::string& path) {
+  try {
+    return read_json_file(path);
+  } catch (const InputError&) {
     return std::nullopt;
   }
 }
 
 Json read_json_file(const std::string& path) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) {
-    throw InputError(fmt::format("{}: cannot read (no such file)", path));
-  }
-  if (!std::filesystem::is_regular_file(status)) {
-    throw InputError(fmt::format("{}: is not a regular file", path));
-  }
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot read ({})", path, std::strerror(errno)));
-  try {
-    return Json::parse(in);
-  } catch (const Json::exception& e) {
-    // nlohmann's message names the byte; the file is ours to name.
-    std::string why = e.what();
-    if (const auto at = why.find("] "); at != std::string::npos) why = why.substr(at + 2);
-    throw InputError(fmt::format("{}: is not JSON ({})", path, why));
-  }
+  return parse_json_text(read_input_file(path, input_kinds::kRecord), printable(path));
 }
 
 JsonField::JsonField(const Json& j, std::string file, std::string field)
     : j_(j), file_(std::move(file)), field_(std::move(field)) {}
 
 void JsonField::fail(const std::string& allowed) const {
-  std::string value = j_.dump();
+  // Text that is not UTF-8 is shown replaced, not thrown on.
+  std::string value = j_.dump(-1, ' ', false, Json::error_handler_t::replace);
   if (value.size() > 40) value = value.substr(0, 37) + "...";
+  value = printable(value);
   throw InputError(fmt::format("{}: {} holds {}: must be {}", file_,
                                field_.empty() ? std::string("the file") : field_, value, allowed));
 }

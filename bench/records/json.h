@@ -48,11 +48,21 @@ Json pair_json(const Eigen::Vector2d& v);
 /// Writes `j`, indented, to `path` whole or not at all (OutputFile).
 void write_json(const std::string& path, const Json& j);
 
+/// How deep a file's arrays and objects may nest: far past any record's
+/// shape, so that a file built to exhaust the stack is refused.
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
+/// The JSON of `text`, the contents of the file `label` names. Throws
+/// InputError naming it when `text` is not JSON or nests deeper than
+/// kMaxJsonDepth.
+Json parse_json_text(const std::string& text, const std::string& label);
+
 /// The JSON in `path`, or nullopt if it cannot be read or parsed.
 std::optional<Json> read_json(const std::string& path);
 
-/// The JSON in `path`. Throws InputError naming the file when it cannot be
-/// read, is not a regular file, or is not JSON.
+/// The JSON in `path`, read as input_file.h reads a results record. Throws
+/// InputError naming the file when it cannot be read, is not a regular file,
+/// is larger than a record may be, or is not JSON.
 Json read_json_file(const std::string& path);
 
 /// `v`, or null when it has no value.

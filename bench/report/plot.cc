@@ -18,6 +18,7 @@
 
 #include "bench/common/output_file.h"
 #include "bench/common/process.h"
+#include "core/input_file.h"
 
 namespace modalbench::report {
 
@@ -196,12 +197,9 @@ pid_t spawn_gnuplot(const std::string& gnuplot, const std::string& folder,
                       fmt::format("gnuplot ({})", gnuplot));
 }
 
-std::string read_all(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+// What a failure message quotes of gnuplot's log: its last line that is not
+// blank, read from the end only (input_file.h; never a FIFO waited on).
+std::string read_all(const fs::path& path) { return last_log_line(path.string()); }
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 #include "bench/records/status.h"
 #include "bench/sweep/summary.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/parse.h"
 
 namespace modalbench::report {
@@ -79,43 +80,47 @@ void add_external_jobs(Results& r) {
 }  // namespace
 
 TrajectoryTable read_trajectory(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: missing", path));
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(fmt::format("{}: missing", printable(path)));
+  InputFile in(path, input_kinds::kTrajectory);
+  const std::string& where = in.label();
   std::string line;
-  if (!std::getline(in, line) || line != kTrajectoryHeader) {
-    throw InputError(fmt::format("{}: line 1: the header must be {}", path, kTrajectoryHeader));
+  if (!in.next_line(line) || line != kTrajectoryHeader) {
+    throw InputError(fmt::format("{}: line 1: the header must be {}", where, kTrajectoryHeader));
   }
   TrajectoryTable t;
-  std::size_t number = 1;
   double v[13];
-  while (std::getline(in, line)) {
-    ++number;
+  while (in.next_line(line)) {
+    const std::size_t number = in.line_number();
     if (line.empty()) continue;
-    std::stringstream fields(line);
-    std::string field;
     std::size_t c = 0;
-    for (; std::getline(fields, field, ','); ++c) {
-      const std::optional<double> x = c < 13 ? parse_number(field) : std::nullopt;
+    for (std::size_t start = 0;; ++c) {
+      const std::size_t comma = std::min(line.find(',', start), line.size());
+      if (c == 13) {
+        throw InputError(fmt::format("{}: line {}: more than 13 columns", where, number));
+      }
+      const std::string field = line.substr(start, comma - start);
+      const std::optional<double> x = parse_number(field);
       if (!x) {
-        throw InputError(
-            fmt::format("{}: line {}: {}", path, number,
-                        c < 13 ? fmt::format("column {} holds '{}', not a number", c + 1, field)
-                               : std::string("more than 13 columns")));
+        throw InputError(fmt::format("{}: line {}, column {}: '{}' is not a number", where,
+                                     number, c + 1, printable(field, 40)));
       }
       v[c] = *x;
+      if (comma == line.size()) break;
+      start = comma + 1;
     }
-    if (c != 13) {
-      throw InputError(fmt::format("{}: line {}: {} columns, not 13", path, number, c));
+    if (++c != 13) {
+      throw InputError(fmt::format("{}: line {}: {} columns, not 13", where, number, c));
     }
     if (!t.t.empty() && !(v[0] > t.t.back())) {
-      throw InputError(fmt::format("{}: line {}: t = {} does not increase", path, number, v[0]));
+      throw InputError(fmt::format("{}: line {}: t = {} does not increase", where, number, v[0]));
     }
     t.t.push_back(v[0]);
     t.engine.push_back({v[1], v[2], v[3], v[4]});
     t.reference.push_back({v[5], v[6], v[7], v[8]});
     t.linear.push_back({v[9], v[10], v[11], v[12]});
   }
-  if (t.t.size() < 2) throw InputError(fmt::format("{}: fewer than two rows of data", path));
+  if (t.t.size() < 2) throw InputError(fmt::format("{}: fewer than two rows of data", where));
   return t;
 }
 

@@ -4,9 +4,9 @@
 // and a table of
 // the resonance peaks' frequency shifts and height errors.
 #include <cmath>
-#include <fstream>
+#include <algorithm>
+#include <filesystem>
 #include <numbers>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -14,6 +14,8 @@
 #include "bench/report/plot.h"
 #include "bench/report/sections.h"
 #include "core/error.h"
+#include "core/input_file.h"
+#include "core/parse.h"
 
 namespace modalbench::report {
 
@@ -21,19 +23,23 @@ namespace {
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;
-  std::stringstream in(line);
-  for (std::string cell; std::getline(in, cell, ',');) out.push_back(cell);
-  return out;
+  for (std::size_t start = 0;;) {
+    const std::size_t comma = std::min(line.find(',', start), line.size());
+    out.push_back(line.substr(start, comma - start));
+    if (comma == line.size()) return out;
+    start = comma + 1;
+  }
 }
 
-double cell_number(const std::string& text) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    return used == text.size() ? v : kNaN;
-  } catch (const std::exception&) {
-    return kNaN;
-  }
+// A cell of frf.csv: a number (nan where a point failed), strictly; the
+// status column is text, kept as NaN.
+double cell_number(const std::string& csv_path, const std::vector<std::string>& columns,
+                   std::size_t line, std::size_t c, const std::string& text) {
+  if (c < columns.size() && columns[c] == "status") return kNaN;
+  if (const std::optional<double> v = parse_number(text)) return *v;
+  throw InputError(fmt::format("{}: line {}, column {} '{}': '{}' is not a number",
+                               printable(csv_path), line, c + 1,
+                               c < columns.size() ? printable(columns[c], 40) : "", printable(text, 40)));
 }
 
 std::size_t column(const FrfResult& f, const std::string& name) {
@@ -108,19 +114,24 @@ FrfResult read_frf(const std::string& folder) {
     throw InputError(fmt::format("--frf {}: {}", folder, e.what()));
   }
   const std::string csv_path = folder + "/frf.csv";
-  std::ifstream in(csv_path);
-  std::string line;
-  if (!in || !std::getline(in, line)) {
-    throw InputError(fmt::format("{}: is missing or empty", csv_path));
+  std::error_code ec;
+  if (!std::filesystem::exists(csv_path, ec)) {
+    throw InputError(fmt::format("{}: is missing or empty", printable(csv_path)));
   }
+  InputFile in(csv_path, input_kinds::kTable);
+  std::string line;
+  if (!in.next_line(line)) throw InputError(fmt::format("{}: is missing or empty", in.label()));
   f.columns = split(line);
-  while (std::getline(in, line)) {
+  while (in.next_line(line)) {
     if (line.empty()) continue;
+    const std::vector<std::string> cells = split(line);
+    if (cells.size() != f.columns.size()) {
+      throw InputError(fmt::format("{}: line {}: {} fields where the header has {}", in.label(),
+                                   in.line_number(), cells.size(), f.columns.size()));
+    }
     std::vector<double> row;
-    for (const std::string& c : split(line)) row.push_back(cell_number(c));
-    if (row.size() != f.columns.size()) {
-      throw InputError(fmt::format("{}: a row has {} fields where the header has {}", csv_path,
-                                   row.size(), f.columns.size()));
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      row.push_back(cell_number(csv_path, f.columns, in.line_number(), c, cells[c]));
     }
     f.rows.push_back(std::move(row));
   }

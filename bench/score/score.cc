@@ -4,9 +4,10 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
+#include <new>
 #include <system_error>
 #include <tuple>
+#include <unordered_set>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -16,6 +17,7 @@
 #include "bench/records/status.h"
 #include "bench/run/run_files.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/parse.h"
 #include "engines/registry.h"
 
@@ -76,13 +78,13 @@ bool blank_line(std::string& line) {
 
 // The header's `#` lines, then the column names. `number` counts the lines
 // read.
-void read_header(std::istream& in, const std::string& where, TrajectoryFile& f,
+void read_header(InputFile& in, const std::string& where, TrajectoryFile& f,
                  std::size_t& number) {
   std::string line;
   std::vector<std::pair<std::size_t, std::string>> hash_lines;
   bool have_columns = false;
-  while (std::getline(in, line)) {
-    ++number;
+  while (in.next_line(line)) {
+    number = in.line_number();
     if (blank_line(line)) continue;
     if (line[0] == '#') {
       hash_lines.emplace_back(number, line);
@@ -116,11 +118,14 @@ std::array<std::size_t, 5> check_columns(const TrajectoryFile& f, const std::str
     }
     index[c] = static_cast<std::size_t>(it - f.columns.begin());
   }
-  for (std::size_t i = 0; i < f.columns.size(); ++i) {
-    if (std::find(f.columns.begin() + static_cast<std::ptrdiff_t>(i) + 1, f.columns.end(),
-                  f.columns[i]) != f.columns.end()) {
+  // Each name against those before it, in a hash set: linear in the
+  // number of columns, however many a file has.
+  std::unordered_set<std::string_view> seen;
+  seen.reserve(f.columns.size());
+  for (const std::string& c : f.columns) {
+    if (!seen.insert(c).second) {
       throw InputError(fmt::format("{}: line {}: column '{}' named twice", where, header_number,
-                                   printable(f.columns[i])));
+                                   printable(c)));
     }
   }
   return index;
@@ -128,11 +133,11 @@ std::array<std::size_t, 5> check_columns(const TrajectoryFile& f, const std::str
 
 // The rows after the column header: numbers in every required column, the
 // times finite and increasing.
-void read_rows(std::istream& in, const std::string& where, const std::array<std::size_t, 5>& index,
+void read_rows(InputFile& in, const std::string& where, const std::array<std::size_t, 5>& index,
                std::size_t header_number, TrajectoryFile& f, std::size_t& number) {
   std::string line;
-  while (std::getline(in, line)) {
-    ++number;
+  while (in.next_line(line)) {
+    number = in.line_number();
     if (blank_line(line)) continue;
     const std::vector<std::string> fields = split(line);
     if (fields.size() != f.columns.size()) {
@@ -174,18 +179,22 @@ void read_rows(std::istream& in, const std::string& where, const std::array<std:
 
 TrajectoryFile read_trajectory_file(const std::string& path) {
   const std::string where = printable(path);
-  if (const std::string kind = non_regular_file_kind(path); !kind.empty()) {
-    throw InputError(fmt::format("--trajectory {}: is {}, not a trajectory file", where, kind));
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("--trajectory {}: cannot be read", where));
+  // Read as every input is (core/input_file.h): a FIFO, a device or a
+  // folder is refused without waiting, a file past the cap at once.
+  InputFile in(path, input_kinds::kTrajectory, "--trajectory " + where);
   TrajectoryFile f;
   f.path = path;
   std::size_t number = 0;
-  read_header(in, where, f, number);
-  const std::size_t header_number = number;
-  const std::array<std::size_t, 5> index = check_columns(f, where, header_number);
-  read_rows(in, where, index, header_number, f, number);
+  try {
+    read_header(in, where, f, number);
+    const std::size_t header_number = number;
+    const std::array<std::size_t, 5> index = check_columns(f, where, header_number);
+    read_rows(in, where, index, header_number, f, number);
+  } catch (const std::bad_alloc&) {
+    throw InputError(fmt::format("{}: line {}: not enough memory to hold the trajectory read so "
+                                 "far ({} rows)",
+                                 where, number, f.t.size()));
+  }
   return f;
 }
 

@@ -20,6 +20,7 @@
 #include "bench/run/run.h"
 #include "bench/run/run_files.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "engines/registry.h"
 
 namespace modalbench::sweep {
@@ -27,15 +28,6 @@ namespace modalbench::sweep {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string last_line(const fs::path& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line)) {
-    if (!line.empty()) last = line;
-  }
-  return last;
-}
 
 // ---- running the jobs ----------------------------------------------------
 
@@ -130,7 +122,7 @@ JobStatus finish_job(const Job& job, const JobEnd& end, const fs::path& out) {
   } else if (end.kind == JobEnd::Kind::kSignaled) {
     s.status = "crashed";
     s.signal = strsignal(end.signal);
-    s.message = last_line(dir / "log.txt");
+    s.message = last_log_line((dir / "log.txt").string());
   } else {
     s.exit_code = end.exit_code;
     if (end.exit_code == 0) {
@@ -142,7 +134,7 @@ JobStatus finish_job(const Job& job, const JobEnd& end, const fs::path& out) {
       }
     } else {
       s.status = end.exit_code == 2 ? "refused" : "failed";
-      s.message = last_line(dir / "log.txt");
+      s.message = last_log_line((dir / "log.txt").string());
     }
   }
   write_json((dir / "status.json").string(), to_json(s));

@@ -1,7 +1,6 @@
 #include "bench/sweep/summary.h"
 
 #include <algorithm>
-#include <fstream>
 #include <optional>
 
 #include <fmt/format.h>
@@ -13,6 +12,7 @@
 #include "bench/records/status.h"
 #include "bench/sweep/convergence.h"
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace modalbench::sweep {
 
@@ -28,18 +28,17 @@ struct JobFiles {
 };
 
 // Whether trajectory.csv is whole: its header, and a last line that ends.
+// Only its first and last bytes are read (input_file.h refuses a FIFO or a
+// device in its place without waiting on it).
 std::string trajectory_problem(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fmt::format("{}: is missing", path.string());
-  std::string header;
-  std::getline(in, header);
-  if (header.rfind("t,theta,x,", 0) != 0) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return fmt::format("{}: is missing", path.string());
+  InputFile in(path.string(), input_kinds::kTrajectory);
+  constexpr std::string_view kStart = "t,theta,x,";
+  if (!in.head(kStart.size()).starts_with(kStart)) {
     return fmt::format("{}: has no trajectory header", path.string());
   }
-  in.clear();
-  in.seekg(-1, std::ios::end);
-  char last = 0;
-  if (!in.get(last) || last != '\n') return fmt::format("{}: is cut short", path.string());
+  if (in.tail(1) != "\n") return fmt::format("{}: is cut short", path.string());
   return "";
 }
 

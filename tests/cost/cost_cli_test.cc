@@ -125,7 +125,7 @@ TEST_F(CostCliTest, BadInputIsOneLineNamingTheOption) {
                         "nowhere: no such results folder");
   fs::create_directories(dir_ / "empty");
   expect_one_line_error(run("cost {}/empty --bench {}/bench.json"),
-                        "summary.json: cannot read (no such file)");
+                        "summary.json: cannot read (No such file or directory)");
   // A summary of another shape, and a damaged manifest, name the file and the field.
   fs::create_directories(dir_ / "bad");
   std::ofstream(dir_ / "bad" / "summary.json") << R"([{"engine": "mujoco", "variant": 4}])";

@@ -183,7 +183,7 @@ TEST(FrfRecord, DamageIsNamed) {
             "r/frf.json: peaks[0].zeta is missing");
 
   EXPECT_EQ(error_of([] { read_frf_record("/nonexistent/frf.json"); }),
-            "/nonexistent/frf.json: cannot read (no such file)");
+            "/nonexistent/frf.json: cannot read (No such file or directory)");
   const fs::path cut = temp_file("cut-frf.json", good.dump(2).substr(0, 40));
   EXPECT_EQ(
       error_of([&] { read_frf_record(cut.string()); }).rfind(cut.string() + ": is not JSON", 0),
@@ -298,7 +298,7 @@ TEST(StabilityRecord, DamageIsNamed) {
             "s/stability.json: variants[0].trial_log[0].message is missing");
 
   EXPECT_EQ(error_of([] { read_stability_record("/nonexistent/stability.json"); }),
-            "/nonexistent/stability.json: cannot read (no such file)");
+            "/nonexistent/stability.json: cannot read (No such file or directory)");
 }
 
 }  // namespace

@@ -124,7 +124,7 @@ TEST(RecordsTest, DamagedMetricsAreNamedByFileAndField) {
   EXPECT_NE(error_of([&] { read_metrics(cut.string()); }).find(cut.string() + ": is not JSON"),
             std::string::npos);
   EXPECT_EQ(error_of([&] { read_metrics("/nonexistent/metrics.json"); }),
-            "/nonexistent/metrics.json: cannot read (no such file)");
+            "/nonexistent/metrics.json: cannot read (No such file or directory)");
 }
 
 TEST(RecordsTest, StatusReadsBackAndRefusesAnUnknownStatus) {

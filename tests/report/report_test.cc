@@ -473,7 +473,7 @@ TEST_F(ReportTest, BadInputIsNamed) {
   fs::create_directories(dir_ / "junk");
   write_text(dir_ / "junk" / "manifest.json", "{not json");
   expect_one_line_error(report(dir_ / "junk", dir_ / "r"),
-                        "summary.json: cannot read (no such file)");
+                        "summary.json: cannot read (No such file or directory)");
   expect_one_line_error(report(dir_ / "junk", dir_ / "r"), "manifest.json: is not JSON");
   // A summary of the wrong shape names the row and the field.
   const fs::path bad = dir_ / "bad-summary";
@@ -508,7 +508,7 @@ TEST_F(ReportTest, APartialOrDamagedSweepStillGetsAReportListingWhatIsMissing) {
   const Result r = report(sweep, out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string missing = Json::parse(read_text(out / "report.json"))["missing"].dump();
-  EXPECT_NE(missing.find("summary.json: cannot read (no such file): the summary was rebuilt"),
+  EXPECT_NE(missing.find("summary.json: cannot read (No such file or directory): the summary was rebuilt"),
             std::string::npos)
       << missing;
   EXPECT_NE(missing.find("mujoco:rk4 on paper at dt 0.003 s did not run"), std::string::npos)

@@ -378,10 +378,10 @@ TEST_F(ScenarioFileTest, MissingEmptyHugeAndDanglingFilesSayWhat) {
   const fs::path dangling = dir_ / "dangling.toml";
   fs::create_symlink(dir_ / "nowhere.toml", dangling);
   expect_error(error_of([&] { find_scenario(dangling.string()); }),
-               {dangling.string() + ": cannot read scenario file (No such file or directory)"},
+               {dangling.string() + ": cannot read (No such file or directory)"},
                "dangling link");
   expect_error(error_of([&] { find_scenario((dir_ / "none.toml").string()); }),
-               {"none.toml: cannot read scenario file"}, "missing");
+               {"none.toml: cannot read"}, "missing");
   const fs::path empty = dir_ / "empty.toml";
   std::ofstream(empty).close();
   expect_error(error_of([&] { find_scenario(empty.string()); }),
@@ -407,7 +407,7 @@ TEST_F(ScenarioFileTest, MissingEmptyHugeAndDanglingFilesSayWhat) {
   expect_error(error_of([&] { find_scenario(std::string(5000, 'p')); }),
                {"--scenario ppp", "unknown scenario"}, "long name");
   expect_error(error_of([&] { find_scenario(std::string(5000, 'p') + ".toml"); }),
-               {"cannot read scenario file (File name too long)"}, "long path");
+               {"cannot read (File name too long)"}, "long path");
 }
 
 TEST(ScenarioEmptyTest, EmptyScenarioNameIsAnError) {
