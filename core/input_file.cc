@@ -60,8 +60,8 @@ InputFile::InputFile(const std::string& path, const InputKind& kind, std::string
   }
   size_ = static_cast<std::uintmax_t>(st.st_size);
   if (size_ > kind_.max_bytes) {
-    fail(fmt::format("is {} bytes, more than the {} bytes ({}) {} may hold", size_,
-                     kind_.max_bytes, size_text(kind_.max_bytes), kind_.noun));
+    fail(fmt::format("is {} bytes, more than the {} bytes ({}) {} may hold", size_, kind_.max_bytes,
+                     size_text(kind_.max_bytes), kind_.noun));
   }
 }
 

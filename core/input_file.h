@@ -16,8 +16,8 @@ namespace modalbench {
 /// limits") and only there so that a file far past any real size is refused
 /// at once instead of read until memory runs out.
 struct InputKind {
-  std::string_view noun;       ///< "a trajectory file"
-  std::uintmax_t max_bytes;    ///< the cap
+  std::string_view noun;     ///< "a trajectory file"
+  std::uintmax_t max_bytes;  ///< the cap
 };
 
 namespace input_kinds {
@@ -83,15 +83,14 @@ class InputFile {
   std::uintmax_t size_ = 0;
   std::uintmax_t consumed_ = 0;  ///< bytes read so far, against the cap
   std::string buffer_;           ///< read, not yet returned as a line
-  std::size_t buffer_at_ = 0;     ///< where the next line starts
-  std::size_t scanned_ = 0;       ///< searched for '\n' up to here
+  std::size_t buffer_at_ = 0;    ///< where the next line starts
+  std::size_t scanned_ = 0;      ///< searched for '\n' up to here
   bool at_end_ = false;
   std::size_t line_number_ = 0;
 };
 
 /// The whole of the regular file `path`, checked as InputFile does.
-std::string read_input_file(const std::string& path, const InputKind& kind,
-                            std::string label = "");
+std::string read_input_file(const std::string& path, const InputKind& kind, std::string label = "");
 
 /// The last line of the log `path` that is not blank, read from its last
 /// 64 KiB only; "" when it has none or is not a regular file that can be read.

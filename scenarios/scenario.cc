@@ -3,7 +3,6 @@
 // from: a built-in or a file.
 #include "scenarios/scenario.h"
 
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>

@@ -9,6 +9,7 @@
 #include "bench/cli/commands.h"
 #include "bench/records/benchmark_results.h"
 #include "bench/records/json.h"
+#include "bench/records/summary.h"
 #include "core/error.h"
 
 namespace modalbench::cli {
@@ -21,13 +22,12 @@ int run_workprecision(const WorkPrecisionOptions& options) {
     throw InputError(fmt::format("{}: no such results folder (write one with modalbench sweep)",
                                  options.results));
   }
-  const auto summary = read_json(summary_path.string());
-  if (!summary || !summary->is_array()) {
-    throw InputError(fmt::format("{}: missing or not a sweep's summary (an array of jobs)",
-                                 summary_path.string()));
-  }
+  // Read and checked as every summary is (a damaged one is named with its
+  // field), then joined as its rows' JSON.
+  const Json summary = read_json_file(summary_path.string());
+  summary_from_json(summary, summary_path.string());
   const BenchmarkResults bench = read_benchmark_results(options.bench);
-  const WorkPrecision wp = work_precision(*summary, bench);
+  const WorkPrecision wp = work_precision(summary, bench);
   const std::vector<std::string> columns = {"engine",           "variant",
                                             "scenario",         "dt",
                                             "status",           "rms_theta_vs_nonlinear",

@@ -183,9 +183,10 @@ BenchmarkResults read_benchmark_results(const std::string& path) {
     j = parse_json_text(non_finite_as_null(read_input_file(path, input_kinds::kBenchmark)), label);
   } catch (const InputError& e) {
     if (std::string_view(e.what()).find(": is not JSON (") == std::string_view::npos) throw;
-    throw InputError(fmt::format("{}; write it with modalbench-bench --benchmark_format=json or "
-                                 "--benchmark_out=FILE",
-                                 e.what()));
+    throw InputError(
+        fmt::format("{}; write it with modalbench-bench --benchmark_format=json or "
+                    "--benchmark_out=FILE",
+                    e.what()));
   }
   if (!j.is_object()) throw InputError(fmt::format("{}: not Google Benchmark's JSON", label));
   const JsonField top(j, label);

@@ -127,8 +127,8 @@ Json parse_json_text(const std::string& text, const std::string& label) {
   if (const std::size_t at = too_deep_at(text); at != std::string_view::npos) {
     const TextPosition p = position_of(text, at);
     throw InputError(fmt::format(
-        "{}: line {}, column {}: arrays and objects nested more than {} deep (no record is)",
-        label, p.line, p.column, kMaxJsonDepth));
+        "{}: line {}, column {}: arrays and objects nested more than {} deep (no record is)", label,
+        p.line, p.column, kMaxJsonDepth));
   }
   try {
     return Json::parse(text);
@@ -138,8 +138,8 @@ Json parse_json_text(const std::string& text, const std::string& label) {
     if (const auto at = why.find("] "); at != std::string::npos) why = why.substr(at + 2);
     throw InputError(fmt::format("{}: is not JSON ({})", label, printable(why)));
   } catch (const std::bad_alloc&) {
-    throw InputError(fmt::format("{}: not enough memory to parse its {} bytes of JSON", label,
-                                 text.size()));
+    throw InputError(
+        fmt::format("{}: not enough memory to parse its {} bytes of JSON", label, text.size()));
   }
 }
 

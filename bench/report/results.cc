@@ -102,8 +102,8 @@ TrajectoryTable read_trajectory(const std::string& path) {
       const std::string field = line.substr(start, comma - start);
       const std::optional<double> x = parse_number(field);
       if (!x) {
-        throw InputError(fmt::format("{}: line {}, column {}: '{}' is not a number", where,
-                                     number, c + 1, printable(field, 40)));
+        throw InputError(fmt::format("{}: line {}, column {}: '{}' is not a number", where, number,
+                                     c + 1, printable(field, 40)));
       }
       v[c] = *x;
       if (comma == line.size()) break;

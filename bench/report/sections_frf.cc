@@ -3,8 +3,8 @@
 // difference from the exact receptance, beside the nonlinear reference's,
 // and a table of
 // the resonance peaks' frequency shifts and height errors.
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <numbers>
 
@@ -37,9 +37,9 @@ double cell_number(const std::string& csv_path, const std::vector<std::string>& 
                    std::size_t line, std::size_t c, const std::string& text) {
   if (c < columns.size() && columns[c] == "status") return kNaN;
   if (const std::optional<double> v = parse_number(text)) return *v;
-  throw InputError(fmt::format("{}: line {}, column {} '{}': '{}' is not a number",
-                               printable(csv_path), line, c + 1,
-                               c < columns.size() ? printable(columns[c], 40) : "", printable(text, 40)));
+  throw InputError(
+      fmt::format("{}: line {}, column {} '{}': '{}' is not a number", printable(csv_path), line,
+                  c + 1, c < columns.size() ? printable(columns[c], 40) : "", printable(text, 40)));
 }
 
 std::size_t column(const FrfResult& f, const std::string& name) {

@@ -78,8 +78,7 @@ bool blank_line(std::string& line) {
 
 // The header's `#` lines, then the column names. `number` counts the lines
 // read.
-void read_header(InputFile& in, const std::string& where, TrajectoryFile& f,
-                 std::size_t& number) {
+void read_header(InputFile& in, const std::string& where, TrajectoryFile& f, std::size_t& number) {
   std::string line;
   std::vector<std::pair<std::size_t, std::string>> hash_lines;
   bool have_columns = false;
@@ -124,8 +123,8 @@ std::array<std::size_t, 5> check_columns(const TrajectoryFile& f, const std::str
   seen.reserve(f.columns.size());
   for (const std::string& c : f.columns) {
     if (!seen.insert(c).second) {
-      throw InputError(fmt::format("{}: line {}: column '{}' named twice", where, header_number,
-                                   printable(c)));
+      throw InputError(
+          fmt::format("{}: line {}: column '{}' named twice", where, header_number, printable(c)));
     }
   }
   return index;
@@ -191,9 +190,10 @@ TrajectoryFile read_trajectory_file(const std::string& path) {
     const std::array<std::size_t, 5> index = check_columns(f, where, header_number);
     read_rows(in, where, index, header_number, f, number);
   } catch (const std::bad_alloc&) {
-    throw InputError(fmt::format("{}: line {}: not enough memory to hold the trajectory read so "
-                                 "far ({} rows)",
-                                 where, number, f.t.size()));
+    throw InputError(
+        fmt::format("{}: line {}: not enough memory to hold the trajectory read so "
+                    "far ({} rows)",
+                    where, number, f.t.size()));
   }
   return f;
 }

@@ -508,7 +508,8 @@ TEST_F(ReportTest, APartialOrDamagedSweepStillGetsAReportListingWhatIsMissing) {
   const Result r = report(sweep, out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string missing = Json::parse(read_text(out / "report.json"))["missing"].dump();
-  EXPECT_NE(missing.find("summary.json: cannot read (No such file or directory): the summary was rebuilt"),
+  EXPECT_NE(missing.find(
+                "summary.json: cannot read (No such file or directory): the summary was rebuilt"),
             std::string::npos)
       << missing;
   EXPECT_NE(missing.find("mujoco:rk4 on paper at dt 0.003 s did not run"), std::string::npos)

@@ -378,8 +378,7 @@ TEST_F(ScenarioFileTest, MissingEmptyHugeAndDanglingFilesSayWhat) {
   const fs::path dangling = dir_ / "dangling.toml";
   fs::create_symlink(dir_ / "nowhere.toml", dangling);
   expect_error(error_of([&] { find_scenario(dangling.string()); }),
-               {dangling.string() + ": cannot read (No such file or directory)"},
-               "dangling link");
+               {dangling.string() + ": cannot read (No such file or directory)"}, "dangling link");
   expect_error(error_of([&] { find_scenario((dir_ / "none.toml").string()); }),
                {"none.toml: cannot read"}, "missing");
   const fs::path empty = dir_ / "empty.toml";
