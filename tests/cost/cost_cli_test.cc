@@ -136,7 +136,7 @@ TEST_F(CostCliTest, BadInputIsOneLineNamingTheOption) {
                         "manifest.json: inputs.engines holds 3: must be a non-empty list of text");
   fs::remove(dir_ / "results" / "manifest.json");
   std::ofstream(dir_ / "bad.json") << "not json";
-  expect_one_line_error(run("cost {}/results --bench {}/bad.json"), "bad.json: not JSON");
+  expect_one_line_error(run("cost {}/results --bench {}/bad.json"), "bad.json: is not JSON");
   expect_one_line_error(run("cost {}/results --bench {}/bench.json --scenario stiff"),
                         "--scenario: 'stiff' is not a scenario of");
   std::ofstream(dir_ / "other.json")

@@ -318,7 +318,7 @@ TEST_F(BenchTest, WorkPrecisionBadInputNamesTheFile) {
   r = cli(fmt::format("workprecision '{}' --bench '{}' --out '{}'", results.string(),
                       (dir_ / "bad.json").string(), (dir_ / "wp.csv").string()));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find((dir_ / "bad.json").string() + ": not JSON"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find((dir_ / "bad.json").string() + ": is not JSON"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "wp.csv"));
 }
