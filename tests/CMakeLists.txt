@@ -72,6 +72,7 @@ if(MODALBENCH_BUILD_BENCHMARKS)
     MODALBENCH_BENCH="$<TARGET_FILE:modalbench-bench>")
   add_dependencies(adversarial_exit_codes_test modalbench-bench)
 endif()
+modalbench_cli_test(adversarial_readers_test adversarial/readers_test.cc)
 
 # The frequency response: its library directly and the command through the binary.
 modalbench_cli_test(frf_test frf/frf_test.cc frf/frf_cli_test.cc)

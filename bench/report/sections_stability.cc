@@ -129,6 +129,11 @@ Cell boundary_cell(Boundaries& b, const std::string& name, std::size_t i, const 
     b.unstable.push_back(fmt::format("{} on {}", name, s));
     return Cell("unstable at every dt tried" + theory, Cell::Tone::kBad);
   }
+  if (status == "undecided") {
+    // A run too short to resolve growth of the limit's size: no verdict.
+    return Cell("undecided: the run is too short to resolve the growth" + theory,
+                Cell::Tone::kNote);
+  }
   return Cell(status, Cell::Tone::kBad);
 }
 

@@ -183,7 +183,7 @@ TEST(FrfRecord, DamageIsNamed) {
             "r/frf.json: peaks[0].zeta is missing");
 
   EXPECT_EQ(error_of([] { read_frf_record("/nonexistent/frf.json"); }),
-            "/nonexistent/frf.json: cannot read (no such file)");
+            "/nonexistent/frf.json: cannot read (No such file or directory)");
   const fs::path cut = temp_file("cut-frf.json", good.dump(2).substr(0, 40));
   EXPECT_EQ(
       error_of([&] { read_frf_record(cut.string()); }).rfind(cut.string() + ": is not JSON", 0),
@@ -276,7 +276,7 @@ TEST(StabilityRecord, DamageIsNamed) {
             "s/stability.json: variants[1].variant holds \"rk4\": must be engine:variant");
   EXPECT_EQ(damaged([](Json& j) { j["variants"][0]["status"] = "ok"; }),
             "s/stability.json: variants[0].status holds \"ok\": must be one of found, "
-            "stable_at_cap, unstable_everywhere, refused, failed");
+            "stable_at_cap, unstable_everywhere, refused, failed, undecided");
   EXPECT_EQ(damaged([](Json& j) { j["variants"][0]["dt_max"] = -0.3; }),
             "s/stability.json: variants[0].dt_max holds -0.3: must be a number >= 0 or null");
   EXPECT_EQ(damaged([](Json& j) { j["variants"][0]["theory"] = "2"; }),
@@ -288,7 +288,7 @@ TEST(StabilityRecord, DamageIsNamed) {
             "s/stability.json: variants[0].wall_seconds is missing");
   EXPECT_EQ(damaged([](Json& j) { j["variants"][0]["trial_log"][1]["outcome"] = "exploded"; }),
             "s/stability.json: variants[0].trial_log[1].outcome holds \"exploded\": must be one "
-            "of stable, growing, diverged, crashed, failed");
+            "of stable, growing, diverged, crashed, failed, undecided");
   EXPECT_EQ(damaged([](Json& j) { j["variants"][0]["trial_log"][0]["dt"] = 0; }),
             "s/stability.json: variants[0].trial_log[0].dt holds 0: must be a positive number");
   EXPECT_EQ(damaged([](Json& j) { j["variants"][0]["trial_log"][0]["steps"] = -1; }),
@@ -298,7 +298,7 @@ TEST(StabilityRecord, DamageIsNamed) {
             "s/stability.json: variants[0].trial_log[0].message is missing");
 
   EXPECT_EQ(error_of([] { read_stability_record("/nonexistent/stability.json"); }),
-            "/nonexistent/stability.json: cannot read (no such file)");
+            "/nonexistent/stability.json: cannot read (No such file or directory)");
 }
 
 }  // namespace
