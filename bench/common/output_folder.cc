@@ -187,6 +187,19 @@ std::string output_folder_conflict(const fs::path& folder, std::string_view kind
   return "";
 }
 
+namespace {
+
+// output_folder_conflict, with a folder that cannot be read as its conflict.
+std::string readable_conflict(const fs::path& folder, std::string_view kind) {
+  try {
+    return output_folder_conflict(folder, kind);
+  } catch (const fs::filesystem_error& e) {
+    return fmt::format("cannot be read ({})", e.code().message());
+  }
+}
+
+}  // namespace
+
 fs::path check_output_folder(const std::string& out, std::string_view kind,
                              std::string_view option) {
   fs::path target = fs::path(out).lexically_normal();
@@ -214,12 +227,7 @@ fs::path check_output_folder(const std::string& out, std::string_view kind,
     throw InputError(
         fmt::format("{} {}: is a file, not a folder; give a new or empty folder", option, shown));
   }
-  std::string conflict;
-  try {
-    conflict = output_folder_conflict(target, kind);
-  } catch (const fs::filesystem_error& e) {
-    conflict = fmt::format("cannot be read ({})", e.code().message());
-  }
+  const std::string conflict = readable_conflict(target, kind);
   if (!conflict.empty()) {
     throw InputError(
         fmt::format("{} {}: {}: refused, nothing replaced (give a new or empty folder, or "
@@ -264,12 +272,7 @@ void OutputFolder::commit() {
     // came in since the start is refused and put back.
     old = staging_path(target_, "old");
     fs::rename(target_, old);
-    std::string conflict;
-    try {
-      conflict = output_folder_conflict(old, kind_);
-    } catch (const fs::filesystem_error& e) {
-      conflict = fmt::format("cannot be read ({})", e.code().message());
-    }
+    const std::string conflict = readable_conflict(old, kind_);
     if (!conflict.empty()) {
       fs::rename(old, target_);
       throw InputError(fmt::format("{} {}: {}: refused, nothing replaced", option_,

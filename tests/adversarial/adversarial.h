@@ -15,6 +15,11 @@ namespace modalbench::adversarial {
 
 using Result = modalbench::testing::CommandResult;
 
+/// A sweep of about a second: two variants on one scenario at one dt, 0.05 s
+/// each.
+inline constexpr const char* kTwoJobSweep =
+    "sweep --engines mujoco:euler,mujoco:rk4 --scenarios paper --duration 0.05 --dt 1e-3";
+
 /// What the user has under `root`: every regular file (relative path) with
 /// its contents, and every folder (relative path, contents "<folder>"); but
 /// not the fixture's captured output (stdout, stderr) nor a results folder's

@@ -30,10 +30,6 @@ using modalbench::testing::expect_one_line_error;
 using modalbench::testing::read_text;
 using Json = nlohmann::json;
 
-// Two variants on one scenario at one dt, 0.05 s each: a sweep of a second.
-const char* const kSweep =
-    "sweep --engines mujoco:euler,mujoco:rk4 --scenarios paper --duration 0.05 --dt 1e-3";
-
 void write_file(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 
 // Waits (a generous bound) until `path` exists.
@@ -141,7 +137,7 @@ TEST_F(ConcurrencyTest, AHeldLockIsRefusedNamingThePid) {
     l.l_type = F_WRLCK;
     l.l_whence = SEEK_SET;
     ASSERT_EQ(::fcntl(fd, F_SETLK, &l), 0);
-    const auto r = run(fmt::format("{} --out r", kSweep));
+    const auto r = run(fmt::format("{} --out r", kTwoJobSweep));
     expect_one_line_error(r, fmt::format("r: is being written by another modalbench process (pid "
                                          "{}): one writer per results folder",
                                          ::getpid()));
@@ -158,7 +154,7 @@ TEST_F(ConcurrencyTest, AKilledSweepLeavesNoStaleLock) {
   ASSERT_TRUE(wait_for(dir_ / "r" / "mujoco-rk4__paper__dt0.001" / "log.txt"));
   kill_sweep(pid);
   // At once: the kernel released the lock with the sweep.
-  const auto resumed = run(fmt::format("{} --out r --resume", kSweep));
+  const auto resumed = run(fmt::format("{} --out r --resume", kTwoJobSweep));
   EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
   const Json summary = Json::parse(read_text(dir_ / "r" / "summary.json"));
   ASSERT_EQ(summary.size(), 2u);
@@ -166,7 +162,7 @@ TEST_F(ConcurrencyTest, AKilledSweepLeavesNoStaleLock) {
 }
 
 TEST_F(ConcurrencyTest, MergeAndScoreIntoAFolderBeingWrittenAreRefused) {
-  ASSERT_EQ(run(fmt::format("{} --out done", kSweep)).exit_code, 0);
+  ASSERT_EQ(run(fmt::format("{} --out done", kTwoJobSweep)).exit_code, 0);
   ASSERT_EQ(run("run --engine mujoco:rk4 --scenario paper --dt 1e-3 --set duration=0.05 "
                 "--out one")
                 .exit_code,

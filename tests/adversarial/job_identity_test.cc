@@ -18,8 +18,6 @@ using modalbench::testing::expect_one_line_error;
 using modalbench::testing::read_text;
 using Json = nlohmann::json;
 
-const char* const kSweep =
-    "sweep --engines mujoco:euler,mujoco:rk4 --scenarios paper --duration 0.05 --dt 1e-3";
 const char* const kEuler = "mujoco-euler__paper__dt0.001";
 const char* const kRk4 = "mujoco-rk4__paper__dt0.001";
 
@@ -27,7 +25,7 @@ class JobIdentityTest : public AdversarialTest {
  protected:
   void SetUp() override {
     AdversarialTest::SetUp();
-    const auto r = run(fmt::format("{} --out r", kSweep));
+    const auto r = run(fmt::format("{} --out r", kTwoJobSweep));
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
 
@@ -65,7 +63,7 @@ TEST_F(JobIdentityTest, AJobFolderCopiedOntoAnotherIsDamage) {
   EXPECT_FALSE(fs::exists(dir_ / "m" / kRk4));
   EXPECT_EQ(row(dir_ / "m", kEuler)["status"], "ok");
 
-  const auto resumed = run(fmt::format("{} --out r --resume", kSweep));
+  const auto resumed = run(fmt::format("{} --out r --resume", kTwoJobSweep));
   EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_NE(resumed.err.find(fmt::format("{} runs again: ", kRk4)), std::string::npos)
       << resumed.err;
@@ -88,7 +86,7 @@ TEST_F(JobIdentityTest, AJobFolderWithoutAnIdentityIsDamage) {
   const auto merge = run("merge r --out m");
   EXPECT_EQ(merge.exit_code, 0) << merge.err;
   EXPECT_NE(merge.err.find(named), std::string::npos) << merge.err;
-  const auto resumed = run(fmt::format("{} --out r --resume", kSweep));
+  const auto resumed = run(fmt::format("{} --out r --resume", kTwoJobSweep));
   EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_NE(resumed.err.find(fmt::format("{} runs again: ", kRk4)), std::string::npos)
       << resumed.err;
@@ -97,7 +95,7 @@ TEST_F(JobIdentityTest, AJobFolderWithoutAnIdentityIsDamage) {
 
 TEST_F(JobIdentityTest, ShardsMergedKeepPassingTheCheck) {
   for (const char* shard : {"1/2", "2/2"}) {
-    const auto r = run(fmt::format("{} --shard {} --out s{}", kSweep, shard, shard[0]));
+    const auto r = run(fmt::format("{} --shard {} --out s{}", kTwoJobSweep, shard, shard[0]));
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   const auto merge = run("merge s1 s2 --out m");
@@ -106,7 +104,7 @@ TEST_F(JobIdentityTest, ShardsMergedKeepPassingTheCheck) {
   EXPECT_EQ(row(dir_ / "m", kEuler)["status"], "ok");
   EXPECT_EQ(row(dir_ / "m", kRk4)["status"], "ok");
   // The shards' jobs are the merged sweep's: a resume finds nothing to run.
-  const auto resumed = run(fmt::format("{} --out m --resume", kSweep));
+  const auto resumed = run(fmt::format("{} --out m --resume", kTwoJobSweep));
   EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_NE(resumed.err.find("2 jobs (0 to run)"), std::string::npos) << resumed.err;
   // And the sweep's identity is what the shards share, not another sweep's.

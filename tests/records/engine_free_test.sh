@@ -62,6 +62,8 @@ for kind in full bare; do
       -e "s#$o#(out)#g" -e 's/commit [0-9a-f]{40}(-dirty)?/commit (commit)/g' "$f"
   done
 done
-diff -r "$work/out-full" "$work/out-bare" >"$work/diff.txt" 2>&1 ||
+# The output folders' markers hold the hashes of their files before the
+# lines above rewrote them; the files themselves are compared.
+diff -r -x .modalbench-output "$work/out-full" "$work/out-bare" >"$work/diff.txt" 2>&1 ||
   fail "the engine-free build's outputs differ: $(head -c 2000 "$work/diff.txt")"
 echo "engine_free_test: report, compare and cost are the same bytes with every engine off"
