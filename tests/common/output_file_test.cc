@@ -323,6 +323,25 @@ TEST(StagingFolderTest, CommitDoesNotReplaceAFolderThatHoldsFiles) {
   EXPECT_EQ(text_of(target / "notes.txt"), "mine\n");
 }
 
+// replace() swaps an earlier folder the caller checked for the new one:
+// the old one goes only once the new one is in place, and nothing else
+// stays beside the target.
+TEST(StagingFolderTest, ReplaceSwapsAnEarlierFolderWhole) {
+  const TestFolder folder;
+  const fs::path target = folder / "job";
+  fs::create_directory(target);
+  write_text(target / "status.json", "old\n");
+  {
+    StagingFolder staging(target, "scoring");
+    write_text(staging.path() / "status.json", "new\n");
+    EXPECT_EQ(text_of(target / "status.json"), "old\n");  // not yet replaced
+    staging.replace();
+  }
+  EXPECT_EQ(names_in(folder.path()), Names{"job"});
+  EXPECT_EQ(names_in(target), Names{"status.json"});
+  EXPECT_EQ(text_of(target / "status.json"), "new\n");
+}
+
 // The staging folders of killed runs are removed; those of runs still going,
 // our own and those of another kind are kept.
 TEST(StagingFolderTest, StaleFoldersOfKilledRunsAreRemoved) {
