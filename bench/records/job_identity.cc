@@ -78,6 +78,15 @@ std::optional<Scenario> sweep_scenario(const SweepInputs& inputs, const std::str
   return std::nullopt;
 }
 
+std::optional<std::vector<double>> sweep_dts(const SweepInputs& inputs, const std::string& name) {
+  for (const std::string& given : inputs.scenarios) {
+    if (find_scenario(given).name != name) continue;
+    const auto own = inputs.scenario_dts.find(given);
+    return own != inputs.scenario_dts.end() ? own->second : inputs.dts;
+  }
+  return std::nullopt;
+}
+
 std::string scenario_mismatch(const Scenario& theirs, const SweepInputs& inputs) {
   if (const auto found = sweep_scenario(inputs, theirs.name)) {
     const Scenario& ours = *found;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "bench/records/json.h"
 #include "bench/records/manifest.h"
@@ -57,6 +58,11 @@ std::string identity_problem(const std::string& file, const std::optional<JobIde
 /// The scenario of `inputs` (resolved from its names and files) named
 /// `name`, if it has one. Throws InputError when one cannot be read.
 std::optional<Scenario> sweep_scenario(const SweepInputs& inputs, const std::string& name);
+
+/// The time steps the sweep of `inputs` ran its scenario named `name` at
+/// (its own [scenario_dt] or the sweep's), or nullopt when it ran no
+/// scenario of that name. Throws InputError when one cannot be read.
+std::optional<std::vector<double>> sweep_dts(const SweepInputs& inputs, const std::string& name);
 
 /// "" when `theirs` (a trajectory's scenario, scored) has the values of
 /// the sweep's scenario of its name (`inputs`' scenarios resolved, none of

@@ -488,6 +488,22 @@ void check_external_job(const Scored& s, const SweepInputs& inputs, const std::s
                     "'{}'; score it into a folder of its own",
                     printable(dir), printable(s.file), m, s.result.scenario.name));
   }
+  // Only a job the sweep has a row for: its scenarios at its time steps.
+  const std::string& scenario = s.result.scenario.name;
+  const std::optional<std::vector<double>> dts = sweep_dts(inputs, scenario);
+  if (!dts) {
+    throw InputError(fmt::format(
+        "--out {}: {}: scenario '{}' is not one this sweep ran ({}): score it into a folder "
+        "of its own",
+        printable(dir), printable(s.file), scenario, fmt::join(inputs.scenarios, ", ")));
+  }
+  if (std::none_of(dts->begin(), dts->end(),
+                   [&](double d) { return std::abs(d - s.result.dt) <= 1e-9 * d; })) {
+    throw InputError(fmt::format(
+        "--out {}: {}: dt {} s is not one this sweep ran '{}' at ({} s): score it into a "
+        "folder of its own",
+        printable(dir), printable(s.file), s.result.dt, scenario, fmt::join(*dts, ", ")));
+  }
   std::error_code ec;
   if (!fs::exists(target, ec)) return;
   std::optional<JobStatus> earlier;

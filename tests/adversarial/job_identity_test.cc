@@ -146,6 +146,24 @@ TEST_F(ScoreIntoSweepTest, OtherScenarioValuesAreRefused) {
   EXPECT_EQ(s["identity"]["scenario_digest"], status(kRk4)["identity"]["scenario_digest"]);
 }
 
+// A job the sweep has no row for: a scenario it did not run, or a time
+// step it did not run that scenario at.
+TEST_F(ScoreIntoSweepTest, AScenarioOrTimeStepTheSweepDidNotRunIsRefused) {
+  const auto before = snapshot(dir_ / "r");
+  expect_one_line_error(
+      run("score --trajectory one/trajectory.csv --scenario stiff --set duration=0.05 --name "
+          "tool:x --out r"),
+      "scenario 'stiff' is not one this sweep ran (paper)");
+  ASSERT_EQ(run("run --engine mujoco:rk4 --scenario paper --dt 2e-3 --set duration=0.05 --out two")
+                .exit_code,
+            0);
+  expect_one_line_error(run("score --trajectory two/trajectory.csv --scenario paper --set "
+                            "duration=0.05 --name tool:x --out r"),
+                        "dt 0.002 s is not one this sweep ran 'paper' at (0.001 s)");
+  expect_all_still_there(before, dir_ / "r");
+  EXPECT_EQ(snapshot(dir_ / "r").size(), before.size());
+}
+
 TEST_F(ScoreIntoSweepTest, ANativeJobIsNeverReplaced) {
   // A native job's folder under the external job's name (a copy), and a
   // name that claims a native variant: neither is replaced.
