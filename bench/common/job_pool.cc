@@ -1,7 +1,6 @@
 #include "bench/common/job_pool.h"
 
 #include <fcntl.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,6 +16,8 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "bench/common/process.h"
 
 namespace modalbench {
 
@@ -74,16 +75,7 @@ pid_t spawn(const PoolJob& job, int& result_read) {
     throw std::runtime_error(fmt::format("cannot start a job: fork: {}", std::strerror(errno)));
   }
   if (pid == 0) {
-    ::setpgid(0, 0);
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) ::_exit(1);  // the parent died before the line above
-    struct sigaction deflt {};
-    deflt.sa_handler = SIG_DFL;
-    ::sigaction(SIGINT, &deflt, nullptr);
-    ::sigaction(SIGTERM, &deflt, nullptr);
-    sigset_t none;  // the pool blocks SIGCHLD to wait for its jobs
-    sigemptyset(&none);
-    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    become_child(parent, true, 1);
     ::close(fds[0]);
     const int null = ::open("/dev/null", O_RDONLY);
     ::dup2(null, STDIN_FILENO);

@@ -20,6 +20,20 @@ extern char** environ;
 
 namespace modalbench {
 
+void become_child(pid_t parent, bool own_group, int exit_code) {
+  if (own_group) ::setpgid(0, 0);
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  // The parent may have died before the line above took effect.
+  if (::getppid() != parent) ::_exit(exit_code);
+  struct sigaction deflt {};
+  deflt.sa_handler = SIG_DFL;
+  ::sigaction(SIGINT, &deflt, nullptr);
+  ::sigaction(SIGTERM, &deflt, nullptr);
+  sigset_t none;  // the pools block SIGCHLD to wait for their children
+  sigemptyset(&none);
+  ::sigprocmask(SIG_SETMASK, &none, nullptr);
+}
+
 namespace {
 
 std::atomic<int> g_signal{0};
@@ -34,18 +48,10 @@ std::runtime_error start_error(const std::string& what, int error) {
 // the errno of a step that fails on `report` and exits.
 [[noreturn]] void exec_child(const char* program, char* const* argv, const char* dir, int log,
                              int null_in, int null_out, bool own_group, pid_t parent, int report) {
-  if (own_group) ::setpgid(0, 0);
-  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-  // The parent may have died before the line above took effect.
-  if (::getppid() != parent) ::_exit(127);
+  become_child(parent, own_group, 127);
   struct sigaction deflt {};
   deflt.sa_handler = SIG_DFL;
-  ::sigaction(SIGINT, &deflt, nullptr);
-  ::sigaction(SIGTERM, &deflt, nullptr);
-  ::sigaction(SIGPIPE, &deflt, nullptr);
-  sigset_t none;
-  sigemptyset(&none);
-  ::sigprocmask(SIG_SETMASK, &none, nullptr);
+  ::sigaction(SIGPIPE, &deflt, nullptr);  // the program's own, not ours
   int error = 0;
   if (::dup2(null_in, STDIN_FILENO) < 0 || ::dup2(null_out, STDOUT_FILENO) < 0 ||
       ::dup2(log, STDERR_FILENO) < 0 || (dir != nullptr && ::chdir(dir) != 0)) {

@@ -80,6 +80,13 @@ void kill_children(const std::vector<Child>& children);
 /// A steady clock in seconds, for Child::start.
 double steady_seconds();
 
+/// In a child just forked from `parent`, before its own work: its own
+/// process group if `own_group`, killed when the parent dies (and exits with
+/// `exit_code` if the parent is already gone), SIGINT and SIGTERM at their
+/// defaults and no signal blocked. Only async-signal-safe calls, so that it
+/// may run before an exec.
+void become_child(pid_t parent, bool own_group, int exit_code);
+
 /// The time now in UTC, formatted by strftime's `format`.
 std::string utc_now(const char* format);
 

@@ -6,16 +6,11 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "bench/common/output_file.h"
+
 namespace modalbench {
 
-std::string digest(std::string_view text) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (const char c : text) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ull;
-  }
-  return fmt::format("{:016x}", h);
-}
+std::string digest(std::string_view text) { return fmt::format("{:016x}", fnv1a(text)); }
 
 std::string scenario_digest(const Scenario& s) { return digest(parameters_json(s).dump()); }
 
