@@ -20,6 +20,7 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(ModalbenchWarnings)
 include(ModalbenchDependencies)
 include(ModalbenchEmbed)
+include(NodeDriver)
 
 add_subdirectory(core)
 add_subdirectory(scenarios)

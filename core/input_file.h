@@ -28,6 +28,8 @@ inline constexpr InputKind kSweep{"a sweep file", 1 * kMiB};
 /// A record of a results folder (manifest, status, metrics, summary.json,
 /// frf.json, stability.json, report.json, compare.json).
 inline constexpr InputKind kRecord{"a results record", 256 * kMiB};
+/// An external engine's declaration (engines/<name>/engine.toml).
+inline constexpr InputKind kEngine{"an engine declaration", 1 * kMiB};
 /// Google Benchmark's JSON, as modalbench-bench writes it.
 inline constexpr InputKind kBenchmark{"a benchmark results file", 256 * kMiB};
 /// A trajectory (a job's trajectory.csv, or one `score` reads).

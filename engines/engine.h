@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -62,6 +63,20 @@ class Simulation {
   /// The engine's own counters over the run so far (an adaptive
   /// integrator's steps, its realisations, ...), for metrics.json.
   virtual std::vector<std::pair<std::string, double>> statistics() const { return {}; }
+
+  /// A hint from a caller about to take `n` steps from here (run() before
+  /// its loop): an engine in another process fetches them in blocks of that
+  /// size instead of guessing. Changes no result.
+  virtual void expect_steps(std::int64_t /*n*/) {}
+
+  /// For engines whose steps cannot be timed in the harness's process (an
+  /// external engine's driver): `n` steps in the engine's own loop, reading
+  /// the state back after each when `readback`, as timed where they ran, in
+  /// ns; nullopt for engines the harness times itself. state() reads the
+  /// state after them.
+  virtual std::optional<double> timed_loop(std::int64_t /*n*/, bool /*readback*/) {
+    return std::nullopt;
+  }
 };
 
 /// Settings of a run that change the engine's result: name and value as
@@ -157,11 +172,21 @@ struct Engine {
   std::span<const Variant> variants;
   /// Builds `scenario` at its initial state, to step by `dt`, with the
   /// variant's integrator. Throws InputError for an unknown option.
-  BuildResult (*build)(const Scenario& scenario, const Variant& variant, double dt,
-                       const EngineOptions& options);
+  std::function<BuildResult(const Scenario& scenario, const Variant& variant, double dt,
+                            const EngineOptions& options)>
+      build;
   /// The engine library's version, the same text a built model reports as
   /// engine_info's "engine_version", without building a model.
-  std::string (*version)();
+  std::function<std::string()> version;
+  /// The engine this one is another version of, when both are registered
+  /// ("mujoco" for mujoco3, MuJoCo 3 beside Debian's MuJoCo 2.2); empty: its
+  /// own name. The report compares the variants of one family that share a
+  /// name.
+  std::string_view family = {};
+  /// Where it runs: empty for an adapter linked in; for an external engine
+  /// (engines/external/README.md), the folder its driver runs in. Its
+  /// variants' timings are then its driver's (Simulation::timed_loop).
+  std::string_view external_folder = {};
 };
 
 /// An engine with one of its variants.

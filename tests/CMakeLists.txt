@@ -136,6 +136,16 @@ foreach(name IN LISTS MODALBENCH_ENGINES)
 endforeach()
 modalbench_test(engines_test ${engine_tests})
 target_link_libraries(engines_test PRIVATE modalbench::run fmt::fmt)
+# The harness's side of external engines, on a test engine whose driver
+# takes core's own step (tests/engines/external/fixture/; needs only Node).
+find_program(MODALBENCH_TEST_NODE node)
+if(MODALBENCH_TEST_NODE)
+  modalbench_test(external_engine_test engines/external/external_engine_test.cc)
+  target_link_libraries(external_engine_test PRIVATE modalbench::run modalbench::engine_external
+    fmt::fmt)
+  target_compile_definitions(external_engine_test PRIVATE
+    MODALBENCH_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/engines/external/fixture")
+endif()
 
 # The stability boundary: its search on core's own schemes against the
 # theory (the library directly) and `modalbench stability` through the binary.

@@ -309,6 +309,7 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
   };
   if (drift) *drift = {};
 
+  sim.expect_steps(r.planned_steps);
   const auto start = std::chrono::steady_clock::now();
   for (std::int64_t i = 0; i < r.planned_steps; ++i) {
     sim.step();

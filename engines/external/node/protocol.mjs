@@ -54,7 +54,7 @@ function columns(drift) {
   return drift ? 7 : 5;
 }
 
-// Runs the protocol. `build(request)` gets the build request (variant,
+// Runs the protocol, and exits when the harness says quit or closes its end. `build(request)` gets the build request (variant,
 // options, dt, parameters, state) and returns either { refusal: "why" } or
 // { simulation, info, drift, statisticsPerStep }, where `simulation` has
 // setState([theta, x, thetadot, xdot]) (time back to 0), step() (one step of
@@ -69,7 +69,7 @@ export function serve({ engine, version, build }) {
   let scratch = new Float64Array(7);
   for (;;) {
     const line = next();
-    if (line === null) return;
+    if (line === null) process.exit(0);
     if (line.trim() === "") continue;
     let request;
     try {
@@ -79,7 +79,7 @@ export function serve({ engine, version, build }) {
       continue;
     }
     try {
-      if (request.op === "quit") return;
+      if (request.op === "quit") process.exit(0);
       if (request.op === "build") {
         if (sim) throw new Error("build: this driver has built its model already");
         const built = build(request);
