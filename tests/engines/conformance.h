@@ -30,6 +30,13 @@ namespace conformance {
 // registered variant, in conformance_test.cc.
 class ConformanceTest : public ::testing::TestWithParam<EngineVariant> {};
 
+// Skips an accuracy check of a variant that declares it changes the system
+// (VariantChecks::model_deviation), saying how.
+#define MODALBENCH_SKIP_IF_DEVIATES(ev)              \
+  if (!(ev).variant->checks.model_deviation.empty()) \
+  GTEST_SKIP() << (ev).full_name()                   \
+               << " changes the system: " << (ev).variant->checks.model_deviation
+
 inline Scenario scenario(const std::string& name, std::initializer_list<Override> overrides = {}) {
   return find_scenario(name, std::span<const Override>(overrides.begin(), overrides.size()));
 }

@@ -226,6 +226,7 @@ double core_secular_energy_change(const CoreScheme& c, const Scenario& s, double
 // either, whatever the variant declares.
 TEST_P(ConformanceTest, FirstOrderEnergyBehavesAsTheDeclaredScheme) {
   const EngineVariant& ev = GetParam();
+  MODALBENCH_SKIP_IF_DEVIATES(ev);
   const Variant& v = *ev.variant;
   if (!first_order_fixed_step(v)) GTEST_SKIP() << ev.full_name() << " is not first order";
   const Scenario s = scenario("paper");

@@ -72,6 +72,7 @@ TEST_P(ConformanceTest, CartFirstMovesTowardsPlusX) {
 // 2.5e-4, where QuickStep gives 0.81, with a wider tolerance.
 TEST_P(ConformanceTest, ErrorShrinksAtTheVariantsOrder) {
   const EngineVariant& ev = GetParam();
+  MODALBENCH_SKIP_IF_DEVIATES(ev);
   const Scenario s = scenario("paper", {{"duration", "2"}});
   const bool unconverged = ev.variant->unconverged_solver;
   const double coarsest = unconverged ? 1e-3 : 4e-3;
@@ -91,6 +92,7 @@ TEST_P(ConformanceTest, ErrorShrinksAtTheVariantsOrder) {
 // At dt 1e-4 the trajectory follows the nonlinear reference closely.
 TEST_P(ConformanceTest, FineStepFollowsTheNonlinearReference) {
   const EngineVariant& ev = GetParam();
+  MODALBENCH_SKIP_IF_DEVIATES(ev);
   const Scenario s = scenario("paper", {{"duration", "2"}});
   RunSettings settings;
   settings.dt = 1e-4;
@@ -111,6 +113,7 @@ TEST_P(ConformanceTest, FineStepFollowsTheNonlinearReference) {
 // control, 1e2 times the accuracy.
 TEST_P(ConformanceTest, MeasuredFrequenciesMatchTheReference) {
   const EngineVariant& ev = GetParam();
+  MODALBENCH_SKIP_IF_DEVIATES(ev);
   const RunResult r = run(ev, scenario("paper"), {});
   const double w_dt = r.modes.omega(1) * r.dt;
   const double factor = ev.variant->unconverged_solver ? 30.0 : 2.0;
