@@ -40,6 +40,13 @@ class MujocoSimulation {
     this.rk4 = variant === "rk4";
     this.t = 0;
     this.diverged = false;
+    // RK4's stage states X[i] and accelerations F[i], kept between steps.
+    this.xq = new Float64Array(4);
+    this.xx = new Float64Array(4);
+    this.vq = new Float64Array(4);
+    this.vx = new Float64Array(4);
+    this.aq = new Float64Array(4);
+    this.ax = new Float64Array(4);
     this.views();
   }
 
@@ -125,12 +132,11 @@ class MujocoSimulation {
     const acc = this.qacc;
     const q0 = q[0];
     const q1 = q[1];
-    const xq = [q0, 0, 0, 0];
-    const xx = [q1, 0, 0, 0];
-    const vq = [v[0], 0, 0, 0];
-    const vx = [v[1], 0, 0, 0];
-    const aq = [0, 0, 0, 0];
-    const ax = [0, 0, 0, 0];
+    const { xq, xx, vq, vx, aq, ax } = this;
+    xq[0] = q0;
+    xx[0] = q1;
+    vq[0] = v[0];
+    vx[0] = v[1];
     // mj_step's own evaluation, at the step's start.
     this.applySpring(q0, q1, t);
     mujoco.mj_forward(m, d);
