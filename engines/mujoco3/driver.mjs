@@ -5,8 +5,14 @@
 import loadMujoco from "mujoco-js";
 
 import { serve } from "../external/node/protocol.mjs";
-import { bobInertiaCm, checkGeometry, checkLayout, kIntegrators, loadModel, makeMjcf } from
-  "./model.mjs";
+import {
+  bobInertiaCm,
+  checkGeometry,
+  checkLayout,
+  kIntegrators,
+  loadModel,
+  makeMjcf,
+} from "./model.mjs";
 
 // Loaded once: compiling the module costs far more than any build.
 const mujoco = await loadMujoco();
@@ -102,8 +108,8 @@ class MujocoSimulation {
     // keeps a bad number; one in the state or in the step's first
     // accelerations (what mj_checkPos, mj_checkVel and mj_checkAcc test) is a
     // divergence, as their warning is in the native adapter.
-    this.diverged = this.diverged || badAcceleration || isBad(q[0]) || isBad(q[1]) ||
-      isBad(v[0]) || isBad(v[1]);
+    this.diverged =
+      this.diverged || badAcceleration || isBad(q[0]) || isBad(q[1]) || isBad(v[0]) || isBad(v[1]);
   }
 
   // Euler, implicit and implicitfast evaluate the forces once, at the step's
@@ -232,19 +238,24 @@ function build(request) {
   simulation.setState(state);
   const rk4 = variant === "rk4";
   const forced = p.T0 !== 0 || p.F0 !== 0;
+  let forcing = "none";
+  if (forced) {
+    forcing = rk4 ? "qfrc_applied at each RK4 stage's time" : "qfrc_applied at the step's start";
+  }
   return {
     simulation,
     info: {
       precision: "double (mjtNum, 8 bytes)",
-      integrator: rk4 ? "RK4 (mj_RungeKutta's tableau, stages driven by the driver)" :
-        kIntegrators[variant],
+      integrator: rk4
+        ? "RK4 (mj_RungeKutta's tableau, stages driven by the driver)"
+        : kIntegrators[variant],
       timestep: String(dt),
-      spring: rk4 ? "qfrc_applied from each stage's state, every RK4 stage" :
-        "qfrc_applied from the step's start state (the step's one evaluation)",
+      spring: rk4
+        ? "qfrc_applied from each stage's state, every RK4 stage"
+        : "qfrc_applied from the step's start state (the step's one evaluation)",
       contacts: "disabled",
       joint_damping: describeDamping(p),
-      forcing: forced ? (rk4 ? "qfrc_applied at each RK4 stage's time" :
-        "qfrc_applied at the step's start time") : "none",
+      forcing,
       armature: "0",
       autoreset: "disabled (a bad number is divergence, not a reset)",
       dynamics_evaluations: "mj_forward calls (mjData timer[mjTIMER_FORWARD].number)",
