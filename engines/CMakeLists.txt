@@ -13,6 +13,7 @@ option(MODALBENCH_WITH_CHIPMUNK "Build the Chipmunk adapter (Debian: libchipmunk
 # External engines (engines/external/README.md): programs the harness
 # drives, from the npm registry (scripts/install-deps.sh installs Node and
 # their packages).
+option(MODALBENCH_WITH_MUJOCO3 "Build the MuJoCo 3 external engine (Node, npm mujoco-js)" ON)
 
 # The interface every adapter implements, and its helpers.
 add_library(modalbench_engine_api engine.cc)
@@ -51,6 +52,7 @@ macro(modalbench_external_engine name option)
     list(APPEND MODALBENCH_EXTERNAL_ENGINES ${name})
   endif()
 endmacro()
+modalbench_external_engine(mujoco3 MODALBENCH_WITH_MUJOCO3)
 
 # For tests/: each engine's own tests/engines/<name>_test.cc joins the suite.
 set(MODALBENCH_ENGINES ${MODALBENCH_ENGINES} ${MODALBENCH_EXTERNAL_ENGINES} PARENT_SCOPE)
