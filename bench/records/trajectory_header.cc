@@ -1,8 +1,10 @@
 #include "bench/records/trajectory_header.h"
 
 #include <algorithm>
+#include <iterator>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/error.h"
 #include "core/parse.h"
@@ -16,6 +18,51 @@ const HeaderEntry* find_entry(const std::vector<HeaderEntry>& entries, const std
   const auto it = std::find_if(entries.begin(), entries.end(),
                                [&key](const HeaderEntry& e) { return e.key == key; });
   return it == entries.end() ? nullptr : &*it;
+}
+
+// The header's precision, scheme and nominal order, each one of the values
+// allowed, and the order one the scheme can have.
+void check_scheme_fields(TrajectoryHeader& h, const std::string& where) {
+  if (const auto& p = h.precision; p && p->value != "double" && p->value != "float") {
+    throw InputError(fmt::format(
+        "{}: line {}: header precision '{}': must be double or float (the type the tool "
+        "computes in)",
+        where, p->line, printable(p->value, 40)));
+  }
+  if (const auto& s = h.scheme;
+      s && std::find(std::begin(kTrajectorySchemes), std::end(kTrajectorySchemes), s->value) ==
+               std::end(kTrajectorySchemes)) {
+    throw InputError(fmt::format("{}: line {}: header scheme '{}': must be one of {}", where,
+                                 s->line, printable(s->value, 40),
+                                 fmt::join(kTrajectorySchemes, ", ")));
+  }
+  if (const auto& o = h.nominal_order) {
+    const std::string& v = o->value;
+    // Digits only: "4.0", "+4" and "4 (RK4)" are not whole numbers as given.
+    const bool digits = !v.empty() && v.size() <= 2 && std::all_of(v.begin(), v.end(), [](char c) {
+      return c >= '0' && c <= '9';
+    });
+    const int n = digits ? std::stoi(v) : 0;
+    if (!digits || v[0] == '0' || n < kMinNominalOrder || n > kMaxNominalOrder) {
+      throw InputError(fmt::format(
+          "{}: line {}: header nominal_order '{}': must be a whole number from {} to {} (the "
+          "order in dt of the tool's fixed-step scheme)",
+          where, o->line, printable(v, 40), kMinNominalOrder, kMaxNominalOrder));
+    }
+    h.order = n;
+  }
+  if (!h.scheme || !h.order) return;
+  const std::string& scheme = h.scheme->value;
+  const bool euler = scheme.starts_with("semi-implicit-euler");
+  const bool runge_kutta = scheme == "explicit-runge-kutta";
+  if ((euler && *h.order != 1) || (runge_kutta && *h.order > 4)) {
+    throw InputError(fmt::format(
+        "{}: line {}: header nominal_order {} contradicts scheme '{}' (line {}): {}", where,
+        h.nominal_order->line, *h.order, scheme, h.scheme->line,
+        euler ? "a semi-implicit Euler step is first order"
+              : "an explicit Runge-Kutta scheme of as many stages as its order is of order 1 to "
+                "4"));
+  }
 }
 
 }  // namespace
@@ -59,9 +106,13 @@ TrajectoryHeader read_trajectory_header(
                                    {"variant", &TrajectoryHeader::variant},
                                    {"version", &TrajectoryHeader::version},
                                    {"scenario", &TrajectoryHeader::scenario},
-                                   {"dt", &TrajectoryHeader::dt}}) {
+                                   {"dt", &TrajectoryHeader::dt},
+                                   {"precision", &TrajectoryHeader::precision},
+                                   {"scheme", &TrajectoryHeader::scheme},
+                                   {"nominal_order", &TrajectoryHeader::nominal_order}}) {
     if (const HeaderEntry* e = find_entry(h.entries, key)) h.*field = *e;
   }
+  check_scheme_fields(h, where);
   return h;
 }
 

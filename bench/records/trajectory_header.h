@@ -17,6 +17,16 @@ namespace modalbench {
 /// line, when it has one, must name it.
 inline constexpr int kTrajectoryFormatVersion = 1;
 
+/// The schemes a header's `scheme` may name: VariantInfo::scheme's values,
+/// spelt as a native variant's and an external engine's engine.toml.
+inline constexpr const char* kTrajectorySchemes[4] = {
+    "semi-implicit-euler", "semi-implicit-euler-positions-first", "explicit-runge-kutta", "other"};
+
+/// The nominal orders a header's `nominal_order` may give: a fixed-step
+/// scheme's order in dt.
+inline constexpr int kMinNominalOrder = 1;
+inline constexpr int kMaxNominalOrder = 8;
+
 /// One `# key: value` line: the key, the value without its surrounding
 /// blanks, and the file's line it is on (from 1), for the errors that name it.
 struct HeaderEntry {
@@ -36,7 +46,14 @@ struct TrajectoryHeader {
   // takes their place. Further keys describing the tool's scheme belong
   // here, each read and checked in read_trajectory_header.
   std::optional<HeaderEntry> tool, variant;
-  std::optional<HeaderEntry> version;  ///< any text
+  std::optional<HeaderEntry> version;    ///< any text: the engine's own version
+  std::optional<HeaderEntry> precision;  ///< checked: "double" or "float"
+  std::optional<HeaderEntry> scheme;     ///< checked: one of kTrajectorySchemes
+  /// Checked: a whole number from kMinNominalOrder to kMaxNominalOrder, and
+  /// 1 for a semi-implicit Euler scheme, at most 4 for an explicit
+  /// Runge-Kutta one (as many stages as its order).
+  std::optional<HeaderEntry> nominal_order;
+  std::optional<int> order;  ///< nominal_order's value
 
   // What it ran: each as given, for the command line to contradict or not.
   std::optional<HeaderEntry> scenario;  ///< a scenario's name or file
@@ -52,8 +69,9 @@ bool valid_header_key(const std::string& key);
 /// Reads a header from the `#` lines before a file's column header, each
 /// with its line (from 1): a line `# key: value` with a valid key is an
 /// entry, any other a comment. Throws InputError naming the file (`where`)
-/// and the line for a key given twice or a format_version this build does
-/// not read.
+/// and the line for a key given twice, a format_version this build does
+/// not read, and a precision, scheme or nominal_order that is none of the
+/// values allowed or that contradict each other.
 TrajectoryHeader read_trajectory_header(
     const std::vector<std::pair<std::size_t, std::string>>& lines, const std::string& where);
 

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "bench/records/trajectory_header.h"
@@ -97,6 +98,38 @@ TEST(TrajectoryHeader, EachKindOfDamageIsNamed) {
             "f.csv: line 2: format_version 'one': this modalbench reads format 1");
   // A key of other characters is prose, not an entry, and so no repeat.
   EXPECT_EQ(error_of("# Scenario: paper\n# scenario: paper\n"), "");
+}
+
+TEST(TrajectoryHeader, ReadsTheDeclaredSchemeWithItsLines) {
+  const TrajectoryHeader h = read_trajectory_header(
+      lines_of("# precision: float\n# scheme: explicit-runge-kutta\n# nominal_order:  4 \n"),
+      "f.csv");
+  ASSERT_TRUE(h.precision && h.scheme && h.nominal_order && h.order);
+  EXPECT_EQ(h.precision->value, "float");
+  EXPECT_EQ(h.scheme->line, 2u);
+  EXPECT_EQ(*h.order, 4);
+  for (const char* scheme : kTrajectorySchemes) {
+    EXPECT_EQ(error_of(fmt::format("# scheme: {}\n# nominal_order: 1\n", scheme)), "") << scheme;
+  }
+  EXPECT_EQ(error_of("# scheme: other\n# nominal_order: 8\n"), "");
+  const TrajectoryHeader none = read_trajectory_header(lines_of("# tool: x\n"), "f.csv");
+  EXPECT_FALSE(none.precision || none.scheme || none.nominal_order || none.order);
+}
+
+TEST(TrajectoryHeader, EachDeclaredValueNotAllowedIsNamed) {
+  EXPECT_EQ(error_of("# tool: x\n# precision: Double\n"),
+            "f.csv: line 2: header precision 'Double': must be double or float (the type the "
+            "tool computes in)");
+  EXPECT_EQ(error_of("# scheme: RK4\n"),
+            "f.csv: line 1: header scheme 'RK4': must be one of semi-implicit-euler, "
+            "semi-implicit-euler-positions-first, explicit-runge-kutta, other");
+  EXPECT_EQ(error_of("# nominal_order: 10\n"),
+            "f.csv: line 1: header nominal_order '10': must be a whole number from 1 to 8 (the "
+            "order in dt of the tool's fixed-step scheme)");
+  EXPECT_EQ(error_of("# nominal_order: 2\n# scheme: semi-implicit-euler-positions-first\n"),
+            "f.csv: line 1: header nominal_order 2 contradicts scheme "
+            "'semi-implicit-euler-positions-first' (line 2): a semi-implicit Euler step is first "
+            "order");
 }
 
 }  // namespace
