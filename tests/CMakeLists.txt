@@ -82,7 +82,8 @@ target_link_libraries(frf_test PRIVATE modalbench::frf)
 # (run with Debian's python3, not one earlier in PATH) against core's own
 # schemes, and docs/results-format.md against the files the code writes.
 find_program(MODALBENCH_DEBIAN_PYTHON3_SCORE python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
-modalbench_cli_test(score_test score/score_test.cc score/results_format_test.cc)
+modalbench_cli_test(score_test score/score_test.cc score/results_format_test.cc
+  score/declared_test.cc)
 target_link_libraries(score_test PRIVATE modalbench::score)
 target_compile_definitions(score_test PRIVATE MODALBENCH_PYTHON3="${MODALBENCH_DEBIAN_PYTHON3_SCORE}")
 

@@ -1,7 +1,11 @@
 // modalbench score: a trajectory another tool wrote, measured like a run
 // against the nonlinear reference and the eigen-solution at its own times
 // (docs/results-format.md).
+#include <string>
+#include <vector>
+
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "bench/cli/commands.h"
 #include "bench/run/run_files.h"
@@ -30,6 +34,12 @@ int run_score(const ScoreOptions& options) {
       "simulated: {}\n",
       s.tool, s.variant, s.tool_version, r.scenario.name, r.dt, s.rows, s.sample_every,
       r.trajectory.t.back(), s.status_text);
+  // What the file declares of the tool's scheme, where it does.
+  std::vector<std::string> declared;
+  if (!s.precision.empty()) declared.push_back("precision " + s.precision);
+  if (!s.scheme.empty()) declared.push_back("scheme " + s.scheme);
+  if (s.nominal_order) declared.push_back(fmt::format("nominal order {}", *s.nominal_order));
+  if (!declared.empty()) fmt::print("  declares {}\n", fmt::join(declared, ", "));
   fmt::print("{}", measurements_text(r));
   if (!written.empty()) fmt::print("  wrote {}\n", written);
   return 0;

@@ -43,7 +43,36 @@ std::vector<std::string> split(const std::string& line) {
 
 // The rule of every name (core/names.h), at most 64 bytes: a tool or
 // variant name becomes part of a job folder's name.
-bool valid_name(const std::string& name) { return is_name(name) && name.size() <= 64; }
+constexpr std::size_t kMaxName = 64;
+bool valid_name(const std::string& name) { return is_name(name) && name.size() <= kMaxName; }
+
+// Whether `name` is an engine's this build runs: a tool never takes one.
+bool engine_named(const std::string& name) {
+  const auto engines = registered_engines();
+  return std::any_of(engines.begin(), engines.end(),
+                     [&](const Engine* e) { return e->name == name; });
+}
+
+// `text` with each run of characters the naming rule refuses as one '-',
+// without a '-' or '.' at either end (a name never starts a hidden folder),
+// at most kMaxName characters; "" when nothing is left.
+std::string name_from(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    const bool allowed = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                         (c >= '0' && c <= '9') || c == '-' || c == '_' || c == '.';
+    if (allowed) {
+      out += c;
+    } else if (!out.empty() && out.back() != '-') {
+      out += '-';
+    }
+  }
+  if (out.size() > kMaxName) out.resize(kMaxName);
+  const auto first = out.find_first_not_of("-.");
+  if (first == std::string::npos) return "";
+  out = out.substr(first, out.find_last_not_of("-.") - first + 1);
+  return valid_name(out) ? out : "";
+}
 
 // One state value as a cell names it.
 double coordinate(const State& s, std::size_t i) {
@@ -198,7 +227,28 @@ TrajectoryFile read_trajectory_file(const std::string& path) {
   return f;
 }
 
+namespace {}  // namespace
+
+std::string suggested_name(const std::string& tool, const std::string& variant,
+                           const std::string& version) {
+  std::string t = name_from(tool);
+  if (t.empty()) t = "external";
+  if (engine_named(t)) {
+    const std::string v = name_from(version);
+    t = name_from(t + "-" + (v.empty() || v == "unknown" ? "external" : v));
+    // Cut to kMaxName, the version may be all that is left after the tool's name.
+    if (engine_named(t)) t += "-external";
+  }
+  std::string v = name_from(variant);
+  if (v.empty()) v = "default";
+  return t + ":" + v;
+}
+
 namespace {
+
+std::string version_text(const TrajectoryHeader& h) {
+  return h.version ? h.version->value : "unknown";
+}
 
 // Tool and variant: --name, else the header's tool and variant; never the
 // name of an engine this build runs.
@@ -221,24 +271,22 @@ void name_tool(Scored& out, const TrajectoryFile& f, const ScoreSettings& settin
     for (const auto& [key, entry, v] :
          {std::tuple{"tool", &h.tool, &out.tool}, {"variant", &h.variant, &out.variant}}) {
       if (!valid_name(*v)) {
-        throw InputError(
-            fmt::format("{}: line {}: header '{}' is '{}': must be {}, at most 64 "
-                        "characters (or give --name TOOL:VARIANT)",
-                        where, *entry ? (*entry)->line : 0, key, printable(*v), kNameRule));
+        throw InputError(fmt::format(
+            "{}: line {}: header '{}' is '{}': must be {}, at most 64 characters (or give "
+            "--name TOOL:VARIANT, e.g. --name {})",
+            where, *entry ? (*entry)->line : 0, key, printable(*v), kNameRule,
+            suggested_name(out.tool, out.variant, version_text(f.header))));
       }
     }
     name_source = h.tool ? fmt::format("{} line {}", where, h.tool->line) : "the default name";
   }
-  const std::optional<HeaderEntry>& version = f.header.version;
-  for (const Engine* e : registered_engines()) {
-    if (e->name == out.tool) {
-      throw InputError(fmt::format(
-          "{}: tool '{}' is the name of an engine this modalbench runs itself: name the external "
-          "tool otherwise (e.g. '{}-{}' with its version), so that the report keeps them apart",
-          name_source, out.tool, out.tool, version ? version->value : "external"));
-    }
+  out.tool_version = version_text(f.header);
+  if (engine_named(out.tool)) {
+    throw InputError(fmt::format(
+        "{}: tool '{}' is the name of an engine this modalbench runs itself: name the external "
+        "tool otherwise, so that the report keeps them apart (e.g. --name {})",
+        name_source, out.tool, suggested_name(out.tool, out.variant, out.tool_version)));
   }
-  out.tool_version = version ? version->value : "unknown";
 }
 
 // The scenario: --scenario, else the header's; its dt --dt, else the
@@ -439,6 +487,10 @@ Scored score_file(const std::string& path, const ScoreSettings& settings) {
   out.rows = f.t.size();
   out.header = f.header.fields();
   name_tool(out, f, settings, where);
+  const TrajectoryHeader& h = f.header;
+  if (h.precision) out.precision = h.precision->value;
+  if (h.scheme) out.scheme = h.scheme->value;
+  out.nominal_order = h.order;
   const Scenario s = file_scenario(f, settings, where);
   check_first_row(f, s, where);
   const bool dt_given = f.header.dt || settings.dt;
@@ -458,11 +510,18 @@ Json scored_metrics_json(const Scored& s) {
   m.external = ExternalSource{
       s.tool,         s.variant, s.tool_version, s.file, static_cast<std::int64_t>(s.rows),
       s.sample_every, s.header};
-  // What a trajectory file says of its tool; the rest is unknown.
+  // What a trajectory file says of its tool and its scheme; the rest is
+  // unknown.
   VariantInfo v;
   v.engine = s.tool;
   v.variant = s.variant;
   v.engine_version = s.tool_version;
+  v.precision = s.precision;
+  v.scheme = s.scheme;
+  v.nominal_order = s.nominal_order;
+  // A nominal order is that of a fixed-step scheme at the file's dt
+  // (docs/results-format.md): the convergence fit takes it as such.
+  if (s.nominal_order) v.accuracy = 0.0;
   m.variant_info = std::move(v);
   return to_json(m);
 }

@@ -54,14 +54,27 @@ struct ScoreSettings {
 struct Scored {
   RunResult result;
   std::string tool, variant, tool_version;
-  std::string file;               ///< the trajectory file, as given
-  std::size_t rows = 0;           ///< data rows in the file
-  std::int64_t sample_every = 1;  ///< steps of dt between rows
-  bool truncated = false;         ///< ends before the scenario's duration, not diverged
-  std::string status;             ///< "ok", "diverged" or "truncated"
-  std::string status_text;        ///< the status in words, with the time
-  TextFields header;              ///< every `# key: value` line of the file
+  // What the header declares of the tool's scheme: "" or none where it
+  // does not (unknown, never guessed).
+  std::string precision;             ///< "double" or "float"
+  std::string scheme;                ///< one of kTrajectorySchemes
+  std::optional<int> nominal_order;  ///< of a fixed-step scheme, in dt
+  std::string file;                  ///< the trajectory file, as given
+  std::size_t rows = 0;              ///< data rows in the file
+  std::int64_t sample_every = 1;     ///< steps of dt between rows
+  bool truncated = false;            ///< ends before the scenario's duration, not diverged
+  std::string status;                ///< "ok", "diverged" or "truncated"
+  std::string status_text;           ///< the status in words, with the time
+  TextFields header;                 ///< every `# key: value` line of the file
 };
+
+/// A TOOL:VARIANT for --name that the naming rule takes (core/names.h, at
+/// most 64 characters each) and that is no engine this build runs, derived
+/// from what a file gives: each run of characters the rule refuses becomes
+/// one '-'; a tool that is an engine's name takes its version after a '-'
+/// (else "-external"); nothing left gives "external" and "default".
+std::string suggested_name(const std::string& tool, const std::string& variant,
+                           const std::string& version);
 
 /// Reads `path`, checks it against the scenario (resolved from `settings`
 /// and the file's header) and measures it. Throws InputError naming the
