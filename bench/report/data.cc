@@ -182,9 +182,9 @@ void list_variants(Report& r) {
       v.external = row.external;
       v.tool_version = row.tool_version;
       v.id = fmt::format("v{:02}-{}", r.variants.size() + 1, file_id(v.engine + "-" + v.variant));
-      const auto described =
-          std::find_if(r.results.variants.begin(), r.results.variants.end(),
-                       [&](const VariantInfo& d) { return d.full_name() == full; });
+      const auto described = std::find_if(
+          r.results.variants.begin(), r.results.variants.end(),
+          [&](const VariantInfo& d) { return d.full_name() == row.engine + ":" + row.variant; });
       if (described != r.results.variants.end()) v.info = *described;
       r.variants.push_back(std::move(v));
       it = r.variants.end() - 1;

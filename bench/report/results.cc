@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "bench/records/metrics.h"
 #include "bench/records/status.h"
 #include "bench/sweep/summary.h"
 #include "core/error.h"
@@ -81,6 +82,26 @@ void check_job_identities(Results& r) {
 // The external jobs `modalbench score --out` wrote into the results folder
 // (a status.json marked external, in a folder the summary does not list),
 // each added to the summary as a row of its own, marked external.
+// What an external job's metrics.json says its trajectory file declared of
+// the tool's scheme (score's variant_info), once per tool:variant; a tool
+// that declares none stays undescribed, as before the header keys were read.
+void describe_external(Results& r, const std::string& folder, const std::string& full) {
+  if (std::any_of(r.variants.begin(), r.variants.end(),
+                  [&](const VariantInfo& v) { return v.full_name() == full; })) {
+    return;
+  }
+  try {
+    const JobMetrics m = read_metrics((fs::path(r.dir) / folder / "metrics.json").string());
+    const std::optional<VariantInfo>& v = m.variant_info;
+    if (v && v->full_name() == full &&
+        (!v->precision.empty() || !v->scheme.empty() || v->nominal_order)) {
+      r.variants.push_back(*v);
+    }
+  } catch (const InputError&) {
+    // The job's row says what is wrong with its metrics.
+  }
+}
+
 void add_external_jobs(Results& r) {
   std::vector<std::string> listed;
   for (const SummaryRow& row : r.summary) listed.push_back(row.folder);
@@ -123,6 +144,7 @@ void add_external_jobs(Results& r) {
     SummaryRow row = sweep::summary_rows({job}, fs::path(r.dir))[0];
     row.external = true;
     row.tool_version = s.tool_version;
+    describe_external(r, name, s.engine);
     r.summary.push_back(std::move(row));
   }
 }

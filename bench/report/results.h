@@ -37,7 +37,8 @@ struct Results {
   std::optional<Manifest> manifest;
   std::vector<SummaryRow> summary;  ///< summary.json's rows, checked
   /// The manifest's variants, as the results describe them (none in older
-  /// results, or without a readable manifest).
+  /// results, or without a readable manifest), then each external tool's
+  /// whose trajectory file declared its precision, scheme or order.
   std::vector<VariantInfo> variants;
   /// What the report lacks, one sentence each, naming the file: a missing
   /// or corrupt file, a job that did not run.

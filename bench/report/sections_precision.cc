@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "bench/report/plot.h"
 #include "bench/report/sections.h"
@@ -157,9 +158,17 @@ void precision_section(Document& doc, const Report& r, Plotter& plot) {
     if (p == "double") doubles.push_back(&v);
   }
   if (floats.empty()) {
+    std::vector<std::string> unknown;
+    for (const VariantData& v : r.variants) {
+      if (precision_of(v).empty()) unknown.push_back(v.full);
+    }
     doc.paragraph(
-        "Every variant of the sweep declares double precision (engine_info precision): there "
-        "is no float engine to compare.");
+        unknown.empty()
+            ? std::string("Every variant of the sweep declares double precision (engine_info "
+                          "precision): there is no float engine to compare.")
+            : fmt::format("No variant of the sweep declares float precision, and the results do "
+                          "not record the precision of {}: there is no float engine to compare.",
+                          fmt::join(unknown, ", ")));
     return;
   }
   doc.paragraph(fmt::format(
