@@ -2,6 +2,7 @@
 # its scenario and measured like a run (docs/results-format.md).
 add_library(modalbench_score STATIC
   score.cc
+  write.cc
 )
 add_library(modalbench::score ALIAS modalbench_score)
 target_link_libraries(modalbench_score
