@@ -21,7 +21,7 @@ const HeaderEntry* find_entry(const std::vector<HeaderEntry>& entries, const std
 }
 
 // The header's precision, scheme and nominal order, each one of the values
-// allowed, and the order one the scheme can have.
+// allowed, and the order one that the scheme can have.
 void check_scheme_fields(TrajectoryHeader& h, const std::string& where) {
   if (const auto& p = h.precision; p && p->value != "double" && p->value != "float") {
     throw InputError(fmt::format(
