@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package modalbench needs to build, test and run.
-# Idempotent: packages already present are left as they are. Run as root
-# (or through sudo) on a fresh Debian 12 machine.
+# Installs every Debian 12 package modalbench needs to build, test and run,
+# and the npm packages of the external engines' drivers (engines/*/ with a
+# package-lock.json: `npm ci`, the versions the lock file pins). Idempotent:
+# packages already present are left as they are. Run as root (or through
+# sudo) on a fresh Debian 12 machine.
 set -euo pipefail
 
 packages=(
@@ -32,6 +34,13 @@ packages=(
   gnuplot-nox fonts-dejavu-core
   chromium
 )
+# The external engines' drivers run in Node 18 or later, installed with npm
+# (Debian's nodejs and npm); a Node already on PATH (e.g. NodeSource's, whose
+# nodejs package carries its own npm) is used as it is.
+node_major=$(node --version 2>/dev/null | sed -n 's/^v\([0-9]*\).*/\1/p' || true)
+if [ -z "$node_major" ] || [ "$node_major" -lt 18 ] || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 
 if [ "$(id -u)" -ne 0 ]; then
   if command -v sudo >/dev/null 2>&1; then
@@ -49,11 +58,25 @@ for p in "${packages[@]}"; do
 done
 
 if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps.sh: all ${#packages[@]} packages already installed"
-  exit 0
+  echo "install-deps.sh: all ${#packages[@]} Debian packages already installed"
+else
+  echo "install-deps.sh: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps.sh: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The drivers' npm packages, in each engine's folder, as the user who asked
+# for them (not root, under sudo), so that the tree stays theirs.
+root=$(cd "$(dirname "$0")/.." && pwd)
+as_user=()
+if [ -n "${SUDO_USER:-}" ] && [ "${SUDO_USER}" != root ]; then as_user=(sudo -u "$SUDO_USER" -H); fi
+for lock in "$root"/engines/*/package-lock.json; do
+  [ -e "$lock" ] || continue
+  folder=$(dirname "$lock")
+  if "${as_user[@]}" node "$root/cmake/check-node-packages.mjs" "$folder" >/dev/null 2>&1; then
+    continue
+  fi
+  echo "install-deps.sh: npm ci in ${folder#"$root"/}"
+  (cd "$folder" && "${as_user[@]}" npm ci --no-audit --no-fund --loglevel=error)
+done

@@ -161,6 +161,78 @@ void run_step_case(benchmark::State& state, const StepCase& c) {
   if (!state.error_occurred() && bounded()) set_counters(state, dt, resets);
 }
 
+// An external engine's case (Engine::external_folder): its steps run in its
+// driver's process, where the harness's clock cannot see them, so the
+// driver times its own loop (Simulation::timed_loop) in blocks and each
+// iteration is given its block's time per step (Google Benchmark's manual
+// time, the driver's monotonic clock). Reset as run_step_case does.
+void run_driver_case(benchmark::State& state, const StepCase& c) {
+  const Scenario s = find_scenario(c.scenario);
+  const double dt = c.dt > 0.0 ? c.dt : s.dt;
+  BuildResult built;
+  try {
+    built = quiet_build(c.ev, s, dt);
+  } catch (const std::exception& e) {
+    state.SkipWithError(fmt::format("build failed: {}", e.what()).c_str());
+    return;
+  }
+  if (!built.simulation) {
+    state.SkipWithError(fmt::format("refused: {}", built.refusal).c_str());
+    return;
+  }
+  Simulation& sim = *built.simulation;
+  const State initial = s.initial_state();
+  const bool readback = c.timed == Timed::kStepReadback;
+  const std::int64_t interval = steps_per_reset(s, dt, c.reset);
+  // A block long enough that the loop's own clock reads cost nothing, short
+  // enough that a run of a few iterations takes no longer than it needs.
+  constexpr std::int64_t kLargestBlock = 10000;
+  std::int64_t since_reset = 0, resets = 0, left = 0, done = 0;
+  double per_step_seconds = 0.0;
+  try {
+    for (auto _ : state) {
+      if (left == 0) {
+        if (since_reset == interval) {
+          const State q = sim.state();
+          if (divergent(q)) {
+            state.SkipWithError(divergence_message(q, since_reset, dt).c_str());
+            break;
+          }
+          sim.set_state(initial);
+          since_reset = 0;
+          ++resets;
+        }
+        const std::int64_t remaining = static_cast<std::int64_t>(state.max_iterations) - done;
+        const std::int64_t block = std::max<std::int64_t>(
+            1, std::min({kLargestBlock, interval - since_reset, remaining}));
+        const std::optional<double> ns = sim.timed_loop(block, readback);
+        if (!ns) {
+          state.SkipWithError("the engine times no loop of its own");
+          break;
+        }
+        per_step_seconds = *ns * 1e-9 / static_cast<double>(block);
+        left = block;
+        since_reset += block;
+      }
+      state.SetIterationTime(per_step_seconds);
+      --left;
+      ++done;
+    }
+  } catch (const std::exception& e) {
+    state.SkipWithError(fmt::format("the engine threw: {}", e.what()).c_str());
+    return;
+  }
+  if (state.error_occurred()) return;
+  if (divergent(sim.state())) {
+    state.SkipWithError(divergence_message(sim.state(), since_reset, dt).c_str());
+    return;
+  }
+  set_counters(state, dt, resets);
+  state.counters["driver_timed"] = 1.0;
+}
+
+bool driver_timed(const EngineVariant& ev) { return !ev.engine->external_folder.empty(); }
+
 // The thread's CPU time, ns.
 double thread_cpu_ns() {
   timespec t{};
@@ -303,6 +375,12 @@ void add_step_case(const std::string& name, const StepCase& c) {
     benchmark::AddCustomContext("skipped." + name, "refused: " + why);
     return;
   }
+  if (driver_timed(c.ev)) {
+    benchmark::RegisterBenchmark(name.c_str(), [c](benchmark::State& st) {
+      run_driver_case(st, c);
+    })->UseManualTime();
+    return;
+  }
   add(name, [c](benchmark::State& st) { run_step_case(st, c); });
 }
 
@@ -313,8 +391,12 @@ void register_step_benchmarks(std::span<const double> sweep_dts, Reset reset) {
   // The adapter's step, every variant on every scenario at its default dt,
   // then on `paper` at each dt of the default sweep (for the work-precision
   // table); a scenario a variant refuses is skipped with its reason.
+  // An external engine's driver starts with each timed run (a WebAssembly
+  // module compiled, a model built), so its variants are timed on `paper`
+  // alone, at every dt.
   for (const BuiltinScenario& b : builtin_scenarios()) {
     for (const EngineVariant& ev : variants) {
+      if (driver_timed(ev) && b.name != "paper") continue;
       add_step_case(fmt::format("step/{}/{}", ev.full_name(), b.name),
                     StepCase{ev, std::string(b.name), 0.0, Timed::kStep, reset});
     }
@@ -327,8 +409,15 @@ void register_step_benchmarks(std::span<const double> sweep_dts, Reset reset) {
                     StepCase{ev, "paper", dt, Timed::kStep, reset});
     }
   }
-  // The harness's cost: step and read-back, and the engine's step alone.
+  // The harness's cost: step and read-back, and the engine's step alone. An
+  // external engine's driver loop is the engine's own step already: it has
+  // the read-back beside it and no engine_step/ or overhead/.
   for (const EngineVariant& ev : variants) {
+    if (driver_timed(ev)) {
+      add_step_case(fmt::format("step_readback/{}/paper", ev.full_name()),
+                    StepCase{ev, "paper", 0.0, Timed::kStepReadback, reset});
+      continue;
+    }
     const StepCase readback{ev, "paper", 0.0, Timed::kStepReadback, reset};
     add(fmt::format("step_readback/{}/paper", ev.full_name()),
         [readback](benchmark::State& st) { run_step_case(st, readback); });
@@ -338,6 +427,7 @@ void register_step_benchmarks(std::span<const double> sweep_dts, Reset reset) {
   }
   // The adapter's step against the engine's own, side by side.
   for (const EngineVariant& ev : variants) {
+    if (driver_timed(ev)) continue;
     add(fmt::format("overhead/{}/paper", ev.full_name()),
         [ev, reset](benchmark::State& st) { run_overhead_case(st, ev, reset); });
   }
