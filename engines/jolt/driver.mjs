@@ -64,7 +64,9 @@ function build(request) {
       time_step: `${Math.fround(request.dt)} s (float), one collision step`,
       velocity_steps: settings.velocity_steps,
       position_steps: settings.position_steps,
-      body_damping: `${settings.body_damping} linear and angular (Jolt's default ${linear}, ${angular})`,
+      body_damping:
+        `${settings.body_damping} linear and angular ` +
+        `(Jolt's default ${linear}, ${angular})`,
       sleeping: "disabled (mAllowSleeping false)",
       velocity_clamps: "lifted (mMaxLinearVelocity, mMaxAngularVelocity 1e15)",
       mass_properties: "given (MassAndInertiaProvided): m1, 2/5 m1 r^2; m2",

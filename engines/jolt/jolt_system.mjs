@@ -26,7 +26,9 @@ export class JoltSystem {
     this.J = Jolt;
     this.p = p;
     // Trap (float time step, README): Jolt's Update takes the step as a
-    // float, so the clock and the forcing's time count steps of float(dt).
+    // float; Jolt keeps no clock, so the clock and the forcing's time count
+    // steps of dt, as the protocol says.
+    this.dt = dt;
     this.h = Math.fround(dt);
     this.damped = p.c_theta !== 0 || p.c_x !== 0;
     this.forced = p.F0 !== 0 || p.T0 !== 0;
@@ -191,7 +193,7 @@ export class JoltSystem {
   // One step of dt: the loads of the step's start, then Jolt's Update with
   // one collision step.
   step() {
-    this.applyLoads(this.steps * this.h);
+    this.applyLoads(this.steps * this.dt);
     // Trap (collision steps, README): one; more would split dt into
     // substeps, each a step of its own.
     this.jolt.Step(this.h, 1);
@@ -253,7 +255,7 @@ export class JoltSystem {
     const turn = 2 * Math.PI;
     this.theta = wrapped + turn * Math.round((this.theta - wrapped) / turn);
     const cart = this.cart.GetCenterOfMassPosition();
-    row[offset] = this.steps * this.h;
+    row[offset] = this.steps * this.dt;
     row[offset + 1] = this.theta;
     row[offset + 2] = cart.GetX();
     row[offset + 3] = (x * v.GetZ() - z * v.GetX()) / (x * x + z * z);

@@ -161,16 +161,6 @@ TEST(JoltTest, PositionStepsHoldTheBobOnItsCircle) {
   EXPECT_GT(largest_pivot_drift({{"position_steps", "0"}}), 1e-5);
 }
 
-// Trap (float time step, README): Jolt steps by float(dt), and the clock
-// counts those steps.
-TEST(JoltTest, TheClockCountsStepsOfFloatDt) {
-  const Scenario s = scenario("paper");
-  const auto sim = build_or_fail("default", s, s.dt);
-  ASSERT_TRUE(sim);
-  for (int i = 0; i < 1000; ++i) sim->step();
-  EXPECT_EQ(sim->time(), 1000.0 * static_cast<double>(static_cast<float>(s.dt)));
-}
-
 // Trap (warm start, README): the constraints start each step from their
 // last impulses; set_state forgets them (and everything else), so that a run
 // after a reset is the run of a fresh build, bit for bit.
