@@ -13,6 +13,7 @@ option(MODALBENCH_WITH_CHIPMUNK "Build the Chipmunk adapter (Debian: libchipmunk
 # External engines (engines/external/README.md): programs the harness
 # drives, from the npm registry (scripts/install-deps.sh installs Node and
 # their packages).
+option(MODALBENCH_WITH_JOLT "Build the jolt external engine (Node; npm ci in engines/jolt)" ON)
 
 # The interface every adapter implements, and its helpers.
 add_library(modalbench_engine_api engine.cc)
@@ -51,6 +52,8 @@ macro(modalbench_external_engine name option)
     list(APPEND MODALBENCH_EXTERNAL_ENGINES ${name})
   endif()
 endmacro()
+
+modalbench_external_engine(jolt MODALBENCH_WITH_JOLT)
 
 # For tests/: each engine's own tests/engines/<name>_test.cc joins the suite.
 set(MODALBENCH_ENGINES ${MODALBENCH_ENGINES} ${MODALBENCH_EXTERNAL_ENGINES} PARENT_SCOPE)
