@@ -115,8 +115,8 @@ TEST(JoltTest, SleepingIsDisabledSoASmallSwingGoesOn) {
 // bob at 1000 m/s: with the caps lifted it keeps its speed (the cap would
 // halve it in the first step).
 TEST(JoltTest, VelocityClampsAreLifted) {
-  const Scenario s = scenario("paper", {{"L", "100"}, {"theta0_deg", "0"}, {"x0", "0"},
-                                        {"thetadot0", "10"}});
+  const Scenario s =
+      scenario("paper", {{"L", "100"}, {"theta0_deg", "0"}, {"x0", "0"}, {"thetadot0", "10"}});
   const auto sim = build_or_fail("default", s, s.dt);
   ASSERT_TRUE(sim);
   for (int i = 0; i < 10; ++i) sim->step();
