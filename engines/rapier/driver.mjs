@@ -54,7 +54,7 @@ function build(request) {
       variant.joints === "impulse"
         ? "impulse joints (revolute, prismatic), solved by Rapier's constraint solver"
         : "multibody joints (revolute, prismatic): reduced coordinates",
-    solver_iterations: `${settings.iterations} (numSolverIterations: substeps of dt/${settings.iterations})`,
+    solver_iterations: `${settings.iterations} (numSolverIterations: the substeps of a step)`,
     pgs_iterations: `${settings.pgsIterations} (numInternalPgsIterations)`,
     spring_and_loads:
       "forces from the state and time at the step's start, held through its substeps",
@@ -68,7 +68,12 @@ function build(request) {
     simulation: sim,
     info,
     drift: true,
-    statisticsPerStep: { substeps: settings.iterations },
+    // Each substep is one solve of the velocities (the multibody's refresh
+    // step, a read-back device, is not counted).
+    statisticsPerStep: {
+      dynamics_evaluations: settings.iterations,
+      pgs_iterations: settings.iterations * settings.pgsIterations,
+    },
   };
 }
 

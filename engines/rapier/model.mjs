@@ -59,6 +59,10 @@ export class RapierSimulation {
     this.multibody = settings.joints === "multibody";
     this.damped = p.c_theta !== 0 || p.c_x !== 0;
     this.forced = p.F0 !== 0 || p.T0 !== 0;
+    // Whether a step needs the velocities at its start: the multibody's
+    // refresh step is then taken after every step, else only when read.
+    this.needsVelocities = this.damped || this.forced || settings.cancelHingeDamping;
+    this.fresh = true;
     this.world = null;
     this.steps = 0;
     this.theta = 0;
@@ -81,6 +85,7 @@ export class RapierSimulation {
     if (launch) this.launch(thetadot, xdot);
     this.steps = 0;
     this.theta = theta;
+    this.fresh = !this.multibody;
     this.refresh();
   }
 
@@ -151,7 +156,8 @@ export class RapierSimulation {
     const inertia = pivotInertia(p);
     const theta = Math.atan2(this.bob.translation().x, -this.bob.translation().z);
     const gravity = -p.m1 * p.g * p.L * Math.sin(theta);
-    const torque = ((inertia + kMultibodyHingeDamping * kLaunchDt) * thetadot) / kLaunchDt - gravity;
+    const held = (inertia + kMultibodyHingeDamping * kLaunchDt) * thetadot;
+    const torque = held / kLaunchDt - gravity;
     this.bob.addTorque({ x: 0, y: -torque, z: 0 }, true);
     this.cart.addForce({ x: (p.m2 * xdot) / kLaunchDt, y: 0, z: 0 }, true);
     this.world.step();
@@ -165,12 +171,13 @@ export class RapierSimulation {
   // the velocities of the step's start until the next step begins; a step
   // of kRefreshDt brings them up to date and moves nothing.
   refresh() {
-    if (this.multibody) {
+    if (this.multibody && !this.fresh) {
       const ip = this.world.integrationParameters;
       ip.dt = kRefreshDt;
       this.world.step();
       ip.dt = this.dt;
     }
+    this.fresh = true;
     this.readBodies();
   }
 
@@ -237,7 +244,12 @@ export class RapierSimulation {
     this.applyForces(this.steps * this.dt);
     this.world.step();
     ++this.steps;
-    this.refresh();
+    this.fresh = !this.multibody;
+    if (this.needsVelocities) {
+      this.refresh();
+    } else {
+      this.readBodies();
+    }
   }
 
   // The pivot's drift (the bob's distance from the pivot minus L) and the
@@ -250,6 +262,7 @@ export class RapierSimulation {
 
   // The build says "drift": true, so every row has the drift's columns.
   read(row, offset) {
+    this.refresh();
     row[offset] = this.steps * this.dt;
     row[offset + 1] = this.theta;
     row[offset + 2] = this.x;
