@@ -58,8 +58,8 @@ TEST(RapierTest, MultibodyHingeCarriesAHiddenDampingOfOneTenth) {
       return semi_implicit_euler_implicit_damping_step(p, q, dt, t);
     };
   };
-  for (const auto& [c, bound] : {std::pair{0.1, 2e-6}, std::pair{0.099, -1e-4},
-                                 std::pair{0.101, -1e-4}}) {
+  for (const auto& [c, bound] :
+       {std::pair{0.1, 2e-6}, std::pair{0.099, -1e-4}, std::pair{0.101, -1e-4}}) {
     const auto sim = build("rapier:multibody", s, {{"iterations", "1"}});
     ASSERT_TRUE(sim);
     const double d = testing::max_theta_difference(*sim, s, with(c));
