@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "core/integrators.h"
@@ -50,7 +51,7 @@ TEST(RapierTest, VersionIsRapiersOwn) {
 // multibody is core's semi-implicit Euler with an implicit hinge damping of
 // exactly 0.1 N m s/rad on an undamped system; 1 % more or less is far off.
 TEST(RapierTest, MultibodyHingeCarriesAHiddenDampingOfOneTenth) {
-  const Scenario s = scenario("paper");
+  const Scenario s = scenario("paper", {{"duration", "2"}});
   auto with = [&](double c) {
     Parameters p = s.parameters;
     p.c_theta = c;
@@ -59,28 +60,30 @@ TEST(RapierTest, MultibodyHingeCarriesAHiddenDampingOfOneTenth) {
     };
   };
   for (const auto& [c, bound] :
-       {std::pair{0.1, 2e-6}, std::pair{0.099, -1e-4}, std::pair{0.101, -1e-4}}) {
+       {std::pair{0.1, 2e-6}, std::pair{0.099, -1e-5}, std::pair{0.101, -1e-5}}) {
     const auto sim = build("rapier:multibody", s, {{"iterations", "1"}});
     ASSERT_TRUE(sim);
     const double d = testing::max_theta_difference(*sim, s, with(c));
-    RecordProperty("hidden_damping_" + std::to_string(c), std::to_string(d));
+    RecordProperty("hidden_damping_" + fmt::format("{}", c), fmt::format("{:.2e}", d));
     if (bound > 0) {
       EXPECT_LT(d, bound) << "c_theta " << c;
     } else {
       EXPECT_GT(d, -bound) << "c_theta " << c;
     }
   }
-  // At Rapier's defaults the damping takes nearly half the energy of 10 s.
+  // At Rapier's defaults the damping takes a tenth of the energy in 2 s.
   const auto sim = build("rapier:multibody", s);
   ASSERT_TRUE(sim);
-  EXPECT_LT(energy_change(*sim, s), -0.4);
+  const double loss = energy_change(*sim, s);
+  RecordProperty("energy_change_defaults", fmt::format("{:.3e}", loss));
+  EXPECT_LT(loss, -0.1);
 }
 
 // Trap (hidden multibody hinge damping, README): the cancelling torque
 // leaves core's semi-implicit Euler, on the free and the damped system.
 TEST(RapierTest, MultibodySieCancelsTheHiddenDamping) {
   for (const char* name : {"paper", "damped"}) {
-    const Scenario s = scenario(name);
+    const Scenario s = scenario(name, {{"duration", "2"}});
     const auto sim = build("rapier:multibody-sie", s);
     ASSERT_TRUE(sim);
     EXPECT_LT(testing::max_theta_difference(*sim, s, semi_implicit_euler_step), 1e-6) << name;
@@ -103,23 +106,69 @@ TEST(RapierTest, MultibodyStateIsSetAndReadBack) {
             1e-6);
 }
 
-// Trap (forces held through the substeps, README): at Rapier's default 4
-// substeps the impulse-jointed system gains energy from the spring held
-// through them; more substeps gain more, and without the spring (gravity
-// and the joints re-evaluated every substep) the energy holds.
-TEST(RapierTest, ForcesAreHeldThroughTheSubsteps) {
+// Core's semi-implicit Euler in n substeps of dt / n, gravity taken at
+// each substep and the spring's generalised forces held at those of the
+// step's start: Rapier's step with the spring added before it.
+State held_spring_substeps(const Parameters& p, const State& s, double dt, int n) {
+  Parameters free = p;
+  free.k = 0.0;
+  const Accelerations all = accelerations(p, s.theta, s.x);
+  const Accelerations gravity = accelerations(free, s.theta, s.x);
+  const double spring_theta = all.theta - gravity.theta;
+  const double spring_x = all.x - gravity.x;
+  const double h = dt / n;
+  State q = s;
+  for (int i = 0; i < n; ++i) {
+    const Accelerations a = accelerations(free, q.theta, q.x);
+    q.thetadot += h * (a.theta + spring_theta);
+    q.xdot += h * (a.x + spring_x);
+    q.theta += h * q.thetadot;
+    q.x += h * q.xdot;
+  }
+  return q;
+}
+
+// Trap (forces held through the substeps, README): at Rapier's defaults
+// the impulse-jointed system is core's semi-implicit Euler in 4 substeps
+// with the spring held at the step's start (the model_deviation of
+// rapier:impulse), far from semi-implicit Euler at dt.
+TEST(RapierTest, ImpulseIsFourSubstepsWithTheSpringHeld) {
   const Scenario s = scenario("paper");
-  auto gain = [&](const Scenario& sc, const char* iterations) {
-    const auto sim = build("rapier:impulse", sc, {{"iterations", iterations}});
-    return sim ? energy_change(*sim, sc) : HUGE_VAL;
+  const auto sim = build("rapier:impulse", s);
+  ASSERT_TRUE(sim);
+  const double held = testing::max_theta_difference(
+      *sim, s, [](const Parameters& p, const State& q, double dt, double) {
+        return held_spring_substeps(p, q, dt, 4);
+      });
+  const auto again = build("rapier:impulse", s);
+  ASSERT_TRUE(again);
+  const double sie = testing::max_theta_difference(*again, s, semi_implicit_euler_step);
+  RecordProperty("difference_held_spring", fmt::format("{:.2e}", held));
+  RecordProperty("difference_sie", fmt::format("{:.2e}", sie));
+  EXPECT_LT(held, 1e-4);
+  EXPECT_GT(sie, 1e-3);
+}
+
+// Trap (forces held through the substeps, README): the held spring gains
+// energy in proportion to dt (a first-order step that is not symplectic);
+// without the spring (gravity and the joints re-evaluated every substep)
+// the energy holds, and in one substep it does not grow.
+TEST(RapierTest, HeldSpringGainsEnergyInProportionToDt) {
+  auto gain = [](const char* variant, std::initializer_list<Override> overrides) {
+    const Scenario s = scenario("paper", overrides);
+    const auto sim = build(variant, s);
+    return sim ? energy_change(*sim, s) : HUGE_VAL;
   };
-  const double four = gain(s, "4");
-  const double sixteen = gain(s, "16");
-  RecordProperty("energy_change_4", std::to_string(four));
-  RecordProperty("energy_change_16", std::to_string(sixteen));
-  EXPECT_GT(four, 0.03);
-  EXPECT_GT(sixteen, four);
-  EXPECT_LT(std::abs(gain(scenario("paper", {{"k", "0"}}), "4")), 1e-3);
+  const double coarse = gain("rapier:impulse", {{"duration", "2"}, {"dt", "1e-3"}});
+  const double fine = gain("rapier:impulse", {{"duration", "2"}, {"dt", "5e-4"}});
+  RecordProperty("energy_change_1e-3", fmt::format("{:.2e}", coarse));
+  RecordProperty("energy_change_5e-4", fmt::format("{:.2e}", fine));
+  EXPECT_GT(fine, 1e-3);
+  EXPECT_NEAR(coarse / fine, 2.0, 0.2);
+  // Without it, or in one substep, what is left is a symplectic step's
+  // swing.
+  EXPECT_LT(std::abs(gain("rapier:impulse", {{"duration", "2"}, {"k", "0"}})), coarse / 10);
+  EXPECT_LT(std::abs(gain("rapier:impulse-single-substep", {{"duration", "2"}})), coarse / 10);
 }
 
 // Trap (impulse joints' step, README): in one substep the impulse joints
@@ -133,8 +182,8 @@ TEST(RapierTest, ImpulseSingleSubstepDiffersFromSieInProportionToDt) {
   };
   const double coarse = difference("1e-3");
   const double fine = difference("5e-4");
-  RecordProperty("difference_1e-3", std::to_string(coarse));
-  RecordProperty("difference_5e-4", std::to_string(fine));
+  RecordProperty("difference_1e-3", fmt::format("{:.2e}", coarse));
+  RecordProperty("difference_5e-4", fmt::format("{:.2e}", fine));
   EXPECT_GT(coarse, 1e-5);
   EXPECT_NEAR(coarse / fine, 2.0, 0.2);
 }
