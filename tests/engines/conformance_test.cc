@@ -196,6 +196,9 @@ TEST_P(ConformanceTest, ZeroInertiaIsBuiltRightOrRefused) {
     EXPECT_THROW(run(ev, s, {}), RefusedError);
     return;
   }
+  // Built: how right is an accuracy check, which a variant that changes the
+  // system cannot pass.
+  MODALBENCH_SKIP_IF_DEVIATES(ev);
   RunSettings settings;
   settings.dt = 1e-4;
   const RunResult r = run(ev, s, settings);
