@@ -139,9 +139,11 @@ struct VariantChecks {
   /// Why a first-order fixed-step variant is none of core's schemes (Scheme::kOther).
   std::string_view no_core_scheme = {};
   /// For a variant that keeps an engine default which changes the system
-  /// (a damping the engine adds and cannot be told not to, an inertia it
-  /// computes its own way, a solver left so far from convergence that its
-  /// error is not dt's): what it changes, in one line. The suite's accuracy
+  /// or how its forces act (a damping the engine adds and cannot be told
+  /// not to, an inertia it computes its own way, a solver left so far from
+  /// convergence that its error is not dt's, forces it holds through
+  /// substeps that it re-evaluates its joints in): what it changes, in one
+  /// line. The suite's accuracy
   /// checks (order, fine step, frequencies, energy) are skipped for it with
   /// this reason; the engine's own tests measure the deviation itself.
   std::string_view model_deviation = {};
