@@ -106,10 +106,12 @@ TEST(Docs, LayoutTableNamesEveryFolderOfTheTree) {
       tree.insert(p.string());
     }
   }
-  // One row, engines/<name>/, stands for every engine's folder.
+  // One row, engines/<name>/, stands for every engine's folder (engines/external/,
+  // the harness's side of external engines, has its own).
   std::set<std::string> expected;
   for (const std::string& d : tree) {
-    const bool engine = d.starts_with("engines/") && d.find('/', 8) == std::string::npos;
+    const bool engine = d.starts_with("engines/") && d.find('/', 8) == std::string::npos &&
+                        d != "engines/external";
     expected.insert(engine ? "engines/<name>" : d);
   }
   const std::set<std::string> table = layout_folders();
