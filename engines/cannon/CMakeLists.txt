@@ -17,7 +17,8 @@ endif()
 # model loads it and its version is read as the driver reads it.
 execute_process(
   COMMAND ${MODALBENCH_NODE} --input-type=module -e
-    "import { createRequire } from 'node:module'; await import('./model.mjs'); console.log(createRequire(process.cwd() + '/')('cannon-es/package.json').version);"
+    "import { createRequire } from 'node:module'; await import('./model.mjs');
+console.log(createRequire(process.cwd() + '/')('cannon-es/package.json').version);"
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
   OUTPUT_VARIABLE cannon_version OUTPUT_STRIP_TRAILING_WHITESPACE
   RESULT_VARIABLE cannon_failed ERROR_QUIET)

@@ -20,7 +20,8 @@ namespace {
 
 using modalbench::testing::info_value;
 
-BuildResult build(const std::string& variant, const Scenario& s, const EngineOptions& options = {}) {
+BuildResult build(const std::string& variant, const Scenario& s,
+                  const EngineOptions& options = {}) {
   const EngineVariant ev = find_variant("cannon:" + variant);
   BuildResult b = ev.engine->build(s, *ev.variant, s.dt, options);
   EXPECT_TRUE(b.simulation) << b.refusal;
@@ -55,7 +56,9 @@ double max_theta_difference(const RunResult& a, const RunResult& b) {
 
 // The bob's inertia about its centre, as the solver's world-frame inverse
 // inertia gives it (the info's bob_inertia_cm).
-double solver_inertia(const BuildResult& b) { return std::stod(info_value(b.info, "bob_inertia_cm")); }
+double solver_inertia(const BuildResult& b) {
+  return std::stod(info_value(b.info, "bob_inertia_cm"));
+}
 
 // Trap (box inertia, README): cannon-es gives a body the inertia of its
 // shapes' bounding box, 2/3 m r^2 for a sphere, not 2/5 m r^2. `default`
@@ -171,8 +174,7 @@ TEST(CannonTest, CartStaysOnItsRailExactly) {
 
 // The version is cannon-es's: the package's version is the engine's own.
 TEST(CannonTest, VersionIsCannonEss) {
-  EXPECT_EQ(info_value(build("default", find_scenario("paper")).info, "engine_version"),
-            "0.20.0");
+  EXPECT_EQ(info_value(build("default", find_scenario("paper")).info, "engine_version"), "0.20.0");
 }
 
 }  // namespace
