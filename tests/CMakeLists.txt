@@ -82,7 +82,8 @@ target_link_libraries(frf_test PRIVATE modalbench::frf)
 # (run with Debian's python3, not one earlier in PATH) against core's own
 # schemes, and docs/results-format.md against the files the code writes.
 find_program(MODALBENCH_DEBIAN_PYTHON3_SCORE python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
-modalbench_cli_test(score_test score/score_test.cc score/results_format_test.cc)
+modalbench_cli_test(score_test score/score_test.cc score/results_format_test.cc
+  score/declared_test.cc)
 target_link_libraries(score_test PRIVATE modalbench::score)
 target_compile_definitions(score_test PRIVATE MODALBENCH_PYTHON3="${MODALBENCH_DEBIAN_PYTHON3_SCORE}")
 
@@ -136,6 +137,16 @@ foreach(name IN LISTS MODALBENCH_ENGINES)
 endforeach()
 modalbench_test(engines_test ${engine_tests})
 target_link_libraries(engines_test PRIVATE modalbench::run fmt::fmt)
+# The harness's side of external engines, on a test engine whose driver
+# takes core's own step (tests/engines/external/fixture/; needs only Node).
+find_program(MODALBENCH_TEST_NODE node)
+if(MODALBENCH_TEST_NODE)
+  modalbench_test(external_engine_test engines/external/external_engine_test.cc)
+  target_link_libraries(external_engine_test PRIVATE modalbench::run modalbench::engine_external
+    fmt::fmt)
+  target_compile_definitions(external_engine_test PRIVATE
+    MODALBENCH_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/engines/external/fixture")
+endif()
 
 # The stability boundary: its search on core's own schemes against the
 # theory (the library directly) and `modalbench stability` through the binary.
