@@ -14,6 +14,7 @@ option(MODALBENCH_WITH_CHIPMUNK "Build the Chipmunk adapter (Debian: libchipmunk
 # drives, from the npm registry (scripts/install-deps.sh installs Node and
 # their packages).
 option(MODALBENCH_WITH_MUJOCO3 "Build the MuJoCo 3 external engine (Node, npm mujoco-js)" ON)
+option(MODALBENCH_WITH_CANNON "Build the cannon-es external engine (Node, npm cannon-es)" ON)
 
 # The interface every adapter implements, and its helpers.
 add_library(modalbench_engine_api engine.cc)
@@ -53,6 +54,7 @@ macro(modalbench_external_engine name option)
   endif()
 endmacro()
 modalbench_external_engine(mujoco3 MODALBENCH_WITH_MUJOCO3)
+modalbench_external_engine(cannon MODALBENCH_WITH_CANNON)
 
 # For tests/: each engine's own tests/engines/<name>_test.cc joins the suite.
 set(MODALBENCH_ENGINES ${MODALBENCH_ENGINES} ${MODALBENCH_EXTERNAL_ENGINES} PARENT_SCOPE)
