@@ -15,7 +15,9 @@ export const kCannonDefaults = {
 
 // Each variant's settings: `default` is cannon-es as a user gets it;
 // `converged` gives the bob its true inertia, no body damping, and a rigid
-// hinge solved to convergence.
+// hinge solved to convergence: the solver iterates until an iteration
+// changes the impulses by less than `tolerance` (the work a step needs
+// grows with the swing's amplitude), `iterations` being only a cap.
 export const kVariants = {
   default: {
     ...kCannonDefaults,
@@ -23,8 +25,8 @@ export const kVariants = {
     true_inertia: 0,
   },
   converged: {
-    iterations: 1000,
-    tolerance: 0,
+    iterations: 5000,
+    tolerance: 1e-13,
     damping: 0,
     stiffness: 1e30,
     relaxation: kCannonDefaults.relaxation,
@@ -233,7 +235,9 @@ export function build(request) {
   sim.setState(request.state);
   const info = {
     precision: "double (JavaScript numbers)",
-    solver: `GSSolver, ${settings.iterations} iterations, tolerance ${settings.tolerance}`,
+    solver:
+      `GSSolver, until an iteration's impulse change is below ${settings.tolerance} N s, ` +
+      `at most ${settings.iterations} iterations`,
     hinge_spook: `stiffness ${settings.stiffness}, relaxation ${settings.relaxation}, step ${
       settings.spook_at_dt ? "the world's dt" : "1/60 s (cannon-es's)"
     }`,

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <initializer_list>
+#include <span>
 #include <string>
 
 #include <fmt/format.h>
@@ -19,6 +21,10 @@ namespace modalbench {
 namespace {
 
 using modalbench::testing::info_value;
+
+Scenario scenario(const std::string& name, std::initializer_list<Override> overrides = {}) {
+  return find_scenario(name, std::span<const Override>(overrides.begin(), overrides.size()));
+}
 
 BuildResult build(const std::string& variant, const Scenario& s,
                   const EngineOptions& options = {}) {
@@ -106,13 +112,13 @@ TEST(CannonTest, DefaultBodyDampingIsAViscousDampingOfEveryBody) {
 
 // Trap (unconverged hinge, README): at cannon-es's 10 Gauss-Seidel
 // iterations the hinge does not converge: the bob leaves its circle and the
-// pendulum's frequency falls. `converged`'s 1000 iterations are converged:
-// 500 give the same trajectory to 1e-10 rad.
+// pendulum's frequency falls. `converged` iterates until an iteration
+// changes the impulses by less than 1e-13 N s: the same trajectory as 3000
+// iterations every step.
 TEST(CannonTest, HingeIsUnconvergedAtTenIterations) {
   const Scenario s = find_scenario("paper");
   const RunResult def = run_with("default", s, {});
   const RunResult conv = run_with("converged", s, {});
-  const RunResult fewer = run_with("converged", s, {{"iterations", "500"}});
   const RunResult ten = run_with("converged", s, {{"iterations", "10"}});
   ASSERT_TRUE(def.constraint_drift && conv.constraint_drift);
   const double def_ratio = def.measured.omega(0) / def.reference_fit.omega(0);
@@ -120,18 +126,41 @@ TEST(CannonTest, HingeIsUnconvergedAtTenIterations) {
   RecordProperty("default_omega1_ratio", fmt::format("{:.5f}", def_ratio));
   RecordProperty("converged_omega1_ratio", fmt::format("{:.7f}", conv_ratio));
   RecordProperty("default_pivot_drift", fmt::format("{:.3e}", def.constraint_drift->pivot));
-  EXPECT_LT(def_ratio, 0.98);
+  EXPECT_LT(def_ratio, 0.96);
   EXPECT_NEAR(conv_ratio, 1.0, 1e-4);
-  EXPECT_GT(def.constraint_drift->pivot, 1e-4);
+  EXPECT_GT(def.constraint_drift->pivot, 4e-4);
   EXPECT_LT(conv.constraint_drift->pivot, 1e-6);
-  EXPECT_LT(max_theta_difference(fewer, conv), 1e-10);
   EXPECT_GT(max_theta_difference(ten, conv), 1e-2);
+  const Scenario two = scenario("paper", {{"duration", "2"}});
+  const double from_fixed = max_theta_difference(
+      run_with("converged", two, {}),
+      run_with("converged", two, {{"iterations", "3000"}, {"tolerance", "0"}}));
+  RecordProperty("converged_from_3000_iterations", fmt::format("{:.3e}", from_fixed));
+  EXPECT_LT(from_fixed, 1e-11);
+}
+
+// Trap (unconverged hinge, README): the solver converges the slower the
+// wider the swing (the pivot's rows grow more nearly parallel in the
+// solver's metric): over the first 0.2 s, 1000 iterations are `converged`
+// exactly at 5 degrees, where no step needs more, and leave the hinge
+// unconverged at 60 degrees.
+TEST(CannonTest, SolverConvergesSlowerAtLargeAmplitude) {
+  const EngineOptions capped = {{"iterations", "1000"}};
+  const Scenario small = scenario("paper", {{"duration", "0.2"}});
+  const Scenario large = scenario("large-amplitude", {{"duration", "0.2"}});
+  const double at_small =
+      max_theta_difference(run_with("converged", small, capped), run_with("converged", small, {}));
+  const double at_large =
+      max_theta_difference(run_with("converged", large, capped), run_with("converged", large, {}));
+  RecordProperty("capped_at_1000_from_converged_5deg", fmt::format("{:.3e}", at_small));
+  RecordProperty("capped_at_1000_from_converged_60deg", fmt::format("{:.3e}", at_large));
+  EXPECT_EQ(at_small, 0.0);
+  EXPECT_GT(at_large, 1e-6);
 }
 
 // Trap (solver tolerance, README): GSSolver stops when an iteration's summed
 // impulse change falls below its tolerance, 1e-7 N s by default, an absolute
-// figure, before the hinge has converged here. `converged` iterates to the
-// end (tolerance 0).
+// figure, before the hinge has converged here. `converged` stops at 1e-13.
 TEST(CannonTest, DefaultToleranceStopsTheSolverShortOfConvergence) {
   const Scenario s = find_scenario("paper");
   const RunResult conv = run_with("converged", s, {});
@@ -139,6 +168,22 @@ TEST(CannonTest, DefaultToleranceStopsTheSolverShortOfConvergence) {
   const double d = max_theta_difference(tolerant, conv);
   RecordProperty("tolerance_1e-7_from_converged", fmt::format("{:.3e}", d));
   EXPECT_GT(d, 1e-7);
+}
+
+// What `default` changes (its model_deviation) is cannon-es's defaults and
+// nothing else: it is `converged` with each of them set back, bit for bit.
+TEST(CannonTest, DefaultIsConvergedWithCannonsDefaults) {
+  const Scenario s = find_scenario("paper");
+  const RunResult def = run_with("default", s, {});
+  const RunResult set_back = run_with("converged", s,
+                                      {{"iterations", "10"},
+                                       {"tolerance", "1e-7"},
+                                       {"damping", "0.01"},
+                                       {"stiffness", "1e7"},
+                                       {"relaxation", "4"},
+                                       {"spook_at_dt", "0"},
+                                       {"true_inertia", "0"}});
+  EXPECT_EQ(def.trajectory.q, set_back.trajectory.q);
 }
 
 // Trap (soft hinge, README): cannon-es's equations are SPOOK constraints,
