@@ -16,6 +16,7 @@ option(MODALBENCH_WITH_CHIPMUNK "Build the Chipmunk adapter (Debian: libchipmunk
 option(MODALBENCH_WITH_MUJOCO3 "Run MuJoCo 3 (npm mujoco-js; Node)" ON)
 option(MODALBENCH_WITH_JOLT "Run Jolt Physics (npm jolt-physics; Node)" ON)
 option(MODALBENCH_WITH_RAPIER "Run Rapier (npm @dimforge/rapier3d-compat; Node)" ON)
+option(MODALBENCH_WITH_CANNON "Run cannon-es (npm cannon-es; Node)" ON)
 
 # The interface every adapter implements, and its helpers.
 add_library(modalbench_engine_api engine.cc)
@@ -57,6 +58,7 @@ endmacro()
 modalbench_external_engine(mujoco3 MODALBENCH_WITH_MUJOCO3)
 modalbench_external_engine(jolt MODALBENCH_WITH_JOLT)
 modalbench_external_engine(rapier MODALBENCH_WITH_RAPIER)
+modalbench_external_engine(cannon MODALBENCH_WITH_CANNON)
 
 # For tests/: each engine's own tests/engines/<name>_test.cc joins the suite.
 set(MODALBENCH_ENGINES ${MODALBENCH_ENGINES} ${MODALBENCH_EXTERNAL_ENGINES} PARENT_SCOPE)
