@@ -12,23 +12,26 @@ Json to_json(const VariantInfo& v) {
   for (const OptionRange& o : v.options) {
     options.push_back({{"name", o.name}, {"min", o.min}, {"max", o.max}, {"whole", o.whole}});
   }
-  return {{"engine", v.engine},
-          {"variant", v.variant},
-          {"engine_version", text_or_null(v.engine_version)},
-          {"precision", text_or_null(v.precision)},
-          {"scheme", text_or_null(v.scheme)},
-          {"damping", text_or_null(v.damping)},
-          {"nominal_order", optional_json(v.nominal_order)},
-          {"accuracy", optional_json(v.accuracy)},
-          {"unconverged_solver", optional_json(v.unconverged_solver)},
-          {"options", options},
-          {"description", text_or_null(v.description)}};
+  Json j = {{"engine", v.engine},
+            {"variant", v.variant},
+            {"engine_version", text_or_null(v.engine_version)},
+            {"precision", text_or_null(v.precision)},
+            {"scheme", text_or_null(v.scheme)},
+            {"damping", text_or_null(v.damping)},
+            {"nominal_order", optional_json(v.nominal_order)},
+            {"accuracy", optional_json(v.accuracy)},
+            {"unconverged_solver", optional_json(v.unconverged_solver)},
+            {"options", options},
+            {"description", text_or_null(v.description)}};
+  if (!v.family.empty()) j["family"] = v.family;
+  return j;
 }
 
 VariantInfo read_variant_info(const JsonField& j) {
   VariantInfo v;
   v.engine = j["engine"].string();
   v.variant = j["variant"].string();
+  v.family = j.string_or_empty("family");
   v.engine_version = j.string_or_empty("engine_version");
   v.precision = j.string_or_empty("precision");
   if (!v.precision.empty() && v.precision != "double" && v.precision != "float") {

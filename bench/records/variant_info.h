@@ -25,7 +25,11 @@ struct OptionRange {
 /// were recorded, a tool that does not declare them): unknown, never
 /// guessed.
 struct VariantInfo {
-  std::string engine;          ///< "mujoco", or an external tool's name
+  std::string engine;  ///< "mujoco", or an external tool's name
+  /// The engine this one is a version of ("mujoco" for mujoco3), so that
+  /// readers set the two side by side; "" for its own name (and in results
+  /// written before it was recorded).
+  std::string family;
   std::string variant;         ///< "rk4"
   std::string engine_version;  ///< the engine library's own version
   std::string precision;       ///< "double" or "float"
@@ -41,12 +45,14 @@ struct VariantInfo {
   std::string description;                 ///< one line
 
   std::string full_name() const { return engine + ":" + variant; }
+  /// The family, or the engine's own name when it declares none.
+  const std::string& family_name() const { return family.empty() ? engine : family; }
   /// Whether it chooses its own steps (its error does not follow dt^order);
   /// nullopt when unknown.
   std::optional<bool> accuracy_controlled() const;
 };
 
-/// The JSON object of `v`: unknown fields as null.
+/// The JSON object of `v`: unknown fields as null; "family" only when it has one.
 Json to_json(const VariantInfo& v);
 
 /// Reads a VariantInfo written by to_json; absent or null fields are

@@ -253,6 +253,7 @@ VariantInfo describe(const EngineVariant& ev) {
   const Variant& v = *ev.variant;
   VariantInfo d;
   d.engine = std::string(ev.engine->name);
+  d.family = std::string(ev.engine->family);
   d.variant = std::string(v.name);
   d.engine_version = ev.engine->version();
   d.precision = v.precision == Precision::kFloat ? "float" : "double";
