@@ -18,6 +18,12 @@ namespace {
 // The adapter's step may cost this much more than the engine's own.
 constexpr double kOverheadLimit = 1.03;
 
+// The mark of a variant timed by its engine's driver, and its footnote.
+constexpr const char* kDriverMark = " \u2020";
+constexpr const char* kDriverNote =
+    "\u2020 measured by the engine's driver, in its own process: its own stepping loop's time "
+    "per step, not Google Benchmark's around the adapter (docs/timing.md)";
+
 std::string ns_text(const BenchmarkTiming* t) {
   if (t == nullptr) return "-";
   if (!t->error.empty()) return "error";
@@ -72,12 +78,15 @@ int run_timing(const TimingOptions& options) {
   Json rows = Json::array();
   std::string table;
   int over = 0;
+  int drivers = 0;
   for (const std::string& v : variants) {
     const BenchmarkTiming* step = r.find("step", v, "paper");
     const BenchmarkTiming* readback = r.find("step_readback", v, "paper");
     const BenchmarkTiming* engine = r.find("engine_step", v, "paper");
     const double q = side_by_side(r.find("overhead", v, "paper"));
     const bool too_much = std::isfinite(q) && q > kOverheadLimit;
+    const bool driver = driver_timed(r, v);
+    drivers += driver ? 1 : 0;
     over += too_much ? 1 : 0;
     // (max - min) / median over the repetitions: the noise a ratio is read
     // against.
@@ -92,9 +101,10 @@ int run_timing(const TimingOptions& options) {
                     {"readback_over_engine", number_or_null(ratio(readback, engine))},
                     {"step_over_engine_side_by_side", number_or_null(q)},
                     {"repetitions", step ? step->repetitions : 0},
-                    {"error", step ? step->error : ""}});
-    table += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", v, ns_text(step),
-                         ns_text(readback), ns_text(engine),
+                    {"error", step ? step->error : ""},
+                    {"driver_timed", driver}});
+    table += fmt::format("| {}{} | {} | {} | {} | {} | {} | {} |\n", v, driver ? kDriverMark : "",
+                         ns_text(step), ns_text(readback), ns_text(engine),
                          std::isfinite(spread) ? fmt::format("{:.1f} %", 100 * spread) : "-",
                          std::isfinite(q) ? fmt::format("{:.3f}", q) : "-",
                          too_much ? fmt::format("over {:.0f} %", 100 * (kOverheadLimit - 1)) : "");
@@ -102,7 +112,8 @@ int run_timing(const TimingOptions& options) {
   if (!options.csv.empty()) {
     write_csv(options.csv,
               {"variant", "step_ns", "step_readback_ns", "engine_step_ns", "step_over_engine",
-               "readback_over_engine", "step_over_engine_side_by_side", "repetitions", "error"},
+               "readback_over_engine", "step_over_engine_side_by_side", "repetitions", "error",
+               "driver_timed"},
               rows);
   }
 
@@ -115,6 +126,7 @@ int run_timing(const TimingOptions& options) {
       "| variant | step | step + read-back | engine's own step | step's spread | step / engine, "
       "side by side | |\n");
   fmt::print("|---|---:|---:|---:|---:|---:|---|\n{}", table);
+  if (drivers > 0) fmt::print("\n{}.\n", kDriverNote);
   fmt::print("\nThe cost floor (core's integrators on the same equations), CPU ns per step:\n\n");
   fmt::print("| scenario | rk4 | semi-implicit-euler |\n|---|---:|---:|\n");
   for (const BenchmarkTiming& t : timings) {

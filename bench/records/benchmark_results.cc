@@ -277,10 +277,20 @@ BenchmarkResults read_benchmark_results(const std::string& path) {
         if (!t.counters.contains(key)) t.counters[key] = median(values);
       }
     }
+    // The counter's median over the repetitions: a run's benchmarks either
+    // all carry it or none does.
+    const auto driver = t.counters.find("driver_timed");
+    t.driver_timed = driver != t.counters.end() && driver->second == 1.0;
     r.timings.push_back(std::move(t));
   }
   read_load_averages(r, context);
   return r;
+}
+
+bool driver_timed(const BenchmarkResults& bench, std::string_view subject) {
+  return std::any_of(bench.timings.begin(), bench.timings.end(), [&](const BenchmarkTiming& t) {
+    return t.subject == subject && t.driver_timed;
+  });
 }
 
 std::optional<double> tie_allowance_ns(const BenchmarkTiming& a, const BenchmarkTiming& b) {

@@ -45,6 +45,10 @@ struct BenchmarkTiming {
   /// the median over the repetitions like the time.
   std::map<std::string, double> counters;
   std::string error;  ///< Google Benchmark's error_message (refused, diverged); empty if none
+  /// Timed by an external engine's driver in its own process, over its own
+  /// stepping loop (the "driver_timed" counter is 1), not by Google
+  /// Benchmark around the adapter: docs/timing.md says what it includes.
+  bool driver_timed = false;
 };
 
 struct BenchmarkResults {
@@ -68,6 +72,10 @@ struct BenchmarkResults {
   const BenchmarkTiming* find(std::string_view kind, std::string_view subject,
                               std::string_view scenario, double dt = 0.0) const;
 };
+
+/// Whether any timing of `subject` ("mujoco3:euler") was timed by its
+/// engine's driver.
+bool driver_timed(const BenchmarkResults& bench, std::string_view subject);
 
 /// Whether two timings can be told apart (docs/timing.md, "Repetitions, spread and ties").
 enum class Tie {

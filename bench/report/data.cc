@@ -99,6 +99,16 @@ const BenchmarkTiming* step_timing(const Report& r, const VariantData& v) {
   return t != nullptr && std::isfinite(t->ns_per_step) ? t : nullptr;
 }
 
+std::string timed_name(const Report& r, const std::string& full) {
+  return r.bench && driver_timed(*r.bench, full) ? full + kDriverMark : full;
+}
+
+bool any_driver_timed(const Report& r) {
+  return r.bench && std::any_of(r.variants.begin(), r.variants.end(), [&](const VariantData& v) {
+           return driver_timed(*r.bench, v.full);
+         });
+}
+
 std::vector<WorkPoint> work_points(const Report& r, const VariantData& v) {
   std::vector<WorkPoint> out;
   if (!r.bench) return out;

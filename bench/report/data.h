@@ -135,6 +135,19 @@ std::string order_text(const ConvergenceRow* c);
 /// when there is none or it reported an error.
 const BenchmarkTiming* step_timing(const Report& r, const VariantData& v);
 
+/// The mark of a variant whose timings its engine's driver measured, in
+/// its own process (an external engine's), and the footnote that says so.
+inline constexpr const char* kDriverMark = " \u2020";
+inline constexpr const char* kDriverNote =
+    "\u2020 Measured by the engine's driver, in its own process: the time per step of its own "
+    "stepping loop, not Google Benchmark's around the adapter in modalbench-bench (an external "
+    "engine's; docs/timing.md).";
+/// `full` ("mujoco3:euler"), marked when the benchmark's timings of it were
+/// measured by its engine's driver.
+std::string timed_name(const Report& r, const std::string& full);
+/// Whether the benchmark has a variant of the sweep its driver timed.
+bool any_driver_timed(const Report& r);
+
 /// One work-precision point of a variant.
 struct WorkPoint {
   double cost, error, dt;

@@ -373,7 +373,7 @@ void timing_table(Document& doc, const Report& r) {
     };
     const BenchmarkTiming* any = r.bench->find("step", v.full, r.scenario, r.dt);
     t.rows.push_back(
-        {v.full,
+        {timed_name(r, v.full),
          s ? number(sig(s->ns_per_step, 4)) : (any ? ns(any) : Cell("no timing", Cell::Tone::kBad)),
          spread(s), ns(rb), ns(es), s ? number(sci(s->ns_per_step * 1e-9 / r.dt)) : Cell("-"),
          v.row ? number(sig(measured(*v.row, &Measured::ns_per_step), 4)) : Cell("-")});
@@ -390,6 +390,7 @@ void timing_table(Document& doc, const Report& r) {
                         "running in parallel, for comparison)",
                         r.scenario, dt_str(r.dt)),
             std::move(t));
+  if (any_driver_timed(r)) doc.paragraph(kDriverNote);
   if (const std::string busy = busy_machine(r); !busy.empty()) doc.paragraph(busy);
 }
 

@@ -160,8 +160,9 @@ void cost_section(Document& doc, const Report& r) {
       }
       if (!evaluations) t.header.push_back("efficiency (1/rad) at the scenario's dt");
       for (const VariantCost* c : rows) {
+        // Evaluations are counted by the harness, not timed: no mark there.
         std::vector<Cell> row = {
-            Cell(full_name(*c)),
+            Cell(evaluations ? full_name(*c) : timed_name(r, full_name(*c))),
             number(std::isfinite(c->evaluations_per_step) ? sig(c->evaluations_per_step, 4) : "-")};
         for (std::size_t i = 0; i < best.size(); ++i) {
           row.push_back(target_cell(c->targets[i], evaluations, best[i]));
@@ -187,6 +188,7 @@ void cost_section(Document& doc, const Report& r) {
       }
     }
   }
+  if (any_driver_timed(r)) doc.paragraph(kDriverNote);
   if (!single.empty()) {
     findings.push_back(fmt::format(
         "No table for {}: the benchmark timed no variant there at two or more of the sweep's "
