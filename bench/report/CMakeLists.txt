@@ -25,9 +25,11 @@ add_library(modalbench_report STATIC
   sections_frf.cc
   sections_stability.cc
   sections_verdict.cc
+  sections_versions.cc
   sections_words.cc
   system.cc
   verdict.cc
+  versions.cc
 )
 add_library(modalbench::report ALIAS modalbench_report)
 target_link_libraries(modalbench_report

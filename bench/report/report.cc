@@ -20,6 +20,7 @@
 #include "bench/report/ranking.h"
 #include "bench/report/sections.h"
 #include "bench/report/verdict.h"
+#include "bench/report/versions.h"
 #include "core/error.h"
 
 namespace modalbench::report {
@@ -177,7 +178,8 @@ void folded(Document& doc, const std::string& summary, Section&& section) {
 // Every section of the page, in order.
 void build_document(Document& doc, Plotter& plot, const Report& r, const Options& o,
                     const std::optional<compare::Comparison>& baseline,
-                    const std::vector<FrfResult>& frfs, const Verdict& verdict) {
+                    const std::vector<FrfResult>& frfs, const Verdict& verdict,
+                    const std::vector<VersionPair>& versions) {
   const Ranking ranking = r.work ? rank_engines(r) : Ranking{};
   verdict_section(doc, verdict);
   doc.paragraph(
@@ -212,6 +214,7 @@ void build_document(Document& doc, Plotter& plot, const Report& r, const Options
   folded(doc, "Numerical damping of every variant (show)", [&] { damping_section(doc, r, plot); });
   folded(doc, "Float against double: the same schemes in both precisions (show)",
          [&] { precision_section(doc, r, plot); });
+  versions_section(doc, r, versions);
   stability_section(doc, r, plot);
   frf_section(doc, frfs, plot);
   cost_sections(doc, plot, r);
@@ -281,6 +284,7 @@ void write_report(const Options& o) {
   const Report r = collect(std::move(results), std::move(bench));
 
   const Verdict verdict = make_verdict(r, focus_stability(r));
+  const std::vector<VersionPair> versions = version_pairs(r);
 
   // Held while the folder is being built, so that SIGINT or SIGTERM kill
   // gnuplot and remove the folder (its destructor) on the way out.
@@ -295,7 +299,7 @@ void write_report(const Options& o) {
   }
   Document doc(
       fmt::format("modalbench report: {} engines on the pendulum-spring-cart", r.engines.size()));
-  build_document(doc, plot, r, o, baseline, frfs, verdict);
+  build_document(doc, plot, r, o, baseline, frfs, verdict, versions);
   plot.draw();
 
   Json missing = Json::array();
@@ -304,6 +308,7 @@ void write_report(const Options& o) {
   write_pages(folder, doc);
   Json report = report_json(doc, r, o, missing);
   report["verdict"] = to_json(verdict);
+  report["versions"] = to_json(versions, r.trajectory_digits);
   write_json((folder.temp() / "report.json").string(), report);
   InterruptGuard::check();
   folder.commit();
