@@ -56,7 +56,7 @@ endif()
 find_package(Git REQUIRED)
 target_compile_definitions(sweep_test PRIVATE MODALBENCH_GIT="${GIT_EXECUTABLE}")
 # Two runs compared: modalbench compare and the report's baseline section.
-modalbench_cli_test(compare_test compare/compare_test.cc)
+modalbench_cli_test(compare_test compare/compare_test.cc compare/compare_variants_test.cc)
 # The adversarial suite (tests/adversarial/): the tool run as a careless or
 # hostile user would, one binary per class of input; each test asserts the
 # exit code, the one-line message, and that every file the user had is still
@@ -91,7 +91,7 @@ target_compile_definitions(score_test PRIVATE MODALBENCH_PYTHON3="${MODALBENCH_D
 modalbench_cli_test(report_test report/report_test.cc report/document_test.cc
   report/precision_section_test.cc report/verdict_test.cc report/figures_test.cc
   report/damping_section_test.cc report/stability_section_test.cc
-  report/model_page_test.cc)
+  report/model_page_test.cc report/versions_test.cc)
 target_link_libraries(report_test PRIVATE modalbench::report)
 target_compile_definitions(report_test PRIVATE MODALBENCH_CHROMIUM="${CHROMIUM_EXECUTABLE}")
 

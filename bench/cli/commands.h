@@ -170,6 +170,7 @@ int run_stability(const StabilityOptions& options);
 struct CompareOptions {
   std::string before, after;              ///< results folders
   std::string bench_before, bench_after;  ///< modalbench-bench JSONs, both or neither
+  std::string variants;                   ///< "BEFORE,AFTER": two variants compared, or empty
   std::string tolerance = "1e-6";         ///< relative; text, so that a bad one is named
   std::string out;                        ///< folder for compare.md and compare.json, or empty
   int limit = 40;                         ///< rows of each table on stdout; 0: all

@@ -32,6 +32,21 @@ void write_out(const std::string& out, const compare::Comparison& c) {
   folder.commit();
 }
 
+// --variants BEFORE,AFTER into the comparison's two variants.
+void take_variants(const std::string& text, compare::Options& options) {
+  if (text.empty()) return;
+  const std::size_t comma = text.find(',');
+  if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos || comma == 0 ||
+      comma + 1 == text.size()) {
+    throw InputError(
+        fmt::format("--variants {}: give two variants, BEFORE,AFTER (e.g. --variants "
+                    "mujoco:euler,mujoco3:euler)",
+                    text));
+  }
+  options.variant_before = text.substr(0, comma);
+  options.variant_after = text.substr(comma + 1);
+}
+
 }  // namespace
 
 int run_compare(const CompareOptions& o) {
@@ -46,6 +61,7 @@ int run_compare(const CompareOptions& o) {
         "--tolerance {}: must be a relative tolerance, a number >= 0 (default 1e-6)", o.tolerance));
   }
   options.tolerance = tolerance;
+  take_variants(o.variants, options);
   if (o.limit < 0) throw InputError(fmt::format("--limit {}: must be >= 0 (0: all)", o.limit));
   if (!o.out.empty()) check_output_folder(o.out, "compare");  // before the work
   const compare::Comparison c = compare::compare_runs(options);
@@ -75,6 +91,12 @@ Command add_compare_command(CLI::App& app) {
       ->type_name("B.json");
   compare->add_option("--bench-after", o->bench_after, "modalbench-bench's JSON of the later run")
       ->type_name("A.json");
+  compare
+      ->add_option("--variants", o->variants,
+                   "Compare two variants instead of each run's variants with themselves: the "
+                   "before run's and the after run's (the folders may be the same), their jobs "
+                   "matched by scenario and dt")
+      ->type_name("BEFORE,AFTER");
   compare
       ->add_option("--tolerance", o->tolerance,
                    "Relative change beyond which a metric is worse (default 1e-6)")

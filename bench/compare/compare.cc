@@ -41,6 +41,19 @@ void check_options(const Options& o) {
         o.bench_before.empty() ? "--bench-after " + o.bench_after
                                : "--bench-before " + o.bench_before));
   }
+  if (o.variant_before.empty() != o.variant_after.empty()) {
+    throw InputError(
+        "--variants: give two variants, the before run's and the after run's "
+        "(e.g. --variants mujoco:euler,mujoco3:euler)");
+  }
+  for (const std::string& v : {o.variant_before, o.variant_after}) {
+    const std::size_t colon = v.find(':');
+    if (!v.empty() && (colon == 0 || colon == std::string::npos || colon + 1 == v.size() ||
+                       v.find(':', colon + 1) != std::string::npos)) {
+      throw InputError(fmt::format(
+          "--variants {}: not a variant: give engine:variant, as modalbench list names it", v));
+    }
+  }
 }
 
 }  // namespace
@@ -52,9 +65,11 @@ Comparison compare_runs(const Options& o) {
   c.after_dir = o.after;
   c.bench_before = o.bench_before;
   c.bench_after = o.bench_after;
+  c.variant_before = o.variant_before;
+  c.variant_after = o.variant_after;
   c.tolerance = o.tolerance;
-  const detail::Run before = detail::read_run(o.before, "BEFORE_DIR", c.problems);
-  const detail::Run after = detail::read_run(o.after, "AFTER_DIR", c.problems);
+  const detail::Run before = detail::read_run(o.before, "BEFORE_DIR", c.problems, o.variant_before);
+  const detail::Run after = detail::read_run(o.after, "AFTER_DIR", c.problems, o.variant_after);
   std::optional<BenchmarkResults> bb, ba;
   if (!o.bench_before.empty()) {
     bb = read_benchmark_results(o.bench_before);

@@ -22,7 +22,11 @@ namespace modalbench::compare {
 struct Options {
   std::string before, after;              ///< results folders of two sweeps
   std::string bench_before, bench_after;  ///< modalbench-bench JSONs, both or neither
-  double tolerance = 1e-6;                ///< relative
+  /// Two variants compared ("mujoco:euler" in `before`, "mujoco3:euler" in
+  /// `after`; the folders may be the same), both or neither; neither: every
+  /// variant of each run against itself in the other.
+  std::string variant_before, variant_after;
+  double tolerance = 1e-6;  ///< relative
 };
 
 /// The size of a change, |log10(|after| / |before|)| (decades): symmetric
@@ -33,7 +37,8 @@ double change_decades(double before, double after);
 /// Compares the runs. Throws InputError naming the folder or file: a folder
 /// that does not exist or is not a results folder (no manifest.json nor
 /// summary.json), a damaged manifest or summary, one benchmark JSON without
-/// the other, a tolerance that is not a number >= 0.
+/// the other, a tolerance that is not a number >= 0, one variant without the
+/// other, a variant with no job in its folder (naming the folder's variants).
 Comparison compare_runs(const Options& o);
 
 /// compare.md: the same as Markdown, every changed metric listed.

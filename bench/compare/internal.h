@@ -41,6 +41,9 @@ struct JobSystem {
 // A results folder, read (run.cc).
 struct Run {
   std::string dir;
+  // compare --variants: the one variant of this run compared (its rows are
+  // the only ones read); "" for every variant.
+  std::string variant;
   std::optional<Manifest> manifest;           // none when there is none
   std::vector<VariantInfo> variants;          // as the manifest records them
   std::vector<SummaryRow> summary;            // rows
@@ -48,10 +51,19 @@ struct Run {
   std::map<std::string, JobSystem> systems;   // by job folder
 };
 
-// Reads the results folder `dir` (`which` names it in errors). A damaged or
-// missing file is an InputError naming it; a missing summary.json (a killed
-// sweep) is rebuilt from the job folders and listed in `problems`.
-Run read_run(const std::string& dir, const char* which, std::vector<std::string>& problems);
+// Reads the results folder `dir` (`which` names it in errors), only the
+// rows of `variant` when one is given. A damaged or missing file is an
+// InputError naming it, and so is a variant with no job there; a missing
+// summary.json (a killed sweep) is rebuilt from the job folders and listed
+// in `problems`.
+Run read_run(const std::string& dir, const char* which, std::vector<std::string>& problems,
+             const std::string& variant = "");
+
+// The name `after` gives the variant `before` calls `variant`: itself,
+// unless two variants are compared.
+inline std::string after_variant(const Run& after, const std::string& variant) {
+  return after.variant.empty() ? variant : after.variant;
+}
 
 // A text as the tables show it: "-" for none.
 inline std::string text_of(const std::optional<std::string>& v) { return v ? *v : "-"; }

@@ -178,15 +178,23 @@ void compare_orders(Comparison& c, const Run& before, const Run& after, double t
   const std::vector<ConvergenceRow> ca = sweep::convergence_rows(after.summary, after.variants);
   // A job in one run only is reported, never judged: nor is an order fitted
   // on it (the variant and scenario of each, with how many).
-  std::map<std::tuple<std::string, std::string, std::string>, int> unmatched;
-  for (const OnlyJob& o : c.only) ++unmatched[{o.job.engine, o.job.variant, o.job.scenario}];
+  // Two variants compared: each run's rows are its variant's alone, so the
+  // scenario says which rows go together.
+  const bool two_variants = !before.variant.empty();
+  using Key = std::tuple<std::string, std::string, std::string>;
+  auto key = [two_variants](const std::string& engine, const std::string& variant,
+                            const std::string& scenario) {
+    return two_variants ? Key{"", "", scenario} : Key{engine, variant, scenario};
+  };
+  std::map<Key, int> unmatched;
+  for (const OnlyJob& o : c.only) ++unmatched[key(o.job.engine, o.job.variant, o.job.scenario)];
   for (const ConvergenceRow& b : cb) {
     for (const ConvergenceRow& a : ca) {
-      if (!a.of(b.engine, b.variant, b.scenario)) continue;
+      if (key(a.engine, a.variant, a.scenario) != key(b.engine, b.variant, b.scenario)) continue;
       const double ob_ = b.observed_order.value_or(kNaN), oa_ = a.observed_order.value_or(kNaN);
       if (std::isnan(ob_) && std::isnan(oa_)) continue;
       const JobId id{b.engine, b.variant, b.scenario, kNaN};
-      if (const auto it = unmatched.find({b.engine, b.variant, b.scenario});
+      if (const auto it = unmatched.find(key(b.engine, b.variant, b.scenario));
           it != unmatched.end()) {
         c.notes.push_back(fmt::format(
             "{}: observed order not compared: {} of the jobs it is fitted on are in one run only",

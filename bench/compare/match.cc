@@ -29,22 +29,33 @@ std::vector<std::string> differing(const JobSystem& a, const JobSystem& b) {
 
 using Key = std::tuple<std::string, std::string, std::string, double>;
 
-Key key_of(const SummaryRow& row) { return Key{row.engine, row.variant, row.scenario, row.dt}; }
+// Two variants compared match their jobs by scenario and dt alone (each run
+// holds only its variant's rows).
+Key key_of(const SummaryRow& row, const Run& run) {
+  if (!run.variant.empty()) return Key{"", "", row.scenario, row.dt};
+  return Key{row.engine, row.variant, row.scenario, row.dt};
+}
+
+// Why a job of one run has no match in `other`.
+std::string unmatched_why(const Run& other) {
+  if (other.variant.empty()) return "not in the other run's matrix";
+  return fmt::format("{} has no job of this scenario and dt", other.variant);
+}
 
 }  // namespace
 
 std::vector<JobPair> match_jobs(Comparison& c, const Run& before, const Run& after) {
   std::map<Key, const SummaryRow*> in_after;
-  for (const SummaryRow& row : after.summary) in_after[key_of(row)] = &row;
+  for (const SummaryRow& row : after.summary) in_after[key_of(row, after)] = &row;
   std::set<Key> seen;
   std::vector<JobPair> pairs;
   for (const SummaryRow& row : before.summary) {
-    const Key k = key_of(row);
+    const Key k = key_of(row, before);
     seen.insert(k);
     const auto it = in_after.find(k);
     const JobId id = job_id(row);
     if (it == in_after.end()) {
-      c.only.push_back({id, "before", row.status, "not in the other run's matrix"});
+      c.only.push_back({id, "before", row.status, unmatched_why(after)});
       continue;
     }
     const SummaryRow& other = *it->second;
@@ -63,8 +74,8 @@ std::vector<JobPair> match_jobs(Comparison& c, const Run& before, const Run& aft
     pairs.emplace_back(&row, &other);
   }
   for (const SummaryRow& row : after.summary) {
-    if (seen.count(key_of(row)) == 0) {
-      c.only.push_back({job_id(row), "after", row.status, "not in the other run's matrix"});
+    if (seen.count(key_of(row, after)) == 0) {
+      c.only.push_back({job_id(row), "after", row.status, unmatched_why(before)});
     }
   }
   return pairs;

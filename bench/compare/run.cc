@@ -1,10 +1,12 @@
 // Reading a results folder for the comparison: the manifest, the summary's
 // rows, and each job's metrics and parameters.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "bench/compare/internal.h"
 #include "bench/sweep/spec.h"
@@ -28,11 +30,31 @@ JobMetrics read_job_metrics(const std::string& file) {
   return m;
 }
 
+// The rows of run.variant only; an InputError naming the folder and the
+// variants it has when it has none of it.
+void keep_variant(Run& run, const char* which) {
+  std::vector<std::string> names;
+  std::vector<SummaryRow> kept;
+  for (SummaryRow& row : run.summary) {
+    const std::string name = row.engine + ":" + row.variant;
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    if (name == run.variant) kept.push_back(std::move(row));
+  }
+  if (kept.empty()) {
+    throw InputError(fmt::format(
+        "--variants {}: {} {} has no job of it (its variants: {})", run.variant, which, run.dir,
+        names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
+  }
+  run.summary = std::move(kept);
+}
+
 }  // namespace
 
-Run read_run(const std::string& dir, const char* which, std::vector<std::string>& problems) {
+Run read_run(const std::string& dir, const char* which, std::vector<std::string>& problems,
+             const std::string& variant) {
   Run run;
   run.dir = dir;
+  run.variant = variant;
   const fs::path path(dir);
   std::error_code ec;
   if (!fs::exists(path, ec)) {
@@ -68,6 +90,7 @@ Run read_run(const std::string& dir, const char* which, std::vector<std::string>
     problems.push_back(
         fmt::format("{}: is missing; its rows were rebuilt from the job folders", summary_file));
   }
+  if (!variant.empty()) keep_variant(run, which);
   // Each job's system: from its metrics.json, else from the manifest's
   // matrix (a job that did not run has no metrics).
   std::map<std::string, JobSystem> from_matrix;

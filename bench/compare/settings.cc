@@ -50,6 +50,9 @@ void compare_versions(Comparison& c, const Run& before, const Run& after) {
                                    {"date", &Provenance::date}}) {
     c.versions.push_back({key, provenance_text(before, field), provenance_text(after, field)});
   }
+  if (!before.variant.empty()) {
+    c.versions.push_back({"variant", before.variant, after.variant});
+  }
   // Each engine's versions as its jobs recorded them.
   auto engine_versions = [](const Run& r) {
     std::map<std::string, std::set<std::string>> out;
@@ -62,13 +65,19 @@ void compare_versions(Comparison& c, const Run& before, const Run& after) {
   std::set<std::string> engines;
   for (const auto& [e, v] : vb) engines.insert(e);
   for (const auto& [e, v] : va) engines.insert(e);
-  for (const std::string& e : engines) {
-    auto joined = [&e](const std::map<std::string, std::set<std::string>>& m) {
-      const auto it = m.find(e);
-      return it == m.end() ? std::string("-") : fmt::format("{}", fmt::join(it->second, ", "));
-    };
-    c.versions.push_back({e + " engine_version", joined(vb), joined(va)});
+  auto joined = [](const std::map<std::string, std::set<std::string>>& m, const std::string& e) {
+    const auto it = m.find(e);
+    return it == m.end() ? std::string("-") : fmt::format("{}", fmt::join(it->second, ", "));
+  };
+  if (!before.variant.empty()) {
+    // Each run holds one variant's rows: its engine's version against the other's.
+    auto engine_of = [](const std::string& v) { return v.substr(0, v.find(':')); };
+    c.versions.push_back({"engine_version", joined(vb, engine_of(before.variant)),
+                          joined(va, engine_of(after.variant))});
+    return;
   }
+  for (const std::string& e : engines)
+    c.versions.push_back({e + " engine_version", joined(vb, e), joined(va, e)});
 }
 
 void compare_engine_info(Comparison& c, const JobId& id, const JobMetrics& before,
@@ -94,8 +103,10 @@ void compare_engine_options(Comparison& c, const Run& before, const Run& after,
   std::vector<SideBySide> options;
   for (const std::string& v : variants) {
     const std::string tb = options_text(options_of(before, v));
-    const std::string ta = options_text(options_of(after, v));
-    if (tb != "none" || ta != "none") options.push_back({v + " engine options", tb, ta});
+    const std::string ta = options_text(options_of(after, after_variant(after, v)));
+    const std::string what =
+        after.variant.empty() ? v : fmt::format("{} / {}", v, after_variant(after, v));
+    if (tb != "none" || ta != "none") options.push_back({what + " engine options", tb, ta});
   }
   c.settings.insert(c.settings.begin(), options.begin(), options.end());
 }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <set>
 
+#include <fmt/format.h>
+
 #include "bench/compare/internal.h"
 
 namespace modalbench::compare::detail {
@@ -23,15 +25,25 @@ void compare_benchmark_context(Comparison& c, const BenchmarkResults& before,
 }
 
 void compare_timing(Comparison& c, const BenchmarkResults& before, const BenchmarkResults& after) {
+  // Two variants compared: the before variant's benchmarks against the
+  // after variant's of the same kind, scenario and dt (no floor: it is neither's).
+  const bool two_variants = !c.variant_before.empty();
+  auto same = [&](const BenchmarkTiming& tb, const BenchmarkTiming& ta) {
+    if (!two_variants) return ta.name == tb.name;
+    return tb.subject == c.variant_before && ta.subject == c.variant_after && ta.kind == tb.kind &&
+           ta.scenario == tb.scenario &&
+           ta.name.substr(ta.name.find(ta.subject) + ta.subject.size()) ==
+               tb.name.substr(tb.name.find(tb.subject) + tb.subject.size());
+  };
   for (const BenchmarkTiming& tb : before.timings) {
     if (tb.kind != "step" && tb.kind != "step_readback" && tb.kind != "engine_step" &&
-        tb.kind != "floor") {
+        (tb.kind != "floor" || two_variants)) {
       continue;
     }
     for (const BenchmarkTiming& ta : after.timings) {
-      if (ta.name != tb.name) continue;
+      if (!same(tb, ta)) continue;
       TimingChange t;
-      t.name = tb.name;
+      t.name = two_variants ? fmt::format("{} vs {}", tb.name, ta.name) : tb.name;
       t.before_ns = tb.ns_per_step;
       t.after_ns = ta.ns_per_step;
       t.change_ns = t.after_ns - t.before_ns;

@@ -129,6 +129,21 @@ std::vector<std::vector<std::string>> timing_rows(const Comparison& c, std::size
   return rows;
 }
 
+// " (variant mujoco:euler)" after a run's folder when two variants are compared.
+std::string variant_note(const std::string& variant, bool markdown) {
+  if (variant.empty()) return "";
+  return markdown ? fmt::format(" (variant `{}`)", variant) : fmt::format(" (variant {})", variant);
+}
+
+// Where two variants are compared, what the job names mean.
+std::string variants_line(const Comparison& c) {
+  if (c.variant_before.empty()) return "";
+  return fmt::format(
+      "Two variants compared: {} against {}, their jobs matched by scenario and dt; each job is "
+      "named by {}.",
+      c.variant_before, c.variant_after, c.variant_before);
+}
+
 const std::vector<std::string> kMetricHeader = {"job",    "metric",   "before", "after",
                                                 "change", "relative", "verdict"};
 const std::vector<std::string> kTimingHeader = {"benchmark", "before ns", "after ns",
@@ -137,10 +152,13 @@ const std::vector<std::string> kTimingHeader = {"benchmark", "before ns", "after
 }  // namespace
 
 std::string comparison_markdown(const Comparison& c) {
-  std::string out = fmt::format(
-      "# modalbench compare\n\nBefore: `{}`{}  \nAfter: `{}`{}\n\n", c.before_dir,
-      c.bench_before.empty() ? "" : fmt::format(" (bench `{}`)", c.bench_before), c.after_dir,
-      c.bench_after.empty() ? "" : fmt::format(" (bench `{}`)", c.bench_after));
+  std::string out =
+      fmt::format("# modalbench compare\n\nBefore: `{}`{}{}  \nAfter: `{}`{}{}\n\n", c.before_dir,
+                  variant_note(c.variant_before, true),
+                  c.bench_before.empty() ? "" : fmt::format(" (bench `{}`)", c.bench_before),
+                  c.after_dir, variant_note(c.variant_after, true),
+                  c.bench_after.empty() ? "" : fmt::format(" (bench `{}`)", c.bench_after));
+  if (!c.variant_before.empty()) out += variants_line(c) + "\n\n";
   out += fmt::format("**{}.**\n\n{}.\n\n", verdict_line(c), counts_line(c));
   out += "## Versions\n\n" +
          md_table({"what", "before", "after", ""}, side_rows(c.versions, false)) + "\n";
@@ -194,8 +212,10 @@ std::string comparison_markdown(const Comparison& c) {
 }
 
 std::string comparison_text(const Comparison& c, std::size_t limit) {
-  std::string out =
-      fmt::format("compare: before {}\n         after  {}\n", c.before_dir, c.after_dir);
+  std::string out = fmt::format("compare: before {}{}\n         after  {}{}\n", c.before_dir,
+                                variant_note(c.variant_before, false), c.after_dir,
+                                variant_note(c.variant_after, false));
+  if (!c.variant_before.empty()) out += variants_line(c) + "\n";
   const auto versions = side_rows(c.versions, false);
   out += "versions:\n" + text_table({"what", "before", "after", ""}, versions);
   if (!c.settings.empty()) {

@@ -116,6 +116,9 @@ Json to_json(const Comparison& c) {
           {"after", c.after_dir},
           {"bench_before", text_or_null(c.bench_before)},
           {"bench_after", text_or_null(c.bench_after)},
+          {"variants", c.variant_before.empty()
+                           ? Json(nullptr)
+                           : Json{{"before", c.variant_before}, {"after", c.variant_after}}},
           {"tolerance", c.tolerance},
           {"worse", c.worse()},
           {"counts",
@@ -258,6 +261,13 @@ Comparison comparison_from_json(const Json& json, const std::string& file) {
   if (c.bench_before.empty() != c.bench_after.empty()) {
     j[c.bench_before.empty() ? "bench_before" : "bench_after"].fail(
         "a benchmark JSON when the other is given (both or neither)");
+  }
+  if (j.has("variants")) {
+    c.variant_before = j["variants"]["before"].string();
+    c.variant_after = j["variants"]["after"].string();
+    if (c.variant_before.empty() || c.variant_after.empty()) {
+      j["variants"].fail("both variants named, or null");
+    }
   }
   c.tolerance = j["tolerance"].number();
   if (!(c.tolerance >= 0.0) || !std::isfinite(c.tolerance)) j["tolerance"].fail("a number >= 0");

@@ -82,6 +82,10 @@ struct SideBySide {
 struct Comparison {
   std::string before_dir, after_dir;
   std::string bench_before, bench_after;  ///< "" when not given
+  /// `compare --variants`: the variant of each run compared ("mujoco:euler",
+  /// "mujoco3:euler"), its jobs matched by scenario and dt and each named by
+  /// the before variant; "" when every variant is compared with itself.
+  std::string variant_before, variant_after;
   double tolerance = 1e-6;
   std::vector<SideBySide> versions;  ///< modalbench, build, machine, engines, benchmark context
   /// Per variant in both runs: its engine options (as given) and every
