@@ -176,9 +176,6 @@ struct Variant {
 struct Engine {
   std::string_view name;         ///< "mujoco"
   std::string_view description;  ///< one line
-  /// The engine this is a version of ("mujoco" for mujoco3), so that reports
-  /// and compare set the two side by side; empty means its own name.
-  std::string_view family = {};
   std::span<const Variant> variants;
   /// Builds `scenario` at its initial state, to step by `dt`, with the
   /// variant's integrator. Throws InputError for an unknown option.
