@@ -117,6 +117,24 @@ TEST(CompareRecord, AComparisonWithoutBenchmarksOrChangesRoundTrips) {
   EXPECT_EQ(to_json(back), j);
 }
 
+// compare --variants records the two variants; a comparison of whole runs
+// has null there.
+TEST(CompareRecord, TheTwoVariantsComparedRoundTrip) {
+  Comparison c;
+  c.before_dir = c.after_dir = "a";
+  EXPECT_TRUE(to_json(c)["variants"].is_null());
+  c.variant_before = "mujoco:euler";
+  c.variant_after = "mujoco3:euler";
+  const Json j = to_json(c);
+  EXPECT_EQ(j["variants"]["after"], "mujoco3:euler");
+  const Comparison back = comparison_from_json(j, "compare.json");
+  EXPECT_EQ(back.variant_before, "mujoco:euler");
+  EXPECT_EQ(back.variant_after, "mujoco3:euler");
+  Json one = j;
+  one["variants"]["after"] = "";
+  EXPECT_THROW(comparison_from_json(one, "compare.json"), InputError);
+}
+
 TEST(CompareRecord, ReadsTheFileItNames) {
   const fs::path dir = fs::temp_directory_path() / "modalbench-compare-record-test";
   fs::create_directories(dir);

@@ -82,6 +82,23 @@ TEST(RecordsTest, UnknownVariantFieldsStayUnknown) {
   EXPECT_EQ(to_json(v)["precision"], nullptr);
 }
 
+// A family is written only when the variant has one, so that results of
+// engines that are no version of another (and older results) read the same.
+TEST(RecordsTest, AFamilyIsWrittenOnlyWhenThereIsOne) {
+  EXPECT_FALSE(to_json(rk4()).contains("family"));
+  EXPECT_EQ(read_variant_info(JsonField(to_json(rk4()), "x")).family, "");
+  EXPECT_EQ(rk4().family_name(), "mujoco");
+  VariantInfo v = rk4();
+  v.engine = "mujoco3";
+  v.family = "mujoco";
+  const Json j = to_json(v);
+  EXPECT_EQ(j["family"], "mujoco");
+  const VariantInfo back = read_variant_info(JsonField(j, "x"));
+  EXPECT_EQ(back.family, "mujoco");
+  EXPECT_EQ(back.family_name(), "mujoco");
+  EXPECT_EQ(to_json(back), j);
+}
+
 TEST(RecordsTest, APrecisionThatIsNeitherDoubleNorFloatIsNamed) {
   const Json j = {{"engine", "e"}, {"variant", "v"}, {"precision", "double (dDOUBLE)"}};
   EXPECT_EQ(error_of([&] { read_variant_info(JsonField(j, "m.json")); }),

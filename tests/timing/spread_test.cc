@@ -154,6 +154,20 @@ TEST_F(SpreadTest, OneRepetitionHasUnknownSpread) {
   EXPECT_FALSE(median_spread(r).has_value());
 }
 
+// modalbench-bench's driver_timed counter marks an external engine's
+// timings, which its driver measured in its own process.
+TEST_F(SpreadTest, DriverTimedCounterMarksTheTiming) {
+  Json j = bench_json({{"step/ext:v/paper", {100, 101, 99}}, {"step/e:v/paper", {50, 51, 49}}});
+  for (Json& b : j["benchmarks"]) {
+    if (b["run_name"] == "step/ext:v/paper") b["driver_timed"] = 1.0;
+  }
+  const BenchmarkResults r = read(j);
+  EXPECT_TRUE(named(r, "step/ext:v/paper").driver_timed);
+  EXPECT_FALSE(named(r, "step/e:v/paper").driver_timed);
+  EXPECT_TRUE(driver_timed(r, "ext:v"));
+  EXPECT_FALSE(driver_timed(r, "e:v"));
+}
+
 TEST_F(SpreadTest, WithinSpreadIsATieAndALargeDifferenceIsNot) {
   const BenchmarkResults r = read(bench_json({
       {"step/e:a/paper", {90, 95, 100, 105, 110}},   // median 100, IQR 10
