@@ -22,18 +22,23 @@ Cell difference_cell(const VersionJob& j, std::size_t c) {
   return number(sci(j.difference[c]));
 }
 
-// Both versions' values of one metric: "a / b", or "a (both)" when equal.
+// Both versions' values as shown: "a / b", or once with "(both)" when they
+// are equal, "(both to 4 digits)" when they differ only further down.
+Cell both_text(const std::string& a, const std::string& b, bool equal) {
+  if (equal) return number(a + " (both)");
+  if (a == b) return number(a + " (both to 4 digits)");
+  return number(fmt::format("{} / {}", a, b));
+}
+
 Cell both_cell(double a, double b) {
   if (!std::isfinite(a) && !std::isfinite(b)) return Cell("-");
-  if (a == b) return number(sci(a) + " (both)");
-  return number(fmt::format("{} / {}", sci(a), sci(b)));
+  return both_text(sci(a), sci(b), a == b);
 }
 
 Cell modes_cell(const std::array<ModePair, 2>& v) {
-  const bool equal = v[0][0] == v[1][0] && v[0][1] == v[1][1];
-  if (equal) return number(fmt::format("{}, {} (both)", sci(v[0][0]), sci(v[0][1])));
-  return number(
-      fmt::format("{}, {} / {}, {}", sci(v[0][0]), sci(v[0][1]), sci(v[1][0]), sci(v[1][1])));
+  return both_text(fmt::format("{}, {}", sci(v[0][0]), sci(v[0][1])),
+                   fmt::format("{}, {}", sci(v[1][0]), sci(v[1][1])),
+                   v[0][0] == v[1][0] && v[0][1] == v[1][1]);
 }
 
 std::string version_text(const std::string& engine, const std::string& version) {
@@ -98,7 +103,8 @@ void versions_section(Document& doc, const Report& r, const std::vector<VersionP
   doc.table(
       "Each job of two versions of one engine: the largest state difference over the run "
       "(from trajectory.csv) and each version's metrics, a / b (the first version named, then "
-      "the second; '(both)' where they are equal)",
+      "the second; '(both)' where they are equal, '(both to 4 digits)' where they differ "
+      "further down)",
       std::move(t));
   doc.unfold();
 }
