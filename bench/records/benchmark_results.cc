@@ -213,7 +213,12 @@ BenchmarkResults read_benchmark_results(const std::string& path) {
     const std::string where = fmt::format("benchmarks[{}]", i);
     if (!b.json().is_object()) b.fail("an object");
     if (!b.has("run_name")) field(b.json(), "name", label, where);
-    const std::string name = b.has("run_name") ? b["run_name"].string() : b["name"].string();
+    std::string name = b.has("run_name") ? b["run_name"].string() : b["name"].string();
+    // A benchmark timed by an external engine's driver is Google
+    // Benchmark's manual time, which it marks in the name: the benchmark is
+    // the same one without the mark.
+    constexpr std::string_view kManual = "/manual_time";
+    if (name.ends_with(kManual)) name.resize(name.size() - kManual.size());
     if (!runs.contains(name)) order.push_back(name);
     Runs& run = runs[name];
     if (b.has("error_occurred") && b["error_occurred"].boolean()) {
@@ -221,8 +226,13 @@ BenchmarkResults read_benchmark_results(const std::string& path) {
       continue;
     }
     const std::string unit = b.has("time_unit") ? b["time_unit"].string() : "ns";
-    field(b.json(), "cpu_time", label, where);
-    const double ns = b["cpu_time"].number() * ns_per_unit(label, name, unit);
+    // Its time is the driver's clock (the real time Google Benchmark was
+    // given); the harness's own CPU time is only its wait.
+    const bool by_driver = b.has("driver_timed") && b.json()["driver_timed"].is_number() &&
+                           b["driver_timed"].number() == 1.0;
+    const char* time_field = by_driver ? "real_time" : "cpu_time";
+    field(b.json(), time_field, label, where);
+    const double ns = b[time_field].number() * ns_per_unit(label, name, unit);
     const bool aggregate = b.has("run_type") && b["run_type"].string() == "aggregate";
     // The step from an iteration run's counter: an aggregate's "dt" is that
     // statistic of the counter (the coefficient of variation's is 0).

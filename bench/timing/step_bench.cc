@@ -371,14 +371,17 @@ std::string refusal(const EngineVariant& ev, const std::string& name, double dt)
 // name>" (the console's header and the JSON's context), rather than
 // registered to fail with ERROR OCCURRED.
 void add_step_case(const std::string& name, const StepCase& c) {
-  if (const std::string why = refusal(c.ev, c.scenario, c.dt); !why.empty()) {
-    benchmark::AddCustomContext("skipped." + name, "refused: " + why);
-    return;
-  }
+  // An external engine is not asked here: each question would start its
+  // driver, for every benchmark of every run of the binary. A refusal of
+  // its is the benchmark's error when it runs.
   if (driver_timed(c.ev)) {
     benchmark::RegisterBenchmark(name.c_str(), [c](benchmark::State& st) {
       run_driver_case(st, c);
     })->UseManualTime();
+    return;
+  }
+  if (const std::string why = refusal(c.ev, c.scenario, c.dt); !why.empty()) {
+    benchmark::AddCustomContext("skipped." + name, "refused: " + why);
     return;
   }
   add(name, [c](benchmark::State& st) { run_step_case(st, c); });

@@ -5,6 +5,7 @@
 // variant does not know, a value out of its range or a scope that names no
 // engine is refused before any job runs; and every variant's factory checks
 // the same list the sweep checks.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -183,7 +184,8 @@ TEST(EngineOptionLists, EveryFactoryTakesWhatItsVariantListsAndNothingElse) {
         EXPECT_EQ(
             modalbench::engine_option_problem(ev.full_name(), name, text, ev.variant->options), "");
       }
-      const std::string beyond = fmt::format("{}", o.max + 1.0);
+      // Beyond the largest by more than its rounding (a range may end at 1e30).
+      const std::string beyond = fmt::format("{}", o.max + std::max(1.0, 1e-6 * o.max));
       EXPECT_THROW(build({{name, beyond}}), modalbench::InputError)
           << ev.full_name() << " " << name << "=" << beyond;
       EXPECT_NE(

@@ -70,6 +70,20 @@ TEST_F(BenchTest, EveryRegisteredVariantHasItsBenchmarks) {
   ASSERT_FALSE(variants.empty());
   for (const auto& ev : variants) {
     const std::string v = ev.full_name();
+    if (!ev.engine->external_folder.empty()) {
+      // Timed by its driver (manual time, in the name), on `paper` alone, with
+      // no engine_step/ or overhead/ (docs/timing.md).
+      EXPECT_TRUE(listed.contains(fmt::format("step/{}/paper/manual_time", v))) << v;
+      for (const char* dt : {"0.01", "0.003", "0.0003", "0.0001"}) {
+        EXPECT_TRUE(listed.contains(fmt::format("step/{}/paper/dt={}/manual_time", v, dt)))
+            << v << " " << dt;
+      }
+      EXPECT_TRUE(listed.contains(fmt::format("step_readback/{}/paper/manual_time", v))) << v;
+      EXPECT_FALSE(listed.contains(fmt::format("step/{}/stiff/manual_time", v))) << v;
+      EXPECT_FALSE(listed.contains(fmt::format("engine_step/{}/paper", v))) << v;
+      EXPECT_FALSE(listed.contains(fmt::format("overhead/{}/paper", v))) << v;
+      continue;
+    }
     for (const auto& s : modalbench::builtin_scenarios()) {
       // Unless the variant refuses the scenario (RefusedScenarioIsSkippedWithItsReason).
       const modalbench::Scenario sc = modalbench::find_scenario(std::string(s.name));
@@ -124,7 +138,8 @@ TEST_F(BenchTest, RefusedScenarioIsSkippedWithItsReason) {
 // Every variant's step/ benchmark on `paper` runs (no error, no refusal),
 // with its counters; the context names the build and every engine.
 TEST_F(BenchTest, ShortRunGivesJsonWithCountersAndContext) {
-  const Json j = short_run("^step/[^/]*/paper$|^floor/rk4/paper$", dir_ / "b.json");
+  const Json j =
+      short_run("^step/[^/]*/paper(/manual_time)?$|^floor/rk4/paper$", dir_ / "b.json");
   const Json& context = j["context"];
   for (const char* key : {"modalbench_commit", "build_type", "cxx_flags", "compiler", "cpu_model",
                           "reset", "num_cpus", "mhz_per_cpu"}) {
@@ -165,7 +180,10 @@ TEST_F(BenchTest, ShortRunGivesJsonWithCountersAndContext) {
         << name;
   }
   for (const auto& ev : modalbench::all_variants()) {
-    EXPECT_TRUE(ran.contains(fmt::format("step/{}/paper", ev.full_name()))) << ev.full_name();
+    const bool by_driver = !ev.engine->external_folder.empty();
+    EXPECT_TRUE(ran.contains(
+        fmt::format("step/{}/paper{}", ev.full_name(), by_driver ? "/manual_time" : "")))
+        << ev.full_name();
   }
   EXPECT_TRUE(ran.contains("floor/rk4/paper"));
 }
