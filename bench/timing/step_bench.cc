@@ -203,8 +203,8 @@ void run_driver_case(benchmark::State& state, const StepCase& c) {
           ++resets;
         }
         const std::int64_t remaining = static_cast<std::int64_t>(state.max_iterations) - done;
-        const std::int64_t block = std::max<std::int64_t>(
-            1, std::min({kLargestBlock, interval - since_reset, remaining}));
+        const std::int64_t block =
+            std::max<std::int64_t>(1, std::min({kLargestBlock, interval - since_reset, remaining}));
         const std::optional<double> ns = sim.timed_loop(block, readback);
         if (!ns) {
           state.SkipWithError("the engine times no loop of its own");

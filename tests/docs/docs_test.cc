@@ -110,8 +110,8 @@ TEST(Docs, LayoutTableNamesEveryFolderOfTheTree) {
   // the harness's side of external engines, has its own).
   std::set<std::string> expected;
   for (const std::string& d : tree) {
-    const bool engine = d.starts_with("engines/") && d.find('/', 8) == std::string::npos &&
-                        d != "engines/external";
+    const bool engine =
+        d.starts_with("engines/") && d.find('/', 8) == std::string::npos && d != "engines/external";
     expected.insert(engine ? "engines/<name>" : d);
   }
   const std::set<std::string> table = layout_folders();

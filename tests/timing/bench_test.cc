@@ -138,8 +138,7 @@ TEST_F(BenchTest, RefusedScenarioIsSkippedWithItsReason) {
 // Every variant's step/ benchmark on `paper` runs (no error, no refusal),
 // with its counters; the context names the build and every engine.
 TEST_F(BenchTest, ShortRunGivesJsonWithCountersAndContext) {
-  const Json j =
-      short_run("^step/[^/]*/paper(/manual_time)?$|^floor/rk4/paper$", dir_ / "b.json");
+  const Json j = short_run("^step/[^/]*/paper(/manual_time)?$|^floor/rk4/paper$", dir_ / "b.json");
   const Json& context = j["context"];
   for (const char* key : {"modalbench_commit", "build_type", "cxx_flags", "compiler", "cpu_model",
                           "reset", "num_cpus", "mhz_per_cpu"}) {

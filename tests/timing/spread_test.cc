@@ -158,11 +158,19 @@ TEST_F(SpreadTest, OneRepetitionHasUnknownSpread) {
 // timings, which its driver measured in its own process.
 TEST_F(SpreadTest, DriverTimedCounterMarksTheTiming) {
   Json j = bench_json({{"step/ext:v/paper", {100, 101, 99}}, {"step/e:v/paper", {50, 51, 49}}});
+  // As modalbench-bench writes it: the driver's time as manual (real) time,
+  // marked in the name; the harness's own CPU time only its wait.
   for (Json& b : j["benchmarks"]) {
-    if (b["run_name"] == "step/ext:v/paper") b["driver_timed"] = 1.0;
+    if (b["run_name"] != "step/ext:v/paper") continue;
+    b["driver_timed"] = 1.0;
+    b["real_time"] = b["cpu_time"];
+    b["cpu_time"] = 0.01;
+    b["run_name"] = "step/ext:v/paper/manual_time";
+    b["name"] = b["name"].get<std::string>() + "/manual_time";
   }
   const BenchmarkResults r = read(j);
   EXPECT_TRUE(named(r, "step/ext:v/paper").driver_timed);
+  EXPECT_DOUBLE_EQ(named(r, "step/ext:v/paper").ns_per_step, 100.0);
   EXPECT_FALSE(named(r, "step/e:v/paper").driver_timed);
   EXPECT_TRUE(driver_timed(r, "ext:v"));
   EXPECT_FALSE(driver_timed(r, "e:v"));
