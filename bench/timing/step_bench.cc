@@ -80,6 +80,21 @@ BuildResult quiet_build(const EngineVariant& ev, const Scenario& s, double dt) {
   return built;
 }
 
+// The case's model, or null when it cannot be built, the benchmark ended
+// with the reason.
+std::unique_ptr<Simulation> build_case(benchmark::State& state, const EngineVariant& ev,
+                                       const Scenario& s, double dt) {
+  BuildResult built;
+  try {
+    built = quiet_build(ev, s, dt);
+  } catch (const std::exception& e) {
+    state.SkipWithError(fmt::format("build failed: {}", e.what()).c_str());
+    return nullptr;
+  }
+  if (!built.simulation) state.SkipWithError(fmt::format("refused: {}", built.refusal).c_str());
+  return std::move(built.simulation);
+}
+
 struct StepCase {
   EngineVariant ev;
   std::string scenario;
@@ -91,18 +106,9 @@ struct StepCase {
 void run_step_case(benchmark::State& state, const StepCase& c) {
   const Scenario s = find_scenario(c.scenario);
   const double dt = c.dt > 0.0 ? c.dt : s.dt;
-  BuildResult built;
-  try {
-    built = quiet_build(c.ev, s, dt);
-  } catch (const std::exception& e) {
-    state.SkipWithError(fmt::format("build failed: {}", e.what()).c_str());
-    return;
-  }
-  if (!built.simulation) {
-    state.SkipWithError(fmt::format("refused: {}", built.refusal).c_str());
-    return;
-  }
-  Simulation& sim = *built.simulation;
+  const std::unique_ptr<Simulation> built = build_case(state, c.ev, s, dt);
+  if (!built) return;
+  Simulation& sim = *built;
   const State initial = s.initial_state();
   sim.set_state(initial);
   const std::int64_t interval = steps_per_reset(s, dt, c.reset);
@@ -169,18 +175,9 @@ void run_step_case(benchmark::State& state, const StepCase& c) {
 void run_driver_case(benchmark::State& state, const StepCase& c) {
   const Scenario s = find_scenario(c.scenario);
   const double dt = c.dt > 0.0 ? c.dt : s.dt;
-  BuildResult built;
-  try {
-    built = quiet_build(c.ev, s, dt);
-  } catch (const std::exception& e) {
-    state.SkipWithError(fmt::format("build failed: {}", e.what()).c_str());
-    return;
-  }
-  if (!built.simulation) {
-    state.SkipWithError(fmt::format("refused: {}", built.refusal).c_str());
-    return;
-  }
-  Simulation& sim = *built.simulation;
+  const std::unique_ptr<Simulation> built = build_case(state, c.ev, s, dt);
+  if (!built) return;
+  Simulation& sim = *built;
   const State initial = s.initial_state();
   const bool readback = c.timed == Timed::kStepReadback;
   const std::int64_t interval = steps_per_reset(s, dt, c.reset);

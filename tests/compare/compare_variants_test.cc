@@ -23,30 +23,15 @@ using modalbench::testing::expect_one_line_error;
 using modalbench::testing::read_json_file;
 using modalbench::testing::read_text;
 
-class CompareVariantsTest : public ::testing::Test {
+class CompareVariantsTest : public modalbench::testing::VersionsSweepTest {
  protected:
-  static void SetUpTestSuite() {
-    shared_ = fs::path(MODALBENCH_TEST_ARTIFACTS) / "versions-test-sweep";
-    ok_ = modalbench::testing::shared_artifacts(
-        shared_, MODALBENCH_CLI, "sweep/summary.json", [](const fs::path& f) {
-          return modalbench::testing::make_versions_sweep(f, MODALBENCH_CLI);
-        });
-  }
-  void SetUp() override {
-    ASSERT_TRUE(ok_) << read_text(shared_ / "sweep.log");
-    dir_ = modalbench::testing::fresh_test_dir("modalbench-compare-variants-test");
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  CompareVariantsTest() : VersionsSweepTest("modalbench-compare-variants-test") {}
 
   modalbench::testing::CommandResult compare(const fs::path& a, const fs::path& b,
                                              const std::string& args) const {
     return modalbench::testing::run_command(
         MODALBENCH_CLI, fmt::format("compare '{}' '{}' {}", a.string(), b.string(), args), dir_);
   }
-
-  static inline fs::path shared_;
-  static inline bool ok_ = false;
-  fs::path dir_;
 };
 
 TEST_F(CompareVariantsTest, TwoVersionsInOneFolderCompareTheSame) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "tests/support.h"
@@ -119,5 +120,32 @@ inline void nudge_last_digit(const std::filesystem::path& job, std::size_t row, 
   const double unit = std::pow(10.0, std::floor(std::log10(std::abs(theta))) - digits + 1);
   perturb_theta(job, row, unit, digits);
 }
+
+// The tests of a versions sweep: the sweep made once (shared by the test
+// binary's suites, in the test artifacts) and a fresh folder per test. The
+// binary defines MODALBENCH_CLI and MODALBENCH_TEST_ARTIFACTS.
+class VersionsSweepTest : public ::testing::Test {
+ protected:
+  explicit VersionsSweepTest(std::string prefix) : prefix_(std::move(prefix)) {}
+
+  static void SetUpTestSuite() {
+    shared_ = std::filesystem::path(MODALBENCH_TEST_ARTIFACTS) / "versions-test-sweep";
+    ok_ = shared_artifacts(
+        shared_, MODALBENCH_CLI, "sweep/summary.json",
+        [](const std::filesystem::path& f) { return make_versions_sweep(f, MODALBENCH_CLI); });
+  }
+  void SetUp() override {
+    ASSERT_TRUE(ok_) << read_text(shared_ / "sweep.log");
+    dir_ = fresh_test_dir(prefix_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  static inline std::filesystem::path shared_;
+  static inline bool ok_ = false;
+  std::filesystem::path dir_;
+
+ private:
+  std::string prefix_;
+};
 
 }  // namespace modalbench::testing

@@ -29,21 +29,9 @@ using modalbench::testing::run_command;
 
 const fs::path kBench = fs::path(MODALBENCH_SOURCE_DIR) / "tests/report/data/report_bench.json";
 
-class VersionsTest : public ::testing::Test {
+class VersionsTest : public modalbench::testing::VersionsSweepTest {
  protected:
-  static void SetUpTestSuite() {
-    shared_ = fs::path(MODALBENCH_TEST_ARTIFACTS) / "versions-test-sweep";
-    ok_ = modalbench::testing::shared_artifacts(
-        shared_, MODALBENCH_CLI, "sweep/summary.json", [](const fs::path& f) {
-          return modalbench::testing::make_versions_sweep(f, MODALBENCH_CLI);
-        });
-  }
-
-  void SetUp() override {
-    ASSERT_TRUE(ok_) << read_text(shared_ / "sweep.log");
-    dir_ = modalbench::testing::fresh_test_dir("modalbench-versions-test");
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  VersionsTest() : VersionsSweepTest("modalbench-versions-test") {}
 
   fs::path copy_of(const std::string& name) const {
     fs::copy(shared_ / name, dir_ / name, fs::copy_options::recursive);
@@ -64,10 +52,6 @@ class VersionsTest : public ::testing::Test {
   }
 
   Json versions() const { return read_json_file(dir_ / "report" / "report.json")["versions"]; }
-
-  static inline fs::path shared_;
-  static inline bool ok_ = false;
-  fs::path dir_;
 };
 
 // The pair of `variant` in report.json's versions, and its job.
