@@ -181,6 +181,18 @@ void run_driver_case(benchmark::State& state, const StepCase& c) {
   const State initial = s.initial_state();
   const bool readback = c.timed == Timed::kStepReadback;
   const std::int64_t interval = steps_per_reset(s, dt, c.reset);
+  // Each run starts a driver whose engine is compiled as it runs (a
+  // WebAssembly module tiered up, JavaScript optimised): untimed steps
+  // first, so that the time is that of the engine's code once compiled,
+  // as in a run of any length.
+  constexpr std::int64_t kWarmUp = 2000;
+  try {
+    (void)sim.timed_loop(std::min(kWarmUp, interval), readback);
+    sim.set_state(initial);
+  } catch (const std::exception& e) {
+    state.SkipWithError(fmt::format("the engine threw: {}", e.what()).c_str());
+    return;
+  }
   // A block long enough that the loop's own clock reads cost nothing, short
   // enough that a run of a few iterations takes no longer than it needs.
   constexpr std::int64_t kLargestBlock = 10000;
