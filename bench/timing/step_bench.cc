@@ -172,27 +172,65 @@ void run_step_case(benchmark::State& state, const StepCase& c) {
 // driver times its own loop (Simulation::timed_loop) in blocks and each
 // iteration is given its block's time per step (Google Benchmark's manual
 // time, the driver's monotonic clock). Reset as run_step_case does.
+// The driver of the last external case run, kept for the next run of the
+// same case: Google Benchmark runs a benchmark several times in a row to
+// find its iteration count, and each start of a driver (its engine's module
+// compiled, its model built) costs more than the runs themselves. One is
+// kept at a time; a run of another case replaces it.
+struct WarmDriver {
+  const StepCase* key = nullptr;
+  std::unique_ptr<Simulation> sim;
+};
+WarmDriver g_warm;
+
+// The case's model, warm: built (or kept from the case's last run) and
+// stepped untimed for a while, so that the time is that of the engine's code once
+// compiled (a WebAssembly module tiered up, JavaScript optimised), as in a
+// run of any length; at the initial state. Null when it cannot be built,
+// the benchmark ended with the reason.
+Simulation* warm_driver(benchmark::State& state, const StepCase& c, const Scenario& s, double dt,
+                        std::int64_t interval) {
+  WarmDriver& warm = g_warm;
+  const bool readback = c.timed == Timed::kStepReadback;
+  if (warm.key != &c || !warm.sim) {
+    warm = {};
+    std::unique_ptr<Simulation> built = build_case(state, c.ev, s, dt);
+    if (!built) return nullptr;
+    // Blocks from the initial state until 0.1 s of the driver's time (or
+    // 50000 steps) have gone: a short benchmark's few steps are then timed
+    // on code as compiled as a long one's.
+    const std::int64_t block = std::min<std::int64_t>(2000, interval);
+    try {
+      double warmed_ns = 0.0;
+      for (std::int64_t warmed = 0; warmed_ns < 1e8 && warmed < 50000; warmed += block) {
+        built->set_state(s.initial_state());
+        warmed_ns += built->timed_loop(block, readback).value_or(1e8);
+      }
+    } catch (const std::exception& e) {
+      state.SkipWithError(fmt::format("the engine threw: {}", e.what()).c_str());
+      return nullptr;
+    }
+    warm = {&c, std::move(built)};
+  }
+  try {
+    warm.sim->set_state(s.initial_state());
+  } catch (const std::exception& e) {
+    warm = {};
+    state.SkipWithError(fmt::format("the engine threw: {}", e.what()).c_str());
+    return nullptr;
+  }
+  return warm.sim.get();
+}
+
 void run_driver_case(benchmark::State& state, const StepCase& c) {
   const Scenario s = find_scenario(c.scenario);
   const double dt = c.dt > 0.0 ? c.dt : s.dt;
-  const std::unique_ptr<Simulation> built = build_case(state, c.ev, s, dt);
-  if (!built) return;
-  Simulation& sim = *built;
   const State initial = s.initial_state();
   const bool readback = c.timed == Timed::kStepReadback;
   const std::int64_t interval = steps_per_reset(s, dt, c.reset);
-  // Each run starts a driver whose engine is compiled as it runs (a
-  // WebAssembly module tiered up, JavaScript optimised): untimed steps
-  // first, so that the time is that of the engine's code once compiled,
-  // as in a run of any length.
-  constexpr std::int64_t kWarmUp = 2000;
-  try {
-    (void)sim.timed_loop(std::min(kWarmUp, interval), readback);
-    sim.set_state(initial);
-  } catch (const std::exception& e) {
-    state.SkipWithError(fmt::format("the engine threw: {}", e.what()).c_str());
-    return;
-  }
+  Simulation* warm = warm_driver(state, c, s, dt, interval);
+  if (warm == nullptr) return;
+  Simulation& sim = *warm;
   // A block long enough that the loop's own clock reads cost nothing, short
   // enough that a run of a few iterations takes no longer than it needs.
   constexpr std::int64_t kLargestBlock = 10000;
@@ -228,6 +266,7 @@ void run_driver_case(benchmark::State& state, const StepCase& c) {
       ++done;
     }
   } catch (const std::exception& e) {
+    g_warm = {};  // a driver that failed is not run again
     state.SkipWithError(fmt::format("the engine threw: {}", e.what()).c_str());
     return;
   }
