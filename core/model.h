@@ -29,6 +29,31 @@ struct Parameters {
   friend bool operator==(const Parameters&, const Parameters&) = default;
 };
 
+/// One member of Parameters, by its name in docs/model.md.
+struct ParameterMember {
+  const char* name;
+  double Parameters::*member;
+  bool damping_or_forcing;  ///< section 8's: 0 in the paper's system, absent from older files
+};
+
+/// Every member of Parameters in docs/model.md's order: the one list that
+/// the results records, their comparisons and an external engine's build
+/// request name them by.
+inline constexpr ParameterMember kParameterMembers[] = {
+    {"m1", &Parameters::m1, false},
+    {"m2", &Parameters::m2, false},
+    {"k", &Parameters::k, false},
+    {"L", &Parameters::L, false},
+    {"a", &Parameters::a, false},
+    {"g", &Parameters::g, false},
+    {"bob_radius", &Parameters::bob_radius, false},
+    {"c_theta", &Parameters::c_theta, true},
+    {"c_x", &Parameters::c_x, true},
+    {"F0", &Parameters::F0, true},
+    {"T0", &Parameters::T0, true},
+    {"Omega", &Parameters::Omega, true},
+};
+
 /// The state in generalised coordinates: theta (rad, positive swings the bob
 /// towards +x), x (m, cart displacement from the relaxed-spring position) and
 /// their rates.

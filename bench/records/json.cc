@@ -20,31 +20,18 @@ Json parameters_json(const Scenario& s) { return parameters_json(s.parameters, s
 
 namespace {
 
-// One value of "parameters": a member of Parameters or of InitialConditions.
-struct ParameterField {
+// The initial conditions' values of "parameters", after the parameters'
+// (core's kParameterMembers).
+struct InitialField {
   const char* name;
-  double Parameters::*parameter;
   double InitialConditions::*initial;
-  bool damping_or_forcing;  // absent from older files
 };
 
-constexpr ParameterField kParameterFields[] = {
-    {"m1", &Parameters::m1, nullptr, false},
-    {"m2", &Parameters::m2, nullptr, false},
-    {"k", &Parameters::k, nullptr, false},
-    {"L", &Parameters::L, nullptr, false},
-    {"a", &Parameters::a, nullptr, false},
-    {"g", &Parameters::g, nullptr, false},
-    {"bob_radius", &Parameters::bob_radius, nullptr, false},
-    {"c_theta", &Parameters::c_theta, nullptr, true},
-    {"c_x", &Parameters::c_x, nullptr, true},
-    {"F0", &Parameters::F0, nullptr, true},
-    {"T0", &Parameters::T0, nullptr, true},
-    {"Omega", &Parameters::Omega, nullptr, true},
-    {"theta0_deg", nullptr, &InitialConditions::theta0_deg, false},
-    {"x0", nullptr, &InitialConditions::x0, false},
-    {"thetadot0", nullptr, &InitialConditions::thetadot0, false},
-    {"xdot0", nullptr, &InitialConditions::xdot0, false},
+constexpr InitialField kInitialFields[] = {
+    {"theta0_deg", &InitialConditions::theta0_deg},
+    {"x0", &InitialConditions::x0},
+    {"thetadot0", &InitialConditions::thetadot0},
+    {"xdot0", &InitialConditions::xdot0},
 };
 
 }  // namespace
@@ -52,24 +39,24 @@ constexpr ParameterField kParameterFields[] = {
 std::vector<std::pair<const char*, double>> parameter_values(const Parameters& p,
                                                              const InitialConditions& initial) {
   std::vector<std::pair<const char*, double>> out;
-  for (const ParameterField& f : kParameterFields) {
-    out.emplace_back(f.name, f.parameter != nullptr ? p.*f.parameter : initial.*f.initial);
-  }
+  for (const ParameterMember& m : kParameterMembers) out.emplace_back(m.name, p.*m.member);
+  for (const InitialField& f : kInitialFields) out.emplace_back(f.name, initial.*f.initial);
   return out;
 }
 
 void read_parameters(const JsonField& j, Parameters& p, InitialConditions& initial,
                      std::optional<double> absent) {
-  for (const ParameterField& f : kParameterFields) {
-    double& value = f.parameter != nullptr ? p.*f.parameter : initial.*f.initial;
-    if (!f.damping_or_forcing) {
-      value = j[f.name].number();
-    } else if (j.has(f.name)) {
-      value = j[f.name].number_or_null().get<double>();  // may be absent or null
+  for (const ParameterMember& m : kParameterMembers) {
+    double& value = p.*m.member;
+    if (!m.damping_or_forcing) {
+      value = j[m.name].number();
+    } else if (j.has(m.name)) {
+      value = j[m.name].number_or_null().get<double>();  // may be absent or null
     } else if (absent) {
       value = *absent;
     }
   }
+  for (const InitialField& f : kInitialFields) initial.*f.initial = j[f.name].number();
 }
 
 Json parameters_json(const Parameters& p, const InitialConditions& initial) {
