@@ -8,6 +8,7 @@ add_library(modalbench_core
   modal.cc
   paper.cc
   reference.cc
+  spherical.cc
 )
 add_library(modalbench::core ALIAS modalbench_core)
 target_include_directories(modalbench_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -12,8 +12,8 @@ namespace modalbench {
 /// One semi-implicit (symplectic) Euler step: the velocities from the
 /// accelerations at the start (the damping of the starting velocities, the
 /// forcing at t), then the positions from the new velocities.
-inline State semi_implicit_euler_step(const Parameters& p, const State& s, double dt,
-                                      double t = 0.0) {
+inline PlanarState semi_implicit_euler_step(const Parameters& p, const PlanarState& s, double dt,
+                                            double t = 0.0) {
   const Accelerations a = accelerations(p, s, t);
   const double thetadot = s.thetadot + dt * a.theta;
   const double xdot = s.xdot + dt * a.x;
@@ -28,9 +28,10 @@ inline State semi_implicit_euler_step(const Parameters& p, const State& s, doubl
 /// here), the forcing at t + h, the time of the positions the kick sees
 /// (time drifts with the positions). Engines that move the bodies before
 /// solving their velocities (Chipmunk's cpSpaceStep) take this step.
-inline State semi_implicit_euler_positions_first_step(const Parameters& p, const State& s,
-                                                      double dt, double t = 0.0) {
-  const State moved{s.theta + dt * s.thetadot, s.x + dt * s.xdot, s.thetadot, s.xdot};
+inline PlanarState semi_implicit_euler_positions_first_step(const Parameters& p,
+                                                            const PlanarState& s, double dt,
+                                                            double t = 0.0) {
+  const PlanarState moved{s.theta + dt * s.thetadot, s.x + dt * s.xdot, s.thetadot, s.xdot};
   const Accelerations a = accelerations(p, moved, t + dt);
   return {moved.theta, moved.x, s.thetadot + dt * a.theta, s.xdot + dt * a.x};
 }
@@ -40,8 +41,9 @@ inline State semi_implicit_euler_positions_first_step(const Parameters& p, const
 /// gravity's and the forcing's generalised forces at the start (C and M are
 /// diagonal); then the positions from v'. Without damping it takes
 /// semi_implicit_euler_step itself, so that the two agree exactly there.
-inline State semi_implicit_euler_implicit_damping_step(const Parameters& p, const State& s,
-                                                       double dt, double t = 0.0) {
+inline PlanarState semi_implicit_euler_implicit_damping_step(const Parameters& p,
+                                                             const PlanarState& s, double dt,
+                                                             double t = 0.0) {
   if (!is_damped(p)) return semi_implicit_euler_step(p, s, dt, t);
   const Accelerations a = accelerations(p, s.theta, s.x);
   const Accelerations f = forcing(p, t);
@@ -56,24 +58,25 @@ inline State semi_implicit_euler_implicit_damping_step(const Parameters& p, cons
 /// the starting velocities, the velocities from the starting accelerations
 /// (damping and forcing at t). Simbody's explicit-euler takes it; unstable
 /// at every step when undamped (docs/model.md, section 9).
-inline State explicit_euler_step(const Parameters& p, const State& s, double dt, double t = 0.0) {
-  const State d = derivative(p, s, t);
+inline PlanarState explicit_euler_step(const Parameters& p, const PlanarState& s, double dt,
+                                       double t = 0.0) {
+  const PlanarState d = derivative(p, s, t);
   return {s.theta + dt * d.theta, s.x + dt * d.x, s.thetadot + dt * d.thetadot,
           s.xdot + dt * d.xdot};
 }
 
 /// One classical fourth-order Runge-Kutta step, each stage at its own time
 /// (t, t + dt/2, t + dt/2, t + dt).
-inline State rk4_step(const Parameters& p, const State& s, double dt, double t = 0.0) {
-  auto add = [](const State& a, const State& b, double h) {
-    return State{a.theta + h * b.theta, a.x + h * b.x, a.thetadot + h * b.thetadot,
-                 a.xdot + h * b.xdot};
+inline PlanarState rk4_step(const Parameters& p, const PlanarState& s, double dt, double t = 0.0) {
+  auto add = [](const PlanarState& a, const PlanarState& b, double h) {
+    return PlanarState{a.theta + h * b.theta, a.x + h * b.x, a.thetadot + h * b.thetadot,
+                       a.xdot + h * b.xdot};
   };
   const double half = t + 0.5 * dt;
-  const State k1 = derivative(p, s, t);
-  const State k2 = derivative(p, add(s, k1, 0.5 * dt), half);
-  const State k3 = derivative(p, add(s, k2, 0.5 * dt), half);
-  const State k4 = derivative(p, add(s, k3, dt), t + dt);
+  const PlanarState k1 = derivative(p, s, t);
+  const PlanarState k2 = derivative(p, add(s, k1, 0.5 * dt), half);
+  const PlanarState k3 = derivative(p, add(s, k2, 0.5 * dt), half);
+  const PlanarState k4 = derivative(p, add(s, k3, dt), t + dt);
   const double w = dt / 6.0;
   return {s.theta + w * (k1.theta + 2 * k2.theta + 2 * k3.theta + k4.theta),
           s.x + w * (k1.x + 2 * k2.x + 2 * k3.x + k4.x),

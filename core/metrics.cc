@@ -12,7 +12,7 @@ namespace modalbench {
 
 namespace {
 
-PerCoordinate as_array(const State& s) { return {s.theta, s.x, s.thetadot, s.xdot}; }
+PerCoordinate as_array(const PlanarState& s) { return {s.theta, s.x, s.thetadot, s.xdot}; }
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -247,7 +247,7 @@ EnergyDrift energy_drift(const Parameters& p, const Trajectory& tr) {
   if (tr.q.empty()) return d;
   const double e0 = energy(p, tr.q.front());
   const double scale = e0 > 0.0 ? e0 : 1.0;
-  for (const State& s : tr.q) {
+  for (const PlanarState& s : tr.q) {
     d.max_abs = std::max(d.max_abs, std::abs(energy(p, s) - e0) / scale);
   }
   d.final_value = (energy(p, tr.q.back()) - e0) / scale;
@@ -259,7 +259,7 @@ EnergyDrift energy_error(const Parameters& p, const Trajectory& tr, const Trajec
   if (tr.q.empty() || reference.q.size() != tr.q.size()) return d;
   double scale = energy(p, tr.q.front());
   if (!(scale > 0.0)) {
-    for (const State& s : reference.q) scale = std::max(scale, energy(p, s));
+    for (const PlanarState& s : reference.q) scale = std::max(scale, energy(p, s));
   }
   if (!(scale > 0.0)) scale = 1.0;
   for (std::size_t k = 0; k < tr.q.size(); ++k) {

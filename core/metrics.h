@@ -19,7 +19,7 @@ namespace modalbench {
 /// A sampled trajectory: states at increasing times.
 struct Trajectory {
   std::vector<double> t;
-  std::vector<State> q;
+  std::vector<PlanarState> q;
 };
 
 /// One value per coordinate: theta, x, thetadot, xdot.

@@ -187,7 +187,7 @@ DampedModes solve_damped_modes(const Parameters& p) {
   return d;
 }
 
-DampedResponse damped_response(const Parameters& p, const State& s0) {
+DampedResponse damped_response(const Parameters& p, const PlanarState& s0) {
   DampedResponse r;
   r.modes = solve_damped_modes(p);
   r.steady_amplitude.setZero();
@@ -209,13 +209,13 @@ DampedResponse damped_response(const Parameters& p, const State& s0) {
   return r;
 }
 
-State DampedResponse::steady_state_at(double t) const {
+PlanarState DampedResponse::steady_state_at(double t) const {
   if (forcing_omega == 0.0) return {};
   const Eigen::Vector4d z = (steady_amplitude * std::exp(Complex(0.0, forcing_omega * t))).imag();
   return {z(0), z(1), z(2), z(3)};
 }
 
-State DampedResponse::state(double t) const {
+PlanarState DampedResponse::state(double t) const {
   Eigen::Vector4d z;
   if (modes.diagonalisable) {
     Eigen::Vector4cd sum = Eigen::Vector4cd::Zero();
@@ -233,7 +233,7 @@ State DampedResponse::state(double t) const {
   } else {
     z = (modes.state_matrix * t).exp() * initial_offset;
   }
-  const State ss = steady_state_at(t);
+  const PlanarState ss = steady_state_at(t);
   return {z(0) + ss.theta, z(1) + ss.x, z(2) + ss.thetadot, z(3) + ss.xdot};
 }
 
@@ -241,7 +241,7 @@ Eigen::Vector2d modal_coordinates(const ModalSolution& modes, double theta, doub
   return modes.shapes.partialPivLu().solve(Eigen::Vector2d(theta, x));
 }
 
-ModalResponse linear_response(const Parameters& p, const State& s0) {
+ModalResponse linear_response(const Parameters& p, const PlanarState& s0) {
   ModalResponse r;
   r.modes = solve_modes(p);
   const Eigen::Vector2d eta0 = modal_coordinates(r.modes, s0.theta, s0.x);
@@ -284,7 +284,7 @@ Eigen::Vector4d ModalResponse::modal_state(double t) const {
   return out;
 }
 
-State ModalResponse::state(double t) const {
+PlanarState ModalResponse::state(double t) const {
   if (damped) return damped->state(t);
   const Eigen::Vector4d eta = modal_state(t);
   const Eigen::Vector2d q = modes.shapes * eta.head<2>();

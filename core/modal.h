@@ -87,9 +87,9 @@ struct DampedResponse {
   Eigen::Vector4cd steady_amplitude;  ///< Z (zero when unforced)
 
   /// z(t) as (theta, x, thetadot, xdot).
-  State state(double t) const;
+  PlanarState state(double t) const;
   /// The steady state z_ss(t) alone.
-  State steady_state_at(double t) const;
+  PlanarState steady_state_at(double t) const;
 };
 
 /// The linear modal response to given initial conditions:
@@ -118,7 +118,7 @@ struct ModalResponse {
 
   /// q(t) and q'(t): of the damped, forced system when `damped` is set,
   /// else the modal sum above.
-  State state(double t) const;
+  PlanarState state(double t) const;
 
   /// The response written as the paper's eq. 16: rows theta, x, thetadot,
   /// xdot; column i holds the coefficients of cos(omega_i t) and
@@ -134,10 +134,10 @@ struct ModalResponse {
 /// The linear response from the initial state s0 (theta in rad) at t = 0.
 /// Throws InputError when a forced system has no steady state (undamped and
 /// forced at a natural frequency).
-ModalResponse linear_response(const Parameters& p, const State& s0);
+ModalResponse linear_response(const Parameters& p, const PlanarState& s0);
 
 /// The damped, forced system's exact response from s0 at t = 0.
-DampedResponse damped_response(const Parameters& p, const State& s0);
+DampedResponse damped_response(const Parameters& p, const PlanarState& s0);
 
 /// Modal coordinates eta = Phi^-1 q of a configuration (theta, x).
 Eigen::Vector2d modal_coordinates(const ModalSolution& modes, double theta, double x);

@@ -1,10 +1,27 @@
 #include "core/model.h"
 
 #include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "core/spherical.h"
 
 namespace modalbench {
 
-Accelerations jerk(const Parameters& p, const State& st, double t) {
+void not_planar(std::size_t dof) {
+  throw std::logic_error(
+      fmt::format("a state of {} coordinates met the planar system's equations (theta, x)", dof));
+}
+
+std::span<const std::string_view> coordinate_names(const Parameters& p) {
+  static constexpr std::string_view kHinge[] = {"theta", "x"};
+  static constexpr std::string_view kBall[] = {"theta", "phi", "x"};
+  if (p.joint == Joint::kBall) return kBall;
+  return kHinge;
+}
+
+Accelerations jerk(const Parameters& p, const PlanarState& st, double t) {
   const double s = std::sin(st.theta);
   const double c = std::cos(st.theta);
   const double e = st.x - p.a * s;
@@ -23,11 +40,11 @@ Accelerations jerk(const Parameters& p, const State& st, double t) {
           x3 + (p.F0 * wave - p.c_x * acc.x) / p.m2};
 }
 
-double kinetic_energy(const Parameters& p, const State& s) {
+double kinetic_energy(const Parameters& p, const PlanarState& s) {
   return 0.5 * pivot_inertia(p) * s.thetadot * s.thetadot + 0.5 * p.m2 * s.xdot * s.xdot;
 }
 
-double potential_energy(const Parameters& p, const State& s) {
+double potential_energy(const Parameters& p, const PlanarState& s) {
   // 1 - cos(theta) written as 2 sin^2(theta/2): the direct form loses all its
   // digits to cancellation at small angles (at 0.01 deg only 8 remain).
   const double half = std::sin(0.5 * s.theta);
@@ -35,7 +52,7 @@ double potential_energy(const Parameters& p, const State& s) {
   return p.m1 * p.g * p.L * 2.0 * half * half + 0.5 * p.k * e * e;
 }
 
-double energy(const Parameters& p, const State& s) {
+double energy(const Parameters& p, const PlanarState& s) {
   return kinetic_energy(p, s) + potential_energy(p, s);
 }
 
@@ -59,10 +76,50 @@ Eigen::Matrix2d damping_matrix(const Parameters& p) {
 
 Eigen::Vector2d forcing_amplitudes(const Parameters& p) { return {p.T0, p.F0}; }
 
-bool divergent(const State& s) {
+bool divergent(const PlanarState& s) {
   return !(std::isfinite(s.theta) && std::isfinite(s.x) && std::isfinite(s.thetadot) &&
            std::isfinite(s.xdot)) ||
          std::abs(s.theta) > kDivergenceLimit || std::abs(s.x) > kDivergenceLimit;
+}
+
+State derivative(const Parameters& p, const State& s, double t) {
+  if (p.joint == Joint::kBall) return spherical_derivative(p, s, t);
+  return derivative(p, planar_state(s), t);
+}
+
+double kinetic_energy(const Parameters& p, const State& s) {
+  if (p.joint == Joint::kBall) return spherical_kinetic_energy(p, s);
+  return kinetic_energy(p, planar_state(s));
+}
+
+double potential_energy(const Parameters& p, const State& s) {
+  if (p.joint == Joint::kBall) return spherical_potential_energy(p, s);
+  return potential_energy(p, planar_state(s));
+}
+
+double energy(const Parameters& p, const State& s) {
+  return kinetic_energy(p, s) + potential_energy(p, s);
+}
+
+double damping_power(const Parameters& p, const State& s) {
+  if (p.joint == Joint::kBall) return spherical_damping_power(p, s);
+  return damping_power(p, planar_state(s));
+}
+
+double forcing_power(const Parameters& p, const State& s, double t) {
+  // F0 drives the cart in every system; T0 the hinge (refused for the ball).
+  const Accelerations f = forcing(p, t);
+  return f.theta * s.thetadot() + f.x * s.xdot();
+}
+
+bool divergent(const State& s) {
+  for (double v : s.values()) {
+    if (!std::isfinite(v)) return true;
+  }
+  for (std::size_t i = 0; i < s.dof(); ++i) {
+    if (std::abs(s.q(i)) > kDivergenceLimit) return true;
+  }
+  return false;
 }
 
 }  // namespace modalbench

@@ -31,7 +31,7 @@ bool PrintedValue::agrees() const {
   return std::abs(computed - printed) <= half_ulp * (1.0 + 1e-9);
 }
 
-bool is_paper_configuration(const Parameters& p, const State& s0) {
+bool is_paper_configuration(const Parameters& p, const PlanarState& s0) {
   const Parameters paper{};  // the defaults are the paper's values
   return p.m1 == paper.m1 && p.m2 == paper.m2 && p.k == paper.k && p.L == paper.L &&
          p.a == paper.a && p.g == paper.g &&

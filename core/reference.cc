@@ -16,7 +16,7 @@ namespace {
 namespace odeint = boost::numeric::odeint;
 using Vector4 = std::array<double, 4>;
 
-State to_state(const Vector4& y) { return {y[0], y[1], y[2], y[3]}; }
+PlanarState to_state(const Vector4& y) { return {y[0], y[1], y[2], y[3]}; }
 }  // namespace
 
 struct NonlinearReference::Nodes {
@@ -37,7 +37,7 @@ double checked_t_end(double t_end) {
 
 }  // namespace
 
-NonlinearReference::NonlinearReference(const Parameters& p, const State& s0, double t_end,
+NonlinearReference::NonlinearReference(const Parameters& p, const PlanarState& s0, double t_end,
                                        ReferenceOptions options)
     : NonlinearReference(p, t_end, integrate(p, s0, checked_t_end(t_end), options)) {}
 
@@ -56,11 +56,11 @@ NonlinearReference::NonlinearReference(const Parameters& p, double t_end, Nodes&
 double NonlinearReference::energy_balance_error(const std::vector<double>& nodes) const {
   // The work of the damping and the forcing, by 8-point Gauss-Legendre on
   // each step of the dense output (its error is far below the reference's).
-  const State s0 = state(0.0);
+  const PlanarState s0 = state(0.0);
   const double e0 = energy(p_, s0);
   const double scale = e0 > 0.0 ? e0 : 1.0;
   const auto power = [&](double t) {
-    const State s = state(t);
+    const PlanarState s = state(t);
     return damping_power(p_, s) + forcing_power(p_, s, t);
   };
   double work = 0.0;
@@ -72,14 +72,14 @@ double NonlinearReference::energy_balance_error(const std::vector<double>& nodes
   return worst;
 }
 
-NonlinearReference::Nodes NonlinearReference::integrate(const Parameters& p, const State& s0,
+NonlinearReference::Nodes NonlinearReference::integrate(const Parameters& p, const PlanarState& s0,
                                                         double t_end, ReferenceOptions options) {
   NonlinearReference::Nodes n;
   const double e0 = energy(p, s0);
   const double e_scale = e0 > 0.0 ? e0 : 1.0;
 
   auto record = [&](const Vector4& y, double t) {
-    const State s = to_state(y);
+    const PlanarState s = to_state(y);
     const Accelerations acc = accelerations(p, s, t);
     const Accelerations j = jerk(p, s, t);
     n.t.push_back(t);
@@ -94,7 +94,7 @@ NonlinearReference::Nodes NonlinearReference::integrate(const Parameters& p, con
     n.max_energy_error = std::max(n.max_energy_error, std::abs(energy(p, s) - e0) / e_scale);
   };
   auto system = [&p](const Vector4& y, Vector4& dydt, double t) {
-    const State d = derivative(p, to_state(y), t);
+    const PlanarState d = derivative(p, to_state(y), t);
     dydt = {d.theta, d.x, d.thetadot, d.xdot};
   };
 
@@ -122,7 +122,7 @@ NonlinearReference::Nodes NonlinearReference::integrate(const Parameters& p, con
   return n;
 }
 
-State NonlinearReference::state(double t) const {
+PlanarState NonlinearReference::state(double t) const {
   if (!(t >= 0.0 && t <= t_end_)) {
     throw std::out_of_range(
         fmt::format("nonlinear reference: t = {} s is outside [0, {}] s", t, t_end_));

@@ -25,11 +25,11 @@ class NonlinearReference {
  public:
   /// Integrates from s0 at t = 0 to t_end > 0. Throws std::invalid_argument
   /// for a t_end that is not positive and finite.
-  NonlinearReference(const Parameters& p, const State& s0, double t_end,
+  NonlinearReference(const Parameters& p, const PlanarState& s0, double t_end,
                      ReferenceOptions options = {});
 
   /// The state at time t in [0, t_end]; throws std::out_of_range outside.
-  State state(double t) const;
+  PlanarState state(double t) const;
 
   double t_end() const { return t_end_; }
   const Parameters& parameters() const { return p_; }
@@ -46,7 +46,7 @@ class NonlinearReference {
   using Interpolant = boost::math::interpolators::septic_hermite<std::vector<double>>;
   // Built by the constructor's helper before the members are initialised.
   struct Nodes;
-  static Nodes integrate(const Parameters& p, const State& s0, double t_end,
+  static Nodes integrate(const Parameters& p, const PlanarState& s0, double t_end,
                          ReferenceOptions options);
   NonlinearReference(const Parameters& p, double t_end, Nodes&& nodes);
   double energy_balance_error(const std::vector<double>& nodes) const;

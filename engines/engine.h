@@ -34,14 +34,15 @@ class Simulation {
  public:
   virtual ~Simulation() = default;
 
-  /// Sets the state (theta in rad) and the time to 0.
+  /// Sets the state (in the scenario's coordinates, angles in rad) and the
+  /// time to 0.
   virtual void set_state(const State& s) = 0;
 
   /// Advances by exactly one step of the dt it was built with. Adds no heap
   /// allocation of the adapter's own.
   virtual void step() = 0;
 
-  /// The state in generalised coordinates (theta, x, thetadot, xdot).
+  /// The state in the scenario's coordinates (coordinate_names()).
   virtual State state() const = 0;
 
   /// For timing what the adapter adds (modalbench-bench's engine_step/
@@ -225,11 +226,13 @@ void check_engine_options(std::string_view engine, const EngineOptions& options,
 /// `why` the engine cannot; empty when the bob has inertia.
 std::string zero_inertia_refusal(const Scenario& s, std::string_view why);
 
-/// For adapters: the state a simulation reports once its run has left the
-/// model (every coordinate NaN), which the harness counts as divergence.
-inline State diverged_state() {
-  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  return {nan, nan, nan, nan};
+/// For adapters: the state of `dof` coordinates a simulation reports once
+/// its run has left the model (every value NaN), which the harness counts as
+/// divergence.
+inline State diverged_state(std::size_t dof) {
+  State s(dof);
+  for (double& v : s.values()) v = std::numeric_limits<double>::quiet_NaN();
+  return s;
 }
 
 /// For adapters: the number option `name`, or `fallback` when it is not

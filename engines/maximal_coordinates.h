@@ -16,7 +16,7 @@ namespace modalbench {
 /// was attached in and theta is not confined to one turn. Trap (thetadot
 /// from the orbit, ODE's README): thetadot is the rate of that same theta,
 /// (r x v) / |r|^2, so that both describe one motion of the bob's centre.
-inline void read_pendulum(double x, double z, double vx, double vz, State& state) {
+inline void read_pendulum(double x, double z, double vx, double vz, PlanarState& state) {
   const double wrapped = std::atan2(x, -z);
   constexpr double kTurn = 2.0 * std::numbers::pi;
   state.theta = wrapped + kTurn * std::round((state.theta - wrapped) / kTurn);

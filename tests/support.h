@@ -41,13 +41,13 @@ inline Parameters paper_with_bob() {
 /// largest |theta| difference.
 template <typename Step>
 double max_theta_difference(Simulation& sim, const Scenario& s, Step step) {
-  State q = s.initial_state();
+  PlanarState q = s.initial_state();
   double worst = 0.0;
   for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
     const double t = sim.time();  // the engine's clock: a forcing is seen at its time
     sim.step();
     q = step(s.parameters, q, s.dt, t);
-    worst = std::max(worst, std::abs(sim.state().theta - q.theta));
+    worst = std::max(worst, std::abs(sim.state().theta() - q.theta));
   }
   return worst;
 }
@@ -66,15 +66,15 @@ struct ThetaDifferences {
 template <typename First, typename Second>
 ThetaDifferences max_theta_differences(Simulation& sim, const Scenario& s, First first,
                                        Second second) {
-  State a = s.initial_state();
-  State b = a;
+  PlanarState a = s.initial_state();
+  PlanarState b = a;
   ThetaDifferences worst;
   for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
     const double t = sim.time();  // the engine's clock: a forcing is seen at its time
     sim.step();
     a = first(s.parameters, a, s.dt, t);
     b = second(s.parameters, b, s.dt, t);
-    const double theta = sim.state().theta;
+    const double theta = sim.state().theta();
     worst.first = std::max(worst.first, std::abs(theta - a.theta));
     worst.second = std::max(worst.second, std::abs(theta - b.theta));
   }
@@ -82,7 +82,7 @@ ThetaDifferences max_theta_differences(Simulation& sim, const Scenario& s, First
 }
 
 /// The largest difference of any coordinate of two states.
-inline double max_difference(const State& a, const State& b) {
+inline double max_difference(const PlanarState& a, const PlanarState& b) {
   return std::max({std::abs(a.theta - b.theta), std::abs(a.x - b.x),
                    std::abs(a.thetadot - b.thetadot), std::abs(a.xdot - b.xdot)});
 }
@@ -96,7 +96,7 @@ double one_step_difference(Simulation& sim, const Parameters& p, double dt, int 
   sim.set_state({0.1, 0.02, 0.5, -0.3});
   double worst = 0.0;
   for (int i = 0; i < n; ++i) {
-    const State before = sim.state();
+    const PlanarState before = sim.state();
     const double t = sim.time();
     sim.step();
     worst = std::max(worst, max_difference(sim.state(), step(p, before, dt, t)));

@@ -156,7 +156,7 @@ void print_damped(const Scenario& s, const ModalResponse& r) {
   fmt::print("  C = [ {:>10.6g} {:>10.6g} ]    f = (T0, F0) = ({} N m, {} N), Omega = {} rad/s\n",
              d.damping(0, 0), d.damping(0, 1), p.T0, p.F0, p.Omega);
   fmt::print("      [ {:>10.6g} {:>10.6g} ]\n\n", d.damping(1, 0), d.damping(1, 1));
-  fmt::print("State-space eigenvalues of A = [[0, I], [-M^-1 K, -M^-1 C]]\n");
+  fmt::print("PlanarState-space eigenvalues of A = [[0, I], [-M^-1 K, -M^-1 C]]\n");
   fmt::print(
       "  mode  lambda (1/s)                          omega = |lambda| (rad/s)  zeta          "
       "omega_d (rad/s)\n");
@@ -217,7 +217,7 @@ void print_damped(const Scenario& s, const ModalResponse& r) {
 void print_text(const Scenario& s, const ModalResponse& r) {
   const Parameters& p = s.parameters;
   const ModalSolution& m = r.modes;
-  const State s0 = s.initial_state();
+  const PlanarState s0 = s.initial_state();
   fmt::print("Scenario '{}' ({}): {}\n\n", s.name, s.source, s.description);
 
   fmt::print("Parameters\n");

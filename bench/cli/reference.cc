@@ -38,7 +38,7 @@ int run_reference(const ReferenceOptions& options) {
 
   // The last sample may pass the duration by round-off: cover it.
   const double t_end = std::max(s.duration, static_cast<double>(samples) * s.dt);
-  const State s0 = s.initial_state();
+  const PlanarState s0 = s.initial_state();
   const NonlinearReference reference(s.parameters, s0, t_end);
   const ModalResponse linear = linear_response(s.parameters, s0);
 
@@ -53,8 +53,8 @@ int run_reference(const ReferenceOptions& options) {
   for (std::int64_t i = 0; i <= samples; ++i) {
     // t from the index, not accumulated: no drift over a long run.
     const double t = static_cast<double>(i) * s.dt;
-    const State q = reference.state(t);
-    const State l = linear.state(t);
+    const PlanarState q = reference.state(t);
+    const PlanarState l = linear.state(t);
     // {} prints the shortest representation that reads back to the same double.
     fmt::format_to(std::back_inserter(buffer), "{},{},{},{},{},{},{},{},{},{}\n", t, q.theta, q.x,
                    q.thetadot, q.xdot, l.theta, l.x, l.thetadot, l.xdot, energy(s.parameters, q));

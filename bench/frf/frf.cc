@@ -189,7 +189,7 @@ Scenario at_omega(const Scenario& s, double omega) {
   return out;
 }
 
-State steady_initial_state(const Parameters& p, double omega) {
+PlanarState steady_initial_state(const Parameters& p, double omega) {
   const SteadyState ss = steady_state(p, omega);
   return {ss.theta.amplitude * std::sin(ss.theta.phase), ss.x.amplitude * std::sin(ss.x.phase),
           omega * ss.theta.amplitude * std::cos(ss.theta.phase),
@@ -212,7 +212,7 @@ Point run_point(const EngineVariant& ev, const Scenario& s, double omega, double
         fmt::format("{} refuses scenario {}: {}", ev.full_name(), sc.name, built.refusal));
   }
   Simulation& sim = *built.simulation;
-  const State s0 = steady_initial_state(p, omega);
+  const PlanarState s0 = steady_initial_state(p, omega);
   sim.set_state(s0);
 
   Point out;
@@ -225,7 +225,7 @@ Point run_point(const EngineVariant& ev, const Scenario& s, double omega, double
   x.reserve(fit_n);
   for (std::int64_t i = 1; i <= total; ++i) {
     sim.step();
-    const State q = sim.state();
+    const PlanarState q = sim.state();
     out.steps = i;
     if (divergent(q)) {
       out.status = Status::kDiverged;
@@ -246,7 +246,7 @@ Point run_point(const EngineVariant& ev, const Scenario& s, double omega, double
   const NonlinearReference reference(p, s0, t_end);
   std::vector<double> ref_theta(fit_n), ref_x(fit_n);
   for (std::size_t k = 0; k < fit_n; ++k) {
-    const State q = reference.state(t[k]);
+    const PlanarState q = reference.state(t[k]);
     ref_theta[k] = q.theta;
     ref_x[k] = q.x;
   }

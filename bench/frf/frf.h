@@ -107,7 +107,7 @@ Scenario at_omega(const Scenario& s, double omega);
 
 /// The initial state of a point: the exact linear steady state at t = 0,
 /// theta = A sin(phi), thetadot = omega A cos(phi), the same for x.
-State steady_initial_state(const Parameters& p, double omega);
+PlanarState steady_initial_state(const Parameters& p, double omega);
 
 /// Runs one point in this process: builds `s` at `omega` in the engine
 /// variant at `dt`, starts it on steady_initial_state, steps it through

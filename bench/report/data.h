@@ -91,7 +91,7 @@ struct Report {
   std::vector<EngineData> engines;
   std::vector<std::string> missing;  // shown in "What is missing"
   Parameters parameters;             // of the focus scenario
-  State initial;
+  PlanarState initial;
   bool have_parameters = false;
   int trajectory_digits = 0;  // 0: exact
   double theta_peak = kNaN;   // of the nonlinear reference, focus scenario

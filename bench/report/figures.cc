@@ -22,9 +22,9 @@ constexpr const char* kRoundingStyle = "lc rgb '#000000' dt 3";
 std::string trajectory_csv(const TrajectoryTable& t) {
   std::string out = std::string(kTrajectoryHeader) + "\n";
   for (std::size_t k = 0; k < t.t.size(); ++k) {
-    const State& q = t.engine[k];
-    const State& e = t.reference[k];
-    const State& l = t.linear[k];
+    const PlanarState& q = t.engine[k];
+    const PlanarState& e = t.reference[k];
+    const PlanarState& l = t.linear[k];
     out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_number(t.t[k]),
                        csv_number(q.theta), csv_number(q.x), csv_number(q.thetadot),
                        csv_number(q.xdot), csv_number(e.theta), csv_number(e.x),
@@ -44,7 +44,7 @@ struct ErrorSeries {
 
 // |theta - theta_ref|, |x - x_ref|, the eigen-solution's |theta_lin -
 // theta_ref| and the relative energy drift |E - E0| / E0.
-ErrorSeries error_series(const TrajectoryTable& t, const Parameters& p, const State& s0) {
+ErrorSeries error_series(const TrajectoryTable& t, const Parameters& p, const PlanarState& s0) {
   const double e0 = energy(p, s0);
   ErrorSeries s;
   for (std::size_t k = 0; k < t.t.size(); ++k) {
@@ -69,7 +69,7 @@ std::string error_csv(const TrajectoryTable& t, const ErrorSeries& s) {
 
 double peak_of(const TrajectoryTable& t, int c) {
   double peak = 0.0;
-  for (const State& s : t.reference) {
+  for (const PlanarState& s : t.reference) {
     const double v[4] = {s.theta, s.x, s.thetadot, s.xdot};
     peak = std::max(peak, std::abs(v[c]));
   }

@@ -20,7 +20,7 @@ namespace modalbench::report {
 /// and the eigen-solution's at the same times.
 struct TrajectoryTable {
   std::vector<double> t;
-  std::vector<State> engine, reference, linear;
+  std::vector<PlanarState> engine, reference, linear;
 };
 
 /// The columns trajectory.csv has, in order.

@@ -53,7 +53,7 @@ void system_section(Document& doc, const Report& r) {
   doc.preformatted(kEquations);
   if (r.have_parameters) {
     const Parameters& p = r.parameters;
-    const State& s = r.initial;
+    const PlanarState& s = r.initial;
     Table t{{"parameter", "value", "meaning"}, {}};
     auto row = [&](const char* name, double v, const char* unit, const char* meaning) {
       t.rows.push_back({name, number(fmt::format("{:.6g} {}", v, unit)), meaning});

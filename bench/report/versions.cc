@@ -113,8 +113,8 @@ void compare_trajectories(const Report& r, const SummaryRow& a, const SummaryRow
   job.below_resolution = {true, true, true, true};
   std::size_t finite_rows = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const State& sa = ta->engine[i];
-    const State& sb = tb->engine[i];
+    const PlanarState& sa = ta->engine[i];
+    const PlanarState& sb = tb->engine[i];
     const std::array<double, 4> x = {sa.theta, sa.x, sa.thetadot, sa.xdot};
     const std::array<double, 4> y = {sb.theta, sb.x, sb.thetadot, sb.xdot};
     bool finite = true;

@@ -44,8 +44,9 @@ std::int64_t checked_steps(const Scenario& scenario, double dt) {
 // diverged at once).
 double reference_end(double last_time, double dt) { return std::max(last_time, dt); }
 
-std::shared_ptr<const References> references_at(const Parameters& p, const State& s0, double dt,
-                                                std::vector<double> times, double t_end) {
+std::shared_ptr<const References> references_at(const Parameters& p, const PlanarState& s0,
+                                                double dt, std::vector<double> times,
+                                                double t_end) {
   NonlinearReference reference(p, s0, t_end);
   ModalResponse linear = linear_response(p, s0);
   Trajectory reference_samples = sample(times, [&](double t) { return reference.state(t); });
@@ -58,8 +59,8 @@ std::shared_ptr<const References> references_at(const Parameters& p, const State
 
 }  // namespace
 
-std::shared_ptr<const References> References::at(const Parameters& p, const State& s0, double dt,
-                                                 std::vector<double> times) {
+std::shared_ptr<const References> References::at(const Parameters& p, const PlanarState& s0,
+                                                 double dt, std::vector<double> times) {
   const double t_end = reference_end(times.back(), dt);
   return references_at(p, s0, dt, std::move(times), t_end);
 }
@@ -75,7 +76,7 @@ std::shared_ptr<const References> References::make(const Scenario& scenario, dou
 namespace {
 
 // z + h z'.
-State shifted(const State& z, const State& rate, double h) {
+PlanarState shifted(const PlanarState& z, const PlanarState& rate, double h) {
   return {z.theta + h * rate.theta, z.x + h * rate.x, z.thetadot + h * rate.thetadot,
           z.xdot + h * rate.xdot};
 }
@@ -85,7 +86,7 @@ class LinearRate {
  public:
   explicit LinearRate(const Parameters& p)
       : p_(p), a_(state_matrix(p)), mass_inverse_(mass_matrix(p).inverse()) {}
-  State operator()(const State& z, double t) const {
+  PlanarState operator()(const PlanarState& z, double t) const {
     const Accelerations f = forcing(p_, t);
     Eigen::Vector4d rate = a_ * Eigen::Vector4d(z.theta, z.x, z.thetadot, z.xdot);
     rate.tail<2>() += mass_inverse_ * Eigen::Vector2d(f.theta, f.x);
@@ -120,8 +121,8 @@ std::shared_ptr<const References> References::resampled(std::vector<double> at_t
     const LinearRate linear_rate(parameters);
     for (std::size_t k = 0; k < at_times.size(); ++k) {
       const double h = at_times[k] - times[k];
-      const State& z = reference_samples.q[k];
-      const State& l = linear_samples.q[k];
+      const PlanarState& z = reference_samples.q[k];
+      const PlanarState& l = linear_samples.q[k];
       nonlinear.q.push_back(h == 0.0 ? z : shifted(z, derivative(parameters, z, times[k]), h));
       eigen.q.push_back(h == 0.0 ? l : shifted(l, linear_rate(l, times[k]), h));
     }
@@ -202,7 +203,7 @@ std::string one_line_summary(const std::string& text) {
 void measure(RunResult& r, const std::shared_ptr<const References>& nominal) {
   const Scenario& scenario = r.scenario;
   const Trajectory& tr = r.trajectory;
-  const State s0 = scenario.initial_state();
+  const PlanarState s0 = scenario.initial_state();
   // The references at the trajectory's own times. `nominal` serves when
   // those are its k dt; a clock that sums dt drifts from k dt by round-off,
   // and is compared with the same reference sampled at its own times. Any
@@ -292,7 +293,7 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
   r.engine_options = settings.options;
   Simulation& sim = *built.simulation;
 
-  const State s0 = scenario.initial_state();
+  const PlanarState s0 = scenario.initial_state();
   sim.set_state(s0);
   Trajectory& tr = r.trajectory;
   const auto capacity = static_cast<std::size_t>(r.planned_steps) + 1;
@@ -314,7 +315,7 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
   const auto start = std::chrono::steady_clock::now();
   for (std::int64_t i = 0; i < r.planned_steps; ++i) {
     sim.step();
-    const State s = sim.state();
+    const PlanarState s = sim.state();
     if (divergent(s)) {
       r.diverged = true;
       r.diverged_at = sim.time();

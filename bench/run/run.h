@@ -36,7 +36,7 @@ class RefusedError : public InputError {
 /// sharing never changes a result.
 struct References {
   Parameters parameters;
-  State initial;
+  PlanarState initial;
   double dt = 0.0;
   std::vector<double> times;     ///< k dt, k = 0..N, or an engine's own step times
   NonlinearReference reference;  ///< covers `times`, and one step beyond k dt's
@@ -52,7 +52,7 @@ struct References {
   static std::shared_ptr<const References> make(const Scenario& scenario, double dt);
   /// Builds them at any `times` (an engine's own, from s0 at time 0), the
   /// reference integrated to the last of them.
-  static std::shared_ptr<const References> at(const Parameters& p, const State& s0, double dt,
+  static std::shared_ptr<const References> at(const Parameters& p, const PlanarState& s0, double dt,
                                               std::vector<double> times);
   /// The same reference, eigen-solution and fit, sampled at `times` (as many
   /// as this has, each within the reference's span): what an engine whose

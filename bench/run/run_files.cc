@@ -24,9 +24,9 @@ void write_trajectory(const RunResult& r, const std::string& path, std::int64_t 
   const auto stride = static_cast<std::size_t>(every);
   for (std::size_t k = 0; k < n; ++k) {
     if (k % stride != 0 && k + 1 != n) continue;  // always keep the last step
-    const State& q = r.trajectory.q[k];
-    const State& e = r.reference().q[k];
-    const State& l = r.linear().q[k];
+    const PlanarState& q = r.trajectory.q[k];
+    const PlanarState& e = r.reference().q[k];
+    const PlanarState& l = r.linear().q[k];
     const double row[13] = {
         r.trajectory.t[k], q.theta, q.x,     q.thetadot, q.xdot,     e.theta, e.x,
         e.thetadot,        e.xdot,  l.theta, l.x,        l.thetadot, l.xdot};

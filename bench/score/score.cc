@@ -65,7 +65,7 @@ std::string name_from(std::string_view text) {
 }
 
 // One state value as a cell names it.
-double coordinate(const State& s, std::size_t i) {
+double coordinate(const PlanarState& s, std::size_t i) {
   switch (i) {
     case 0:
       return s.theta;
@@ -328,7 +328,7 @@ Scenario file_scenario(const TrajectoryFile& f, const ScoreSettings& settings,
 
 // The first row: the scenario's initial state at t = 0.
 void check_first_row(const TrajectoryFile& f, const Scenario& s, const std::string& where) {
-  const State s0 = s.initial_state();
+  const PlanarState s0 = s.initial_state();
   if (std::abs(f.t[0]) > 1e-9 * s.dt) {
     throw InputError(
         fmt::format("{}: line {}, column 't': the first row is at t = {} s: it must "

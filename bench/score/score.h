@@ -29,7 +29,7 @@ struct TrajectoryFile {
   std::string path;
   TrajectoryHeader header;
   std::vector<double> t;
-  std::vector<State> q;
+  std::vector<PlanarState> q;
   std::vector<std::size_t> lines;    ///< the file's line of each row (from 1)
   std::vector<std::string> columns;  ///< the column header's names, in order
 };

@@ -84,7 +84,7 @@ bool write_all(int fd, const std::string& text) {
 class EngineStepper final : public Stepper {
  public:
   explicit EngineStepper(std::unique_ptr<Simulation> sim) : sim_(std::move(sim)) {}
-  State step() override {
+  PlanarState step() override {
     sim_->step();
     return sim_->state();
   }

@@ -28,7 +28,7 @@ class CoreStepper final : public Stepper {
  public:
   CoreStepper(CoreStep scheme, const Scenario& s, double dt)
       : step_(scheme), p_(s.parameters), s_(s.initial_state()), dt_(dt) {}
-  State step() override {
+  PlanarState step() override {
     s_ = step_(p_, s_, dt_, static_cast<double>(k_) * dt_);
     ++k_;
     return s_;
@@ -37,7 +37,7 @@ class CoreStepper final : public Stepper {
  private:
   CoreStep step_;
   Parameters p_;
-  State s_;
+  PlanarState s_;
   double dt_;
   std::int64_t k_ = 0;
 };
@@ -65,7 +65,7 @@ class MapFit {
     }
   }
 
-  void add(std::int64_t k, const State& from, const State& to) {
+  void add(std::int64_t k, const PlanarState& from, const PlanarState& to) {
     const Eigen::VectorXd a = vec(k, from);
     const Eigen::VectorXd b = vec(k + 1, to);
     const double n2 = a.squaredNorm();
@@ -81,7 +81,7 @@ class MapFit {
   // first-order perturbation u^T dA v / u^T v (u, v its left and right
   // eigenvectors). A run that spans the direction of the growing mode
   // poorly (a short one) has a large error there.
-  std::pair<double, double> spectral_radius(const std::vector<State>& states) const {
+  std::pair<double, double> spectral_radius(const std::vector<PlanarState>& states) const {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eg(g_);
     const Eigen::VectorXd& lam = eg.eigenvalues();
     const double top = lam.maxCoeff();
@@ -135,14 +135,14 @@ class MapFit {
     return {rho, error};
   }
 
-  double energy_norm(const State& s) const {
+  double energy_norm(const PlanarState& s) const {
     const double a = scale_(0) * s.theta, b = scale_(1) * s.x, c = scale_(2) * s.thetadot,
                  d = scale_(3) * s.xdot;
     return std::sqrt(a * a + b * b + c * c + d * d);
   }
 
  private:
-  Eigen::VectorXd vec(std::int64_t k, const State& s) const {
+  Eigen::VectorXd vec(std::int64_t k, const PlanarState& s) const {
     Eigen::VectorXd v(forced_ ? 6 : 4);
     v(0) = scale_(0) * s.theta;
     v(1) = scale_(1) * s.x;
@@ -164,10 +164,10 @@ class MapFit {
   Eigen::MatrixXd g_, b_;
 };
 
-Growth finish(const MapFit& fit, const std::vector<State>& states, std::int64_t steps) {
+Growth finish(const MapFit& fit, const std::vector<PlanarState>& states, std::int64_t steps) {
   std::vector<double> energy;
   energy.reserve(states.size());
-  for (const State& s : states) energy.push_back(fit.energy_norm(s));
+  for (const PlanarState& s : states) energy.push_back(fit.energy_norm(s));
   Growth g;
   double resolution = 0.0;
   std::tie(g.spectral_radius, resolution) = fit.spectral_radius(states);
@@ -247,7 +247,7 @@ const char* status_name(SearchStatus s) {
   return "found";
 }
 
-Growth measure_growth(const Parameters& p, const std::vector<State>& states, double dt) {
+Growth measure_growth(const Parameters& p, const std::vector<PlanarState>& states, double dt) {
   MapFit fit(p, dt);
   for (std::size_t k = 0; k + 1 < states.size(); ++k) {
     fit.add(static_cast<std::int64_t>(k), states[k], states[k + 1]);
@@ -277,11 +277,11 @@ Trial run_trial(const Scenario& scenario, const StepperFactory& factory, double 
   }
   std::unique_ptr<Stepper> stepper = factory(scenario, dt);
   MapFit fit(scenario.parameters, dt);
-  std::vector<State> states;
+  std::vector<PlanarState> states;
   states.reserve(static_cast<std::size_t>(n) + 1);
   states.push_back(scenario.initial_state());
   for (std::int64_t k = 0; k < n; ++k) {
-    const State next = stepper->step();
+    const PlanarState next = stepper->step();
     ++t.steps;
     if (divergent(next)) {
       t.outcome = Outcome::kDiverged;

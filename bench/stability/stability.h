@@ -25,14 +25,14 @@ namespace modalbench::stability {
 class Stepper {
  public:
   virtual ~Stepper() = default;
-  virtual State step() = 0;
+  virtual PlanarState step() = 0;
 };
 
 /// Builds a stepper for `scenario` at `dt`.
 using StepperFactory = std::function<std::unique_ptr<Stepper>(const Scenario& scenario, double dt)>;
 
 /// A core scheme as a function of (parameters, state, dt, t).
-using CoreStep = State (*)(const Parameters&, const State&, double, double);
+using CoreStep = PlanarState (*)(const Parameters&, const PlanarState&, double, double);
 
 /// A factory stepping `step` (e.g. semi_implicit_euler_step) from the
 /// scenario's initial state, at times k dt.
@@ -95,7 +95,7 @@ Scenario scaled(const Scenario& s, double scale);
 /// k dt: the one-step map s_{k+1} = A s_k (augmented by sin and cos of
 /// Omega t when forced) fitted by least squares, each pair weighted by
 /// 1 / |s_k|, in coordinates scaled by the linearised energy norm.
-Growth measure_growth(const Parameters& p, const std::vector<State>& states, double dt);
+Growth measure_growth(const Parameters& p, const std::vector<PlanarState>& states, double dt);
 
 struct Trial {
   double dt = 0.0;

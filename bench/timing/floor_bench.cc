@@ -22,8 +22,8 @@ namespace modalbench::timing {
 namespace {
 
 // The same equations as core/model.h, written out in the step itself.
-[[gnu::noinline]] State straight_semi_implicit_euler(const Parameters& p, const State& s,
-                                                     double dt) {
+[[gnu::noinline]] PlanarState straight_semi_implicit_euler(const Parameters& p,
+                                                           const PlanarState& s, double dt) {
   const double si = std::sin(s.theta), co = std::cos(s.theta);
   const double e = s.x - p.a * si;
   const double inertia = p.m1 * p.L * p.L + 0.4 * p.m1 * p.bob_radius * p.bob_radius;
@@ -33,7 +33,7 @@ namespace {
   return {s.theta + dt * thetadot, s.x + dt * xdot, thetadot, xdot};
 }
 
-[[gnu::noinline]] State straight_rk4(const Parameters& p, const State& s, double dt) {
+[[gnu::noinline]] PlanarState straight_rk4(const Parameters& p, const PlanarState& s, double dt) {
   const double inertia = p.m1 * p.L * p.L + 0.4 * p.m1 * p.bob_radius * p.bob_radius;
   const double h = 0.5 * dt;
   // Stage 1.
@@ -66,20 +66,21 @@ namespace {
 
 // Core's steppers, called as the floor/ benchmarks call them: through a
 // function pointer the compiler cannot see through, one step per call.
-[[gnu::noinline]] State core_semi_implicit_euler(const Parameters& p, const State& s, double dt) {
+[[gnu::noinline]] PlanarState core_semi_implicit_euler(const Parameters& p, const PlanarState& s,
+                                                       double dt) {
   return semi_implicit_euler_step(p, s, dt);
 }
-[[gnu::noinline]] State core_rk4(const Parameters& p, const State& s, double dt) {
+[[gnu::noinline]] PlanarState core_rk4(const Parameters& p, const PlanarState& s, double dt) {
   return rk4_step(p, s, dt);
 }
 
-using Stepper = State (*)(const Parameters&, const State&, double);
+using Stepper = PlanarState (*)(const Parameters&, const PlanarState&, double);
 
 // Steps of each per block; both copies restart from the initial state after
 // each scenario duration, outside the timed blocks.
 constexpr int kBlock = 1000;
 
-double block_ns(Stepper step, const Parameters& p, State& s, double dt) {
+double block_ns(Stepper step, const Parameters& p, PlanarState& s, double dt) {
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < kBlock; ++i) {
     s = step(p, s, dt);
@@ -91,9 +92,9 @@ double block_ns(Stepper step, const Parameters& p, State& s, double dt) {
 void run_floor_check(benchmark::State& state, Stepper core, Stepper straight) {
   const Scenario sc = find_scenario("paper");
   const Parameters& p = sc.parameters;
-  const State initial = sc.initial_state();
+  const PlanarState initial = sc.initial_state();
   const std::int64_t blocks_per_reset = std::max<std::int64_t>(1, sc.steps(sc.dt) / kBlock);
-  State a = initial, b = initial;
+  PlanarState a = initial, b = initial;
   double core_ns = 0.0, straight_ns = 0.0;
   std::int64_t n = 0;
   for (auto _ : state) {

@@ -35,7 +35,7 @@ namespace {
 // what the engine does. Reset::kNever (--modalbench_reset=never) lets the
 // run go on, to check that the reset does not change the timing.
 
-std::string divergence_message(const State& s, std::int64_t steps, double dt) {
+std::string divergence_message(const PlanarState& s, std::int64_t steps, double dt) {
   return fmt::format(
       "diverged within the scenario's duration: after {} steps of dt {} s, theta = {}, x = {}",
       steps, dt, s.theta, s.x);
@@ -109,14 +109,14 @@ void run_step_case(benchmark::State& state, const StepCase& c) {
   const std::unique_ptr<Simulation> built = build_case(state, c.ev, s, dt);
   if (!built) return;
   Simulation& sim = *built;
-  const State initial = s.initial_state();
+  const PlanarState initial = s.initial_state();
   sim.set_state(initial);
   const std::int64_t interval = steps_per_reset(s, dt, c.reset);
   std::int64_t since_reset = 0;
   std::int64_t resets = 0;
   // Checks the state before a reset (and at the end); false ends the run.
   auto bounded = [&] {
-    const State q = sim.state();
+    const PlanarState q = sim.state();
     if (!divergent(q)) return true;
     state.SkipWithError(divergence_message(q, since_reset, dt).c_str());
     return false;
@@ -225,7 +225,7 @@ Simulation* warm_driver(benchmark::State& state, const StepCase& c, const Scenar
 void run_driver_case(benchmark::State& state, const StepCase& c) {
   const Scenario s = find_scenario(c.scenario);
   const double dt = c.dt > 0.0 ? c.dt : s.dt;
-  const State initial = s.initial_state();
+  const PlanarState initial = s.initial_state();
   const bool readback = c.timed == Timed::kStepReadback;
   const std::int64_t interval = steps_per_reset(s, dt, c.reset);
   Simulation* warm = warm_driver(state, c, s, dt, interval);
@@ -240,7 +240,7 @@ void run_driver_case(benchmark::State& state, const StepCase& c) {
     for (auto _ : state) {
       if (left == 0) {
         if (since_reset == interval) {
-          const State q = sim.state();
+          const PlanarState q = sim.state();
           if (divergent(q)) {
             state.SkipWithError(divergence_message(q, since_reset, dt).c_str());
             break;
@@ -306,7 +306,7 @@ void run_overhead_case(benchmark::State& state, const EngineVariant& ev, Reset r
   }
   Simulation& adapter = *a.simulation;
   Simulation& engine = *e.simulation;
-  const State initial = s.initial_state();
+  const PlanarState initial = s.initial_state();
   adapter.set_state(initial);
   engine.set_state(initial);
   const std::int64_t interval = steps_per_reset(s, s.dt, reset);
@@ -361,14 +361,14 @@ void run_overhead_case(benchmark::State& state, const EngineVariant& ev, Reset r
 
 // The cost floor: the same equations, stepped by core's integrators with no
 // engine at all; reset as the engines are.
-template <State (*kStep)(const Parameters&, const State&, double, double)>
+template <PlanarState (*kStep)(const Parameters&, const PlanarState&, double, double)>
 void run_floor_case(benchmark::State& state, const std::string& scenario, Reset reset_policy) {
   const Scenario sc = find_scenario(scenario);
   const Parameters& p = sc.parameters;
   const double dt = sc.dt;
-  const State initial = sc.initial_state();
+  const PlanarState initial = sc.initial_state();
   const std::int64_t interval = steps_per_reset(sc, dt, reset_policy);
-  State s = initial;
+  PlanarState s = initial;
   std::int64_t since_reset = 0;
   std::int64_t resets = 0;
   for (auto _ : state) {

@@ -85,7 +85,8 @@ class Box2dSimulation final : public Simulation {
   // keep sleep timers. Moving the bodies of a stepped world would start the
   // new run with the old run's impulses. A new world for every state: a
   // reset simulation steps exactly like a new one.
-  void set_state(const State& s) override {
+  void set_state(const State& state) override {
+    const PlanarState s = planar_state(state);
     world_ = std::make_unique<b2World>(vec(0.0, -p_.g));
     b2World& w = *world_;
     // Trap (sleeping, README): Box2D puts bodies to sleep after 0.5 s below
@@ -194,7 +195,7 @@ class Box2dSimulation final : public Simulation {
   // known only as the run goes (the energy's bound on the speeds is far
   // above what most runs reach).
   State state() const override {
-    if (clipped_steps_ > 0) return diverged_state();
+    if (clipped_steps_ > 0) return diverged_state(2);
     read_state();
     max_spin_mismatch_ = std::max(max_spin_mismatch_, std::abs(spin_mismatch()));
     return state_;
@@ -320,12 +321,12 @@ class Box2dSimulation final : public Simulation {
   // the cart at (x, -a), the joints must read theta, thetadot, x and xdot,
   // and the state must read back, each to float's round-off.
   void check_geometry() {
-    const State test{0.3, 0.05, 0.7, -0.2};
+    const PlanarState test{0.3, 0.05, 0.7, -0.2};
     set_state(test);
     const b2Vec2 b = pendulum_->GetPosition();
     const b2Vec2 pt = pendulum_->GetWorldPoint(vec(0.0, p_.L - p_.a));
     const b2Vec2 c = cart_->GetPosition();
-    const State q = state();
+    const PlanarState q = state();
     const double tol = 1e-6 * (1.0 + p_.L);
     const auto near = [](double want, float got, double t) {
       return std::abs(want - static_cast<double>(got)) < t;
@@ -364,7 +365,7 @@ class Box2dSimulation final : public Simulation {
   std::int64_t clipped_steps_ = 0;
   std::int64_t first_clipped_step_ = -1;
   mutable double max_spin_mismatch_ = 0.0;
-  mutable State state_;
+  mutable PlanarState state_;
 };
 
 // Trap (version, README): the CMake package's version, since the library's

@@ -78,7 +78,8 @@ class MultibodySimulation final : public MultibodyBase {
   MultibodySimulation(const MultibodySimulation&) = delete;
   MultibodySimulation& operator=(const MultibodySimulation&) = delete;
 
-  void set_state(const State& s) override {
+  void set_state(const State& state) override {
+    const PlanarState s = planar_state(state);
     // The joint coordinates are theta and x themselves (the axis gives
     // docs/model.md's sign). setJointPos updates the links' cached frames.
     body_->setJointPos(kPendulum, s.theta);

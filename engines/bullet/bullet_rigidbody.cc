@@ -88,7 +88,8 @@ class RigidbodySimulation final : public RigidbodyBase {
   RigidbodySimulation(const RigidbodySimulation&) = delete;
   RigidbodySimulation& operator=(const RigidbodySimulation&) = delete;
 
-  void set_state(const State& s) override {
+  void set_state(const State& state) override {
+    const PlanarState s = planar_state(state);
     // The bob: rotated by theta about (0, -1, 0), its centre on the circle,
     // moving along it at L thetadot, turning at thetadot about the axis.
     btTransform bob;
@@ -206,7 +207,7 @@ class RigidbodySimulation final : public RigidbodyBase {
     const btVector3 pivot_velocity = bob_->getVelocityInLocalPoint(pivot - bob.getOrigin());
     const btVector3 p = bob.getOrigin() + bob.getBasis() * btVector3(0, 0, p_.L - p_.a);
     const btVector3 rail = slider_->getFrameOffsetA().getOrigin();
-    const State q = state();
+    const PlanarState q = state();
     const bool ok =
         near(bob.getOrigin(), bob_centre(p_, kTestPose.theta), tol) &&
         near(pivot, btVector3(0, 0, 0), tol) && near(axis, btVector3(0, -1, 0), 1e-12) &&

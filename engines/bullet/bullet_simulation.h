@@ -21,7 +21,7 @@ namespace modalbench::engines::bullet {
 inline constexpr std::string_view kEngineName = "bullet";
 
 /// The test pose of the build-time geometry checks (rad, m, rad/s, m/s).
-inline constexpr State kTestPose{0.3, 0.05, 0.7, -0.2};
+inline constexpr PlanarState kTestPose{0.3, 0.05, 0.7, -0.2};
 
 /// Throws std::runtime_error unless btScalar is double in our headers and in
 /// the library linked.

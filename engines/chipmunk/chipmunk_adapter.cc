@@ -198,7 +198,8 @@ class ChipmunkSimulation final : public Simulation {
     space_.reset();
   }
 
-  void set_state(const State& s) override {
+  void set_state(const State& state) override {
+    const PlanarState s = planar_state(state);
     steps_ = 0;
     stopped_ = !(sane(s.theta) && sane(s.x) && sane(s.thetadot) && sane(s.xdot));
     if (stopped_) return;  // Trap (diverging bodies abort the process, README)
@@ -244,7 +245,7 @@ class ChipmunkSimulation final : public Simulation {
   // Read from the bodies when asked, not in step(), so that the step is
   // Chipmunk's and nothing more.
   State state() const override {
-    if (stopped_) return diverged_state();
+    if (stopped_) return diverged_state(2);
     read_state();
     max_spin_mismatch_ = std::max(max_spin_mismatch_, std::abs(spin_mismatch()));
     return state_;
@@ -396,13 +397,13 @@ class ChipmunkSimulation final : public Simulation {
   // -a cos theta), the pendulum's pivot point at the origin, the cart at
   // (x, -a), and the state reads back.
   void check_geometry() {
-    const State test{0.3, 0.05, 0.7, -0.2};
+    const PlanarState test{0.3, 0.05, 0.7, -0.2};
     set_state(test);
     const cpVect b = cpBodyGetPosition(pendulum_.get());
     const cpVect pt = spring_point();
     const cpVect pivot = cpBodyLocalToWorld(pendulum_.get(), cpv(0.0, p_.L));
     const cpVect c = cpBodyGetPosition(cart_.get());
-    const State q = state();
+    const PlanarState q = state();
     const double tol = 1e-12 * (1.0 + p_.L);
     const double st = std::sin(test.theta);
     const double ct = std::cos(test.theta);
@@ -435,7 +436,7 @@ class ChipmunkSimulation final : public Simulation {
   std::int64_t steps_ = 0;
   bool stopped_ = false;  // a state Chipmunk must not be given: reads back NaN
   mutable double max_spin_mismatch_ = 0.0;
-  mutable State state_;
+  mutable PlanarState state_;
 };
 
 std::string version() { return cpVersionString; }

@@ -40,7 +40,7 @@ namespace ds = ::dart::simulation;
 constexpr std::string_view kEngineName = "dart";
 
 // The test pose of the build-time geometry checks (rad, m, rad/s, m/s).
-constexpr State kTestPose{0.3, 0.05, 0.7, -0.2};
+constexpr PlanarState kTestPose{0.3, 0.05, 0.7, -0.2};
 
 std::string vector_text(const Eigen::Vector3d& v) {
   return fmt::format("({:.17g}, {:.17g}, {:.17g})", v.x(), v.y(), v.z());
@@ -131,7 +131,7 @@ class Model {
   const Parameters& parameters() const { return p_; }
   const std::shared_ptr<dd::Skeleton>& skeleton() const { return skeleton_; }
 
-  void set_state(const State& s) {
+  void set_state(const PlanarState& s) {
     pendulum_joint_->setPosition(0, s.theta);
     cart_joint_->setPosition(0, s.x);
     pendulum_joint_->setVelocity(0, s.thetadot);
@@ -141,7 +141,7 @@ class Model {
     skeleton_->resetCommands();
   }
 
-  State state() const {
+  PlanarState state() const {
     return {pendulum_joint_->getPosition(0), cart_joint_->getPosition(0),
             pendulum_joint_->getVelocity(0), cart_joint_->getVelocity(0)};
   }
@@ -180,7 +180,7 @@ class Model {
     const Eigen::Vector3d cart = cart_->getWorldTransform().translation();
     const Eigen::Vector3d cart_velocity = cart_->getCOMLinearVelocity();
     const double tol = 1e-12 * (1.0 + p_.L);
-    const State q = state();
+    const PlanarState q = state();
     const bool ok =
         (bob - Eigen::Vector3d(p_.L * std::sin(th), 0.0, -p_.L * std::cos(th))).norm() <= tol &&
         (bob_velocity -
@@ -226,7 +226,8 @@ class WorldSimulation final : public Simulation {
     set_state(s.initial_state());
   }
 
-  void set_state(const State& s) override {
+  void set_state(const State& state) override {
+    const PlanarState s = planar_state(state);
     model_.set_state(s);
     world_->reset();  // its time and frame count to 0
     steps_ = 0;

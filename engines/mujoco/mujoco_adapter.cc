@@ -214,7 +214,8 @@ class MujocoSimulation final : public Simulation {
     set_state(s.initial_state());
   }
 
-  void set_state(const State& s) override {
+  void set_state(const State& state) override {
+    const PlanarState s = planar_state(state);
     mjData* d = data_.get();
     mj_resetData(model_.get(), d);
     d->qpos[0] = s.theta;
@@ -242,7 +243,7 @@ class MujocoSimulation final : public Simulation {
   }
 
   State state() const override {
-    if (diverged_) return diverged_state();
+    if (diverged_) return diverged_state(2);
     const mjData* d = data_.get();
     return {d->qpos[0], d->qpos[1], d->qvel[0], d->qvel[1]};
   }

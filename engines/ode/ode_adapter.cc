@@ -162,7 +162,8 @@ class OdeSimulation final : public Simulation {
     set_state(s.initial_state());
   }
 
-  void set_state(const State& s) override {
+  void set_state(const State& state) override {
+    const PlanarState s = planar_state(state);
     prepare_thread();
     // The pendulum turned by theta about the hinge axis (0, -1, 0) about the
     // pivot: its centre at (L sin theta, 0, -L cos theta), its angular
@@ -356,12 +357,12 @@ class OdeSimulation final : public Simulation {
   // pendulum sits at the pivot, and the slider's position and rate equal x
   // and xdot. A wrong axis sign or rotation fails here, before any run.
   void check_geometry() {
-    const State test{0.3, 0.05, 0.7, -0.2};
+    const PlanarState test{0.3, 0.05, 0.7, -0.2};
     set_state(test);
     const dReal* b = dBodyGetPosition(pendulum_);
     dVector3 anchor;
     dJointGetHingeAnchor(hinge_, anchor);
-    const State q = state();
+    const PlanarState q = state();
     const double tol = 1e-12 * (1.0 + p_.L);
     const bool ok = std::abs(b[0] - p_.L * std::sin(test.theta)) < tol && std::abs(b[1]) < tol &&
                     std::abs(b[2] + p_.L * std::cos(test.theta)) < tol &&
@@ -400,7 +401,7 @@ class OdeSimulation final : public Simulation {
   // The last state read, and the largest spin mismatch over the reads since
   // set_state (rad/s): bookkeeping of state(), hence mutable.
   mutable double max_spin_mismatch_ = 0.0;
-  mutable State state_;
+  mutable PlanarState state_;
 };
 
 std::string version() { return dODE_VERSION; }

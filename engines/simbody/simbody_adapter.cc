@@ -97,12 +97,15 @@ class SimbodySimulation final : public Simulation {
     set_state(s.initial_state());
   }
 
-  void set_state(const State& s) override { model_.set_state({s.theta, s.x, s.thetadot, s.xdot}); }
+  void set_state(const State& state) override {
+    const PlanarState s = planar_state(state);
+    model_.set_state({s.theta, s.x, s.thetadot, s.xdot});
+  }
   void step() override { model_.step(); }
   void engine_steps(std::int64_t n) override { model_.engine_steps(n); }
 
   State state() const override {
-    if (model_.diverged()) return diverged_state();
+    if (model_.diverged()) return diverged_state(2);
     const ModelState q = model_.state();
     return {q.theta, q.x, q.thetadot, q.xdot};
   }

@@ -20,7 +20,7 @@ using testing::paper_with_bob;
 template <typename Step>
 double final_theta_error(Step step, double dt, double span, const NonlinearReference& ref) {
   const Parameters& p = ref.parameters();
-  State s = ref.state(0.0);
+  PlanarState s = ref.state(0.0);
   const auto n = std::lround(span / dt);
   for (long i = 0; i < n; ++i) s = step(p, s, dt, static_cast<double>(i) * dt);
   return std::abs(s.theta - ref.state(static_cast<double>(n) * dt).theta);
@@ -45,7 +45,7 @@ TEST(IntegratorsTest, SemiImplicitEulerIsFirstOrder) {
 template <typename Step>
 void expect_energy_bounded(Step step) {
   const Parameters p = paper_with_bob();
-  State s{5 * kDeg, 0.02, 0, 0};
+  PlanarState s{5 * kDeg, 0.02, 0, 0};
   const double e0 = energy(p, s);
   double worst_first = 0.0;
   double worst_last = 0.0;
@@ -59,7 +59,7 @@ void expect_energy_bounded(Step step) {
 }
 
 TEST(IntegratorsTest, SemiImplicitEulerEnergyStaysBounded) {
-  expect_energy_bounded([](const Parameters& p, const State& s, double h) {
+  expect_energy_bounded([](const Parameters& p, const PlanarState& s, double h) {
     return semi_implicit_euler_step(p, s, h);
   });
 }
@@ -78,19 +78,19 @@ TEST(IntegratorsTest, PositionsFirstSemiImplicitEulerMovesThePositionsFirst) {
   p.F0 = 1.0;
   p.T0 = 0.2;
   p.Omega = 4.5;
-  const State s{0.1, 0.02, 0.5, -0.3};
+  const PlanarState s{0.1, 0.02, 0.5, -0.3};
   const double h = 1e-2;
   const double t = 0.3;
-  const State q = semi_implicit_euler_positions_first_step(p, s, h, t);
+  const PlanarState q = semi_implicit_euler_positions_first_step(p, s, h, t);
   EXPECT_EQ(q.theta, s.theta + h * s.thetadot);
   EXPECT_EQ(q.x, s.x + h * s.xdot);
   const Accelerations a = accelerations(p, {q.theta, q.x, s.thetadot, s.xdot}, t + h);
   EXPECT_EQ(q.thetadot, s.thetadot + h * a.theta);
   EXPECT_EQ(q.xdot, s.xdot + h * a.x);
   // Not the velocities-first step, nor the same with the forcing at t.
-  const State v = semi_implicit_euler_step(p, s, h, t);
+  const PlanarState v = semi_implicit_euler_step(p, s, h, t);
   EXPECT_GT(std::abs(v.thetadot - q.thetadot), 1e-4);
-  const State early = semi_implicit_euler_positions_first_step(p, s, h, t - h);
+  const PlanarState early = semi_implicit_euler_positions_first_step(p, s, h, t - h);
   EXPECT_GT(std::abs(early.xdot - q.xdot), 1e-5);
 }
 
@@ -102,11 +102,11 @@ TEST(IntegratorsTest, PositionsFirstIsTheAdjointOfVelocitiesFirst) {
   p.F0 = 1.0;
   p.T0 = 0.2;
   p.Omega = 4.5;
-  const State s{0.1, 0.02, 0.5, -0.3};
+  const PlanarState s{0.1, 0.02, 0.5, -0.3};
   const double h = 1e-2;
   const double t = 0.3;
-  const State there = semi_implicit_euler_positions_first_step(p, s, h, t);
-  const State back = semi_implicit_euler_step(p, there, -h, t + h);
+  const PlanarState there = semi_implicit_euler_positions_first_step(p, s, h, t);
+  const PlanarState back = semi_implicit_euler_step(p, there, -h, t + h);
   EXPECT_NEAR(back.theta, s.theta, 1e-15);
   EXPECT_NEAR(back.x, s.x, 1e-15);
   EXPECT_NEAR(back.thetadot, s.thetadot, 1e-14);
@@ -114,7 +114,7 @@ TEST(IntegratorsTest, PositionsFirstIsTheAdjointOfVelocitiesFirst) {
 }
 
 TEST(IntegratorsTest, PositionsFirstSemiImplicitEulerEnergyStaysBounded) {
-  expect_energy_bounded([](const Parameters& p, const State& s, double h) {
+  expect_energy_bounded([](const Parameters& p, const PlanarState& s, double h) {
     return semi_implicit_euler_positions_first_step(p, s, h);
   });
 }

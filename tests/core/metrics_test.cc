@@ -16,7 +16,7 @@ namespace {
 using testing::kDeg;
 using testing::paper_with_bob;
 
-Trajectory constant(const State& s, int n) {
+Trajectory constant(const PlanarState& s, int n) {
   Trajectory t;
   for (int i = 0; i < n; ++i) {
     t.t.push_back(i * 0.1);

@@ -242,8 +242,8 @@ TEST(DampedModalTest, ReceptanceAgreesWithADirectRealSolve) {
 
 // The linear equations M q'' + C q' + K q = f sin(Omega t) integrated by
 // Boost.Odeint (Bulirsch-Stoer at 1e-14), against state(t).
-std::vector<State> integrate_linear(const Parameters& p, const State& s0,
-                                    const std::vector<double>& times) {
+std::vector<PlanarState> integrate_linear(const Parameters& p, const PlanarState& s0,
+                                          const std::vector<double>& times) {
   namespace odeint = boost::numeric::odeint;
   using Vec = std::array<double, 4>;
   const Eigen::Matrix2d m = mass_matrix(p);
@@ -257,7 +257,7 @@ std::vector<State> integrate_linear(const Parameters& p, const State& s0,
     dy = {y[2], y[3], acc(0), acc(1)};
   };
   Vec y{s0.theta, s0.x, s0.thetadot, s0.xdot};
-  std::vector<State> out;
+  std::vector<PlanarState> out;
   double t = 0.0;
   for (double target : times) {
     if (target > t) {
@@ -273,22 +273,22 @@ std::vector<State> integrate_linear(const Parameters& p, const State& s0,
 struct LinearCase {
   const char* name;
   Parameters p;
-  State s0;
+  PlanarState s0;
 };
 
 std::vector<LinearCase> linear_cases() {
-  const State paper_start{5 * kDeg, 0.02, 0.0, 0.0};
-  const State moving{-2 * kDeg, 0.01, 0.1, -0.05};
+  const PlanarState paper_start{5 * kDeg, 0.02, 0.0, 0.0};
+  const PlanarState moving{-2 * kDeg, 0.01, 0.1, -0.05};
   std::vector<LinearCase> cases;
   cases.push_back({"FreeDamped", damped(0.01), paper_start});
   Parameters forced = damped(0.01);
   forced.F0 = 1.0;
   forced.Omega = 4.5;
-  cases.push_back({"ForcedDampedFromRest", forced, State{}});
+  cases.push_back({"ForcedDampedFromRest", forced, PlanarState{}});
   Parameters resonance = damped(0.01);
   resonance.F0 = 0.2;
   resonance.Omega = 3.36354901;
-  cases.push_back({"ResonanceFromRest", resonance, State{}});
+  cases.push_back({"ResonanceFromRest", resonance, PlanarState{}});
   Parameters both = damped(0.0);
   both.F0 = -0.5;
   both.T0 = 0.2;
@@ -323,16 +323,16 @@ TEST_P(LinearResponseTest, AgreesWithAnIndependentIntegration) {
   EXPECT_EQ(r.damped->modes.diagonalisable, c.p.k != 0.0);
   std::vector<double> times;
   for (double t = 0.0; t <= 20.0; t += 0.37) times.push_back(t);
-  const std::vector<State> ode = integrate_linear(c.p, c.s0, times);
+  const std::vector<PlanarState> ode = integrate_linear(c.p, c.s0, times);
   double peak_q = 0.0;
   double peak_v = 0.0;
-  for (const State& s : ode) {
+  for (const PlanarState& s : ode) {
     peak_q = std::max({peak_q, std::abs(s.theta), std::abs(s.x)});
     peak_v = std::max({peak_v, std::abs(s.thetadot), std::abs(s.xdot)});
   }
   for (std::size_t i = 0; i < times.size(); ++i) {
-    const State s = r.state(times[i]);
-    const State& e = ode[i];
+    const PlanarState s = r.state(times[i]);
+    const PlanarState& e = ode[i];
     EXPECT_NEAR(s.theta, e.theta, 1e-11 * peak_q) << "t = " << times[i];
     EXPECT_NEAR(s.x, e.x, 1e-11 * peak_q) << "t = " << times[i];
     EXPECT_NEAR(s.thetadot, e.thetadot, 1e-11 * peak_v) << "t = " << times[i];
@@ -342,7 +342,7 @@ TEST_P(LinearResponseTest, AgreesWithAnIndependentIntegration) {
 
 TEST_P(LinearResponseTest, StartsAtItsInitialState) {
   const LinearCase& c = GetParam();
-  const State s = linear_response(c.p, c.s0).state(0.0);
+  const PlanarState s = linear_response(c.p, c.s0).state(0.0);
   EXPECT_NEAR(s.theta, c.s0.theta, 1e-16);
   EXPECT_NEAR(s.x, c.s0.x, 1e-16);
   EXPECT_NEAR(s.thetadot, c.s0.thetadot, 1e-15);
@@ -359,23 +359,23 @@ TEST(DampedModalTest, ForcedResponseSettlesOnTheSteadyState) {
   Parameters p = damped(0.01);
   p.F0 = 1.0;
   p.Omega = 4.5;
-  const ModalResponse r = linear_response(p, State{});
+  const ModalResponse r = linear_response(p, PlanarState{});
   const DampedModes& d = r.damped->modes;
   const double slowest = std::min(-d.eigenvalues(0).real(), -d.eigenvalues(2).real());
   const double t = 40.0 / slowest;
   const SteadyState ss = steady_state(p, p.Omega);
-  const State s = r.state(t);
+  const PlanarState s = r.state(t);
   EXPECT_NEAR(s.theta, ss.theta.amplitude * std::sin(p.Omega * t + ss.theta.phase),
               1e-18 + 1e-12 * ss.theta.amplitude);
   EXPECT_NEAR(s.x, ss.x.amplitude * std::sin(p.Omega * t + ss.x.phase), 1e-12 * ss.x.amplitude);
   EXPECT_NEAR(s.xdot, ss.x.amplitude * p.Omega * std::cos(p.Omega * t + ss.x.phase),
               1e-12 * ss.x.amplitude * p.Omega);
   // Started on the steady state, there is no transient.
-  const State z0 = r.damped->steady_state_at(0.0);
+  const PlanarState z0 = r.damped->steady_state_at(0.0);
   const ModalResponse on = linear_response(p, z0);
   for (double u : {0.3, 5.0, 17.0}) {
-    const State a = on.state(u);
-    const State b = on.damped->steady_state_at(u);
+    const PlanarState a = on.state(u);
+    const PlanarState b = on.damped->steady_state_at(u);
     EXPECT_NEAR(a.theta, b.theta, 1e-15);
     EXPECT_NEAR(a.x, b.x, 1e-15);
   }
@@ -387,7 +387,7 @@ TEST(DampedModalTest, UndampedForcingAtANaturalFrequencyIsRefused) {
   Parameters p = paper_with_bob();
   p.F0 = 1.0;
   p.Omega = solve_modes(p).omega(0);
-  EXPECT_THROW(linear_response(p, State{}), InputError);
+  EXPECT_THROW(linear_response(p, PlanarState{}), InputError);
 }
 
 // Undamped and unforced: the modal sum of section 3, bit for bit. The values
@@ -395,9 +395,9 @@ TEST(DampedModalTest, UndampedForcingAtANaturalFrequencyIsRefused) {
 // settings, printed as hexadecimal floats), and the formula written out here.
 TEST(DampedModalTest, UndampedUnforcedResponseIsUnchangedBitForBit) {
   const Parameters p = paper_with_bob();
-  const State starts[2] = {{5 * kDeg, 0.02, 0, 0}, {-2 * kDeg, 0.01, 0.1, -0.05}};
+  const PlanarState starts[2] = {{5 * kDeg, 0.02, 0, 0}, {-2 * kDeg, 0.01, 0.1, -0.05}};
   const double times[3] = {0.5, 3.7, 9.99};
-  const State before[2][3] = {
+  const PlanarState before[2][3] = {
       {{-0x1.86ea79159cca9p-5, 0x1.1a29d190f80dp-8, -0x1.75d715c695a42p-3, -0x1.5e790c168d704p-4},
        {0x1.cb29d200a198p-10, 0x1.19c5ac0d1d175p-5, 0x1.4c97510a1f724p-4, 0x1.40f0b4a28becp-12},
        {-0x1.0e721f79d29b4p-4, -0x1.2233c98381564p-7, -0x1.0484cbd03f1e6p-5,
@@ -423,7 +423,7 @@ TEST(DampedModalTest, UndampedUnforcedResponseIsUnchangedBitForBit) {
       }
       const Eigen::Vector2d q = r.modes.shapes * eta;
       const Eigen::Vector2d qdot = r.modes.shapes * etadot;
-      EXPECT_EQ(r.state(t), (State{q(0), q(1), qdot(0), qdot(1)}));
+      EXPECT_EQ(r.state(t), (PlanarState{q(0), q(1), qdot(0), qdot(1)}));
     }
   }
 }

@@ -21,7 +21,7 @@
 namespace modalbench {
 
 // Names a parameterised case by its state (found by GoogleTest through ADL).
-void PrintTo(const State& s, std::ostream* os) {
+void PrintTo(const PlanarState& s, std::ostream* os) {
   *os << "(theta " << s.theta << ", x " << s.x << ", thetadot " << s.thetadot << ", xdot " << s.xdot
       << ")";
 }
@@ -101,7 +101,7 @@ TEST(ModalTest, NoSpringGivesTheBarePendulumAndAFreeCart) {
 
   // The cart drifts at its initial speed.
   const ModalResponse r = linear_response(p, {0.01, 0.02, 0.0, 0.5});
-  const State s = r.state(2.0);
+  const PlanarState s = r.state(2.0);
   EXPECT_NEAR(s.x, 0.02 + 0.5 * 2.0, 1e-14);
   EXPECT_NEAR(s.xdot, 0.5, 1e-14);
   EXPECT_NEAR(s.theta, 0.01 * std::cos(std::sqrt(p.g / p.L) * 2.0), 1e-14);
@@ -117,11 +117,11 @@ TEST(ModalTest, AttachmentAtThePivotDecouplesTheCart) {
   EXPECT_NEAR(m.omega(1), std::sqrt(p.g / p.L), 1e-13);
 }
 
-class ModalResponseTest : public ::testing::TestWithParam<State> {};
+class ModalResponseTest : public ::testing::TestWithParam<PlanarState> {};
 
 TEST_P(ModalResponseTest, MatchesItsInitialConditions) {
-  const State s0 = GetParam();
-  const State s = linear_response(paper_with_bob(), s0).state(0.0);
+  const PlanarState s0 = GetParam();
+  const PlanarState s = linear_response(paper_with_bob(), s0).state(0.0);
   EXPECT_NEAR(s.theta, s0.theta, 1e-16);
   EXPECT_NEAR(s.x, s0.x, 1e-16);
   EXPECT_NEAR(s.thetadot, s0.thetadot, 1e-15);
@@ -138,14 +138,14 @@ TEST_P(ModalResponseTest, SatisfiesTheLinearEquations) {
     const Eigen::Vector4d eta = r.modal_state(t);
     const Eigen::Vector2d etaddot = -r.modes.eigenvalues.cwiseProduct(eta.head<2>());
     const Eigen::Vector2d qddot = r.modes.shapes * etaddot;
-    const State s = r.state(t);
+    const PlanarState s = r.state(t);
     const Eigen::Vector2d q(s.theta, s.x);
     const Eigen::Vector2d residual = m * qddot + k * q;
     EXPECT_LT(residual.norm(), 1e-15 * (k * q).norm() + 1e-17) << "t = " << t;
     // q' is the derivative of q.
     const double h = 1e-5;
-    const State a = r.state(t + h);
-    const State b = r.state(t - h);
+    const PlanarState a = r.state(t + h);
+    const PlanarState b = r.state(t - h);
     EXPECT_NEAR((a.theta - b.theta) / (2 * h), s.thetadot, 1e-8);
     EXPECT_NEAR((a.x - b.x) / (2 * h), s.xdot, 1e-8);
   }
@@ -159,7 +159,7 @@ TEST_P(ModalResponseTest, AmplitudeAndPhaseReconstructTheResponse) {
     for (int i = 0; i < 2; ++i) {
       q += r.modes.shapes.col(i) * r.amplitude(i) * std::cos(r.modes.omega(i) * t + r.phase(i));
     }
-    const State s = r.state(t);
+    const PlanarState s = r.state(t);
     EXPECT_NEAR(q(0), s.theta, 1e-15);
     EXPECT_NEAR(q(1), s.x, 1e-15);
   }
@@ -175,7 +175,7 @@ TEST_P(ModalResponseTest, TermsReproduceTheResponse) {
     const double w = r.modes.omega(i);
     sum += terms.cos.col(i) * std::cos(w * t) + terms.sin.col(i) * std::sin(w * t);
   }
-  const State s = r.state(t);
+  const PlanarState s = r.state(t);
   EXPECT_NEAR(sum(0), s.theta, 1e-16);
   EXPECT_NEAR(sum(1), s.x, 1e-16);
   EXPECT_NEAR(sum(2), s.thetadot, 1e-15);
@@ -183,10 +183,10 @@ TEST_P(ModalResponseTest, TermsReproduceTheResponse) {
 }
 
 INSTANTIATE_TEST_SUITE_P(InitialStates, ModalResponseTest,
-                         ::testing::Values(State{5 * kDeg, 0.02, 0.0, 0.0},
-                                           State{0.0, 0.0, 0.3, 0.0},
-                                           State{-2 * kDeg, 0.01, 0.1, -0.05},
-                                           State{0.0, 0.0, 0.0, 0.2}));
+                         ::testing::Values(PlanarState{5 * kDeg, 0.02, 0.0, 0.0},
+                                           PlanarState{0.0, 0.0, 0.3, 0.0},
+                                           PlanarState{-2 * kDeg, 0.01, 0.1, -0.05},
+                                           PlanarState{0.0, 0.0, 0.0, 0.2}));
 
 TEST(ModalTest, StartingOnAModeShapeExcitesThatModeOnly) {
   const Parameters p = paper_with_bob();

@@ -14,7 +14,7 @@ namespace {
 using testing::kDeg;
 using testing::paper_with_bob;
 
-const State kStates[] = {
+const PlanarState kStates[] = {
     {0.0873, 0.02, 0.0, 0.0},
     {-0.4, 0.13, 1.7, -0.6},
     {1.05, -0.08, -2.2, 0.9},
@@ -47,7 +47,7 @@ TEST(ModelTest, EquilibriumAtRestHasNoAccelerationAndNoEnergy) {
   const Accelerations a = accelerations(p, 0.0, 0.0);
   EXPECT_EQ(a.theta, 0.0);
   EXPECT_EQ(a.x, 0.0);
-  EXPECT_EQ(energy(p, State{}), 0.0);
+  EXPECT_EQ(energy(p, PlanarState{}), 0.0);
 }
 
 // Positive theta swings the bob towards +x, and the spring pulls the cart
@@ -64,12 +64,12 @@ TEST(ModelTest, SignConventionOfTheSpring) {
 // that differs between the equations and the energy.
 TEST(ModelTest, EnergyIsConservedByTheEquationsOfMotion) {
   const Parameters p = paper_with_bob();
-  for (const State& s : kStates) {
-    const State f = derivative(p, s, 0.0);
+  for (const PlanarState& s : kStates) {
+    const PlanarState f = derivative(p, s, 0.0);
     const double h = 1e-6;
     auto shifted = [&](double sign) {
-      return State{s.theta + sign * h * f.theta, s.x + sign * h * f.x,
-                   s.thetadot + sign * h * f.thetadot, s.xdot + sign * h * f.xdot};
+      return PlanarState{s.theta + sign * h * f.theta, s.x + sign * h * f.x,
+                         s.thetadot + sign * h * f.thetadot, s.xdot + sign * h * f.xdot};
     };
     const double rate = (energy(p, shifted(1)) - energy(p, shifted(-1))) / (2 * h);
     EXPECT_NEAR(rate, 0.0, 1e-8 * (1.0 + energy(p, s))) << "theta = " << s.theta;
@@ -78,8 +78,8 @@ TEST(ModelTest, EnergyIsConservedByTheEquationsOfMotion) {
 
 TEST(ModelTest, JerkIsTheTimeDerivativeOfTheAccelerations) {
   const Parameters p = paper_with_bob();
-  for (const State& s : kStates) {
-    const State f = derivative(p, s, 0.0);
+  for (const PlanarState& s : kStates) {
+    const PlanarState f = derivative(p, s, 0.0);
     const double h = 1e-6;
     const Accelerations plus = accelerations(p, s.theta + h * f.theta, s.x + h * f.x);
     const Accelerations minus = accelerations(p, s.theta - h * f.theta, s.x - h * f.x);
@@ -107,15 +107,16 @@ TEST(ModelTest, PotentialEnergyKeepsItsDigitsAtTinyAngles) {
   p.k = 0.0;
   const double theta = 1e-6;
   const double exact = p.m1 * p.g * p.L * 2.0 * std::pow(std::sin(theta / 2), 2);
-  EXPECT_NEAR(potential_energy(p, {theta, 0, 0, 0}) / exact, 1.0, 1e-14);
-  EXPECT_NEAR(potential_energy(p, {theta, 0, 0, 0}) / (0.5 * p.m1 * p.g * p.L * theta * theta), 1.0,
-              1e-12);
+  EXPECT_NEAR(potential_energy(p, PlanarState{theta, 0, 0, 0}) / exact, 1.0, 1e-14);
+  EXPECT_NEAR(
+      potential_energy(p, PlanarState{theta, 0, 0, 0}) / (0.5 * p.m1 * p.g * p.L * theta * theta),
+      1.0, 1e-12);
 }
 
 TEST(ModelTest, KineticEnergyUsesThePivotInertia) {
   const Parameters p = paper_with_bob();
-  EXPECT_DOUBLE_EQ(kinetic_energy(p, {0, 0, 2.0, 0}), 0.5 * pivot_inertia(p) * 4.0);
-  EXPECT_DOUBLE_EQ(kinetic_energy(p, {0, 0, 0, 3.0}), 0.5 * 6.0 * 9.0);
+  EXPECT_DOUBLE_EQ(kinetic_energy(p, PlanarState{0, 0, 2.0, 0}), 0.5 * pivot_inertia(p) * 4.0);
+  EXPECT_DOUBLE_EQ(kinetic_energy(p, PlanarState{0, 0, 0, 3.0}), 0.5 * 6.0 * 9.0);
 }
 
 }  // namespace

@@ -11,7 +11,7 @@
 namespace modalbench {
 namespace {
 
-const State kPaperStart{5 * std::numbers::pi / 180.0, 0.02, 0.0, 0.0};
+const PlanarState kPaperStart{5 * std::numbers::pi / 180.0, 0.02, 0.0, 0.0};
 
 TEST(PaperTest, PrintedValuesAgreeExceptTheErrata) {
   const auto values = compare_with_paper(linear_response(Parameters{}, kPaperStart));
@@ -63,7 +63,7 @@ TEST(PaperTest, ConfigurationIsThePapersWhateverTheBob) {
   EXPECT_TRUE(is_paper_configuration(p, kPaperStart));
   p.k = 200.0;
   EXPECT_FALSE(is_paper_configuration(p, kPaperStart));
-  State moving = kPaperStart;
+  PlanarState moving = kPaperStart;
   moving.xdot = 0.1;
   EXPECT_FALSE(is_paper_configuration(Parameters{}, moving));
 }

@@ -22,7 +22,7 @@ namespace {
 using testing::kDeg;
 using testing::paper_with_bob;
 
-double max_energy_error_at(const NonlinearReference& ref, const State& s0, int samples) {
+double max_energy_error_at(const NonlinearReference& ref, const PlanarState& s0, int samples) {
   const Parameters& p = ref.parameters();
   const double e0 = energy(p, s0);
   double worst = 0.0;
@@ -36,7 +36,7 @@ double max_energy_error_at(const NonlinearReference& ref, const State& s0, int s
 
 struct Case {
   const char* name;
-  State s0;
+  PlanarState s0;
 };
 
 class ReferenceEnergyTest : public ::testing::TestWithParam<Case> {};
@@ -44,7 +44,7 @@ class ReferenceEnergyTest : public ::testing::TestWithParam<Case> {};
 // docs/model.md: relative energy error below 1e-10 over the horizon (100 s here,
 // ten times the scenarios' duration), at the nodes and between them.
 TEST_P(ReferenceEnergyTest, ConservesEnergyOver100Seconds) {
-  const State s0 = GetParam().s0;
+  const PlanarState s0 = GetParam().s0;
   const NonlinearReference ref(paper_with_bob(), s0, 100.0);
   EXPECT_LT(ref.max_relative_energy_error(), 1e-10);
   EXPECT_LT(max_energy_error_at(ref, s0, 20000), 1e-10);
@@ -60,7 +60,7 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, ReferenceEnergyTest,
 TEST(ReferenceTest, StiffSpringConservesEnergy) {
   Parameters p = paper_with_bob();
   p.k = 1e4;
-  const State s0{5 * kDeg, 0.02, 0, 0};
+  const PlanarState s0{5 * kDeg, 0.02, 0, 0};
   const NonlinearReference ref(p, s0, 10.0);
   EXPECT_LT(ref.max_relative_energy_error(), 1e-10);
   EXPECT_LT(max_energy_error_at(ref, s0, 5000), 1e-10);
@@ -72,14 +72,14 @@ TEST(ReferenceTest, DenseOutputMatchesAnIndependentIntegration) {
   namespace odeint = boost::numeric::odeint;
   using V = std::array<double, 4>;
   const Parameters p = paper_with_bob();
-  const State s0{60 * kDeg, 0.01, 0.2, 0.0};
+  const PlanarState s0{60 * kDeg, 0.01, 0.2, 0.0};
   const NonlinearReference ref(p, s0, 10.0);
 
   std::vector<double> times;
   for (int i = 0; i <= 997; ++i) times.push_back(10.0 * i / 997.0);
-  std::vector<State> independent;
+  std::vector<PlanarState> independent;
   auto system = [&p](const V& y, V& dydt, double t) {
-    const State d = derivative(p, {y[0], y[1], y[2], y[3]}, t);
+    const PlanarState d = derivative(p, PlanarState{y[0], y[1], y[2], y[3]}, t);
     dydt = {d.theta, d.x, d.thetadot, d.xdot};
   };
   V y = {s0.theta, s0.x, s0.thetadot, s0.xdot};
@@ -90,7 +90,7 @@ TEST(ReferenceTest, DenseOutputMatchesAnIndependentIntegration) {
                           });
   ASSERT_EQ(independent.size(), times.size());
   for (std::size_t i = 0; i < times.size(); ++i) {
-    const State r = ref.state(times[i]);
+    const PlanarState r = ref.state(times[i]);
     ASSERT_NEAR(r.theta, independent[i].theta, 1e-11) << "t = " << times[i];
     ASSERT_NEAR(r.x, independent[i].x, 1e-11) << "t = " << times[i];
     ASSERT_NEAR(r.thetadot, independent[i].thetadot, 1e-10) << "t = " << times[i];
@@ -103,14 +103,14 @@ TEST(ReferenceTest, DenseOutputMatchesAnIndependentIntegration) {
 TEST(ReferenceTest, TinyAmplitudeMatchesTheEigenSolution) {
   const Parameters p = paper_with_bob();
   const double scale = 0.01 / 5.0;  // the paper's start, shrunk to 0.01 deg
-  const State s0{0.01 * kDeg, 0.02 * scale, 0.0, 0.0};
+  const PlanarState s0{0.01 * kDeg, 0.02 * scale, 0.0, 0.0};
   const NonlinearReference ref(p, s0, 10.0);
   const ModalResponse lin = linear_response(p, s0);
   std::array<double, 4> peak{}, worst{};
   for (int i = 0; i <= 10000; ++i) {
     const double t = i * 1e-3;
-    const State r = ref.state(t);
-    const State l = lin.state(t);
+    const PlanarState r = ref.state(t);
+    const PlanarState l = lin.state(t);
     const std::array<double, 4> rv{r.theta, r.x, r.thetadot, r.xdot};
     const std::array<double, 4> lv{l.theta, l.x, l.thetadot, l.xdot};
     for (std::size_t c = 0; c < 4; ++c) {
@@ -127,7 +127,7 @@ TEST(ReferenceTest, TinyAmplitudeMatchesTheEigenSolution) {
 // nonlinear reference at all).
 TEST(ReferenceTest, LargeAmplitudeDepartsFromTheEigenSolution) {
   const Parameters p = paper_with_bob();
-  const State s0{60 * kDeg, 0.0, 0.0, 0.0};
+  const PlanarState s0{60 * kDeg, 0.0, 0.0, 0.0};
   const NonlinearReference ref(p, s0, 10.0);
   const ModalResponse lin = linear_response(p, s0);
   double worst = 0.0;
@@ -138,7 +138,7 @@ TEST(ReferenceTest, LargeAmplitudeDepartsFromTheEigenSolution) {
 }
 
 TEST(ReferenceTest, StartsExactlyAtTheInitialStateAndCoversTheSpan) {
-  const State s0{5 * kDeg, 0.02, 0.1, -0.2};
+  const PlanarState s0{5 * kDeg, 0.02, 0.1, -0.2};
   const NonlinearReference ref(paper_with_bob(), s0, 3.0);
   EXPECT_EQ(ref.state(0.0), s0);
   EXPECT_EQ(ref.t_end(), 3.0);
@@ -149,22 +149,23 @@ TEST(ReferenceTest, StartsExactlyAtTheInitialStateAndCoversTheSpan) {
 }
 
 TEST(ReferenceTest, AtRestStaysAtRest) {
-  const NonlinearReference ref(paper_with_bob(), State{}, 5.0);
-  EXPECT_EQ(ref.state(2.5), State{});
+  const NonlinearReference ref(paper_with_bob(), PlanarState{}, 5.0);
+  EXPECT_EQ(ref.state(2.5), PlanarState{});
   EXPECT_EQ(ref.max_relative_energy_error(), 0.0);
 }
 
 TEST(ReferenceTest, RejectsAnEndTimeThatIsNotPositive) {
-  EXPECT_THROW(NonlinearReference(paper_with_bob(), State{}, 0.0), std::invalid_argument);
-  EXPECT_THROW(NonlinearReference(paper_with_bob(), State{}, -1.0), std::invalid_argument);
-  EXPECT_THROW(NonlinearReference(paper_with_bob(), State{}, INFINITY), std::invalid_argument);
+  EXPECT_THROW(NonlinearReference(paper_with_bob(), PlanarState{}, 0.0), std::invalid_argument);
+  EXPECT_THROW(NonlinearReference(paper_with_bob(), PlanarState{}, -1.0), std::invalid_argument);
+  EXPECT_THROW(NonlinearReference(paper_with_bob(), PlanarState{}, INFINITY),
+               std::invalid_argument);
 }
 
 // A tighter tolerance moves the trajectory by less than the default's error:
 // the default is converged far below any engine's error.
 TEST(ReferenceTest, DefaultToleranceIsConverged) {
   const Parameters p = paper_with_bob();
-  const State s0{5 * kDeg, 0.02, 0, 0};
+  const PlanarState s0{5 * kDeg, 0.02, 0, 0};
   const NonlinearReference standard(p, s0, 10.0);
   const NonlinearReference tight(p, s0, 10.0, {.tolerance = 1e-15});
   double worst = 0.0;

@@ -50,11 +50,12 @@ std::unique_ptr<Simulation> build_or_fail(const std::string& variant, const Scen
 // Positions first, then velocities from the forces at the new positions:
 // the other symplectic Euler, which an engine that moves positions before
 // velocities gives with the forces set before the step.
-State positions_first_euler_step(const Parameters& p, const State& s, double dt, double t) {
-  State q = s;
+PlanarState positions_first_euler_step(const Parameters& p, const PlanarState& s, double dt,
+                                       double t) {
+  PlanarState q = s;
   q.theta += dt * s.thetadot;
   q.x += dt * s.xdot;
-  const Accelerations a = accelerations(p, State{q.theta, q.x, s.thetadot, s.xdot}, t + dt);
+  const Accelerations a = accelerations(p, PlanarState{q.theta, q.x, s.thetadot, s.xdot}, t + dt);
   q.thetadot += dt * a.theta;
   q.xdot += dt * a.x;
   return q;
@@ -114,7 +115,7 @@ TEST(Box2dTest, StepIsVelocitiesFirstSemiImplicitEuler) {
         *sim, s, semi_implicit_euler_step, positions_first_euler_step);
     sim->set_state(s.initial_state());
     const double explicit_euler = testing::max_theta_difference(
-        *sim, s, [](const Parameters& p, const State& q, double dt, double t) {
+        *sim, s, [](const Parameters& p, const PlanarState& q, double dt, double t) {
           return explicit_euler_step(p, q, dt, t);
         });
     RecordProperty(fmt::format("{}_velocities_first", variant), fmt::format("{:.3e}", d.first));
@@ -140,7 +141,7 @@ TEST(Box2dTest, DifferenceFromCoresStepIsADampingOfOrderDtThenRoundOff) {
     RunSettings settings;
     settings.dt = dt;
     const RunResult r = run(find_variant("box2d:step"), s, settings);
-    State q = s.initial_state();
+    PlanarState q = s.initial_state();
     for (std::int64_t i = 0; i < s.steps(dt); ++i)
       q = semi_implicit_euler_step(s.parameters, q, dt);
     const double e0 = energy(s.parameters, s.initial_state());
@@ -275,7 +276,7 @@ TEST(Box2dTest, SleepingIsOff) {
   RecordProperty("slow_swing_theta_difference", fmt::format("{:.3e}", worst));
   // Of the swing's 1.7e-4 rad amplitude.
   EXPECT_LT(worst, 1e-6);
-  EXPECT_GT(std::abs(sim->state().thetadot), 0.0);
+  EXPECT_GT(std::abs(sim->state().thetadot()), 0.0);
 }
 
 // Trap (per-step limits, README): Box2D moves a body at most 2 m and turns
@@ -374,9 +375,9 @@ TEST(Box2dTest, OneStepIsOneStepOfCoresScheme) {
   RecordProperty("one_step_difference", fmt::format("{:.3e}", worst));
   EXPECT_LT(worst, 1e-6);
   // Two half steps are another scheme, far from it.
-  const State from{0.1, 0.02, 0.5, -0.3};
-  const State one = semi_implicit_euler_step(s.parameters, from, 1e-3, 0.0);
-  const State two = semi_implicit_euler_step(
+  const PlanarState from{0.1, 0.02, 0.5, -0.3};
+  const PlanarState one = semi_implicit_euler_step(s.parameters, from, 1e-3, 0.0);
+  const PlanarState two = semi_implicit_euler_step(
       s.parameters, semi_implicit_euler_step(s.parameters, from, 5e-4, 0.0), 5e-4, 5e-4);
   EXPECT_GT(testing::max_difference(one, two), 10 * worst);
 }
@@ -388,7 +389,7 @@ TEST(Box2dTest, EnergyBehavesAsCoresSemiImplicitEuler) {
   const Scenario s = scenario("paper");
   const RunResult r = run(find_variant("box2d:step"), s, {});
   Trajectory core;
-  State q = s.initial_state();
+  PlanarState q = s.initial_state();
   for (std::int64_t i = 0; i <= s.steps(s.dt); ++i) {
     core.t.push_back(static_cast<double>(i) * s.dt);
     core.q.push_back(q);

@@ -43,7 +43,8 @@ std::unique_ptr<Simulation> build_or_fail(const std::string& variant, const Scen
 }
 
 // Core's semi-implicit Euler over `steps` steps of dt from `s0`.
-State semi_implicit_euler(const Parameters& p, State s0, double dt, std::int64_t steps) {
+PlanarState semi_implicit_euler(const Parameters& p, PlanarState s0, double dt,
+                                std::int64_t steps) {
   for (std::int64_t i = 0; i < steps; ++i) s0 = semi_implicit_euler_step(p, s0, dt);
   return s0;
 }
@@ -62,7 +63,7 @@ TEST(BulletTest, EngineStepsCarryTheForcingsClockOn) {
     for (int i = 0; i < 1000; ++i) e->step();
     e->engine_steps(1000);
     EXPECT_EQ(e->state(), a->state()) << variant;
-    EXPECT_GT(std::abs(a->state().x), 1e-3) << variant;
+    EXPECT_GT(std::abs(a->state().x()), 1e-3) << variant;
   }
 }
 
@@ -102,16 +103,16 @@ TEST(BulletTest, InfoSaysBullet324InDoublePrecision) {
 TEST(BulletTest, OneStepIsOneStepOfDt) {
   const Scenario s = scenario("paper", {{"thetadot0", "0.3"}, {"xdot0", "-0.1"}});
   const double dt = 1e-3;
-  const State s0 = s.initial_state();
-  const State one = semi_implicit_euler_step(s.parameters, s0, dt);
-  const State halves = semi_implicit_euler(s.parameters, s0, dt / 2, 2);
+  const PlanarState s0 = s.initial_state();
+  const PlanarState one = semi_implicit_euler_step(s.parameters, s0, dt);
+  const PlanarState halves = semi_implicit_euler(s.parameters, s0, dt / 2, 2);
   for (const char* variant : kVariants) {
     const auto sim = build_or_fail(variant, s, dt);
     ASSERT_TRUE(sim);
     sim->step();
     EXPECT_EQ(sim->time(), dt) << variant;
     EXPECT_EQ(statistic(*sim, "bullet_steps"), 1.0) << variant;
-    const State q = sim->state();
+    const PlanarState q = sim->state();
     // Measured: the multibody equals core's step exactly. The rigid bob's
     // centre steps along the tangent of its circle, so its angle advances by
     // atan(thetadot dt), not thetadot dt: -8.8e-12 rad here
@@ -147,7 +148,7 @@ TEST(BulletTest, TimeIsStepsTimesDt) {
 TEST(BulletTest, NoEnergyLostBeyondTheSchemesOwnOscillation) {
   const Scenario s = scenario("paper");
   Trajectory sie;
-  State q = s.initial_state();
+  PlanarState q = s.initial_state();
   for (std::int64_t i = 0; i <= s.steps(s.dt); ++i) {
     sie.t.push_back(static_cast<double>(i) * s.dt);
     sie.q.push_back(q);
@@ -171,12 +172,12 @@ TEST(BulletTest, RigidBodiesStillMoveAfterFiveSeconds) {
   const auto sim = build_or_fail("rigidbody", s, 1e-3);
   ASSERT_TRUE(sim);
   for (int i = 0; i < 5000; ++i) sim->step();
-  const State at5 = sim->state();
+  const PlanarState at5 = sim->state();
   for (int i = 0; i < 1000; ++i) sim->step();
-  const State at6 = sim->state();
+  const PlanarState at6 = sim->state();
   EXPECT_GT(std::abs(at6.theta - at5.theta), 1e-2);
   EXPECT_GT(std::abs(at6.x - at5.x), 1e-3);
-  const State expected = semi_implicit_euler(s.parameters, s.initial_state(), 1e-3, 6000);
+  const PlanarState expected = semi_implicit_euler(s.parameters, s.initial_state(), 1e-3, 6000);
   EXPECT_NEAR(at6.theta, expected.theta, 1e-6);
   EXPECT_NEAR(at6.x, expected.x, 1e-6);
 }
@@ -204,10 +205,10 @@ TEST(BulletTest, MultibodyJointSpeedsAreNotCapped) {
   const auto sim = build_or_fail("multibody", s, 1e-4);
   ASSERT_TRUE(sim);
   sim->step();
-  const State expected = semi_implicit_euler_step(s.parameters, s.initial_state(), 1e-4);
-  EXPECT_NEAR(sim->state().thetadot, expected.thetadot, 1e-10);
-  EXPECT_NEAR(sim->state().xdot, expected.xdot, 1e-10);
-  EXPECT_NEAR(sim->state().theta, expected.theta, 1e-12);
+  const PlanarState expected = semi_implicit_euler_step(s.parameters, s.initial_state(), 1e-4);
+  EXPECT_NEAR(sim->state().thetadot(), expected.thetadot, 1e-10);
+  EXPECT_NEAR(sim->state().xdot(), expected.xdot, 1e-10);
+  EXPECT_NEAR(sim->state().theta(), expected.theta, 1e-12);
 }
 
 // The rigid bodies' joints are constraints, kept by the ERP: their drift is
@@ -267,7 +268,7 @@ TEST(BulletTest, StepAndReadBackAllocateNothing) {
     double sum = 0.0;
     for (int i = 0; i < 1000; ++i) {
       sim->step();
-      sum += sim->state().theta + sim->time();
+      sum += sim->state().theta() + sim->time();
       if (const auto drift = sim->constraint_drift()) sum += drift->pivot;
     }
     EXPECT_EQ(testing::allocations() - before, 0) << variant;

@@ -47,7 +47,7 @@ double from_core(const std::string& variant, const Scenario& s, const EngineOpti
   const BuildResult b = build(variant, s, options);
   if (!b.simulation) return HUGE_VAL;
   return testing::max_theta_difference(
-      *b.simulation, s, [&core](const Parameters&, const State& q, double dt, double t) {
+      *b.simulation, s, [&core](const Parameters&, const PlanarState& q, double dt, double t) {
         return semi_implicit_euler_step(core, q, dt, t);
       });
 }

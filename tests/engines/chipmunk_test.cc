@@ -58,12 +58,12 @@ TEST(ChipmunkTest, OneStepIsOnePositionsFirstSemiImplicitEulerStep) {
       "paper", {{"c_theta", "0.1"}, {"c_x", "1"}, {"T0", "0.2"}, {"F0", "1"}, {"Omega", "4.5"}});
   for (const char* variant : {"step", "corrected"}) {
     BuildResult b = build(variant, s);
-    const State start{0.1, 0.02, 0.5, -0.3};
+    const PlanarState start{0.1, 0.02, 0.5, -0.3};
     b.simulation->set_state(start);
     b.simulation->step();
-    const State q = b.simulation->state();
-    const State pf = semi_implicit_euler_positions_first_step(s.parameters, start, s.dt, 0.0);
-    const State vf = semi_implicit_euler_step(s.parameters, start, s.dt, 0.0);
+    const PlanarState q = b.simulation->state();
+    const PlanarState pf = semi_implicit_euler_positions_first_step(s.parameters, start, s.dt, 0.0);
+    const PlanarState vf = semi_implicit_euler_step(s.parameters, start, s.dt, 0.0);
     EXPECT_LT(testing::max_difference(q, pf), 2.5e-7) << variant;
     EXPECT_GT(testing::max_difference(q, vf), 1e-5) << variant;
   }
@@ -195,16 +195,17 @@ TEST(ChipmunkTest, NonFiniteBodiesAreStoppedNotAborted) {
   const Scenario s = scenario("paper");
   BuildResult b = build("step", s);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (const State& bad : {State{nan, 0.0, 0.0, 0.0}, State{0.1, 0.0, 1e200, 0.0},
-                           State{0.1, std::numeric_limits<double>::infinity(), 0.0, 0.0}}) {
+  for (const PlanarState& bad :
+       {PlanarState{nan, 0.0, 0.0, 0.0}, PlanarState{0.1, 0.0, 1e200, 0.0},
+        PlanarState{0.1, std::numeric_limits<double>::infinity(), 0.0, 0.0}}) {
     b.simulation->set_state(bad);
     b.simulation->step();
-    EXPECT_TRUE(std::isnan(b.simulation->state().theta));
+    EXPECT_TRUE(std::isnan(b.simulation->state().theta()));
   }
   // And back to a state it can step.
   b.simulation->set_state(s.initial_state());
   b.simulation->step();
-  EXPECT_TRUE(std::isfinite(b.simulation->state().theta));
+  EXPECT_TRUE(std::isfinite(b.simulation->state().theta()));
   const RunResult r = run_with("step", scenario("stiff"), {}, 0.2);
   EXPECT_TRUE(r.diverged);
 }
@@ -229,7 +230,7 @@ TEST(ChipmunkTest, BodiesAtRestDoNotSleep) {
   const double worst =
       testing::max_theta_difference(*b.simulation, s, semi_implicit_euler_positions_first_step);
   EXPECT_LE(worst, find_variant("chipmunk:corrected").variant->checks.scheme_tolerance);
-  EXPECT_GT(std::abs(b.simulation->state().x), 1e-3);
+  EXPECT_GT(std::abs(b.simulation->state().x()), 1e-3);
 }
 
 // Trap (time, docs/engine-traps.md), and a step that allocates nothing

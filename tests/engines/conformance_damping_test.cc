@@ -53,8 +53,8 @@ TEST_P(ConformanceTest, SemiImplicitEulerVariantsMatchCoresStep) {
 // most 1e-6, the ERP correction of the maximal-coordinate engines: 9.7e-8
 // and 3.2e-8 rad here). A forcing taken one step late is 2.8e-4 rad off on
 // `forced` (ForcedScenarioTellsTheForcingsTime below).
-State core_damping_step(DampingScheme scheme, const Parameters& p, const State& s, double dt,
-                        double t) {
+PlanarState core_damping_step(DampingScheme scheme, const Parameters& p, const PlanarState& s,
+                              double dt, double t) {
   return scheme == DampingScheme::kExplicit
              ? semi_implicit_euler_step(p, s, dt, t)
              : semi_implicit_euler_implicit_damping_step(p, s, dt, t);
@@ -69,7 +69,7 @@ void expect_damping_scheme(const EngineVariant& ev, const std::string& scenario_
   const DampingScheme other =
       declared == DampingScheme::kExplicit ? DampingScheme::kImplicit : DampingScheme::kExplicit;
   const auto step_with = [](DampingScheme scheme) {
-    return [scheme](const Parameters& p, const State& q, double dt, double t) {
+    return [scheme](const Parameters& p, const PlanarState& q, double dt, double t) {
       return core_damping_step(scheme, p, q, dt, t);
     };
   };
@@ -124,7 +124,7 @@ TEST_P(ConformanceTest, EachDampingAndForcingTermHasItsSign) {
     ASSERT_TRUE(sim);
     const DampingScheme declared = ev.variant->damping;
     const double worst = testing::max_theta_difference(
-        *sim, s, [declared](const Parameters& p, const State& q, double dt, double t) {
+        *sim, s, [declared](const Parameters& p, const PlanarState& q, double dt, double t) {
           return core_damping_step(declared, p, q, dt, t);
         });
     RecordProperty(std::string(name) + "_max_theta_difference", fmt::format("{:.3e}", worst));
@@ -137,8 +137,8 @@ TEST_P(ConformanceTest, EachDampingAndForcingTermHasItsSign) {
 // `s` and the same step with parameters `other`, each step's time `delay`
 // later (the ladders below: a term reversed, a forcing taken late).
 double core_theta_difference(const Scenario& s, const Parameters& other, double delay) {
-  State right = s.initial_state();
-  State wrong = right;
+  PlanarState right = s.initial_state();
+  PlanarState wrong = right;
   double worst = 0.0;
   for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
     const double t = static_cast<double>(i) * s.dt;
@@ -201,7 +201,7 @@ TEST_P(ConformanceTest, ForcedErrorShrinksAtTheVariantsOrder) {
 // `forced` against the same nonlinear reference.
 double core_rms_theta_error(const Scenario& s, double dt, bool hold_forcing) {
   const NonlinearReference ref(s.parameters, s.initial_state(), s.duration);
-  State q = s.initial_state();
+  PlanarState q = s.initial_state();
   double sum = 0.0;
   const std::int64_t n = s.steps(dt);
   for (std::int64_t i = 0; i <= n; ++i) {
@@ -216,20 +216,20 @@ double core_rms_theta_error(const Scenario& s, double dt, bool hold_forcing) {
       const Accelerations f = forcing(s.parameters, t);
       p.F0 = 0.0;
       p.T0 = 0.0;
-      const auto held = [&](const State& z) {
-        State d = derivative(p, z, 0.0);
+      const auto held = [&](const PlanarState& z) {
+        PlanarState d = derivative(p, z, 0.0);
         d.thetadot += f.theta / pivot_inertia(p);
         d.xdot += f.x / p.m2;
         return d;
       };
-      const auto add = [](const State& a, const State& b, double h) {
-        return State{a.theta + h * b.theta, a.x + h * b.x, a.thetadot + h * b.thetadot,
-                     a.xdot + h * b.xdot};
+      const auto add = [](const PlanarState& a, const PlanarState& b, double h) {
+        return PlanarState{a.theta + h * b.theta, a.x + h * b.x, a.thetadot + h * b.thetadot,
+                           a.xdot + h * b.xdot};
       };
-      const State k1 = held(q);
-      const State k2 = held(add(q, k1, 0.5 * dt));
-      const State k3 = held(add(q, k2, 0.5 * dt));
-      const State k4 = held(add(q, k3, dt));
+      const PlanarState k1 = held(q);
+      const PlanarState k2 = held(add(q, k1, 0.5 * dt));
+      const PlanarState k3 = held(add(q, k2, 0.5 * dt));
+      const PlanarState k4 = held(add(q, k3, dt));
       // q + dt/6 (k1 + 2 k2 + 2 k3 + k4)
       q = add(add(add(add(q, k1, dt / 6.0), k2, dt / 3.0), k3, dt / 3.0), k4, dt / 6.0);
     } else {

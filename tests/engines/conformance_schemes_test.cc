@@ -26,7 +26,7 @@ namespace {
 // The first-order schemes of core/integrators.h an engine's step can be:
 // velocities first with the damping explicit or implicit, positions first
 // (damping explicit, forcing at the step's end), forward Euler.
-using CoreStep = State (*)(const Parameters&, const State&, double, double);
+using CoreStep = PlanarState (*)(const Parameters&, const PlanarState&, double, double);
 struct CoreScheme {
   const char* name;
   CoreStep step;
@@ -91,13 +91,13 @@ TEST_P(ConformanceTest, EveryFirstOrderVariantIsACoreSchemeOrSaysWhyNot) {
 // largest |theta| difference from each.
 std::array<double, std::size(kFirstOrderSchemes)> theta_differences_from_core(Simulation& sim,
                                                                               const Scenario& s) {
-  std::array<State, std::size(kFirstOrderSchemes)> q;
+  std::array<PlanarState, std::size(kFirstOrderSchemes)> q;
   q.fill(s.initial_state());
   std::array<double, std::size(kFirstOrderSchemes)> worst{};
   for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
     const double t = sim.time();
     sim.step();
-    const double theta = sim.state().theta;
+    const double theta = sim.state().theta();
     for (std::size_t j = 0; j < q.size(); ++j) {
       q[j] = kFirstOrderSchemes[j].step(s.parameters, q[j], s.dt, t);
       // A diverging core scheme (forward Euler on `paper` does not) counts
@@ -121,10 +121,10 @@ std::array<double, std::size(kFirstOrderSchemes)> one_step_differences_from_core
   const auto settle = static_cast<int>(std::lround(0.25 / dt));
   for (int i = 0; i < settle; ++i) sim.step();
   for (int i = 0; i < 20; ++i) {
-    const State before = sim.state();
+    const PlanarState before = sim.state();
     const double t = sim.time();
     sim.step();
-    const State after = sim.state();
+    const PlanarState after = sim.state();
     for (std::size_t j = 0; j < worst.size(); ++j) {
       const double d = testing::max_difference(after, kFirstOrderSchemes[j].step(p, before, dt, t));
       worst[j] = std::max(worst[j], d);
@@ -193,7 +193,7 @@ TEST_P(ConformanceTest, FirstOrderVariantsMatchTheirCoreSchemeAndNoOther) {
 // wrong time makes a symplectic engine's step explicit in that force:
 // Chipmunk with the spring set before cpSpaceStep (its positions move
 // first) gives +0.11.
-double secular_energy_change(const Parameters& p, const std::vector<State>& q, double dt) {
+double secular_energy_change(const Parameters& p, const std::vector<PlanarState>& q, double dt) {
   const auto window = static_cast<std::size_t>(std::lround(1.0 / dt));
   const double e0 = energy(p, q.front());
   double first = 0.0;
@@ -207,7 +207,7 @@ double secular_energy_change(const Parameters& p, const std::vector<State>& q, d
 
 // The same of core's scheme `c` on the scenario at step dt.
 double core_secular_energy_change(const CoreScheme& c, const Scenario& s, double dt) {
-  std::vector<State> q{s.initial_state()};
+  std::vector<PlanarState> q{s.initial_state()};
   for (std::int64_t i = 0; i < s.steps(dt); ++i) {
     q.push_back(c.step(s.parameters, q.back(), dt, static_cast<double>(i) * dt));
   }

@@ -31,8 +31,8 @@ TEST_P(ConformanceTest, InitialStateReadsBack) {
   const Scenario s = scenario("paper", {{"thetadot0", "0.3"}, {"xdot0", "-0.1"}});
   const auto sim = build_or_fail(ev, s, s.dt);
   ASSERT_TRUE(sim);
-  const State s0 = s.initial_state();
-  const State q = sim->state();
+  const PlanarState s0 = s.initial_state();
+  const PlanarState q = sim->state();
   // Engines in maximal coordinates read theta back through trigonometry; an
   // engine in float stores the state in float, and steps by float(dt).
   const Precision precision = ev.variant->precision;
@@ -57,7 +57,7 @@ TEST_P(ConformanceTest, CartFirstMovesTowardsPlusX) {
   const auto sim = build_or_fail(ev, s, 1e-3);
   ASSERT_TRUE(sim);
   for (int i = 0; i < 50; ++i) sim->step();
-  const State q = sim->state();
+  const PlanarState q = sim->state();
   EXPECT_GT(q.x, 0.0);
   EXPECT_GT(q.xdot, 0.0);
   EXPECT_LT(q.theta, 5 * std::numbers::pi / 180.0);  // the bob swings back
@@ -155,14 +155,14 @@ TEST_P(ConformanceTest, EngineStepsTakeTheAdaptersSteps) {
   engine->set_state(s.initial_state());
   for (int i = 0; i < kSteps; ++i) adapter->step();
   engine->engine_steps(kSteps);
-  const State a = adapter->state();
-  const State e = engine->state();
+  const PlanarState a = adapter->state();
+  const PlanarState e = engine->state();
   const double tol = ev.variant->unconverged_solver ? 1e-3 : 0.0;
   EXPECT_NEAR(e.theta, a.theta, tol);
   EXPECT_NEAR(e.x, a.x, tol);
   EXPECT_NEAR(e.thetadot, a.thetadot, 10 * tol);
   EXPECT_NEAR(e.xdot, a.xdot, 10 * tol);
-  EXPECT_GT(std::abs(e.theta - s.initial_state().theta), 1e-3) << "engine_steps did not step";
+  EXPECT_GT(std::abs(e.theta - s.initial_state().theta()), 1e-3) << "engine_steps did not step";
 }
 
 // Simulations of different springs, stepped at the same time in two
@@ -217,7 +217,7 @@ TEST_P(ConformanceTest, BlowUpIsReportedAsDivergence) {
   if (r.diverged) {
     EXPECT_GT(r.diverged_at, 0.0);
     EXPECT_LT(r.steps, r.planned_steps + 1);
-    for (const State& q : r.trajectory.q) ASSERT_TRUE(std::isfinite(q.theta));
+    for (const PlanarState& q : r.trajectory.q) ASSERT_TRUE(std::isfinite(q.theta));
   } else {
     EXPECT_EQ(r.steps, r.planned_steps);
   }

@@ -72,21 +72,21 @@ TEST(DartTest, SpringForcesAreThoseOfEachStepsStart) {
   const double dt = 1e-3;
   const auto sim = build_or_fail(s, dt);
   ASSERT_TRUE(sim);
-  State expected = s.initial_state();
+  PlanarState expected = s.initial_state();
   for (int i = 0; i < 3; ++i) {
     sim->step();
     expected = semi_implicit_euler_step(s.parameters, expected, dt);
-    const State q = sim->state();
+    const PlanarState q = sim->state();
     EXPECT_NEAR(q.theta, expected.theta, 1e-15) << "step " << i;
     EXPECT_NEAR(q.x, expected.x, 1e-15) << "step " << i;
     EXPECT_NEAR(q.thetadot, expected.thetadot, 1e-14) << "step " << i;
     EXPECT_NEAR(q.xdot, expected.xdot, 1e-14) << "step " << i;
   }
-  const State other{-0.2, 0.04, 0.0, 0.0};
+  const PlanarState other{-0.2, 0.04, 0.0, 0.0};
   sim->set_state(other);
   sim->step();
-  const State q = sim->state();
-  const State one = semi_implicit_euler_step(s.parameters, other, dt);
+  const PlanarState q = sim->state();
+  const PlanarState one = semi_implicit_euler_step(s.parameters, other, dt);
   EXPECT_NEAR(q.theta, one.theta, 1e-15);
   EXPECT_NEAR(q.x, one.x, 1e-15);
   EXPECT_NEAR(q.xdot, one.xdot, 1e-14);
@@ -128,7 +128,7 @@ TEST(DartTest, StepAndReadBackAllocateNothing) {
   double sum = 0.0;
   for (int i = 0; i < 1000; ++i) {
     sim->step();
-    sum += sim->state().theta + sim->time();
+    sum += sim->state().theta() + sim->time();
   }
   sim->engine_steps(1000);
   EXPECT_EQ(testing::allocations() - before, 0);

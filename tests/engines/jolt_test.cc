@@ -43,13 +43,13 @@ std::unique_ptr<Simulation> build_or_fail(const std::string& variant, const Scen
 // The largest |theta| difference from core's semi-implicit Euler step
 // (velocities first, damping explicit) over the scenario at dt.
 double theta_difference_from_core(Simulation& sim, const Scenario& s, double dt) {
-  State q = s.initial_state();
+  PlanarState q = s.initial_state();
   double worst = 0.0;
   for (std::int64_t i = 0; i < s.steps(dt); ++i) {
     const double t = sim.time();
     sim.step();
     q = semi_implicit_euler_step(s.parameters, q, dt, t);
-    worst = std::max(worst, std::abs(sim.state().theta - q.theta));
+    worst = std::max(worst, std::abs(sim.state().theta() - q.theta));
   }
   return worst;
 }
@@ -100,14 +100,14 @@ TEST(JoltTest, SleepingIsDisabledSoASmallSwingGoesOn) {
   const auto sim = build_or_fail("default", s, s.dt);
   ASSERT_TRUE(sim);
   for (int i = 0; i < 1000; ++i) sim->step();
-  double lo = sim->state().theta;
+  double lo = sim->state().theta();
   double hi = lo;
   for (int i = 0; i < 2000; ++i) {
     sim->step();
-    lo = std::min(lo, sim->state().theta);
-    hi = std::max(hi, sim->state().theta);
+    lo = std::min(lo, sim->state().theta());
+    hi = std::max(hi, sim->state().theta());
   }
-  EXPECT_GT(hi - lo, 0.5 * s.initial_state().theta);
+  EXPECT_GT(hi - lo, 0.5 * s.initial_state().theta());
 }
 
 // Trap (velocity clamps, README): Jolt caps a body's speed at 500 m/s and
@@ -120,7 +120,7 @@ TEST(JoltTest, VelocityClampsAreLifted) {
   const auto sim = build_or_fail("default", s, s.dt);
   ASSERT_TRUE(sim);
   for (int i = 0; i < 10; ++i) sim->step();
-  EXPECT_GT(sim->state().thetadot, 9.9);
+  EXPECT_GT(sim->state().thetadot(), 9.9);
 }
 
 // Trap (numerical damping of the position solver, README): the difference
@@ -176,8 +176,8 @@ TEST(JoltTest, ARunAfterSetStateIsAFreshBuildsBitForBit) {
     fresh->step();
     reused->step();
   }
-  const State a = fresh->state();
-  const State b = reused->state();
+  const PlanarState a = fresh->state();
+  const PlanarState b = reused->state();
   EXPECT_EQ(a.theta, b.theta);
   EXPECT_EQ(a.x, b.x);
   EXPECT_EQ(a.thetadot, b.thetadot);

@@ -165,10 +165,10 @@ TEST(Mujoco3Test, BadNumbersAreDivergence) {
     ASSERT_TRUE(sim);
     sim->set_state({0.1, 0.0, 2e10, 0.0});
     sim->step();
-    EXPECT_TRUE(std::isnan(sim->state().theta)) << variant;
+    EXPECT_TRUE(std::isnan(sim->state().theta())) << variant;
     sim->set_state({0.1, 0.0, 0.0, 0.0});
     sim->step();
-    EXPECT_TRUE(std::isfinite(sim->state().theta)) << variant;
+    EXPECT_TRUE(std::isfinite(sim->state().theta())) << variant;
   }
 }
 

@@ -54,8 +54,8 @@ TEST(MujocoTest, ImplicitEqualsEulerWithoutDamping) {
     euler->step();
     implicit->step();
   }
-  EXPECT_NEAR(euler->state().theta, implicit->state().theta, 1e-14);
-  EXPECT_NEAR(euler->state().x, implicit->state().x, 1e-14);
+  EXPECT_NEAR(euler->state().theta(), implicit->state().theta(), 1e-14);
+  EXPECT_NEAR(euler->state().x(), implicit->state().x(), 1e-14);
 }
 
 // mjcb_passive is one pointer for the process: each model must still get
@@ -76,10 +76,10 @@ TEST(MujocoTest, StateResetOnBadNumbersIsDivergence) {
   ASSERT_TRUE(sim);
   sim->set_state({0.1, 0.0, 2e10, 0.0});
   sim->step();
-  EXPECT_TRUE(std::isnan(sim->state().theta));
+  EXPECT_TRUE(std::isnan(sim->state().theta()));
   sim->set_state({0.1, 0.0, 0.0, 0.0});  // a new start clears it
   sim->step();
-  EXPECT_TRUE(std::isfinite(sim->state().theta));
+  EXPECT_TRUE(std::isfinite(sim->state().theta()));
 }
 
 TEST(MujocoTest, UnstableStepIsDivergence) {
@@ -103,7 +103,7 @@ TEST(MujocoTest, StepAndReadBackAllocateNothing) {
     double sum = 0.0;
     for (int i = 0; i < 1000; ++i) {
       sim->step();
-      sum += sim->state().theta + sim->time();
+      sum += sim->state().theta() + sim->time();
     }
     EXPECT_EQ(testing::allocations() - before, 0) << variant;
     EXPECT_TRUE(std::isfinite(sum));
@@ -178,18 +178,18 @@ Scenario forced_both_ways() { return scenario("forced", {{"T0", "0.3"}, {"dt", "
 // (testing::max_theta_difference steps core at the engine's own time).
 template <typename Step>
 double max_theta_difference_at_k_dt(Simulation& sim, const Scenario& s, Step step) {
-  State q = s.initial_state();
+  PlanarState q = s.initial_state();
   double worst = 0.0;
   for (std::int64_t i = 0; i < s.steps(s.dt); ++i) {
     q = step(s.parameters, q, s.dt, static_cast<double>(i) * s.dt);
     sim.step();
-    worst = std::max(worst, std::abs(sim.state().theta - q.theta));
+    worst = std::max(worst, std::abs(sim.state().theta() - q.theta));
   }
   return worst;
 }
 
 // A moving state away from rest, so that both dampers act.
-constexpr State kMoving{0.1, 0.02, 0.5, -0.3};
+constexpr PlanarState kMoving{0.1, 0.02, 0.5, -0.3};
 
 // Steps `sim` `n` times from kMoving; at each step compares the engine's new
 // state with `expected` and `other` (core steps) taken from the engine's own
@@ -201,12 +201,12 @@ std::pair<double, double> one_step_differences(Simulation& sim, const Parameters
   sim.set_state(kMoving);
   double from_expected = 0.0;
   double from_other = 0.0;
-  auto worst = [](const State& a, const State& b) {
+  auto worst = [](const PlanarState& a, const PlanarState& b) {
     return std::max({std::abs(a.theta - b.theta), std::abs(a.x - b.x),
                      std::abs(a.thetadot - b.thetadot), std::abs(a.xdot - b.xdot)});
   };
   for (int i = 0; i < n; ++i) {
-    const State before = sim.state();
+    const PlanarState before = sim.state();
     const double t = sim.time();
     sim.step();
     from_expected = std::max(from_expected, worst(sim.state(), expected(p, before, dt, t)));

@@ -181,7 +181,7 @@ TEST(OdeTest, EngineStepsCarryTheForcingsClockOn) {
   for (int i = 0; i < 1000; ++i) e.simulation->step();
   e.simulation->engine_steps(1000);
   EXPECT_EQ(e.simulation->state(), a.simulation->state());
-  EXPECT_GT(std::abs(a.simulation->state().x), 1e-3);
+  EXPECT_GT(std::abs(a.simulation->state().x()), 1e-3);
 }
 
 // The info says how damping and forcing are applied, and only when there is
@@ -230,10 +230,10 @@ TEST(OdeTest, SettingsDefaultToOdesAndAreRecorded) {
 // The options reach the solver: each changes the trajectory.
 TEST(OdeTest, OptionsChangeTheResult) {
   const Scenario s = short_paper("2");
-  const State step = run_with("step", s, {}).trajectory.q.back();
+  const PlanarState step = run_with("step", s, {}).trajectory.q.back();
   EXPECT_NE(run_with("step", s, {{"erp", "0.5"}}).trajectory.q.back(), step);
   EXPECT_NE(run_with("step", s, {{"cfm", "1e-4"}}).trajectory.q.back(), step);
-  const State quick = run_with("quickstep", s, {}).trajectory.q.back();
+  const PlanarState quick = run_with("quickstep", s, {}).trajectory.q.back();
   EXPECT_NE(run_with("quickstep", s, {{"iterations", "50"}}).trajectory.q.back(), quick);
   EXPECT_NE(run_with("quickstep", s, {{"erp", "0.5"}}).trajectory.q.back(), quick);
 }
@@ -301,7 +301,7 @@ TEST(OdeTest, StepsAllocateNothingInOde) {
     double sum = 0.0;
     for (int i = 0; i < 1000; ++i) {
       b.simulation->step();
-      sum += b.simulation->state().theta + b.simulation->time();
+      sum += b.simulation->state().theta() + b.simulation->time();
     }
     dSetAllocHandler(nullptr);
     dSetReallocHandler(nullptr);

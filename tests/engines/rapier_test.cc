@@ -55,7 +55,7 @@ TEST(RapierTest, MultibodyHingeCarriesAHiddenDampingOfOneTenth) {
   auto with = [&](double c) {
     Parameters p = s.parameters;
     p.c_theta = c;
-    return [p](const Parameters&, const State& q, double dt, double t) {
+    return [p](const Parameters&, const PlanarState& q, double dt, double t) {
       return semi_implicit_euler_implicit_damping_step(p, q, dt, t);
     };
   };
@@ -99,7 +99,7 @@ TEST(RapierTest, MultibodyStateIsSetAndReadBack) {
       scenario("paper", {{"c_theta", "0.1"}, {"c_x", "1"}, {"F0", "1"}, {"Omega", "4.5"}});
   const auto sim = build("rapier:multibody-sie", s);
   ASSERT_TRUE(sim);
-  const State moving{0.3, 0.05, 0.7, -0.2};
+  const PlanarState moving{0.3, 0.05, 0.7, -0.2};
   sim->set_state(moving);
   EXPECT_LT(testing::max_difference(sim->state(), moving), 1e-6);
   EXPECT_LT(testing::one_step_difference(*sim, s.parameters, s.dt, 20, semi_implicit_euler_step),
@@ -109,7 +109,7 @@ TEST(RapierTest, MultibodyStateIsSetAndReadBack) {
 // Core's semi-implicit Euler in n substeps of dt / n, gravity taken at
 // each substep and the spring's generalised forces held at those of the
 // step's start: Rapier's step with the spring added before it.
-State held_spring_substeps(const Parameters& p, const State& s, double dt, int n) {
+PlanarState held_spring_substeps(const Parameters& p, const PlanarState& s, double dt, int n) {
   Parameters free = p;
   free.k = 0.0;
   const Accelerations all = accelerations(p, s.theta, s.x);
@@ -117,7 +117,7 @@ State held_spring_substeps(const Parameters& p, const State& s, double dt, int n
   const double spring_theta = all.theta - gravity.theta;
   const double spring_x = all.x - gravity.x;
   const double h = dt / n;
-  State q = s;
+  PlanarState q = s;
   for (int i = 0; i < n; ++i) {
     const Accelerations a = accelerations(free, q.theta, q.x);
     q.thetadot += h * (a.theta + spring_theta);
@@ -137,7 +137,7 @@ TEST(RapierTest, ImpulseIsFourSubstepsWithTheSpringHeld) {
   const auto sim = build("rapier:impulse", s);
   ASSERT_TRUE(sim);
   const double held = testing::max_theta_difference(
-      *sim, s, [](const Parameters& p, const State& q, double dt, double) {
+      *sim, s, [](const Parameters& p, const PlanarState& q, double dt, double) {
         return held_spring_substeps(p, q, dt, 4);
       });
   const auto again = build("rapier:impulse", s);

@@ -107,7 +107,7 @@ Scenario forced_both_ways() { return scenario("forced", {{"T0", "0.3"}, {"dt", "
 // Two semi-implicit Euler half steps with the damping explicit:
 // Simbody's semi-explicit Euler 2 (its step-doubling estimate keeps the two
 // half steps and does not extrapolate).
-State two_half_steps(const Parameters& p, const State& s, double dt, double t) {
+PlanarState two_half_steps(const Parameters& p, const PlanarState& s, double dt, double t) {
   return semi_implicit_euler_step(p, semi_implicit_euler_step(p, s, 0.5 * dt, t), 0.5 * dt,
                                   t + 0.5 * dt);
 }

@@ -43,7 +43,8 @@ enum class Kind { kRk4, kEuler, kCrashAbove4, kHangAbove4 };
 class StandIn final : public Simulation {
  public:
   StandIn(const Parameters& p, double dt, Kind kind) : p_(p), dt_(dt), kind_(kind) {}
-  void set_state(const State& s) override {
+  void set_state(const State& state) override {
+    const PlanarState s = planar_state(state);
     s_ = s;
     steps_ = 0;
   }
@@ -67,7 +68,7 @@ class StandIn final : public Simulation {
   Parameters p_;
   double dt_;
   Kind kind_;
-  State s_{};
+  PlanarState s_{};
   std::int64_t steps_ = 0;
 };
 

@@ -23,7 +23,8 @@ class StandIn final : public Simulation {
  public:
   StandIn(const Parameters& p, double dt, bool summed_clock)
       : p_(p), dt_(dt), summed_clock_(summed_clock) {}
-  void set_state(const State& s) override {
+  void set_state(const State& state) override {
+    const PlanarState s = planar_state(state);
     s_ = s;
     steps_ = 0;
     clock_ = 0.0;
@@ -45,7 +46,7 @@ class StandIn final : public Simulation {
   Parameters p_;
   double dt_;
   bool summed_clock_;
-  State s_{};
+  PlanarState s_{};
   std::int64_t steps_ = 0;
   double clock_ = 0.0;
 };
@@ -66,7 +67,7 @@ const Engine kSummedClock{"summed-clock", "sums dt", kVariants, &build_stand_in<
 // reference's velocities are the derivatives of its position interpolants,
 // whose evaluation rounds to ~4e-14 of the state (measured at 3.8e-14): 1e-13
 // is that round-off, five orders below a first-order shift's size here.
-void expect_same_state(const State& a, const State& b, double relative) {
+void expect_same_state(const PlanarState& a, const PlanarState& b, double relative) {
   const double scale =
       std::max({std::abs(b.theta), std::abs(b.x), std::abs(b.thetadot), std::abs(b.xdot), 1e-300});
   EXPECT_NEAR(a.theta, b.theta, relative * scale);

@@ -65,7 +65,7 @@ TEST(ScenarioTest, PaperIsThePapersSystemWithACentimetreBob) {
   EXPECT_EQ(s.duration, 10.0);
   EXPECT_EQ(s.dt, 1e-3);
   EXPECT_EQ(s.steps(s.dt), 10000);
-  EXPECT_DOUBLE_EQ(s.initial_state().theta, 5 * kDeg);
+  EXPECT_DOUBLE_EQ(s.initial_state().theta(), 5 * kDeg);
   EXPECT_EQ(s.source, "built-in");
 }
 

@@ -215,11 +215,11 @@ std::string float_euler_file(double dt) {
       "# precision: float\n# scheme: semi-implicit-euler\n# nominal_order: 1\n"
       "t,theta,x,thetadot,xdot\n",
       dt);
-  const auto to_float = [](State q) {
-    return State{static_cast<float>(q.theta), static_cast<float>(q.x),
-                 static_cast<float>(q.thetadot), static_cast<float>(q.xdot)};
+  const auto to_float = [](PlanarState q) {
+    return PlanarState{static_cast<float>(q.theta), static_cast<float>(q.x),
+                       static_cast<float>(q.thetadot), static_cast<float>(q.xdot)};
   };
-  State q = to_float(s.initial_state());
+  PlanarState q = to_float(s.initial_state());
   const int steps = static_cast<int>(std::lround(1.0 / dt));
   for (int k = 0; k <= steps; ++k) {
     if (k > 0)

@@ -19,7 +19,7 @@
 namespace modalbench::score_testing {
 
 namespace fs = std::filesystem;
-using modalbench::State;
+using modalbench::PlanarState;
 using modalbench::testing::fresh_test_dir;
 using modalbench::testing::read_text;
 using modalbench::testing::run_command;
@@ -51,7 +51,7 @@ inline std::string paper_file(int steps,
                               const std::function<void(int, std::string&)>& edit = {}) {
   const modalbench::Scenario s = modalbench::find_scenario("paper");
   std::string text = header + "t,theta,x,thetadot,xdot\n";
-  State q = s.initial_state();
+  PlanarState q = s.initial_state();
   for (int k = 0; k <= steps; ++k) {
     if (k > 0) q = modalbench::semi_implicit_euler_step(s.parameters, q, 1e-3, (k - 1) * 1e-3);
     std::string row = fmt::format("{},{},{},{},{}", k * 1e-3, q.theta, q.x, q.thetadot, q.xdot);

@@ -250,7 +250,7 @@ modalbench::RunResult core_run(const modalbench::Scenario& s, bool rk4, std::int
   r.scenario = s;
   r.dt = s.dt;
   r.planned_steps = s.steps(s.dt);
-  State q = s.initial_state();
+  PlanarState q = s.initial_state();
   r.trajectory.t.push_back(0.0);
   r.trajectory.q.push_back(q);
   for (std::int64_t k = 0; k < r.planned_steps; ++k) {
