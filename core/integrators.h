@@ -84,4 +84,49 @@ inline PlanarState rk4_step(const Parameters& p, const PlanarState& s, double dt
           s.xdot + w * (k1.xdot + 2 * k2.xdot + 2 * k3.xdot + k4.xdot)};
 }
 
+// The same schemes for any system (core/model.h's derivative, dispatched on
+// the joint): the spherical system's cross-checks. On the planar system they
+// take the same arithmetic as the planar steps above. A namespace of their
+// own keeps the planar steps' names unambiguous where a step is passed by
+// name.
+namespace general {
+
+/// One semi-implicit Euler step of any system: the rates from the
+/// accelerations at the start (the damping of the starting rates, the
+/// forcing at t), then the positions from the new rates.
+inline State semi_implicit_euler_step(const Parameters& p, const State& s, double dt,
+                                      double t = 0.0) {
+  const State d = derivative(p, s, t);
+  const std::size_t n = s.dof();
+  State next(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    next.qdot(i) = s.qdot(i) + dt * d.qdot(i);
+    next.q(i) = s.q(i) + dt * next.qdot(i);
+  }
+  return next;
+}
+
+/// One classical fourth-order Runge-Kutta step of any system, each stage
+/// at its own time.
+inline State rk4_step(const Parameters& p, const State& s, double dt, double t = 0.0) {
+  const auto add = [](const State& a, const State& b, double h) {
+    State r = a;
+    for (std::size_t i = 0; i < r.values().size(); ++i) r[i] += h * b[i];
+    return r;
+  };
+  const double half = t + 0.5 * dt;
+  const State k1 = derivative(p, s, t);
+  const State k2 = derivative(p, add(s, k1, 0.5 * dt), half);
+  const State k3 = derivative(p, add(s, k2, 0.5 * dt), half);
+  const State k4 = derivative(p, add(s, k3, dt), t + dt);
+  const double w = dt / 6.0;
+  State next = s;
+  for (std::size_t i = 0; i < next.values().size(); ++i) {
+    next[i] += w * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+  }
+  return next;
+}
+
+}  // namespace general
+
 }  // namespace modalbench

@@ -61,6 +61,12 @@ class Simulation {
   /// from what they model; nullopt for engines whose joints hold exactly.
   virtual std::optional<ConstraintDrift> constraint_drift() const { return std::nullopt; }
 
+  /// The bob's angular velocity about the rod (its spin, rad/s), as the
+  /// engine holds it: the spherical system conserves it at 0 (docs/model.md,
+  /// section 10), so that it measures how well a ball joint's integration
+  /// keeps it. 0 for a hinge, which has no spin.
+  virtual double spin() const { return 0.0; }
+
   /// The engine's own counters over the run so far (an adaptive
   /// integrator's steps, its realisations, ...), for metrics.json.
   virtual std::vector<std::pair<std::string, double>> statistics() const { return {}; }

@@ -190,8 +190,16 @@ double rate_bound(const Parameters& p, const State& s0) {
 }
 
 State Scenario::initial_state() const {
-  return {initial.theta0_deg * std::numbers::pi / 180.0, initial.x0, initial.thetadot0,
-          initial.xdot0};
+  constexpr double kRadian = std::numbers::pi / 180.0;
+  if (parameters.joint == Joint::kBall) {
+    return {initial.theta0_deg * kRadian,
+            initial.phi0_deg * kRadian,
+            initial.x0,
+            initial.thetadot0,
+            initial.phidot0,
+            initial.xdot0};
+  }
+  return {initial.theta0_deg * kRadian, initial.x0, initial.thetadot0, initial.xdot0};
 }
 
 std::int64_t Scenario::steps(double step) const {

@@ -63,6 +63,8 @@ struct InitialConditions {
   double theta0_deg = 0.0;  ///< initial angle, degrees
   double x0 = 0.0;          ///< initial cart displacement, m
   double thetadot0 = 0.0;   ///< initial angular velocity, rad/s
+  double phi0_deg = 0.0;    ///< ball joint: initial swing out of the x-z plane, degrees
+  double phidot0 = 0.0;     ///< ball joint: its initial rate, rad/s
   double xdot0 = 0.0;       ///< initial cart velocity, m/s
   /// 0, or the linear mode (1 or 2) to excite alone: then x0 and xdot0 are
   /// not given but derived from theta0_deg, thetadot0 and that mode's shape.
@@ -78,7 +80,8 @@ struct Scenario {
   double duration = 0.0;      ///< simulated time, s
   double dt = 0.0;            ///< default time step, s
 
-  /// The initial state in generalised coordinates (theta in rad).
+  /// The initial state in the system's coordinates (coordinate_names(),
+  /// angles in rad).
   State initial_state() const;
 
   /// Number of whole steps of `step` in the duration (a step that would
