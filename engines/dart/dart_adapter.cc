@@ -9,6 +9,7 @@
 
 #include <dart/config.hpp>
 #include <dart/constraint/ConstraintSolver.hpp>
+#include <dart/dynamics/BallJoint.hpp>
 #include <dart/dynamics/BodyNode.hpp>
 #include <dart/dynamics/Inertia.hpp>
 #include <dart/dynamics/PrismaticJoint.hpp>
@@ -28,6 +29,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "engines/ball_joint_coordinates.h"
 #include "engines/geometry_check.h"
 
 namespace modalbench::engines::dart {
@@ -73,14 +75,27 @@ class Model {
     const double icm = bob_inertia_cm(p_);
     pendulum_body.mInertia =
         dd::Inertia(p_.m1, Eigen::Vector3d(0.0, 0.0, -p_.L), icm * Eigen::Matrix3d::Identity());
-    auto pendulum = skeleton_->createJointAndBodyNodePair<dd::RevoluteJoint>(
-        nullptr, pendulum_joint, pendulum_body);
-    pendulum_joint_ = pendulum.first;
-    pendulum_ = pendulum.second;
-    // Trap (headers and GCC 12, README): named here, not in the properties:
-    // GCC 12 reports a false -Wrestrict on assigning a short literal to their
-    // std::string members.
-    pendulum_joint_->setName(std::string("theta"));
+    if (p_.joint == Joint::kBall) {
+      // The spherical system: DART's BallJoint (three positions, the
+      // exponential map of the body's rotation from its parent, here the
+      // world at the pivot; three velocities, the body's angular velocity
+      // in its own frame), never two revolute joints.
+      dd::BallJoint::Properties ball_joint;
+      auto pendulum =
+          skeleton_->createJointAndBodyNodePair<dd::BallJoint>(nullptr, ball_joint, pendulum_body);
+      ball_joint_ = pendulum.first;
+      pendulum_ = pendulum.second;
+      ball_joint_->setName(std::string("swing"));
+    } else {
+      auto pendulum = skeleton_->createJointAndBodyNodePair<dd::RevoluteJoint>(
+          nullptr, pendulum_joint, pendulum_body);
+      pendulum_joint_ = pendulum.first;
+      pendulum_ = pendulum.second;
+      // Trap (headers and GCC 12, README): named here, not in the properties:
+      // GCC 12 reports a false -Wrestrict on assigning a short literal to their
+      // std::string members.
+      pendulum_joint_->setName(std::string("theta"));
+    }
     pendulum_->setName(std::string("pendulum"));
 
     // The cart: a prismatic joint from the world along x, its frame on the
@@ -107,14 +122,31 @@ class Model {
     // revolute joint, c_x on the prismatic (0, DART's default, when
     // undamped). Trap (implicit joint damping, README): DART integrates it
     // implicitly, the force of the step's new velocities.
-    for (dd::Joint* j :
-         {static_cast<dd::Joint*>(pendulum_joint_), static_cast<dd::Joint*>(cart_joint_)}) {
-      j->setSpringStiffness(0, 0.0);
-      j->setCoulombFriction(0, 0.0);
-      j->setLimitEnforcement(false);
-      j->setActuatorType(dd::Joint::FORCE);
+    if (ball_joint_ != nullptr) {
+      // The ball's damper: DART's joint damping on each of its three
+      // velocities, the body-frame angular velocity: -c_theta omega, the
+      // ball-joint damper of docs/model.md (isotropic, spin included).
+      for (std::size_t i = 0; i < 3; ++i) {
+        ball_joint_->setSpringStiffness(i, 0.0);
+        ball_joint_->setCoulombFriction(i, 0.0);
+        ball_joint_->setDampingCoefficient(i, p_.c_theta);
+      }
+      ball_joint_->setLimitEnforcement(false);
+      ball_joint_->setActuatorType(dd::Joint::FORCE);
+      cart_joint_->setSpringStiffness(0, 0.0);
+      cart_joint_->setCoulombFriction(0, 0.0);
+      cart_joint_->setLimitEnforcement(false);
+      cart_joint_->setActuatorType(dd::Joint::FORCE);
+    } else {
+      for (dd::Joint* j :
+           {static_cast<dd::Joint*>(pendulum_joint_), static_cast<dd::Joint*>(cart_joint_)}) {
+        j->setSpringStiffness(0, 0.0);
+        j->setCoulombFriction(0, 0.0);
+        j->setLimitEnforcement(false);
+        j->setActuatorType(dd::Joint::FORCE);
+      }
+      pendulum_joint_->setDampingCoefficient(0, p_.c_theta);
     }
-    pendulum_joint_->setDampingCoefficient(0, p_.c_theta);
     cart_joint_->setDampingCoefficient(0, p_.c_x);
     // No collision shapes at all: nothing here can collide, with anything
     // or itself (self-collision checking is off, DART's default, too).
@@ -130,6 +162,91 @@ class Model {
 
   const Parameters& parameters() const { return p_; }
   const std::shared_ptr<dd::Skeleton>& skeleton() const { return skeleton_; }
+
+  bool ball() const { return ball_joint_ != nullptr; }
+
+  // The spherical state (theta, phi, x and rates, spin 0): the exponential
+  // map of ball::orientation, its zero-spin angular velocity in the body's
+  // frame.
+  void set_ball_state(const State& s) {
+    const ball::Swing w{s.q(0), s.q(1), s.qdot(0), s.qdot(1)};
+    const Eigen::Quaterniond q = ball::orientation(w.theta, w.phi);
+    ball_joint_->setPositions(dd::BallJoint::convertToPositions(q.toRotationMatrix()));
+    ball_joint_->setVelocities(q.conjugate() * ball::angular_velocity(w));
+    cart_joint_->setPosition(0, s.q(2));
+    cart_joint_->setVelocity(0, s.qdot(2));
+    skeleton_->clearInternalForces();
+    skeleton_->clearExternalForces();
+    skeleton_->resetCommands();
+  }
+
+  // u (pivot to bob) and the body's world angular velocity.
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> ball_readback() const {
+    return {pendulum_->getWorldTransform().linear() * Eigen::Vector3d(0.0, 0.0, -1.0),
+            pendulum_->getAngularVelocity()};
+  }
+
+  State ball_state() const {
+    const auto [u, omega] = ball_readback();
+    const ball::Swing w = ball::swing(u, omega);
+    return {w.theta,    w.phi,    cart_joint_->getPosition(0),
+            w.thetadot, w.phidot, cart_joint_->getVelocity(0)};
+  }
+
+  double spin() const {
+    const auto [u, omega] = ball_readback();
+    return omega.dot(u);
+  }
+
+  // The ball joint's spring (docs/model.md, section 10): the horizontal
+  // force k e along +x on the rod's point P (a from the pivot along the
+  // rod), e = x - x_P, as an external force on the pendulum's body at P
+  // (DART takes its moment through the body's Jacobian), and -k e on the
+  // cart's joint, with F0 sin(Omega t) on the cart when forced: from the
+  // step's starting state, as set_spring_forces. World::step clears both
+  // after the step.
+  void set_ball_spring_forces(double t) {
+    const Eigen::Vector3d station(0.0, 0.0, -p_.a);
+    const double px = (pendulum_->getWorldTransform() * station).x();
+    const double elongation = cart_joint_->getPosition(0) - px;
+    pendulum_->addExtForce(Eigen::Vector3d(p_.k * elongation, 0.0, 0.0), station,
+                           /*isForceLocal=*/false, /*isOffsetLocal=*/true);
+    double force = -p_.k * elongation;
+    if (p_.F0 != 0.0) force += p_.F0 * std::sin(p_.Omega * t);
+    cart_joint_->setForce(0, force);
+  }
+
+  // Trap (sign, docs/engine-traps.md), for the ball: on a test pose out of
+  // the x-z plane the bob's centre must be at L u(theta, phi) moving at
+  // L du/dt, P at a u, the cart at (x, 0, -a), and the state must read back
+  // with spin 0.
+  void check_ball_geometry() {
+    const State pose{0.3, -0.2, 0.05, 0.7, -0.4, -0.2};
+    set_ball_state(pose);
+    const ball::Swing w{pose.q(0), pose.q(1), pose.qdot(0), pose.qdot(1)};
+    const Eigen::Vector3d u = ball::direction(w.theta, w.phi);
+    const Eigen::Vector3d du = ball::angular_velocity(w).cross(u);
+    const Eigen::Vector3d bob = pendulum_->getCOM();
+    const Eigen::Vector3d bob_velocity = pendulum_->getCOMLinearVelocity();
+    const Eigen::Vector3d p = pendulum_->getWorldTransform() * Eigen::Vector3d(0.0, 0.0, -p_.a);
+    const Eigen::Vector3d cart = cart_->getWorldTransform().translation();
+    const double tol = 1e-12 * (1.0 + p_.L);
+    const State back = ball_state();
+    bool reads_back = true;
+    for (std::size_t i = 0; i < 6; ++i)
+      reads_back = reads_back && std::abs(back[i] - pose[i]) <= tol;
+    const bool ok = (bob - p_.L * u).norm() <= tol && (bob_velocity - p_.L * du).norm() <= tol &&
+                    (p - p_.a * u).norm() <= tol &&
+                    (cart - Eigen::Vector3d(pose.q(2), 0.0, -p_.a)).norm() <= tol && reads_back &&
+                    std::abs(spin()) <= tol;
+    if (!ok) {
+      throw sign_convention_error(
+          "DART adapter (ball joint)", pose.q(0), pose.q(2),
+          fmt::format("at phi = {} the bob is at {} moving at {}, P at {}, the cart at {}",
+                      pose.q(1), vector_text(bob), vector_text(bob_velocity), vector_text(p),
+                      vector_text(cart)));
+    }
+  }
 
   void set_state(const PlanarState& s) {
     pendulum_joint_->setPosition(0, s.theta);
@@ -202,7 +319,8 @@ class Model {
   Parameters p_;
   std::shared_ptr<dd::Skeleton> skeleton_;
   // Owned by the skeleton.
-  dd::RevoluteJoint* pendulum_joint_ = nullptr;
+  dd::RevoluteJoint* pendulum_joint_ = nullptr;  // null for the ball
+  dd::BallJoint* ball_joint_ = nullptr;          // the spherical system's; null for the hinge
   dd::BodyNode* pendulum_ = nullptr;
   dd::PrismaticJoint* cart_joint_ = nullptr;
   dd::BodyNode* cart_ = nullptr;
@@ -222,11 +340,24 @@ class WorldSimulation final : public Simulation {
     // never reports a contact; no joint limit is enforced, so the solver
     // has no constraint to solve. statistics() reports the contacts of the
     // last step, which dart_test checks stay none.
-    model_.check_geometry();
+    if (model_.ball()) {
+      model_.check_ball_geometry();
+    } else {
+      model_.check_geometry();
+    }
     set_state(s.initial_state());
   }
 
   void set_state(const State& state) override {
+    if (model_.ball()) {
+      if (state.dof() != 3)
+        throw std::logic_error(fmt::format(
+            "DART adapter: a ball joint's state has 3 coordinates, not {}", state.dof()));
+      model_.set_ball_state(state);
+      world_->reset();
+      steps_ = 0;
+      return;
+    }
     const PlanarState s = planar_state(state);
     model_.set_state(s);
     world_->reset();  // its time and frame count to 0
@@ -244,7 +375,12 @@ class WorldSimulation final : public Simulation {
     for (std::int64_t i = 0; i < n; ++i) spring_and_step(world_->getTime());
   }
 
-  State state() const override { return model_.state(); }
+  State state() const override {
+    if (model_.ball()) return model_.ball_state();
+    return model_.state();
+  }
+
+  double spin() const override { return model_.ball() ? model_.spin() : 0.0; }
 
   // Counted, not accumulated. Trap (DART's clock, README): its own clock
   // (World::getTime) adds dt at every step and drifts by round-off.
@@ -274,7 +410,11 @@ class WorldSimulation final : public Simulation {
   // through every later step. They are set fresh before every step, from its
   // starting state.
   void spring_and_step(double t) {
-    model_.set_spring_forces(t);
+    if (model_.ball()) {
+      model_.set_ball_spring_forces(t);
+    } else {
+      model_.set_spring_forces(t);
+    }
     world_->step();
   }
 
@@ -293,6 +433,23 @@ std::string version() { return DART_VERSION; }
 BuildResult build(const Scenario& s, const Variant& /*variant*/, double dt,
                   const EngineOptions& options) {
   check_engine_options(kEngineName, options, {});
+  const bool ball = s.parameters.joint == Joint::kBall;
+  if (ball && s.parameters.T0 != 0.0) {
+    return {nullptr,
+            "a ball joint takes no torque T0: about a fixed axis it would drive the spin about "
+            "the rod, which the spherical system keeps at 0",
+            {}};
+  }
+  // Trap (zero inertia on a BallJoint, README): a point-mass bob has no
+  // inertia about the rod, so the BallJoint's articulated inertia is
+  // singular there (the revolute joint never sees that axis).
+  if (ball) {
+    if (std::string why = zero_inertia_refusal(
+            s, "a BallJoint's spin about the rod needs the bob's own rotational inertia");
+        !why.empty()) {
+      return {nullptr, std::move(why), {}};
+    }
+  }
   auto sim = std::make_unique<WorldSimulation>(s, dt);
   EngineInfo info = {
       {"engine_version", version()},
@@ -315,6 +472,23 @@ BuildResult build(const Scenario& s, const Variant& /*variant*/, double dt,
                       ? "joint forces (Joint::setForce) at the step's start time, steps * dt"
                       : "none"},
   };
+  if (ball) {
+    for (auto& [name, value] : info) {
+      if (name == "coordinates")
+        value = "reduced: a BallJoint (exponential map) and a PrismaticJoint from the world";
+      if (name == "spring")
+        value =
+            "an external force at the rod's point P (BodyNode::addExtForce) and a joint "
+            "force on the cart, of the step's starting state";
+      if (name == "joint_damping" && is_damped(s.parameters))
+        value = fmt::format(
+            "ball {} on each of its 3 velocities, prismatic {} "
+            "(Joint::setDampingCoefficient; implicit); joint spring stiffness "
+            "and friction: 0",
+            s.parameters.c_theta, s.parameters.c_x);
+    }
+    info.emplace_back("joint", "BallJoint: exponential-map positions, body-frame angular velocity");
+  }
   return {std::move(sim), "", std::move(info)};
 }
 

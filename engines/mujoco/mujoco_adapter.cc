@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
 
+#include "engines/ball_joint_coordinates.h"
 #include "engines/geometry_check.h"
 
 namespace modalbench::engines::mujoco {
@@ -32,6 +33,12 @@ namespace {
 constexpr const char* kSpringField = "modalbench_spring";
 constexpr int kSpringSize = 6;  // k, a, T0, F0, Omega, tag
 constexpr int kTag = kSpringSize - 1;
+// The ball joint's (Joint::kBall) own field, of another name and size, so
+// that the callback tells the two layouts apart by the size alone: k, a,
+// F0, Omega, tag (no T0: refused for the ball joint).
+constexpr const char* kBallSpringField = "modalbench_ball_spring";
+constexpr int kBallSpringSize = 5;
+constexpr int kBallTag = kBallSpringSize - 1;
 static_assert(sizeof(mjtNum) == sizeof(std::uint64_t) &&
                   sizeof(std::uintptr_t) <= sizeof(std::uint64_t),
               "the spring's tag is a model address held in one mjtNum");
@@ -54,7 +61,41 @@ std::uint64_t address_of(const mjModel* m) {
 // by tag_spring()), is one of modalbench's. Trap (cost per call, README): the
 // test is a few loads and one comparison, not a name compared on every call
 // (four calls a step under RK4).
+// The ball joint's spring (docs/model.md, section 10): the horizontal force
+// k e along +x on the rod's point P, a from the pivot along u, where e = x -
+// a u_x. Its generalised force on the ball's three dofs is its moment about
+// the pivot, a u x (k e, 0, 0), in the body's frame (the ball's qvel is the
+// body's angular velocity in its own frame); -k e on the cart. u is the
+// body's -z axis from d->xmat, which mj_kinematics has just computed from
+// this stage's (normalised) quaternion. Joint 0 is the ball (qpos 0-3, dofs
+// 0-2), joint 1 the slide (qpos 4, dof 3): checked by tag_spring().
+void ball_spring_passive_force(mjData* d, const mjtNum* spring) {
+  const mjtNum k = spring[0];
+  const mjtNum a = spring[1];
+  const mjtNum* r = d->xmat + 9 * 1;  // body 1, the pendulum; row-major
+  const mjtNum u[3] = {-r[2], -r[5], -r[8]};
+  const mjtNum elongation = d->qpos[4] - a * u[0];
+  const mjtNum f = k * elongation;
+  // a u x (f, 0, 0) = a f (0, u_z, -u_y), in the world frame.
+  const mjtNum torque[3] = {0.0, a * f * u[2], -a * f * u[1]};
+  mjtNum local[3];
+  mju_mulMatTVec(local, r, torque, 3, 3);
+  d->qfrc_passive[0] += local[0];
+  d->qfrc_passive[1] += local[1];
+  d->qfrc_passive[2] += local[2];
+  d->qfrc_passive[3] -= f;
+  const mjtNum force = spring[2];
+  if (force != 0.0) d->qfrc_passive[3] += force * std::sin(spring[3] * d->time);
+}
+
 void spring_passive_force(const mjModel* m, mjData* d) {
+  if (m->nnumeric >= 1 && m->numeric_size[0] == kBallSpringSize) {
+    const mjtNum* spring = m->numeric_data + m->numeric_adr[0];
+    if (std::bit_cast<std::uint64_t>(spring[kBallTag]) == address_of(m)) {
+      ball_spring_passive_force(d, spring);
+    }
+    return;
+  }
   if (m->nnumeric < 1 || m->numeric_size[0] != kSpringSize) return;
   const mjtNum* spring = m->numeric_data + m->numeric_adr[0];
   if (std::bit_cast<std::uint64_t>(spring[kTag]) != address_of(m)) return;
@@ -85,6 +126,18 @@ void spring_passive_force(const mjModel* m, mjData* d) {
 // model is laid out as the callback reads it (field 0 is the spring, with
 // its three numbers; theta and x are qpos and dof 0 and 1) and writes the
 // tag that makes the callback act on it.
+void tag_ball_spring(mjModel* m) {
+  const bool ok =
+      m->nnumeric == 1 && std::strcmp(m->names + m->name_numericadr[0], kBallSpringField) == 0 &&
+      m->numeric_size[0] == kBallSpringSize && m->njnt == 2 && m->nq == 5 && m->nv == 4 &&
+      m->jnt_type[0] == mjJNT_BALL && m->jnt_qposadr[0] == 0 && m->jnt_qposadr[1] == 4 &&
+      m->jnt_dofadr[0] == 0 && m->jnt_dofadr[1] == 3 && m->nbody == 3 && m->jnt_bodyid[0] == 1;
+  if (!ok)
+    throw std::logic_error(
+        "MuJoCo adapter: the compiled model is not laid out as make_ball_mjcf writes it");
+  m->numeric_data[m->numeric_adr[0] + kBallTag] = std::bit_cast<mjtNum>(address_of(m));
+}
+
 void tag_spring(mjModel* m) {
   const bool ok = m->nnumeric == 1 &&
                   std::strcmp(m->names + m->name_numericadr[0], kSpringField) == 0 &&
@@ -174,6 +227,46 @@ std::string make_mjcf(const Scenario& s, std::string_view variant, double dt) {
       fmt::arg("c_x", p.c_x));
 }
 
+// The spherical system's MJCF (parameters.joint == Joint::kBall): the
+// pendulum on MuJoCo's `ball` joint (a unit quaternion in qpos, the body's
+// angular velocity in its own frame in qvel: three dofs), never two hinges.
+// Its `damping` acts on each of the three dofs, -c_theta omega (the body
+// frame's components of the angular velocity): the ball joint's damper of
+// docs/model.md, isotropic, so the frame does not matter. Everything else is
+// make_mjcf's.
+std::string make_ball_mjcf(const Scenario& s, std::string_view variant, double dt) {
+  const Parameters& p = s.parameters;
+  const double icm = bob_inertia_cm(p);
+  return fmt::format(
+      R"(<mujoco model="modalbench {name}">
+  <compiler angle="radian" inertiafromgeom="false"/>
+  <size njmax="0" nconmax="0"/>
+  <option timestep="{dt:.17g}" gravity="0 0 {minus_g:.17g}" integrator="{integrator}">
+    <flag contact="disable"/>
+  </option>
+  <custom>
+    <!-- k, a, F0, Omega, and the tag that tag_ball_spring() writes. -->
+    <numeric name="{field}" data="{k:.17g} {a:.17g} {F0:.17g} {Omega:.17g} 0"/>
+  </custom>
+  <worldbody>
+    <body name="pendulum">
+      <joint name="swing" type="ball" damping="{c_theta:.17g}"/>
+      <inertial pos="0 0 {minus_L:.17g}" mass="{m1:.17g}" diaginertia="{icm:.17g} {icm:.17g} {icm:.17g}"/>
+    </body>
+    <body name="cart" pos="0 0 {minus_a:.17g}">
+      <joint name="x" type="slide" axis="1 0 0" damping="{c_x:.17g}"/>
+      <inertial pos="0 0 0" mass="{m2:.17g}" diaginertia="1 1 1"/>
+    </body>
+  </worldbody>
+</mujoco>
+)",
+      fmt::arg("name", s.name), fmt::arg("dt", dt), fmt::arg("minus_g", -p.g),
+      fmt::arg("integrator", integrator_name(variant)), fmt::arg("field", kBallSpringField),
+      fmt::arg("k", p.k), fmt::arg("a", p.a), fmt::arg("minus_L", -p.L), fmt::arg("m1", p.m1),
+      fmt::arg("icm", icm), fmt::arg("minus_a", -p.a), fmt::arg("m2", p.m2), fmt::arg("F0", p.F0),
+      fmt::arg("Omega", p.Omega), fmt::arg("c_theta", p.c_theta), fmt::arg("c_x", p.c_x));
+}
+
 struct ModelDeleter {
   void operator()(mjModel* m) const { mj_deleteModel(m); }
 };
@@ -208,13 +301,22 @@ mjModel* load_model(const std::string& xml) {
 
 class MujocoSimulation final : public Simulation {
  public:
-  MujocoSimulation(mjModel* m, const Scenario& s) : model_(m), data_(mj_makeData(m)) {
+  MujocoSimulation(mjModel* m, const Scenario& s)
+      : model_(m), data_(mj_makeData(m)), ball_(s.parameters.joint == Joint::kBall) {
     if (!data_) throw std::runtime_error("MuJoCo: mj_makeData failed");
-    check_geometry(s.parameters);
+    if (ball_) {
+      check_ball_geometry(s.parameters);
+    } else {
+      check_geometry(s.parameters);
+    }
     set_state(s.initial_state());
   }
 
   void set_state(const State& state) override {
+    if (ball_) {
+      set_ball_state(state);
+      return;
+    }
     const PlanarState s = planar_state(state);
     mjData* d = data_.get();
     mj_resetData(model_.get(), d);
@@ -243,9 +345,22 @@ class MujocoSimulation final : public Simulation {
   }
 
   State state() const override {
+    if (ball_) {
+      if (diverged_) return diverged_state(3);
+      const BallReadback b = ball_readback();
+      const ball::Swing w = ball::swing(b.u, b.omega);
+      const mjData* d = data_.get();
+      return {w.theta, w.phi, d->qpos[4], w.thetadot, w.phidot, d->qvel[3]};
+    }
     if (diverged_) return diverged_state(2);
     const mjData* d = data_.get();
     return {d->qpos[0], d->qpos[1], d->qvel[0], d->qvel[1]};
+  }
+
+  double spin() const override {
+    if (!ball_) return 0.0;
+    const BallReadback b = ball_readback();
+    return b.omega.dot(b.u);
   }
 
   double time() const override { return data_->time; }
@@ -267,6 +382,76 @@ class MujocoSimulation final : public Simulation {
   }
 
  private:
+  // The ball joint's state from qpos and qvel (not from xmat, which mj_step
+  // leaves at the step's start): the quaternion, normalised (MuJoCo keeps
+  // it near unit length, not at it), gives the body's rotation R, u = R
+  // (0, 0, -1) and the world angular velocity R qvel.
+  struct BallReadback {
+    Eigen::Vector3d u;
+    Eigen::Vector3d omega;
+  };
+  BallReadback ball_readback() const {
+    const mjData* d = data_.get();
+    const Eigen::Quaterniond q =
+        Eigen::Quaterniond(d->qpos[0], d->qpos[1], d->qpos[2], d->qpos[3]).normalized();
+    return {q * Eigen::Vector3d(0.0, 0.0, -1.0),
+            q * Eigen::Vector3d(d->qvel[0], d->qvel[1], d->qvel[2])};
+  }
+
+  // The spherical state (theta, phi, x and rates, spin 0): the quaternion
+  // of ball::orientation, the zero-spin angular velocity in the body's frame.
+  void set_ball_state(const State& state) {
+    if (state.dof() != 3)
+      throw std::logic_error(fmt::format(
+          "MuJoCo adapter: a ball joint's state has 3 coordinates, not {}", state.dof()));
+    const ball::Swing w{state.q(0), state.q(1), state.qdot(0), state.qdot(1)};
+    const Eigen::Quaterniond q = ball::orientation(w.theta, w.phi);
+    const Eigen::Vector3d omega = q.conjugate() * ball::angular_velocity(w);
+    mjData* d = data_.get();
+    mj_resetData(model_.get(), d);
+    d->qpos[0] = q.w();
+    d->qpos[1] = q.x();
+    d->qpos[2] = q.y();
+    d->qpos[3] = q.z();
+    d->qpos[4] = state.q(2);
+    d->qvel[0] = omega.x();
+    d->qvel[1] = omega.y();
+    d->qvel[2] = omega.z();
+    d->qvel[3] = state.qdot(2);
+    d->time = 0.0;
+    mj_forward(model_.get(), d);
+    diverged_ = false;
+    forward_calls_at_start_ = d->timer[mjTIMER_FORWARD].number;
+  }
+
+  // Trap (sign, docs/engine-traps.md), for the ball joint: on a test pose
+  // out of the x-z plane the bob's centre must be at L u(theta, phi), the
+  // cart at (x, 0, -a), and the state must read back.
+  void check_ball_geometry(const Parameters& p) {
+    constexpr double kTheta = 0.3;
+    constexpr double kPhi = -0.2;
+    constexpr double kX = 0.05;
+    set_ball_state(State{kTheta, kPhi, kX, 0.7, -0.4, 0.1});
+    const mjData* d = data_.get();
+    const int bob = mj_name2id(model_.get(), mjOBJ_BODY, "pendulum");
+    const int cart = mj_name2id(model_.get(), mjOBJ_BODY, "cart");
+    const Eigen::Vector3d c(d->xipos[3 * bob], d->xipos[3 * bob + 1], d->xipos[3 * bob + 2]);
+    const double tol = 1e-12 * (1.0 + p.L);
+    const State back = state();
+    const State want{kTheta, kPhi, kX, 0.7, -0.4, 0.1};
+    bool reads_back = true;
+    for (std::size_t i = 0; i < 6; ++i)
+      reads_back = reads_back && std::abs(back[i] - want[i]) <= tol;
+    if ((c - p.L * ball::direction(kTheta, kPhi)).norm() > tol ||
+        std::abs(d->xipos[3 * cart] - kX) > tol || std::abs(d->xipos[3 * cart + 2] + p.a) > tol ||
+        !reads_back || std::abs(spin()) > tol) {
+      throw sign_convention_error(
+          "MuJoCo adapter (ball joint)", kTheta, kX,
+          fmt::format("at phi = {} the bob is at ({}, {}, {}) and the cart at x = {}", kPhi, c[0],
+                      c[1], c[2], d->xipos[3 * cart]));
+    }
+  }
+
   // Trap (sign, docs/engine-traps.md): the bob's world position must be
   // (L sin theta, ., -L cos theta) and the cart's x must move with x; checked
   // on a test pose before anything runs.
@@ -292,6 +477,7 @@ class MujocoSimulation final : public Simulation {
 
   std::unique_ptr<mjModel, ModelDeleter> model_;
   std::unique_ptr<mjData, DataDeleter> data_;
+  bool ball_ = false;  // the spherical system (Joint::kBall)
   bool diverged_ = false;
   int forward_calls_at_start_ = 0;
 };
@@ -307,9 +493,21 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
       !why.empty()) {
     return {nullptr, std::move(why), {}};
   }
+  const bool ball = s.parameters.joint == Joint::kBall;
+  if (ball && s.parameters.T0 != 0.0) {
+    return {nullptr,
+            "a ball joint takes no torque T0: about a fixed axis it would drive the spin about "
+            "the rod, which the spherical system keeps at 0",
+            {}};
+  }
   install_callbacks();
-  std::unique_ptr<mjModel, ModelDeleter> model(load_model(make_mjcf(s, variant.name, dt)));
-  tag_spring(model.get());
+  std::unique_ptr<mjModel, ModelDeleter> model(
+      load_model(ball ? make_ball_mjcf(s, variant.name, dt) : make_mjcf(s, variant.name, dt)));
+  if (ball) {
+    tag_ball_spring(model.get());
+  } else {
+    tag_spring(model.get());
+  }
   auto sim = std::make_unique<MujocoSimulation>(model.release(), s);
   EngineInfo info = {
       {"engine_version", version()},
@@ -327,6 +525,19 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
       {"armature", "0"},
       {"dynamics_evaluations", "mj_forward calls (mjData timer[mjTIMER_FORWARD].number)"},
   };
+  if (ball) {
+    for (auto& [name, value] : info) {
+      if (name == "spring")
+        value =
+            "mjcb_passive, the force on the rod's point P as its moment, "
+            "every integrator stage";
+      if (name == "joint_damping" && is_damped(s.parameters))
+        value =
+            fmt::format("ball {} on each of its 3 dofs, slide {} (the joints' damping attribute)",
+                        s.parameters.c_theta, s.parameters.c_x);
+    }
+    info.emplace_back("joint", "ball (unit quaternion qpos, body-frame angular velocity qvel)");
+  }
   return {std::move(sim), "", std::move(info)};
 }
 

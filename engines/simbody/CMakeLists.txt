@@ -11,7 +11,7 @@ add_library(modalbench_simbody_model OBJECT simbody_model.cc)
 set_target_properties(modalbench_simbody_model PROPERTIES CXX_STANDARD 17)
 target_include_directories(modalbench_simbody_model SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_include_directories(modalbench_simbody_model PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(modalbench_simbody_model PRIVATE fmt::fmt modalbench::warnings)
+target_link_libraries(modalbench_simbody_model PRIVATE fmt::fmt Eigen3::Eigen modalbench::warnings)
 
 add_library(modalbench_engine_simbody simbody_adapter.cc $<TARGET_OBJECTS:modalbench_simbody_model>)
 target_link_libraries(modalbench_engine_simbody

@@ -92,12 +92,25 @@ Method method_of(const Variant& v) {
 
 class SimbodySimulation final : public Simulation {
  public:
-  SimbodySimulation(const Scenario& s, Method method, double dt)
-      : model_(parameters(s.parameters), method, dt) {
+  SimbodySimulation(const Scenario& s, Method method, double dt, bool euler_angles)
+      : model_(parameters(s.parameters, euler_angles), method, dt),
+        ball_(s.parameters.joint == Joint::kBall) {
     set_state(s.initial_state());
   }
 
   void set_state(const State& state) override {
+    if (ball_) {
+      if (state.dof() != 3)
+        throw std::logic_error(fmt::format(
+            "Simbody adapter: a ball joint's state has 3 coordinates, not {}", state.dof()));
+      model_.set_state({.theta = state.q(0),
+                        .x = state.q(2),
+                        .thetadot = state.qdot(0),
+                        .xdot = state.qdot(2),
+                        .phi = state.q(1),
+                        .phidot = state.qdot(1)});
+      return;
+    }
     const PlanarState s = planar_state(state);
     model_.set_state({s.theta, s.x, s.thetadot, s.xdot});
   }
@@ -105,10 +118,17 @@ class SimbodySimulation final : public Simulation {
   void engine_steps(std::int64_t n) override { model_.engine_steps(n); }
 
   State state() const override {
+    if (ball_) {
+      if (model_.diverged()) return diverged_state(3);
+      const ModelState q = model_.state();
+      return {q.theta, q.phi, q.x, q.thetadot, q.phidot, q.xdot};
+    }
     if (model_.diverged()) return diverged_state(2);
     const ModelState q = model_.state();
     return {q.theta, q.x, q.thetadot, q.xdot};
   }
+
+  double spin() const override { return ball_ ? model_.spin() : 0.0; }
 
   double time() const override { return model_.time(); }
 
@@ -117,18 +137,53 @@ class SimbodySimulation final : public Simulation {
   }
 
  private:
-  static ModelParameters parameters(const Parameters& p) {
-    return {p.m1,      p.m2,  p.k,  p.L,  p.a,    p.g, bob_inertia_cm(p),
-            p.c_theta, p.c_x, p.T0, p.F0, p.Omega};
+  static ModelParameters parameters(const Parameters& p, bool euler_angles) {
+    return {p.m1,
+            p.m2,
+            p.k,
+            p.L,
+            p.a,
+            p.g,
+            bob_inertia_cm(p),
+            p.c_theta,
+            p.c_x,
+            p.T0,
+            p.F0,
+            p.Omega,
+            p.joint == Joint::kBall,
+            euler_angles};
   }
 
   Model model_;
+  bool ball_;  // the spherical system (Joint::kBall)
 };
 
 BuildResult build(const Scenario& s, const Variant& variant, double dt,
                   const EngineOptions& options) {
   check_engine_options("simbody", options, {});
   const Method method = method_of(variant);
+  const bool ball = s.parameters.joint == Joint::kBall;
+  // The Ball's quaternion, Simbody's default. Its Euler-angle form is the
+  // Model's (ModelParameters::euler_angles, simbody_test) and no option
+  // here: a variant's declared options are in every run's record, planar
+  // ones too.
+  const bool euler_angles = false;
+  if (ball && s.parameters.T0 != 0.0) {
+    return {nullptr,
+            "a ball joint takes no torque T0: about a fixed axis it would drive the spin about "
+            "the rod, which the spherical system keeps at 0",
+            {}};
+  }
+  // Trap (zero inertia on a Ball, README): about the rod a point-mass bob
+  // has no inertia at all, so a Ball's mass matrix is singular there (the
+  // Pin never sees that axis).
+  if (ball) {
+    if (std::string why = zero_inertia_refusal(
+            s, "a Ball mobiliser's spin about the rod needs the bob's own rotational inertia");
+        !why.empty()) {
+      return {nullptr, std::move(why), {}};
+    }
+  }
   EngineInfo info = {
       {"engine_version", Model::version()},
       {"precision", fmt::format("double (SimTK::Real, {} bytes)", Model::real_bytes())},
@@ -150,10 +205,24 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
       {"dynamics_evaluations",
        "realisations through Acceleration (Integrator::getNumRealizations)"},
   };
+  if (ball) {
+    for (auto& [name, value] : info) {
+      if (name == "spring") value = "Force::Custom, a body force at the rod's point P, every stage";
+      if (name == "damping" && is_damped(s.parameters))
+        value = fmt::format(
+            "Force::MobilityLinearDamper, ball {} on each of its 3 mobilities, "
+            "slider {}",
+            s.parameters.c_theta, s.parameters.c_x);
+    }
+    info.emplace_back("joint", euler_angles
+                                   ? "MobilizedBody::Ball, body-fixed 1-2-3 Euler angles "
+                                     "(setUseEulerAngles), angular velocity u"
+                                   : "MobilizedBody::Ball, unit quaternion q, angular velocity u");
+  }
   // Trap (zero inertia, docs/engine-traps.md): a bob without rotational
   // inertia is modelled correctly (the Pin's inertia about the pivot is still
   // m1 L^2): nothing to refuse.
-  return {std::make_unique<SimbodySimulation>(s, method, dt), "", std::move(info)};
+  return {std::make_unique<SimbodySimulation>(s, method, dt, euler_angles), "", std::move(info)};
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <Simbody.h>
 #include <fmt/format.h>
 
+#include "engines/ball_joint_coordinates.h"
 #include "engines/geometry_check.h"
 
 namespace modalbench::engines::simbody {
@@ -79,6 +80,68 @@ class Forcing : public SimTK::Force::Custom::Implementation {
   const SimTK::MobilizedBody::Pin& pin_;
   const SimTK::MobilizedBody::Slider& cart_;
   double torque_;
+  double force_;
+  double omega_;
+  std::vector<double>* times_ = nullptr;
+};
+
+// The ball joint's spring (docs/model.md, section 10): the horizontal force
+// k e along +x on the rod's point P, a from the pivot along the rod, e = x -
+// x_P, as a force on the pendulum body at P (Simbody takes its moment about
+// the mobiliser itself) and -k e on the cart's mobility; at every stage, as
+// the Pin's Spring.
+class BallSpring : public SimTK::Force::Custom::Implementation {
+ public:
+  BallSpring(const SimTK::MobilizedBody::Ball& ball, const SimTK::MobilizedBody::Slider& cart,
+             double k, double a)
+      : ball_(ball), cart_(cart), k_(k), a_(a) {}
+
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                 SimTK::Vector_<SimTK::Vec3>& /*particle_forces*/,
+                 SimTK::Vector& mobility_forces) const override {
+    const double e = elongation(s);
+    ball_.applyForceToBodyPoint(s, station(), SimTK::Vec3(k_ * e, 0, 0), body_forces);
+    cart_.applyOneMobilityForce(s, 0, -k_ * e, mobility_forces);
+  }
+
+  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
+    const double e = elongation(s);
+    return 0.5 * k_ * e * e;
+  }
+
+ private:
+  SimTK::Vec3 station() const { return SimTK::Vec3(0, 0, -a_); }
+  double elongation(const SimTK::State& s) const {
+    return cart_.getOneQ(s, 0) - ball_.findStationLocationInGround(s, station())[0];
+  }
+
+  const SimTK::MobilizedBody::Ball& ball_;
+  const SimTK::MobilizedBody::Slider& cart_;
+  double k_;
+  double a_;
+};
+
+// The ball joint's forcing: F0 sin(Omega t) on the cart alone (T0 is refused
+// for the ball joint), from the state's time, as Forcing.
+class CartForcing : public SimTK::Force::Custom::Implementation {
+ public:
+  CartForcing(const SimTK::MobilizedBody::Slider& cart, double force, double omega)
+      : cart_(cart), force_(force), omega_(omega) {}
+
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& /*body_forces*/,
+                 SimTK::Vector_<SimTK::Vec3>& /*particle_forces*/,
+                 SimTK::Vector& mobility_forces) const override {
+    const double t = s.getTime();
+    if (times_ != nullptr) times_->push_back(t);
+    cart_.applyOneMobilityForce(s, 0, force_ * std::sin(omega_ * t), mobility_forces);
+  }
+
+  SimTK::Real calcPotentialEnergy(const SimTK::State& /*s*/) const override { return 0.0; }
+
+  void record_times(std::vector<double>* times) { times_ = times; }
+
+ private:
+  const SimTK::MobilizedBody::Slider& cart_;
   double force_;
   double omega_;
   std::vector<double>* times_ = nullptr;
@@ -162,10 +225,49 @@ struct Model::Impl {
         matter(system),
         forces(system),
         gravity(forces, matter, SimTK::Vec3(0, 0, -p.g)),
-        pin(matter.Ground(), pin_frame(), bob_body(p), pin_frame()),
+        // One of the two, the other an empty handle: the Pin for the planar
+        // system, the Ball for the spherical one (never two Pins: a
+        // universal joint is another system), made first as before.
+        pin(p.ball ? SimTK::MobilizedBody::Pin()
+                   : SimTK::MobilizedBody::Pin(matter.Ground(), pin_frame(), bob_body(p),
+                                               pin_frame())),
+        // Trap (the Ball's frames, README): F and M are the pivot with the
+        // world's axes, so that the Ball's rotation R_FM is the body's in
+        // the world, identity when hanging.
+        ball(p.ball ? SimTK::MobilizedBody::Ball(matter.Ground(), SimTK::Transform(), bob_body(p),
+                                                 SimTK::Transform())
+                    : SimTK::MobilizedBody::Ball()),
         cart(matter.Ground(), SimTK::Transform(SimTK::Vec3(0, 0, -p.a)), cart_body(p),
              SimTK::Transform()),
-        spring(forces, new Spring(pin, cart, p.k, p.a)) {
+        spring(p.ball ? SimTK::Force::Custom(forces, new BallSpring(ball, cart, p.k, p.a))
+                      : SimTK::Force::Custom(forces, new Spring(pin, cart, p.k, p.a))),
+        is_ball(p.ball) {
+    if (p.ball) {
+      // The Ball's damper: Simbody's linear damper on each of its three
+      // mobilities. Its u are the angular velocity's components (in F, in
+      // quaternion and Euler-angle form alike), so the three make -c_theta
+      // omega: docs/model.md's ball-joint damper, spin included.
+      if (p.c_theta != 0.0) {
+        for (int i = 0; i < 3; ++i) {
+          SimTK::Force::MobilityLinearDamper(forces, ball, SimTK::MobilizerUIndex(i), p.c_theta);
+        }
+      }
+      if (p.c_x != 0.0) SimTK::Force::MobilityLinearDamper(forces, cart, 0, p.c_x);
+      if (p.F0 != 0.0) {
+        cart_forcing = new CartForcing(cart, p.F0, p.Omega);
+        SimTK::Force::Custom(forces, cart_forcing);  // the subsystem owns it
+      }
+      default_state = system.realizeTopology();
+      // Trap (Euler angles are a State's choice, README): the Ball holds a
+      // quaternion unless the State says otherwise; the choice is a Model
+      // stage variable, realised again after it.
+      if (p.euler_angles) {
+        matter.setUseEulerAngles(default_state, true);
+        system.realizeModel(default_state);
+      }
+      integrator = make_integrator(m, system, step);
+      return;
+    }
     // The damping: Simbody's own linear damper on each mobility (-c u, of
     // the state's velocity at every stage). Trap (only what the scenario
     // has, README): a damper or forcing element is added only when its
@@ -194,16 +296,79 @@ struct Model::Impl {
   SimTK::SimbodyMatterSubsystem matter;
   SimTK::GeneralForceSubsystem forces;
   SimTK::Force::UniformGravity gravity;
-  SimTK::MobilizedBody::Pin pin;
+  SimTK::MobilizedBody::Pin pin;    // empty for the ball
+  SimTK::MobilizedBody::Ball ball;  // empty for the Pin
   SimTK::MobilizedBody::Slider cart;
   SimTK::Force::Custom spring;
-  Forcing* forcing = nullptr;  // owned by `forces`; null when unforced
+  bool is_ball;
+  Forcing* forcing = nullptr;           // owned by `forces`; null when unforced
+  CartForcing* cart_forcing = nullptr;  // the ball's; owned by `forces`
   SimTK::State default_state;
   std::unique_ptr<SimTK::Integrator> integrator;
 };
 
+namespace {
+
+// The ball's rotation and world angular velocity for a swing (spin 0).
+void set_ball_swing(const SimTK::MultibodySystem& system, const SimTK::MobilizedBody::Ball& mobod,
+                    SimTK::State& state, const ball::Swing& w) {
+  const Eigen::Quaterniond q = ball::orientation(w.theta, w.phi);
+  const Eigen::Vector3d omega = ball::angular_velocity(w);
+  mobod.setQToFitRotation(state, SimTK::Rotation(SimTK::Quaternion(q.w(), q.x(), q.y(), q.z())));
+  // The angular velocity of M in F, F being the world's axes at the pivot.
+  system.realize(state, SimTK::Stage::Position);
+  mobod.setUToFitAngularVelocity(state, SimTK::Vec3(omega.x(), omega.y(), omega.z()));
+}
+
+// u (pivot to bob) and the body's world angular velocity, from a state
+// realised through Velocity.
+struct BallReadback {
+  Eigen::Vector3d u;
+  Eigen::Vector3d omega;
+};
+
+BallReadback ball_readback(const SimTK::MobilizedBody::Ball& mobod, const SimTK::State& s) {
+  if (s.getSystemStage() < SimTK::Stage::Velocity) {
+    throw std::logic_error("Simbody adapter: the ball's state is not realised through Velocity");
+  }
+  const SimTK::Vec3 u = mobod.getBodyRotation(s) * SimTK::Vec3(0, 0, -1);
+  const SimTK::Vec3 w = mobod.getBodyAngularVelocity(s);
+  return {Eigen::Vector3d(u[0], u[1], u[2]), Eigen::Vector3d(w[0], w[1], w[2])};
+}
+
+}  // namespace
+
 Model::Model(const ModelParameters& p, Method method, double dt)
     : impl_(std::make_unique<Impl>(p, method, dt)) {
+  if (p.ball) {
+    // Trap (sign, docs/engine-traps.md), for the ball: on a test pose out of
+    // the x-z plane the bob's centre must be at L u(theta, phi), P at a u,
+    // the cart at (x, 0, -a), and the state must read back, spin 0.
+    constexpr ball::Swing kPose{0.3, -0.2, 0.7, -0.4};
+    constexpr double kX = 0.05;
+    Impl& m = *impl_;
+    SimTK::State state = m.default_state;
+    m.cart.setOneQ(state, 0, kX);
+    set_ball_swing(m.system, m.ball, state, kPose);
+    m.system.realize(state, SimTK::Stage::Velocity);
+    const SimTK::Vec3 bob = m.ball.findStationLocationInGround(state, SimTK::Vec3(0, 0, -p.L));
+    const SimTK::Vec3 cart = m.cart.getBodyOriginLocation(state);
+    const Eigen::Vector3d want = p.L * ball::direction(kPose.theta, kPose.phi);
+    const BallReadback b = ball_readback(m.ball, state);
+    const ball::Swing back = ball::swing(b.u, b.omega);
+    const double tol = 1e-12 * (1.0 + p.L);
+    if ((Eigen::Vector3d(bob[0], bob[1], bob[2]) - want).norm() > tol ||
+        std::abs(cart[0] - kX) > tol || std::abs(cart[2] + p.a) > tol ||
+        std::abs(back.theta - kPose.theta) > tol || std::abs(back.phi - kPose.phi) > tol ||
+        std::abs(back.thetadot - kPose.thetadot) > tol ||
+        std::abs(back.phidot - kPose.phidot) > tol || std::abs(b.omega.dot(b.u)) > tol) {
+      throw sign_convention_error(
+          "Simbody adapter (ball)", kPose.theta, kX,
+          fmt::format("at phi = {} the bob is at ({}, {}, {}) and the cart at x = {}", kPose.phi,
+                      bob[0], bob[1], bob[2], cart[0]));
+    }
+    return;
+  }
   // Trap (sign, docs/engine-traps.md): on a test pose the bob's centre
   // must be at (L sin theta, 0, -L cos theta) and the cart at (x, 0, -a).
   constexpr double kTheta = 0.3;
@@ -230,10 +395,16 @@ Model::~Model() = default;
 void Model::set_state(const ModelState& s) {
   Impl& m = *impl_;
   SimTK::State state = m.default_state;
-  m.pin.setOneQ(state, 0, s.theta);
-  m.pin.setOneU(state, 0, s.thetadot);
-  m.cart.setOneQ(state, 0, s.x);
-  m.cart.setOneU(state, 0, s.xdot);
+  if (m.is_ball) {
+    m.cart.setOneQ(state, 0, s.x);
+    m.cart.setOneU(state, 0, s.xdot);
+    set_ball_swing(m.system, m.ball, state, {s.theta, s.phi, s.thetadot, s.phidot});
+  } else {
+    m.pin.setOneQ(state, 0, s.theta);
+    m.pin.setOneU(state, 0, s.thetadot);
+    m.cart.setOneQ(state, 0, s.x);
+    m.cart.setOneU(state, 0, s.xdot);
+  }
   state.setTime(0.0);
   m.integrator->initialize(state);
   m.steps = 0;
@@ -279,7 +450,19 @@ void Model::engine_steps(std::int64_t n) {
 ModelState Model::state() const {
   const Impl& m = *impl_;
   const SimTK::State& s = m.integrator->getState();
+  if (m.is_ball) {
+    const BallReadback b = ball_readback(m.ball, s);
+    const ball::Swing w = ball::swing(b.u, b.omega);
+    return {w.theta, m.cart.getOneQ(s, 0), w.thetadot, m.cart.getOneU(s, 0), w.phi, w.phidot};
+  }
   return {m.pin.getOneQ(s, 0), m.cart.getOneQ(s, 0), m.pin.getOneU(s, 0), m.cart.getOneU(s, 0)};
+}
+
+double Model::spin() const {
+  const Impl& m = *impl_;
+  if (!m.is_ball) return 0.0;
+  const BallReadback b = ball_readback(m.ball, m.integrator->getState());
+  return b.omega.dot(b.u);
 }
 
 // Trap (accumulated clock, README): at a fixed step Simbody accumulates its
@@ -305,6 +488,7 @@ std::vector<std::pair<std::string, double>> Model::statistics() const {
 
 void Model::record_forcing_times(std::vector<double>* times) {
   if (impl_->forcing != nullptr) impl_->forcing->record_times(times);
+  if (impl_->cart_forcing != nullptr) impl_->cart_forcing->record_times(times);
 }
 
 std::string Model::version() {

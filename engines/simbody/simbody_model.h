@@ -39,10 +39,19 @@ struct ModelParameters {
   double T0 = 0.0;       ///< torque on the pendulum, T0 sin(Omega t), N m
   double F0 = 0.0;       ///< force on the cart, F0 sin(Omega t), N
   double Omega = 0.0;    ///< rad/s
+  /// The spherical system (docs/model.md, section 10): the pendulum on a
+  /// MobilizedBody::Ball instead of the Pin; T0 must be 0.
+  bool ball = false;
+  /// For the ball: its rotation as Simbody's body-fixed 1-2-3 Euler angles
+  /// (State::setUseEulerAngles) instead of its unit quaternion.
+  bool euler_angles = false;
 };
 
+/// The state in docs/model.md's coordinates; phi and phidot only for the
+/// ball (0 for the Pin).
 struct ModelState {
   double theta, x, thetadot, xdot;
+  double phi = 0.0, phidot = 0.0;
 };
 
 /// The pendulum-spring-cart built in Simbody, with its integrator.
@@ -64,6 +73,8 @@ class Model {
   /// Simulation::engine_steps); a failed step throws.
   void engine_steps(std::int64_t n);
   ModelState state() const;
+  /// The bob's angular velocity about the rod, rad/s (0 for the Pin).
+  double spin() const;
   double time() const;
   bool diverged() const;
   std::vector<std::pair<std::string, double>> statistics() const;
