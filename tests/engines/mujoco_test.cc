@@ -17,6 +17,7 @@
 #include "core/integrators.h"
 #include "engines/registry.h"
 #include "tests/engines/allocation_counter.h"
+#include "tests/engines/ball_joint_checks.h"
 #include "tests/support.h"
 
 namespace modalbench {
@@ -363,6 +364,154 @@ TEST(MujocoTest, DynamicsEvaluationsAreTheSchemesForwardCalls) {
       sim->step();
       EXPECT_EQ(testing::statistic(*sim, "dynamics_evaluations"), per_step) << variant;
     }
+  }
+}
+
+// ---------------------------------------------------------------------------
+// The ball joint (the spherical system, Joint::kBall): MuJoCo's `ball` joint,
+// a unit quaternion in qpos and the body's angular velocity in qvel.
+// ---------------------------------------------------------------------------
+
+namespace ball = testing::ball;
+
+constexpr const char* kBallVariants[] = {"mujoco:euler", "mujoco:rk4", "mujoco:implicit"};
+
+// set_state takes (theta, phi, x and rates), state() gives them back from
+// the quaternion and the angular velocity, with no spin.
+TEST(MujocoBallTest, StateReadsBack) {
+  const State pose{0.4, -0.3, 0.03, -0.8, 0.5, 0.2};
+  for (const char* variant : kBallVariants) {
+    const auto sim = ball::build(variant, ball::spherical(), 1e-3);
+    ASSERT_TRUE(sim);
+    EXPECT_EQ(sim->state().dof(), 3u);
+    sim->set_state(pose);
+    const State back = sim->state();
+    for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(back[i], pose[i], 1e-14) << variant << " " << i;
+    EXPECT_LT(std::abs(sim->spin()), 1e-15) << variant;
+  }
+}
+
+// From a planar start (phi0 = phidot0 = 0) the ball joint turns about the
+// hinge's axis alone, where MuJoCo's quaternion update (the exponential of
+// the new angular velocity) is the hinge's angle update: the same run to
+// round-off. Measured over 10 s: euler 5.7e-16 rad, rk4 7.9e-16, implicit
+// 6.4e-16 in theta; phi stays exactly 0.
+TEST(MujocoBallTest, PlanarStartIsTheHingeRun) {
+  for (const char* variant : kBallVariants) {
+    const ball::PlanarStartDifference d = ball::ball_vs_hinge(variant);
+    EXPECT_LT(d.theta, 1e-14) << variant;
+    EXPECT_LT(d.x, 1e-14) << variant;
+    EXPECT_EQ(d.phi, 0.0) << variant;
+  }
+}
+
+// Euler and implicit converge at first order on the spherical scenario
+// (end-of-run error at 2 s, dt 2e-3, 1e-3, 5e-4: 1.20e-4, 5.98e-5, 2.98e-5).
+TEST(MujocoBallTest, FirstOrderVariantsConvergeAtFirstOrder) {
+  for (const char* variant : {"mujoco:euler", "mujoco:implicit"}) {
+    const std::vector<double> e =
+        ball::errors_at(variant, ball::spherical(), {2e-3, 1e-3, 5e-4}, 2.0);
+    ASSERT_EQ(e.size(), 3u);
+    EXPECT_NEAR(e[0] / e[1], 2.0, 0.1) << variant;
+    EXPECT_NEAR(e[1] / e[2], 2.0, 0.1) << variant;
+  }
+}
+
+// Trap (RK4 on a ball joint is second order, README): MuJoCo 2.2's RK4
+// builds each stage's quaternion as q0 times the exponential of the
+// weighted sum of the stages' body-frame angular velocities, without the
+// correction for their not commuting: exact while the rotation keeps one
+// axis (the phi-only start: ratio 16 per halving, fourth order) and second
+// order as soon as the axis turns (the spherical start: 7.3, 5.1, 4.3, 4.1
+// from dt 1e-2 to 6.25e-4; the spring is not the cause, a conical swing
+// without it gives 4.2, 4.05, 4.02, 4.01).
+TEST(MujocoBallTest, Rk4IsSecondOrderOnTheBallJointWhenTheAxisTurns) {
+  const std::vector<double> turning =
+      ball::errors_at("mujoco:rk4", ball::spherical(), {2.5e-3, 1.25e-3, 6.25e-4}, 2.0);
+  ASSERT_EQ(turning.size(), 3u);
+  EXPECT_NEAR(turning[1] / turning[2], 4.0, 0.3);
+  const std::vector<double> fixed_axis =
+      ball::errors_at("mujoco:rk4", ball::spherical(0.0, 10.0, 0.0), {1e-2, 5e-3, 2.5e-3}, 2.0);
+  ASSERT_EQ(fixed_axis.size(), 3u);
+  EXPECT_NEAR(fixed_axis[0] / fixed_axis[1], 16.0, 1.0);
+  EXPECT_NEAR(fixed_axis[1] / fixed_axis[2], 16.0, 1.0);
+}
+
+// No moment about the rod acts, so the spin stays 0. Every variant keeps it
+// to round-off: their rotation update turns the body about the new angular
+// velocity itself, which keeps omega . u. Largest |spin| measured (rad/s):
+// euler 3.0e-15 on spherical and 1.2e-13 on spherical-large, rk4 9.5e-16
+// and 7.0e-14, implicit 2.0e-15 and 9.2e-14.
+TEST(MujocoBallTest, SpinStaysZero) {
+  for (const char* variant : kBallVariants) {
+    EXPECT_LT(ball::max_spin(variant, ball::spherical()), 1e-14) << variant;
+    EXPECT_LT(ball::max_spin(variant, ball::spherical_large()), 1e-12) << variant;
+  }
+}
+
+// The out-of-plane frequency: from a phi-only start of 3 deg the system is
+// a plain pendulum in phi, whose exact period is 4 K(sin 1.5 deg) /
+// omega_phi = 1.269124 s (2 pi / omega_phi = 1.268907 s; the 1.7e-4 between
+// them is the amplitude's). rk4 measures it to 6e-12; euler and implicit
+// 1.02e-6 short, the symplectic Euler's phase error omega_phi^2 dt^2 / 24.
+TEST(MujocoBallTest, OutOfPlanePeriod) {
+  const Parameters p = ball::spherical().parameters;
+  const double w = ball::omega_phi(p);
+  EXPECT_LT(std::abs(ball::phi_period_error("mujoco:rk4")), 1e-10);
+  for (const char* variant : {"mujoco:euler", "mujoco:implicit"}) {
+    EXPECT_NEAR(ball::phi_period_error(variant), -w * w * 1e-6 / 24.0, 2e-8) << variant;
+  }
+}
+
+// Euler and implicit are core's semi-implicit Euler on the hinge; on the
+// ball they are not core's general semi_implicit_euler_step in (theta, phi):
+// they step the angular velocity, then turn the quaternion by it (the
+// exponential map: symplectic Euler on the rotation group), not theta and
+// phi by their own rates. The same from a planar start (5.7e-16 rad over 10
+// s); 6.7e-6 rad apart on spherical and 3.0e-3 on spherical-large, against
+// errors of 1.2e-4 rad from the reference: another first-order scheme.
+TEST(MujocoBallTest, FirstOrderVariantsAreNotCoreSieInThetaPhi) {
+  for (const char* variant : {"mujoco:euler", "mujoco:implicit"}) {
+    EXPECT_LT(ball::difference_from_core_sie(variant, ball::spherical(5.0, 0.0)), 1e-14);
+    const double apart = ball::difference_from_core_sie(variant, ball::spherical());
+    EXPECT_GT(apart, 3e-6) << variant;
+    EXPECT_LT(apart, 1e-5) << variant;
+  }
+}
+
+TEST(MujocoBallTest, RefusesT0) {
+  Scenario s = ball::spherical();
+  s.parameters.T0 = 0.1;
+  s.parameters.Omega = 5.0;
+  const EngineVariant ev = find_variant("mujoco:euler");
+  const BuildResult b = ev.engine->build(s, *ev.variant, s.dt, {});
+  EXPECT_FALSE(b.simulation);
+  EXPECT_NE(b.refusal.find("spin about the rod"), std::string::npos) << b.refusal;
+}
+
+// Every variant at dt 1e-3 on spherical, spherical-large and
+// spherical-damped against core's equations under RK4 at 1e-5 (measured;
+// the bounds are about twice that). euler and implicit: rms theta 1.09e-4,
+// phi 9.26e-5 rad on spherical; 8.22e-4, 6.14e-4 on spherical-large;
+// energy drift 2.3e-3, 2.6e-3. rk4: 1.24e-9, 2.27e-9 on spherical; 5.0e-7,
+// 6.6e-7 on spherical-large (its second order on the ball); drift 1.4e-10,
+// 8.0e-9.
+TEST(MujocoBallTest, RunsTheSphericalScenarios) {
+  struct Expected {
+    const char* variant;
+    double rms_spherical, rms_large, drift_spherical, drift_large, rms_damped;
+  };
+  for (const Expected& e : {Expected{"mujoco:euler", 2.2e-4, 1.7e-3, 4.6e-3, 5.2e-3, 8e-5},
+                            Expected{"mujoco:rk4", 4.6e-9, 1.4e-6, 3e-10, 1.6e-8, 1.3e-9},
+                            Expected{"mujoco:implicit", 2.2e-4, 1.7e-3, 4.6e-3, 5.2e-3, 8e-5}}) {
+    const ball::RunSummary small = ball::run_summary(e.variant, ball::spherical());
+    const ball::RunSummary large = ball::run_summary(e.variant, ball::spherical_large());
+    const ball::RunSummary damped = ball::run_summary(e.variant, ball::spherical_damped());
+    EXPECT_LT(std::max(small.rms_theta, small.rms_phi), e.rms_spherical) << e.variant;
+    EXPECT_LT(std::max(large.rms_theta, large.rms_phi), e.rms_large) << e.variant;
+    EXPECT_LT(small.energy_drift, e.drift_spherical) << e.variant;
+    EXPECT_LT(large.energy_drift, e.drift_large) << e.variant;
+    EXPECT_LT(std::max(damped.rms_theta, damped.rms_phi), e.rms_damped) << e.variant;
   }
 }
 
