@@ -17,6 +17,7 @@
 #include "core/integrators.h"
 #include "engines/registry.h"
 #include "engines/simbody/simbody_model.h"
+#include "tests/engines/ball_joint_checks.h"
 #include "tests/support.h"
 
 namespace modalbench {
@@ -292,6 +293,232 @@ TEST(SimbodyTest, DynamicsEvaluationsAreTheForceEvaluations) {
     for (int i = 0; i < 100; ++i) model.step();
     model.record_forcing_times(nullptr);
     EXPECT_EQ(evaluations() - before, static_cast<double>(times.size())) << static_cast<int>(m);
+  }
+}
+
+// ---------------------------------------------------------------------------
+// The ball joint (the spherical system, Joint::kBall): a MobilizedBody::Ball,
+// a unit quaternion in q (normalised by the integrators after each step)
+// and the angular velocity in u.
+// ---------------------------------------------------------------------------
+
+namespace ball = testing::ball;
+
+// What each variant measured at dt 1e-3 (10 s): the ball run from a
+// planar start against the hinge run (theta, rad), and the largest |spin|
+// (rad/s) on spherical-large; the bounds are about twice these.
+struct BallExpectation {
+  const char* variant;
+  double planar_start;  ///< measured ball - hinge, rad
+  double spin_large;    ///< measured largest |spin| on spherical-large, rad/s
+  double order_ratio;   ///< error ratio per halving of dt (2^order), 0: not tested
+  double big_dt;        ///< the largest of the three steps of the order test
+};
+
+constexpr BallExpectation kBall[] = {
+    {"simbody:rkm", 5.4e-15, 1.1e-11, 16.0, 1e-2},
+    {"simbody:rkf", 3.5e-15, 8.2e-12, 16.0, 1e-2},
+    {"simbody:rk3", 1.2e-11, 1.0e-7, 8.0, 1e-2},
+    {"simbody:rk2", 4.2e-9, 3.1e-7, 4.0, 4e-3},
+    {"simbody:semi-explicit-euler", 8.4e-9, 1.8e-12, 2.0, 2e-3},
+    {"simbody:semi-explicit-euler2", 2.1e-9, 7.8e-13, 2.0, 2e-3},
+    {"simbody:verlet", 4.2e-9, 7.5e-13, 4.0, 4e-3},
+    {"simbody:explicit-euler", 1.1e-8, 4.2e-2, 2.0, 2e-3},
+    // Under accuracy control: its steps are its own, and its error is its
+    // tolerance's, not dt's (1.23e-6 at 2 s whatever dt).
+    {"simbody:rkm-adaptive", 5.1e-7, 1.8e-7, 0.0, 0.0},
+};
+
+TEST(SimbodyBallTest, StateReadsBack) {
+  const State pose{0.4, -0.3, 0.03, -0.8, 0.5, 0.2};
+  for (const BallExpectation& e : kBall) {
+    const auto sim = ball::build(e.variant, ball::spherical(), 1e-3);
+    ASSERT_TRUE(sim);
+    EXPECT_EQ(sim->state().dof(), 3u);
+    sim->set_state(pose);
+    const State back = sim->state();
+    for (std::size_t i = 0; i < 6; ++i)
+      EXPECT_NEAR(back[i], pose[i], 1e-14) << e.variant << " " << i;
+    EXPECT_LT(std::abs(sim->spin()), 1e-15) << e.variant;
+  }
+}
+
+// Trap (the quaternion's step is not the hinge's, README): from a planar
+// start the Ball turns about the Pin's axis alone, yet only the fourth-order
+// variants give the Pin's run to round-off. Simbody integrates the
+// quaternion as four numbers, qdot = q omega / 2, and normalises it after
+// the step: for semi-explicit Euler that turns by 2 atan(h omega / 2), not
+// h omega, a third-order difference per step, 8.4e-9 rad over 10 s; the
+// other variants' differences are their local errors in q.
+TEST(SimbodyBallTest, PlanarStartIsTheHingeRunToTheQuaternionsStep) {
+  for (const BallExpectation& e : kBall) {
+    const ball::PlanarStartDifference d = ball::ball_vs_hinge(e.variant);
+    EXPECT_LT(d.theta, 2.0 * e.planar_start + 1e-14) << e.variant;
+    EXPECT_EQ(d.phi, 0.0) << e.variant;
+  }
+  // The semi-explicit Euler's difference is the quaternion's step and not
+  // round-off: it is there.
+  EXPECT_GT(ball::ball_vs_hinge("simbody:semi-explicit-euler").theta, 4e-9);
+}
+
+// The quaternion is smooth in time, so every fixed-step variant keeps its
+// order on the ball (error at 2 s on spherical, each step half the last:
+// rkm 16.0, 16.0; rkf 15.3, 15.7; rk3 8.3, 8.2; rk2 4.0, 4.0; verlet 4.0,
+// 4.0; the Eulers 2.0, 2.0; explicit Euler 2.06, 2.03).
+TEST(SimbodyBallTest, ConvergesAtItsOrder) {
+  for (const BallExpectation& e : kBall) {
+    if (e.order_ratio == 0.0) continue;
+    const std::vector<double> errors =
+        ball::errors_at(e.variant, ball::spherical(), {e.big_dt, e.big_dt / 2, e.big_dt / 4}, 2.0);
+    ASSERT_EQ(errors.size(), 3u);
+    EXPECT_NEAR(errors[1] / errors[2], e.order_ratio, 0.1 * e.order_ratio) << e.variant;
+  }
+}
+
+// The spin: the symplectic variants (the semi-explicit Eulers, Verlet) keep
+// it to round-off (below 2e-12 rad/s), the Runge-Kutta ones to their local
+// error (rk3 1.0e-7, rk2 3.1e-7 rad/s on spherical-large), and explicit Euler
+// lets it grow to 4.2e-2 rad/s: its new rotation is the old velocity's
+// while its new angular velocity has moved on, so omega . u drifts.
+TEST(SimbodyBallTest, SpinStaysZeroToTheSchemesError) {
+  for (const BallExpectation& e : kBall) {
+    const double spin = ball::max_spin(e.variant, ball::spherical_large());
+    EXPECT_LT(spin, 2.0 * e.spin_large) << e.variant;
+  }
+}
+
+// The period of phi from a phi-only start of 3 deg against its exact
+// 1.269124 s: rkm 2e-12, rkf 4e-13, rk3 -1.1e-10, rk2 -4.1e-6, the
+// symplectic first- and second-order variants the symplectic phase error
+// -omega_phi^2 dt^2 / 24 (-1.02e-6; the step-doubled Euler a quarter),
+// rkm-adaptive 6.6e-7 (its tolerance). Explicit Euler's (+6.0e-5) is left
+// out: its amplitude grows.
+TEST(SimbodyBallTest, OutOfPlanePeriod) {
+  const double w = ball::omega_phi(ball::spherical().parameters);
+  const double symplectic = -w * w * 1e-6 / 24.0;
+  EXPECT_LT(std::abs(ball::phi_period_error("simbody:rkm")), 1e-10);
+  EXPECT_LT(std::abs(ball::phi_period_error("simbody:rkf")), 1e-10);
+  EXPECT_LT(std::abs(ball::phi_period_error("simbody:rk3")), 1e-9);
+  EXPECT_NEAR(ball::phi_period_error("simbody:semi-explicit-euler"), symplectic, 2e-8);
+  EXPECT_NEAR(ball::phi_period_error("simbody:semi-explicit-euler2"), symplectic / 4, 1e-8);
+  EXPECT_NEAR(ball::phi_period_error("simbody:verlet"), symplectic, 2e-8);
+  EXPECT_LT(std::abs(ball::phi_period_error("simbody:rk2")), 1e-5);
+  EXPECT_LT(std::abs(ball::phi_period_error("simbody:rkm-adaptive")), 2e-6);
+}
+
+// Semi-explicit Euler is core's semi-implicit Euler on the Pin; on the Ball
+// it is not core's general semi_implicit_euler_step in (theta, phi): it
+// steps the angular velocity, then the quaternion by it. 8.4e-9 rad from it
+// on the planar start (the quaternion's step), 6.7e-6 on spherical and
+// 3.0e-3 on spherical-large, against 1.1e-4 rad rms from the reference.
+TEST(SimbodyBallTest, SemiExplicitEulerIsNotCoreSieInThetaPhi) {
+  EXPECT_LT(
+      ball::difference_from_core_sie("simbody:semi-explicit-euler", ball::spherical(5.0, 0.0)),
+      2e-8);
+  const double apart =
+      ball::difference_from_core_sie("simbody:semi-explicit-euler", ball::spherical());
+  EXPECT_GT(apart, 3e-6);
+  EXPECT_LT(apart, 1e-5);
+}
+
+// The Ball's Euler-angle form (ModelParameters::euler_angles: Simbody's
+// setUseEulerAngles, body-fixed 1-2-3 angles in q, the angular velocity
+// still in u, so that the damper is unchanged) integrates the same system
+// in other coordinates. Chosen over a Gimbal, whose u are the angles' rates
+// (a MobilityLinearDamper on them would not damp the angular velocity).
+// With rkm the two runs agree to 2.9e-15 rad over 10 s at dt 1e-3 (3.2e-11
+// at 1e-2: fourth order). Trap (Euler angles lose the spin, README): with
+// semi-explicit Euler the angles step by N(q) times the new angular
+// velocity, not a turn about it, so the spin is no longer kept: 5.5e-7
+// rad/s against the quaternion's 1.6e-14, and 3.7e-6 rad between the runs.
+TEST(SimbodyBallTest, EulerAngleForm) {
+  const Scenario s = ball::spherical();
+  const Parameters& p = s.parameters;
+  struct Pair {
+    double apart = 0.0;
+    double spin_euler = 0.0;
+    double spin_quaternion = 0.0;
+  };
+  const auto compare = [&](engines::simbody::Method method) {
+    const auto model = [&](bool euler) {
+      engines::simbody::ModelParameters mp{p.m1, p.m2, p.k, p.L, p.a, p.g, bob_inertia_cm(p)};
+      mp.ball = true;
+      mp.euler_angles = euler;
+      return std::make_unique<engines::simbody::Model>(mp, method, 1e-3);
+    };
+    const auto quaternion = model(false);
+    const auto euler = model(true);
+    const State q0 = s.initial_state();
+    const engines::simbody::ModelState start{.theta = q0.q(0),
+                                             .x = q0.q(2),
+                                             .thetadot = q0.qdot(0),
+                                             .xdot = q0.qdot(2),
+                                             .phi = q0.q(1),
+                                             .phidot = q0.qdot(1)};
+    quaternion->set_state(start);
+    euler->set_state(start);
+    Pair r;
+    for (int i = 0; i < 10000; ++i) {
+      quaternion->step();
+      euler->step();
+      const engines::simbody::ModelState a = quaternion->state();
+      const engines::simbody::ModelState b = euler->state();
+      r.apart = std::max({r.apart, std::abs(a.theta - b.theta), std::abs(a.phi - b.phi)});
+      r.spin_euler = std::max(r.spin_euler, std::abs(euler->spin()));
+      r.spin_quaternion = std::max(r.spin_quaternion, std::abs(quaternion->spin()));
+    }
+    return r;
+  };
+  const Pair rkm = compare(engines::simbody::Method::kMerson);
+  EXPECT_LT(rkm.apart, 1e-13);
+  EXPECT_LT(rkm.spin_euler, 1e-12);
+  const Pair see = compare(engines::simbody::Method::kSemiExplicitEuler);
+  EXPECT_GT(see.spin_euler, 1e-7);
+  EXPECT_LT(see.spin_euler, 2e-6);
+  EXPECT_LT(see.spin_quaternion, 1e-13);
+  EXPECT_GT(see.apart, 1e-6);
+  EXPECT_LT(see.apart, 1e-5);
+}
+
+TEST(SimbodyBallTest, RefusesT0AndAPointMass) {
+  const EngineVariant ev = find_variant("simbody:rkm");
+  Scenario forced = ball::spherical();
+  forced.parameters.T0 = 0.1;
+  forced.parameters.Omega = 5.0;
+  BuildResult b = ev.engine->build(forced, *ev.variant, forced.dt, {});
+  EXPECT_FALSE(b.simulation);
+  EXPECT_NE(b.refusal.find("spin about the rod"), std::string::npos) << b.refusal;
+  Scenario point = ball::spherical();
+  point.parameters.bob_radius = 0.0;
+  b = ev.engine->build(point, *ev.variant, point.dt, {});
+  EXPECT_FALSE(b.simulation);
+  EXPECT_NE(b.refusal.find("Ball"), std::string::npos) << b.refusal;
+}
+
+// Every variant at dt 1e-3 against core's equations under RK4 at 1e-5 on
+// spherical, spherical-large and spherical-damped (printed; the bounds are
+// about twice the measured: rkm rms theta 1.9e-12 rad on spherical, 1.6e-11
+// on spherical-large).
+TEST(SimbodyBallTest, RunsTheSphericalScenarios) {
+  struct Expected {
+    const char* variant;
+    double rms_spherical, rms_large, rms_damped;
+  };
+  for (const Expected& e : {Expected{"simbody:rkm", 4e-12, 3.2e-11, 2.7e-12},
+                            Expected{"simbody:rkf", 4e-12, 3e-11, 2.4e-12},
+                            Expected{"simbody:rk3", 2e-8, 1.8e-7, 1.4e-8},
+                            Expected{"simbody:rk2", 1.4e-5, 1.1e-4, 9e-6},
+                            Expected{"simbody:semi-explicit-euler", 2.2e-4, 1.7e-3, 1.8e-4},
+                            Expected{"simbody:semi-explicit-euler2", 1.1e-4, 8.2e-4, 8.7e-5},
+                            Expected{"simbody:verlet", 3.3e-6, 3e-5, 2.3e-6},
+                            Expected{"simbody:explicit-euler", 7.4e-3, 6.2e-2, 5.1e-3},
+                            Expected{"simbody:rkm-adaptive", 1.1e-6, 4e-7, 6e-10}}) {
+    const ball::RunSummary small = ball::run_summary(e.variant, ball::spherical());
+    const ball::RunSummary large = ball::run_summary(e.variant, ball::spherical_large());
+    const ball::RunSummary damped = ball::run_summary(e.variant, ball::spherical_damped());
+    EXPECT_LT(std::max(small.rms_theta, small.rms_phi), e.rms_spherical) << e.variant;
+    EXPECT_LT(std::max(large.rms_theta, large.rms_phi), e.rms_large) << e.variant;
+    EXPECT_LT(std::max(damped.rms_theta, damped.rms_phi), e.rms_damped) << e.variant;
   }
 }
 
