@@ -13,11 +13,13 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <dart/dynamics/BallJoint.hpp>
 
 #include "bench/run/run.h"
 #include "core/integrators.h"
 #include "engines/registry.h"
 #include "tests/engines/allocation_counter.h"
+#include "tests/engines/ball_joint_checks.h"
 #include "tests/support.h"
 
 namespace modalbench {
@@ -203,6 +205,119 @@ TEST(DartTest, DynamicsEvaluationsAreOneWorldStepPerStep) {
   EXPECT_EQ(testing::statistic(*sim, "dynamics_evaluations"), 300.0);
   sim->set_state(scenario("damped").initial_state());
   EXPECT_EQ(testing::statistic(*sim, "dynamics_evaluations"), 0.0);
+}
+
+// ---------------------------------------------------------------------------
+// The ball joint (the spherical system, Joint::kBall): DART's BallJoint,
+// the exponential map of the body's rotation in its positions and the
+// body-frame angular velocity in its velocities.
+// ---------------------------------------------------------------------------
+
+namespace ball = testing::ball;
+
+TEST(DartBallTest, StateReadsBack) {
+  const auto sim = ball::build("dart:step", ball::spherical(), 1e-3);
+  ASSERT_TRUE(sim);
+  EXPECT_EQ(sim->state().dof(), 3u);
+  const State pose{0.4, -0.3, 0.03, -0.8, 0.5, 0.2};
+  sim->set_state(pose);
+  const State back = sim->state();
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(back[i], pose[i], 1e-14) << i;
+  EXPECT_LT(std::abs(sim->spin()), 1e-15);
+}
+
+// Trap (the BallJoint's approximate exponential, README): DART 6.12's
+// exponential map (BallJoint::convertToRotation, math::expMapRot) is
+// exact for a rotation of 1e-3 rad but turns a rotation of h = 1e-4 rad by
+// h + h^3 / 6: below some threshold it takes a truncated series.
+TEST(DartBallTest, ExponentialMapIsApproximateForSmallRotations) {
+  for (const double h : {1e-3, 1e-4}) {
+    const Eigen::Matrix3d r =
+        ::dart::dynamics::BallJoint::convertToRotation(Eigen::Vector3d(0.0, h, 0.0));
+    const double angle = std::atan2(r(0, 2), r(0, 0));
+    if (h == 1e-3) {
+      EXPECT_NEAR(angle, h, 1e-18);
+    } else {
+      EXPECT_NEAR(angle - h, h * h * h / 6.0, 1e-20);
+    }
+  }
+}
+
+// So from a planar start the ball run is not the hinge's to round-off, as
+// it is in MuJoCo: each step's turn, |omega| dt below 4.3e-4 rad here, is
+// h + h^3 / 6, 1.7e-8 rad over 10 s (twice Simbody's semi-explicit Euler's
+// quaternion step, -h^3 / 12). phi stays exactly 0.
+TEST(DartBallTest, PlanarStartIsTheHingeRunToTheExponentialsError) {
+  const ball::PlanarStartDifference d = ball::ball_vs_hinge("dart:step");
+  EXPECT_GT(d.theta, 1e-8);
+  EXPECT_LT(d.theta, 3e-8);
+  EXPECT_EQ(d.phi, 0.0);
+}
+
+// First order (error at 2 s, dt 2e-3, 1e-3, 5e-4: 1.20e-4, 5.98e-5, 2.98e-5).
+TEST(DartBallTest, ConvergesAtFirstOrder) {
+  const std::vector<double> e =
+      ball::errors_at("dart:step", ball::spherical(), {2e-3, 1e-3, 5e-4}, 2.0);
+  ASSERT_EQ(e.size(), 3u);
+  EXPECT_NEAR(e[0] / e[1], 2.0, 0.1);
+  EXPECT_NEAR(e[1] / e[2], 2.0, 0.1);
+}
+
+// The rotation turns about the new angular velocity itself, which keeps
+// omega . u: largest |spin| 3.4e-15 rad/s on spherical, 7.7e-14 on
+// spherical-large.
+TEST(DartBallTest, SpinStaysZero) {
+  EXPECT_LT(ball::max_spin("dart:step", ball::spherical()), 1e-14);
+  EXPECT_LT(ball::max_spin("dart:step", ball::spherical_large()), 1e-12);
+}
+
+// From a phi-only start of 3 deg, the period of phi is the exact 1.269124 s
+// short by the symplectic Euler's phase error omega_phi^2 dt^2 / 24
+// (measured -1.024e-6).
+TEST(DartBallTest, OutOfPlanePeriod) {
+  const double w = ball::omega_phi(ball::spherical().parameters);
+  EXPECT_NEAR(ball::phi_period_error("dart:step"), -w * w * 1e-6 / 24.0, 2e-8);
+}
+
+// World::step is core's semi-implicit Euler on the hinge; on the ball it
+// is not core's general semi_implicit_euler_step in (theta, phi): it steps
+// the body-frame angular velocity, then turns the rotation by it (symplectic
+// Euler on the rotation group). 1.7e-8 rad apart from a planar start (the
+// exponential's error), 6.7e-6 on spherical and 3.0e-3 on spherical-large.
+TEST(DartBallTest, StepIsNotCoreSieInThetaPhi) {
+  EXPECT_LT(ball::difference_from_core_sie("dart:step", ball::spherical(5.0, 0.0)), 3e-8);
+  const double apart = ball::difference_from_core_sie("dart:step", ball::spherical());
+  EXPECT_GT(apart, 3e-6);
+  EXPECT_LT(apart, 1e-5);
+}
+
+TEST(DartBallTest, RefusesT0AndAPointMass) {
+  Scenario forced = ball::spherical();
+  forced.parameters.T0 = 0.1;
+  forced.parameters.Omega = 5.0;
+  BuildResult b = build(forced, 1e-3);
+  EXPECT_FALSE(b.simulation);
+  EXPECT_NE(b.refusal.find("spin about the rod"), std::string::npos) << b.refusal;
+  Scenario point = ball::spherical();
+  point.parameters.bob_radius = 0.0;
+  b = build(point, 1e-3);
+  EXPECT_FALSE(b.simulation);
+  EXPECT_NE(b.refusal.find("BallJoint"), std::string::npos) << b.refusal;
+}
+
+// At dt 1e-3 against core's equations under RK4 at 1e-5 (printed; bounds
+// about twice the measured): rms theta 1.09e-4, phi 9.26e-5 rad on
+// spherical, 8.22e-4 and 6.14e-4 on spherical-large, 3.98e-5 and 3.46e-5 on
+// spherical-damped; energy drift 2.3e-3 and 2.6e-3.
+TEST(DartBallTest, RunsTheSphericalScenarios) {
+  const ball::RunSummary small = ball::run_summary("dart:step", ball::spherical());
+  const ball::RunSummary large = ball::run_summary("dart:step", ball::spherical_large());
+  const ball::RunSummary damped = ball::run_summary("dart:step", ball::spherical_damped());
+  EXPECT_LT(std::max(small.rms_theta, small.rms_phi), 2.2e-4);
+  EXPECT_LT(std::max(large.rms_theta, large.rms_phi), 1.7e-3);
+  EXPECT_LT(std::max(damped.rms_theta, damped.rms_phi), 8e-5);
+  EXPECT_LT(small.energy_drift, 4.6e-3);
+  EXPECT_LT(large.energy_drift, 5.2e-3);
 }
 
 }  // namespace
