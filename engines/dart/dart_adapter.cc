@@ -79,7 +79,10 @@ class Model {
       // The spherical system: DART's BallJoint (three positions, the
       // exponential map of the body's rotation from its parent, here the
       // world at the pivot; three velocities, the body's angular velocity
-      // in its own frame), never two revolute joints.
+      // in its own frame), never two revolute joints. Trap (the BallJoint's
+      // approximate exponential, README): World::step turns it by
+      // R exp(omega dt), whose exponential is a truncated series for a small
+      // turn, h + h^3 / 6 at 1e-4 rad.
       dd::BallJoint::Properties ball_joint;
       auto pendulum =
           skeleton_->createJointAndBodyNodePair<dd::BallJoint>(nullptr, ball_joint, pendulum_body);

@@ -258,7 +258,7 @@ struct Model::Impl {
         SimTK::Force::Custom(forces, cart_forcing);  // the subsystem owns it
       }
       default_state = system.realizeTopology();
-      // Trap (Euler angles are a State's choice, README): the Ball holds a
+      // The Euler-angle form (README, Ball joint): the Ball holds a
       // quaternion unless the State says otherwise; the choice is a Model
       // stage variable, realised again after it.
       if (p.euler_angles) {
