@@ -10,6 +10,9 @@ set(MODALBENCH_BUILTIN_SCENARIOS
   damped
   forced
   resonance
+  spherical
+  spherical-large
+  spherical-damped
 )
 set(scenario_files "")
 foreach(name IN LISTS MODALBENCH_BUILTIN_SCENARIOS)

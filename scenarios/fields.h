@@ -14,7 +14,14 @@
 
 namespace modalbench::scenario_fields {
 
-enum class Kind { kNumber, kMode };
+enum class Kind {
+  kNumber,
+  kMode,   ///< a whole number: excite_mode
+  kJoint,  ///< "hinge" or "ball", held as 0 or 1
+};
+
+/// The names of the joint field's values, by Joint's value.
+inline constexpr std::array<std::string_view, 2> kJointNames = {"hinge", "ball"};
 
 /// One field of a scenario file, where it lives and what it accepts:
 /// [min, max] (and 0 as well when `zero_too`); the rules between fields
@@ -33,7 +40,7 @@ struct Field {
   double& (*ref)(Scenario&, double& scratch);
 };
 
-extern const std::array<Field, 19> kFields;
+extern const std::array<Field, 22> kFields;
 
 inline constexpr std::array<std::string_view, 2> kTopLevelStrings = {"name", "description"};
 

@@ -17,7 +17,11 @@ using namespace limits;
 
 #define MODALBENCH_FIELD(expr) [](Scenario& s, double&) -> double& { return s.expr; }
 
-const std::array<Field, 19> kFields = {{
+const std::array<Field, 22> kFields = {{
+    // The joint goes through a scratch double, as excite_mode does.
+    {"parameters", "joint", Kind::kJoint, 0.0, 1.0, false, false,
+     "the pivot's joint: a hinge about y (the planar system) or a ball joint (the spherical one)",
+     "", [](Scenario&, double& scratch) -> double& { return scratch; }},
     {"parameters", "m1", Kind::kNumber, kMinMass, kMaxMass, false, true, "bob mass", "kg",
      MODALBENCH_FIELD(parameters.m1)},
     {"parameters", "m2", Kind::kNumber, kMinMass, kMaxMass, false, true, "cart mass", "kg",
@@ -51,6 +55,12 @@ const std::array<Field, 19> kFields = {{
      "initial cart displacement", "m", MODALBENCH_FIELD(initial.x0)},
     {"initial", "thetadot0", Kind::kNumber, -kMaxAngularVelocity, kMaxAngularVelocity, false, false,
      "initial angular velocity", "rad/s", MODALBENCH_FIELD(initial.thetadot0)},
+    {"initial", "phi0_deg", Kind::kNumber, -kMaxSwingOutDeg, kMaxSwingOutDeg, false, false,
+     "initial swing out of the x-z plane, with joint = \"ball\"", "degrees",
+     MODALBENCH_FIELD(initial.phi0_deg)},
+    {"initial", "phidot0", Kind::kNumber, -kMaxAngularVelocity, kMaxAngularVelocity, false, false,
+     "initial rate of that swing, with joint = \"ball\"", "rad/s",
+     MODALBENCH_FIELD(initial.phidot0)},
     {"initial", "xdot0", Kind::kNumber, -kMaxVelocity, kMaxVelocity, false, false,
      "initial cart velocity", "m/s", MODALBENCH_FIELD(initial.xdot0)},
     // excite_mode is an int in the scenario: it goes through a scratch double.
@@ -154,6 +164,14 @@ std::optional<double> number_of(const toml::node& node) {
   return std::nullopt;
 }
 
+/// 0 for "hinge", 1 for "ball", nullopt for anything else.
+std::optional<double> joint_number(std::string_view name) {
+  for (std::size_t i = 0; i < kJointNames.size(); ++i) {
+    if (name == kJointNames[i]) return static_cast<double>(i);
+  }
+  return std::nullopt;
+}
+
 // A top-level name or description: a string, and a description one line.
 std::string read_string(std::string_view toml_text, const std::string& source, std::string_view key,
                         const toml::node& node) {
@@ -203,6 +221,17 @@ void read_section(std::string_view toml_text, const std::string& source, std::st
                                    suggestion(field_key.str(), allowed), join(allowed)));
     }
     std::string origin = fmt::format("{}: [{}] {}", source, key, f->key);
+    if (f->kind == Kind::kJoint) {
+      const auto* name = value_node.as_string();
+      const std::optional<double> joint = name ? joint_number(name->get()) : std::nullopt;
+      if (!joint) {
+        throw InputError(fmt::format("{} = {}: must be {} ({})", origin,
+                                     given_text(toml_text, value_node), range_text(*f),
+                                     f->meaning));
+      }
+      values[f->key] = {*joint, given_text(toml_text, value_node), std::move(origin)};
+      continue;
+    }
     const std::optional<double> number = number_of(value_node);
     if (!number) {
       throw InputError(fmt::format("{} = {}: must be a number, not {} ({}: {})", origin,
@@ -248,6 +277,7 @@ std::string limit_text(double v) {
 
 std::string range_text(const Field& f) {
   if (f.kind == Kind::kMode) return "0, 1 or 2";
+  if (f.kind == Kind::kJoint) return "\"hinge\" or \"ball\"";
   const std::string unit = f.unit.empty() ? "" : fmt::format(" {}", f.unit);
   return fmt::format("{}from {} to {}{}", f.zero_too ? "0 or " : "", limit_text(f.min),
                      limit_text(f.max), unit);
@@ -314,7 +344,12 @@ void read_overrides(std::span<const Override> overrides, const std::string& sour
                                    printable(o.name, 80), suggestion(o.name, bare), join(bare)));
     }
     const std::string given = o.option == "--set" ? fmt::format("--set {}", f->key) : o.option;
-    const std::optional<double> number = parse_number(o.value);
+    const std::optional<double> number =
+        f->kind == Kind::kJoint ? joint_number(o.value) : parse_number(o.value);
+    if (!number && f->kind == Kind::kJoint) {
+      throw InputError(fmt::format("{} with {} = {}: must be {} ({})", source, given,
+                                   printable(o.value, 80), range_text(*f), f->meaning));
+    }
     if (!number) {
       throw InputError(fmt::format("{} with {} = {}: not a number within a double's range ({}: {})",
                                    source, given, printable(o.value, 80), f->meaning,

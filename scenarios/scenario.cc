@@ -42,6 +42,7 @@ void check_rule(const Field& f, const Value& v) {
 // Every field: present if required, and within its range.
 void set_fields(const Values& values, const std::string& source, Scenario& s) {
   double mode = 0.0;
+  double joint = 0.0;
   for (const Field& f : kFields) {
     const auto it = values.find(f.key);
     if (it == values.end()) {
@@ -52,9 +53,10 @@ void set_fields(const Values& values, const std::string& source, Scenario& s) {
       continue;
     }
     check_rule(f, it->second);
-    f.ref(s, mode) = it->second.number;
+    f.ref(s, f.kind == Kind::kJoint ? joint : mode) = it->second.number;
   }
   s.initial.excite_mode = static_cast<int>(mode);
+  s.parameters.joint = joint != 0.0 ? Joint::kBall : Joint::kHinge;
 }
 
 // The rules between fields, and the step count.
@@ -82,6 +84,30 @@ void check_relations(const Scenario& s, const Values& values) {
         "{} = {}: needs [parameters] Omega, the forcing frequency (from {} to {} rad/s)",
         values.at(force).origin, values.at(force).text, limit_text(kMinForcingFrequency),
         limit_text(kMaxForcingFrequency)));
+  }
+  if (p.joint == Joint::kHinge) {
+    // The hinge holds the pendulum in the x-z plane: it has no phi.
+    for (std::string_view key : {"phi0_deg", "phidot0"}) {
+      if (const auto it = values.find(key); it != values.end() && it->second.number != 0.0) {
+        throw InputError(fmt::format(
+            "{} = {}: needs [parameters] joint = \"ball\" (a hinge keeps the pendulum in the "
+            "x-z plane)",
+            it->second.origin, it->second.text));
+      }
+    }
+  } else {
+    if (p.T0 != 0.0) {
+      throw InputError(fmt::format(
+          "{} = {}: must be 0 with joint = \"ball\" (a torque about a fixed axis would drive "
+          "the bob's spin about the rod, which the spherical system holds at 0)",
+          values.at("T0").origin, values.at("T0").text));
+    }
+    if (s.initial.excite_mode != 0) {
+      throw InputError(
+          fmt::format("{} = {}: not available with joint = \"ball\" (excite_mode names the planar "
+                      "system's two modes); give theta0_deg, phi0_deg and x0 instead",
+                      values.at("excite_mode").origin, values.at("excite_mode").text));
+    }
   }
   if (s.dt > s.duration) {
     throw InputError(fmt::format("{} = {}: must satisfy dt <= duration (duration = {} s)",

@@ -20,14 +20,16 @@ namespace modalbench {
 /// The limits of every input (docs/model.md, section 2, "Input limits"); a
 /// scenario outside them is an input error before anything is built.
 namespace limits {
-inline constexpr double kMinMass = 1e-3;              ///< m1, m2, kg
-inline constexpr double kMaxMass = 1e4;               ///< m1, m2, kg
-inline constexpr double kMaxStiffness = 1e6;          ///< k, N/m (0 allowed)
-inline constexpr double kMinLength = 1e-3;            ///< L and a, m
-inline constexpr double kMaxLength = 1e2;             ///< L (and so a), m
-inline constexpr double kMaxGravity = 1e3;            ///< g, m/s^2 (0 allowed)
-inline constexpr double kMinBobRadius = 1e-4;         ///< bob_radius when not 0, m; also < L
-inline constexpr double kMaxAngleDeg = 180.0;         ///< |theta0_deg|
+inline constexpr double kMinMass = 1e-3;       ///< m1, m2, kg
+inline constexpr double kMaxMass = 1e4;        ///< m1, m2, kg
+inline constexpr double kMaxStiffness = 1e6;   ///< k, N/m (0 allowed)
+inline constexpr double kMinLength = 1e-3;     ///< L and a, m
+inline constexpr double kMaxLength = 1e2;      ///< L (and so a), m
+inline constexpr double kMaxGravity = 1e3;     ///< g, m/s^2 (0 allowed)
+inline constexpr double kMinBobRadius = 1e-4;  ///< bob_radius when not 0, m; also < L
+inline constexpr double kMaxAngleDeg = 180.0;  ///< |theta0_deg|
+/// |phi0_deg|: phi's coordinates are singular at 90 degrees (docs/model.md, section 10).
+inline constexpr double kMaxSwingOutDeg = 60.0;
 inline constexpr double kMaxDisplacement = 1e2;       ///< |x0|, m
 inline constexpr double kMaxAngularVelocity = 1e3;    ///< |thetadot0|, rad/s
 inline constexpr double kMaxVelocity = 1e3;           ///< |xdot0|, m/s

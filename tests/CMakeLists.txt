@@ -22,6 +22,7 @@ modalbench_test(core_test
 modalbench_test(scenarios_test
   scenarios/scenario_test.cc
   scenarios/scenario_input_test.cc
+  scenarios/spherical_scenario_test.cc
 )
 # bench/common's process and file machinery on its own (no engine, no
 # command). Its tests fork and wait; the time-out ends one that hangs.

@@ -37,7 +37,8 @@ TEST(ScenarioTest, BuiltinsAreTheFilesOfTheScenariosFolder) {
   for (const BuiltinScenario& b : builtin_scenarios()) names.emplace_back(b.name);
   EXPECT_EQ(names,
             (std::vector<std::string>{"paper", "paper-point-mass", "large-amplitude", "mode1",
-                                      "mode2", "stiff", "damped", "forced", "resonance"}));
+                                      "mode2", "stiff", "damped", "forced", "resonance",
+                                      "spherical", "spherical-large", "spherical-damped"}));
   for (const BuiltinScenario& b : builtin_scenarios()) {
     const std::string path =
         std::string(MODALBENCH_SOURCE_DIR) + "/scenarios/" + std::string(b.name) + ".toml";
