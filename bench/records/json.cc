@@ -34,6 +34,15 @@ constexpr InitialField kInitialFields[] = {
     {"xdot0", &InitialConditions::xdot0},
 };
 
+// The ball joint's initial conditions (docs/model.md, section 10): written
+// with "joint": "ball" only, so that a planar record is what it always was.
+constexpr InitialField kBallInitialFields[] = {
+    {"phi0_deg", &InitialConditions::phi0_deg},
+    {"phidot0", &InitialConditions::phidot0},
+};
+
+constexpr const char* kJointNames[] = {"hinge", "ball"};
+
 }  // namespace
 
 std::vector<std::pair<const char*, double>> parameter_values(const Parameters& p,
@@ -41,6 +50,8 @@ std::vector<std::pair<const char*, double>> parameter_values(const Parameters& p
   std::vector<std::pair<const char*, double>> out;
   for (const ParameterMember& m : kParameterMembers) out.emplace_back(m.name, p.*m.member);
   for (const InitialField& f : kInitialFields) out.emplace_back(f.name, initial.*f.initial);
+  out.emplace_back("joint", p.joint == Joint::kBall ? 1.0 : 0.0);
+  for (const InitialField& f : kBallInitialFields) out.emplace_back(f.name, initial.*f.initial);
   return out;
 }
 
@@ -57,11 +68,28 @@ void read_parameters(const JsonField& j, Parameters& p, InitialConditions& initi
     }
   }
   for (const InitialField& f : kInitialFields) initial.*f.initial = j[f.name].number();
+  p.joint = Joint::kHinge;
+  if (j.has("joint")) {
+    const std::string joint = j["joint"].string();
+    if (joint == kJointNames[1]) {
+      p.joint = Joint::kBall;
+    } else if (joint != kJointNames[0]) {
+      j["joint"].fail("\"hinge\" or \"ball\"");
+    }
+  }
+  for (const InitialField& f : kBallInitialFields) {
+    initial.*f.initial = p.joint == Joint::kBall && j.has(f.name) ? j[f.name].number() : 0.0;
+  }
 }
 
 Json parameters_json(const Parameters& p, const InitialConditions& initial) {
   Json j = Json::object();
-  for (const auto& [name, value] : parameter_values(p, initial)) j[name] = value;
+  for (const ParameterMember& m : kParameterMembers) j[m.name] = p.*m.member;
+  for (const InitialField& f : kInitialFields) j[f.name] = initial.*f.initial;
+  if (p.joint == Joint::kBall) {
+    j["joint"] = kJointNames[1];
+    for (const InitialField& f : kBallInitialFields) j[f.name] = initial.*f.initial;
+  }
   return j;
 }
 

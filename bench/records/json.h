@@ -24,7 +24,9 @@ class JsonField;
 inline constexpr int kResultsFormatVersion = 1;
 
 /// The system's parameters and initial conditions by the names of
-/// docs/model.md, in the order the records write them.
+/// docs/model.md, in the order the records write them, then the joint (0
+/// hinge, 1 ball) and the ball joint's phi0_deg and phidot0 (0 for a
+/// hinge), which a record holds for the ball joint only.
 std::vector<std::pair<const char*, double>> parameter_values(const Parameters& p,
                                                              const InitialConditions& initial);
 
@@ -35,7 +37,9 @@ std::vector<std::pair<const char*, double>> parameter_values(const Parameters& p
 void read_parameters(const JsonField& j, Parameters& p, InitialConditions& initial,
                      std::optional<double> absent);
 
-/// The scenario's parameters and initial conditions, by the names of docs/model.md.
+/// The scenario's parameters and initial conditions, by the names of
+/// docs/model.md; for the ball joint also "joint": "ball", phi0_deg and
+/// phidot0.
 Json parameters_json(const Scenario& s);
 Json parameters_json(const Parameters& p, const InitialConditions& initial);
 
