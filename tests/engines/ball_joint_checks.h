@@ -1,6 +1,6 @@
 // What the reduced-coordinate engines' tests (MuJoCo, Simbody, DART) check
 // of a ball joint on the spherical system (docs/model.md, section 10): the
-// scenarios built in code, a fine-step reference (core's derivative under
+// built-in spherical scenarios, a fine-step reference (core's derivative under
 // core's general RK4 at 1e-5 s), a variant's run against it, the period of
 // phi, and the same variant's run beside core's schemes.
 #pragma once
@@ -25,34 +25,24 @@
 
 namespace modalbench::testing::ball {
 
-/// The spherical scenario built from `paper` (its parameters, 10 s, dt
-/// 1e-3) on the ball joint, from theta0, phi0 (deg) and x0 (m).
+/// The built-in `spherical` scenario (the `paper` parameters on the ball
+/// joint, 10 s at dt 1e-3), from theta0, phi0 (deg) and x0 (m): by default
+/// its own 5 deg, 3 deg and 0.02 m.
 inline Scenario spherical(double theta0_deg = 5.0, double phi0_deg = 3.0, double x0 = 0.02) {
-  Scenario s = find_scenario("paper");
-  s.name = "spherical";
-  s.parameters.joint = Joint::kBall;
+  Scenario s = find_scenario("spherical");
+  EXPECT_EQ(s.parameters.joint, Joint::kBall);
   s.initial.theta0_deg = theta0_deg;
   s.initial.phi0_deg = phi0_deg;
   s.initial.x0 = x0;
   return s;
 }
 
-/// The spherical-large: theta0 30 deg, phi0 20 deg.
-inline Scenario spherical_large() {
-  Scenario s = spherical(30.0, 20.0, 0.02);
-  s.name = "spherical-large";
-  return s;
-}
+/// The built-in `spherical-large`: theta0 30 deg, phi0 20 deg.
+inline Scenario spherical_large() { return find_scenario("spherical-large"); }
 
-/// The spherical-damped: the `damped` scenario's damping (and its
-/// 20 s) on the ball joint, phi0 3 deg.
-inline Scenario spherical_damped() {
-  Scenario s = find_scenario("damped");
-  s.name = "spherical-damped";
-  s.parameters.joint = Joint::kBall;
-  s.initial.phi0_deg = 3.0;
-  return s;
-}
+/// The built-in `spherical-damped`: the `damped` scenario's damping (and
+/// its 20 s) on the ball joint, phi0 3 deg.
+inline Scenario spherical_damped() { return find_scenario("spherical-damped"); }
 
 /// The state at every multiple of `dt` up to `duration` (index i at t = i
 /// dt), from core's derivative under core's general RK4 at dt / `substeps`.
