@@ -291,6 +291,23 @@ TEST(DartBallTest, StepIsNotCoreSieInThetaPhi) {
   EXPECT_LT(apart, 1e-5);
 }
 
+// The ball's spring (an external force set before every step) and its
+// read-back allocate nothing (the first step left out, as for the hinge).
+TEST(DartBallTest, StepAndReadBackAllocateNothing) {
+  const auto sim = ball::build("dart:step", ball::spherical(), 1e-3);
+  ASSERT_TRUE(sim);
+  sim->step();
+  const long before = testing::allocations();
+  double sum = 0.0;
+  for (int i = 0; i < 1000; ++i) {
+    sim->step();
+    sum += sim->state().q(1) + sim->spin() + sim->time();
+  }
+  sim->engine_steps(1000);
+  EXPECT_EQ(testing::allocations() - before, 0);
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
 TEST(DartBallTest, RefusesT0AndAPointMass) {
   Scenario forced = ball::spherical();
   forced.parameters.T0 = 0.1;

@@ -479,6 +479,24 @@ TEST(MujocoBallTest, FirstOrderVariantsAreNotCoreSieInThetaPhi) {
   }
 }
 
+// The ball joint's spring (its moment from d->xmat) and its read-back (the
+// quaternion and the angular velocity into a State held inline) allocate
+// nothing either, nor does spin().
+TEST(MujocoBallTest, StepAndReadBackAllocateNothing) {
+  for (const char* variant : kBallVariants) {
+    const auto sim = ball::build(variant, ball::spherical(), 1e-3);
+    ASSERT_TRUE(sim);
+    const long before = testing::allocations();
+    double sum = 0.0;
+    for (int i = 0; i < 1000; ++i) {
+      sim->step();
+      sum += sim->state().q(1) + sim->spin() + sim->time();
+    }
+    EXPECT_EQ(testing::allocations() - before, 0) << variant;
+    EXPECT_TRUE(std::isfinite(sum));
+  }
+}
+
 TEST(MujocoBallTest, RefusesT0) {
   Scenario s = ball::spherical();
   s.parameters.T0 = 0.1;
