@@ -44,6 +44,16 @@ inline Scenario spherical_large() { return find_scenario("spherical-large"); }
 /// its 20 s) on the ball joint, phi0 3 deg.
 inline Scenario spherical_damped() { return find_scenario("spherical-damped"); }
 
+/// `spherical` forced on the cart: F0 = 2 N at Omega = 5 rad/s (near
+/// omega_phi; T0 has no meaning on the ball joint).
+inline Scenario spherical_forced() {
+  Scenario s = spherical();
+  s.name = "spherical-forced";
+  s.parameters.F0 = 2.0;
+  s.parameters.Omega = 5.0;
+  return s;
+}
+
 /// The state at every multiple of `dt` up to `duration` (index i at t = i
 /// dt), from core's derivative under core's general RK4 at dt / `substeps`.
 inline std::vector<State> fine_reference(const Parameters& p, const State& start, double dt,

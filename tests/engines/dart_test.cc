@@ -308,6 +308,13 @@ TEST(DartBallTest, StepAndReadBackAllocateNothing) {
   EXPECT_TRUE(std::isfinite(sum));
 }
 
+// F0 on the cart (2 N at 5 rad/s) at the step's start, as on the hinge:
+// 1.1e-4 rad rms in theta, 9.1e-5 in phi from the forced reference.
+TEST(DartBallTest, ForcingOnTheCart) {
+  const ball::RunSummary r = ball::run_summary("dart:step", ball::spherical_forced());
+  EXPECT_LT(std::max(r.rms_theta, r.rms_phi), 2.2e-4);
+}
+
 TEST(DartBallTest, RefusesT0AndAPointMass) {
   Scenario forced = ball::spherical();
   forced.parameters.T0 = 0.1;

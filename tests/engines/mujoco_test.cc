@@ -497,6 +497,16 @@ TEST(MujocoBallTest, StepAndReadBackAllocateNothing) {
   }
 }
 
+// F0 on the cart (2 N at 5 rad/s), from d->time at every stage, as on the
+// hinge: against the forced reference rk4 is 2.1e-9 rad rms in theta and
+// 1.0e-8 in phi, euler 1.1e-4 and 9.1e-5 (the unforced figures' size).
+TEST(MujocoBallTest, ForcingOnTheCart) {
+  const ball::RunSummary rk4 = ball::run_summary("mujoco:rk4", ball::spherical_forced());
+  const ball::RunSummary euler = ball::run_summary("mujoco:euler", ball::spherical_forced());
+  EXPECT_LT(std::max(rk4.rms_theta, rk4.rms_phi), 2e-8);
+  EXPECT_LT(std::max(euler.rms_theta, euler.rms_phi), 2.2e-4);
+}
+
 TEST(MujocoBallTest, RefusesT0) {
   Scenario s = ball::spherical();
   s.parameters.T0 = 0.1;

@@ -480,6 +480,16 @@ TEST(SimbodyBallTest, EulerAngleForm) {
   EXPECT_LT(see.apart, 1e-5);
 }
 
+// F0 on the cart (2 N at 5 rad/s), from the state's time at every stage,
+// as on the Pin: rkm 2.4e-12 rad rms in theta, semi-explicit Euler 1.1e-4.
+TEST(SimbodyBallTest, ForcingOnTheCart) {
+  const ball::RunSummary rkm = ball::run_summary("simbody:rkm", ball::spherical_forced());
+  const ball::RunSummary see =
+      ball::run_summary("simbody:semi-explicit-euler", ball::spherical_forced());
+  EXPECT_LT(std::max(rkm.rms_theta, rkm.rms_phi), 5e-12);
+  EXPECT_LT(std::max(see.rms_theta, see.rms_phi), 2.2e-4);
+}
+
 TEST(SimbodyBallTest, RefusesT0AndAPointMass) {
   const EngineVariant ev = find_variant("simbody:rkm");
   Scenario forced = ball::spherical();
