@@ -20,6 +20,7 @@
 #include <ode/ode.h>
 
 #include "core/error.h"
+#include "core/spherical.h"
 #include "engines/geometry_check.h"
 #include "engines/maximal_coordinates.h"
 
@@ -99,6 +100,7 @@ class OdeSimulation final : public Simulation {
         dt_(dt),
         damped_or_forced_(is_damped(s.parameters) || is_forced(s.parameters)),
         quickstep_(is_quickstep(variant)),
+        ball_(s.parameters.joint == Joint::kBall),
         threading_(dThreadingAllocateSelfThreadedImplementation()),
         world_(dWorldCreate()) {
     if (!threading_ || !world_) throw std::runtime_error("ODE: could not create a world");
@@ -138,13 +140,21 @@ class OdeSimulation final : public Simulation {
     dBodySetMass(pendulum_, &bob);
     dBodySetPosition(pendulum_, 0.0, 0.0, -p_.L);
     configure_body(pendulum_);
-    hinge_ = dJointCreateHinge(w, nullptr);
-    dJointAttach(hinge_, pendulum_, nullptr);  // to the static environment
-    dJointSetHingeAnchor(hinge_, 0.0, 0.0, 0.0);
-    // Trap (sign, docs/engine-traps.md): a hinge about +y swings the bob
-    // towards -x; about -y, positive theta swings it towards +x.
-    // check_geometry() verifies it.
-    dJointSetHingeAxis(hinge_, 0.0, -1.0, 0.0);
+    if (ball_) {
+      // The spherical system (README, "Ball joint"): ODE's own ball joint,
+      // three rows holding the bob's pivot point at the pivot, no axis.
+      ball_joint_ = dJointCreateBall(w, nullptr);
+      dJointAttach(ball_joint_, pendulum_, nullptr);  // to the static environment
+      dJointSetBallAnchor(ball_joint_, 0.0, 0.0, 0.0);
+    } else {
+      hinge_ = dJointCreateHinge(w, nullptr);
+      dJointAttach(hinge_, pendulum_, nullptr);  // to the static environment
+      dJointSetHingeAnchor(hinge_, 0.0, 0.0, 0.0);
+      // Trap (sign, docs/engine-traps.md): a hinge about +y swings the bob
+      // towards -x; about -y, positive theta swings it towards +x.
+      // check_geometry() verifies it.
+      dJointSetHingeAxis(hinge_, 0.0, -1.0, 0.0);
+    }
 
     // The cart on its rail at z = -a, along x; built at x = 0, where the
     // slider's position is 0.
@@ -158,13 +168,22 @@ class OdeSimulation final : public Simulation {
     dJointAttach(slider_, cart_, nullptr);
     dJointSetSliderAxis(slider_, 1.0, 0.0, 0.0);
 
-    check_geometry();
+    if (ball_) {
+      check_ball_geometry();
+    } else {
+      check_geometry();
+    }
     set_state(s.initial_state());
   }
 
   void set_state(const State& state) override {
-    const PlanarState s = planar_state(state);
     prepare_thread();
+    if (ball_) {
+      set_ball_state(state);
+      restart_clock();
+      return;
+    }
+    const PlanarState s = planar_state(state);
     // The pendulum turned by theta about the hinge axis (0, -1, 0) about the
     // pivot: its centre at (L sin theta, 0, -L cos theta), its angular
     // velocity thetadot about (0, -1, 0), i.e. omega_y = -thetadot, and its
@@ -187,6 +206,13 @@ class OdeSimulation final : public Simulation {
       dBodySetForce(b, 0.0, 0.0, 0.0);
       dBodySetTorque(b, 0.0, 0.0, 0.0);
     }
+    restart_clock();
+    state_.theta = s.theta;  // the branch read_state() unwraps theta onto
+    read_state();
+  }
+
+  // The seed and the step count back to their start.
+  void restart_clock() {
     // Trap (QuickStep's random generator, README): without a fixed seed
     // QuickStep differs from run to run. The seed restarts with the state; see
     // random_generator_mutex().
@@ -199,8 +225,7 @@ class OdeSimulation final : public Simulation {
     // steps are counted and time is steps * dt.
     steps_ = 0;
     max_spin_mismatch_ = 0.0;
-    state_.theta = s.theta;  // the branch read_state() unwraps theta onto
-    read_state();
+    max_spin_ = 0.0;
   }
 
   void step() override {
@@ -220,6 +245,11 @@ class OdeSimulation final : public Simulation {
   // and nothing more. The spin mismatch is tracked over the states read
   // (run() reads every step).
   State state() const override {
+    if (ball_) {
+      read_ball_state();
+      max_spin_ = std::max(max_spin_, std::abs(spin()));
+      return ball_state_;
+    }
     read_state();
     max_spin_mismatch_ = std::max(max_spin_mismatch_, std::abs(spin_mismatch()));
     return state_;
@@ -247,10 +277,19 @@ class OdeSimulation final : public Simulation {
                            std::hypot(c[1], c[2] + p_.a)};
   }
 
+  // The bob's angular velocity about the rod, omega . u, as ODE holds it.
+  double spin() const override {
+    if (!ball_) return 0.0;
+    return spin_about(dBodyGetPosition(pendulum_), dBodyGetAngularVel(pendulum_));
+  }
+
   std::vector<std::pair<std::string, double>> statistics() const override {
     // Trap (counting evaluations, README): ODE counts nothing of its own;
     // each step is one call of its stepper, one solve of the constrained
     // dynamics, counted here.
+    if (ball_) {
+      return {{"spin_max_abs", max_spin_}, {"dynamics_evaluations", static_cast<double>(steps_)}};
+    }
     return {{"thetadot_spin_mismatch_max_abs", max_spin_mismatch_},
             {"dynamics_evaluations", static_cast<double>(steps_)}};
   }
@@ -316,6 +355,10 @@ class OdeSimulation final : public Simulation {
   // called for a system with neither, so that its step is ODE's own alone.
   void add_damping_and_forcing(double t) {
     const Accelerations f = forcing(p_, t);
+    if (ball_) {
+      add_ball_damping_and_forcing(f.x);
+      return;
+    }
     dJointAddHingeTorque(hinge_, f.theta - p_.c_theta * dJointGetHingeAngleRate(hinge_));
     dJointAddSliderForce(slider_, f.x - p_.c_x * dJointGetSliderPositionRate(slider_));
   }
@@ -349,6 +392,105 @@ class OdeSimulation final : public Simulation {
   // an unconverged one (QuickStep at its default iterations) lets the light
   // bob spin about its own centre out of step with its swing.
   double spin_mismatch() const { return -dBodyGetAngularVel(pendulum_)[1] - state_.thetadot; }
+
+  // The ball joint's state (the spherical system, README "Ball joint"): the
+  // bob's centre at L u(theta, phi) with the velocity L du/dt, its angular
+  // velocity u x du/dt (no spin about the rod), its orientation R_y(-theta)
+  // R_x(phi), which takes the body's +z (its centre to P and the pivot) to
+  // -u and is the hinge's R_y(-theta) at phi = 0; the cart as on the hinge.
+  void set_ball_state(const State& state) {
+    if (state.dof() != 3) {
+      throw std::logic_error(
+          fmt::format("ODE adapter: a ball joint's state has 3 coordinates, not {}", state.dof()));
+    }
+    const double theta = state.q(spherical::kTheta);
+    const double phi = state.q(spherical::kPhi);
+    const BallPose pose =
+        ball_pose(p_.L, theta, phi, state.qdot(spherical::kTheta), state.qdot(spherical::kPhi));
+    dBodySetPosition(pendulum_, p_.L * pose.u[0], p_.L * pose.u[1], p_.L * pose.u[2]);
+    dMatrix3 swing;
+    dMatrix3 tilt;
+    dMatrix3 r;
+    dRFromAxisAndAngle(swing, 0.0, -1.0, 0.0, theta);
+    dRFromAxisAndAngle(tilt, 1.0, 0.0, 0.0, phi);
+    dMultiply0_333(r, swing, tilt);
+    dBodySetRotation(pendulum_, r);
+    dBodySetLinearVel(pendulum_, pose.velocity[0], pose.velocity[1], pose.velocity[2]);
+    dBodySetAngularVel(pendulum_, pose.angular_velocity[0], pose.angular_velocity[1],
+                       pose.angular_velocity[2]);
+    const double x = state.q(spherical::kX);
+    dBodySetPosition(cart_, x + kCartOffset, 0.0, -p_.a);
+    dRSetIdentity(r);
+    dBodySetRotation(cart_, r);
+    dBodySetLinearVel(cart_, state.qdot(spherical::kX), 0.0, 0.0);
+    dBodySetAngularVel(cart_, 0.0, 0.0, 0.0);
+    for (dBodyID b : {pendulum_, cart_}) {
+      dBodySetForce(b, 0.0, 0.0, 0.0);
+      dBodySetTorque(b, 0.0, 0.0, 0.0);
+    }
+    ball_state_.q(spherical::kTheta) = theta;  // the branch theta is unwrapped onto
+    read_ball_state();
+  }
+
+  // (theta, phi) and their rates from the bob's centre and velocity
+  // (read_spherical_pendulum), x and xdot from the cart.
+  void read_ball_state() const {
+    read_spherical_pendulum(dBodyGetPosition(pendulum_), dBodyGetLinearVel(pendulum_), ball_state_);
+    ball_state_.q(spherical::kX) = dBodyGetPosition(cart_)[0] - kCartOffset;
+    ball_state_.qdot(spherical::kX) = dBodyGetLinearVel(cart_)[0];
+  }
+
+  // The ball joint's damper and the cart's (docs/model.md, section 10):
+  // ODE's ball joint has no damper, so the torque -c_theta omega on the
+  // pendulum, from its angular velocity at the start of the step (the bob's
+  // relative to the fixed pivot, all three components), and the slider's
+  // force -c_x xdot + F0 sin(Omega t) (`cart_forcing`), held through the
+  // step like the spring: explicit damping. T0 is refused at build().
+  void add_ball_damping_and_forcing(double cart_forcing) {
+    const dReal* w = dBodyGetAngularVel(pendulum_);
+    dBodyAddTorque(pendulum_, -p_.c_theta * w[0], -p_.c_theta * w[1], -p_.c_theta * w[2]);
+    dJointAddSliderForce(slider_, cart_forcing - p_.c_x * dJointGetSliderPositionRate(slider_));
+  }
+
+  // Trap (sign, docs/engine-traps.md), for the ball joint: on a test pose
+  // out of the x-z plane, the bob must be at L u(theta, phi), P (the body's
+  // point L - a above its centre) at a u, the joint's anchors at the pivot,
+  // the pivot point of the body at rest, no spin, and the state must read
+  // back. A wrong rotation or velocity fails here, before any run.
+  void check_ball_geometry() {
+    const State test{0.3, -0.2, 0.05, 0.7, 0.4, -0.2};
+    set_state(test);
+    const BallPose pose = ball_pose(p_.L, test.q(0), test.q(1), test.qdot(0), test.qdot(1));
+    const dReal* b = dBodyGetPosition(pendulum_);
+    dVector3 p;
+    dBodyGetRelPointPos(pendulum_, 0.0, 0.0, p_.L - p_.a, p);
+    dVector3 anchor;
+    dVector3 anchor2;
+    dJointGetBallAnchor(ball_joint_, anchor);
+    dJointGetBallAnchor2(ball_joint_, anchor2);
+    dVector3 pivot_velocity;
+    dBodyGetPointVel(pendulum_, 0.0, 0.0, 0.0, pivot_velocity);
+    const State q = state();
+    const double tol = 1e-12 * (1.0 + p_.L);
+    bool ok = std::hypot(anchor[0], anchor[1], anchor[2]) < tol &&
+              std::hypot(anchor2[0], anchor2[1], anchor2[2]) < tol &&
+              std::hypot(pivot_velocity[0], pivot_velocity[1], pivot_velocity[2]) < tol &&
+              std::abs(spin()) < 1e-12;
+    for (int i = 0; i < 3; ++i) {
+      ok = ok && std::abs(b[i] - p_.L * pose.u[i]) < tol && std::abs(p[i] - p_.a * pose.u[i]) < tol;
+    }
+    for (std::size_t i = 0; i < test.values().size(); ++i) {
+      ok = ok && std::abs(q[i] - test[i]) < 1e-12;
+    }
+    if (!ok) {
+      throw sign_convention_error(
+          "ODE adapter (ball joint)", test.q(0), test.q(2),
+          fmt::format("the bob is at ({}, {}, {}), P at ({}, {}, {}), the spin {} rad/s, the "
+                      "state reads back as ({}, {}, {}, {}, {}, {})",
+                      b[0], b[1], b[2], p[0], p[1], p[2], spin(), q[0], q[1], q[2], q[3], q[4],
+                      q[5]));
+    }
+  }
 
   // Trap (sign, docs/engine-traps.md): on a test pose, the bob must be at
   // (L sin theta, 0, -L cos theta) and the joints must measure what the
@@ -388,13 +530,15 @@ class OdeSimulation final : public Simulation {
   double dt_;
   bool damped_or_forced_;
   bool quickstep_;
+  bool ball_;  // the spherical system: a dBallJoint instead of the hinge
   Settings settings_;
   // Declared before the world, so destroyed after it.
   std::unique_ptr<dxThreadingImplementation, ThreadingDeleter> threading_;
   std::unique_ptr<dxWorld, WorldDeleter> world_;
   dBodyID pendulum_ = nullptr;  // bodies and joints belong to the world
   dBodyID cart_ = nullptr;
-  dJointID hinge_ = nullptr;
+  dJointID hinge_ = nullptr;       // the planar system's
+  dJointID ball_joint_ = nullptr;  // the spherical system's
   dJointID slider_ = nullptr;
   unsigned long random_state_ = 0;  // QuickStep's generator, between steps
   std::int64_t steps_ = 0;
@@ -402,6 +546,10 @@ class OdeSimulation final : public Simulation {
   // set_state (rad/s): bookkeeping of state(), hence mutable.
   mutable double max_spin_mismatch_ = 0.0;
   mutable PlanarState state_;
+  // The ball joint's: its last state read and the largest |spin| over the
+  // reads since set_state (rad/s).
+  mutable State ball_state_ = State(3);  // not State{3}: one value, 3
+  mutable double max_spin_ = 0.0;
 };
 
 std::string version() { return dODE_VERSION; }
@@ -416,6 +564,12 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
           s, "ODE aborts the process on a body without it ('inertia must be positive definite')");
       !why.empty()) {
     return {nullptr, std::move(why), {}};
+  }
+  if (s.parameters.joint == Joint::kBall && s.parameters.T0 != 0.0) {
+    return {nullptr,
+            "ODE's ball joint takes no torque T0: a torque about a fixed axis would drive the "
+            "spin about the rod, which the spherical system holds at 0 (docs/model.md)",
+            {}};
   }
   prepare_thread();
   // Trap (float builds, docs/engine-traps.md): the library linked in must
@@ -443,9 +597,15 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
     info.emplace_back("sor_w", fmt::format("{}", dWorldGetQuickStepW(w)));
     info.emplace_back("seed", fmt::format("{}", set.seed));
   }
+  if (s.parameters.joint == Joint::kBall) info.emplace_back("joint", "dBallJoint at the pivot");
   info.emplace_back("spring", "dBodyAddForceAtPos before each step, from its starting state");
   info.emplace_back("damping", "0 (linear and angular)");
-  if (is_damped(s.parameters) || is_forced(s.parameters)) {
+  if (s.parameters.joint == Joint::kBall && (is_damped(s.parameters) || is_forced(s.parameters))) {
+    info.emplace_back("joint_damping_and_forcing",
+                      "dBodyAddTorque -c_theta omega on the pendulum and dJointAddSliderForce "
+                      "before each step, from the starting velocities and the step's starting "
+                      "time (explicit)");
+  } else if (is_damped(s.parameters) || is_forced(s.parameters)) {
     info.emplace_back("joint_damping_and_forcing",
                       "dJointAddHingeTorque and dJointAddSliderForce before each step, from the "
                       "joints' starting rates and the step's starting time (explicit)");
