@@ -376,6 +376,13 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
                   const EngineOptions& options) {
   const std::string name = fmt::format("box2d:{}", variant.name);
   check_engine_options(name, options, variant.options);
+  // The spherical system (README, "Ball joint"): refused, in one line.
+  if (s.parameters.joint == Joint::kBall) {
+    return {nullptr,
+            "Box2D is a 2D engine: it has no ball joint and no motion out of the x-z plane (phi), "
+            "so it cannot build the spherical system",
+            {}};
+  }
   // Trap (zero inertia, docs/engine-traps.md): b2Body::SetMassData
   // takes a zero rotational inertia as infinite (m_invI = 0: the body cannot
   // turn), and a pendulum body that cannot turn cannot swing about the

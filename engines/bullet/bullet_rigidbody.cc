@@ -3,15 +3,19 @@
 #include <BulletCollision/CollisionShapes/btEmptyShape.h>
 
 #include <cmath>
+#include <cstddef>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
 #include <fmt/format.h>
 
+#include "core/spherical.h"
 #include "engines/bullet/bullet_simulation.h"
 #include "engines/geometry_check.h"
+#include "engines/maximal_coordinates.h"
 
 namespace modalbench::engines::bullet {
 
@@ -29,7 +33,9 @@ using RigidbodyBase = BulletSimulation<RigidbodySimulation, btDiscreteDynamicsWo
 class RigidbodySimulation final : public RigidbodyBase {
  public:
   RigidbodySimulation(const Scenario& s, double dt, const RigidbodySettings& settings)
-      : RigidbodyBase(s, dt), shape_(std::make_unique<btEmptyShape>()) {
+      : RigidbodyBase(s, dt),
+        ball_(s.parameters.joint == Joint::kBall),
+        shape_(std::make_unique<btEmptyShape>()) {
     // Gravity first: addRigidBody gives each body the world's gravity. Both
     // bodies get it; on the cart it is normal to the rail, which holds it.
     world_->setGravity(btVector3(0, 0, -p_.g));
@@ -57,9 +63,17 @@ class RigidbodySimulation final : public RigidbodyBase {
     // Trap (sign, docs/engine-traps.md): about (0, -1, 0), so that
     // positive theta swings the bob towards +x (a hinge about +y swings it
     // towards -x).
-    hinge_ = std::make_unique<btHingeConstraint>(*bob_, *ground_, btVector3(0, 0, p_.L),
-                                                 btVector3(0, 0, 0), btVector3(0, -1, 0),
-                                                 btVector3(0, -1, 0));
+    // The spherical system (README, "Ball joint"): a btPoint2PointConstraint
+    // instead, the same point L above the bob's centre held at the pivot,
+    // with no axis.
+    if (ball_) {
+      ball_joint_ = std::make_unique<btPoint2PointConstraint>(
+          *bob_, *ground_, btVector3(0, 0, p_.L), btVector3(0, 0, 0));
+    } else {
+      hinge_ = std::make_unique<btHingeConstraint>(*bob_, *ground_, btVector3(0, 0, p_.L),
+                                                   btVector3(0, 0, 0), btVector3(0, -1, 0),
+                                                   btVector3(0, -1, 0));
+    }
     // The rail: a slider along its frame's x axis, the world's x at z = -a,
     // in the ground's (world) frame. Its default limits leave x free
     // (lower > upper) and lock the rotation about the rail.
@@ -70,10 +84,14 @@ class RigidbodySimulation final : public RigidbodyBase {
     at_cart.setIdentity();
     slider_ = std::make_unique<btSliderConstraint>(*ground_, *cart_, rail, at_cart,
                                                    /*useLinearReferenceFrameA=*/true);
-    world_->addConstraint(hinge_.get(), true);
+    world_->addConstraint(pivot_joint(), true);
     world_->addConstraint(slider_.get(), true);
 
-    check_geometry();
+    if (ball_) {
+      check_ball_geometry();
+    } else {
+      check_geometry();
+    }
     set_state(s.initial_state());
   }
 
@@ -81,7 +99,7 @@ class RigidbodySimulation final : public RigidbodyBase {
     // The world's destructor touches the bodies' broadphase proxies: take
     // everything out of it before anything is destroyed.
     world_->removeConstraint(slider_.get());
-    world_->removeConstraint(hinge_.get());
+    world_->removeConstraint(pivot_joint());
     world_->removeRigidBody(cart_.get());
     world_->removeRigidBody(bob_.get());
   }
@@ -89,6 +107,10 @@ class RigidbodySimulation final : public RigidbodyBase {
   RigidbodySimulation& operator=(const RigidbodySimulation&) = delete;
 
   void set_state(const State& state) override {
+    if (ball_) {
+      set_ball_state(state);
+      return;
+    }
     const PlanarState s = planar_state(state);
     // The bob: rotated by theta about (0, -1, 0), its centre on the circle,
     // moving along it at L thetadot, turning at thetadot about the axis.
@@ -112,6 +134,7 @@ class RigidbodySimulation final : public RigidbodyBase {
   }
 
   State state() const override {
+    if (ball_) return ball_state();
     // theta from where the bob is, thetadot from its rotation about the
     // hinge axis (0, -1, 0): the joints are constraints here, not
     // coordinates, and the hinge's own angle is relative to the pose at
@@ -119,6 +142,16 @@ class RigidbodySimulation final : public RigidbodyBase {
     const btVector3& c = bob_->getCenterOfMassPosition();
     return {std::atan2(c.x(), -c.z()), cart_->getCenterOfMassPosition().x(),
             -bob_->getAngularVelocity().y(), cart_->getLinearVelocity().x()};
+  }
+
+  // The bob's angular velocity about the rod, omega . u, as Bullet holds it.
+  double spin() const override {
+    if (!ball_) return 0.0;
+    const btVector3& c = bob_->getCenterOfMassPosition();
+    const btVector3& w = bob_->getAngularVelocity();
+    const double b[3] = {c.x(), c.y(), c.z()};
+    const double omega[3] = {w.x(), w.y(), w.z()};
+    return spin_about(b, omega);
   }
 
   std::optional<ConstraintDrift> constraint_drift() const override {
@@ -165,10 +198,107 @@ class RigidbodySimulation final : public RigidbodyBase {
   // neither, so that its step holds the spring alone.
   void add_damping_and_forcing(double t) {
     const Accelerations f = forcing(p_, t);
+    if (ball_) {
+      // The ball joint's damper (docs/model.md, section 10): the torque
+      // -c_theta omega on the bob, its whole angular velocity relative to
+      // the fixed pivot at the step's start; the cart as on the hinge. T0
+      // is refused at build.
+      bob_->applyTorque(-p_.c_theta * bob_->getAngularVelocity());
+      cart_->applyCentralForce(btVector3(f.x - p_.c_x * cart_->getLinearVelocity().x(), 0, 0));
+      return;
+    }
     const double thetadot = -bob_->getAngularVelocity().y();
     const double xdot = cart_->getLinearVelocity().x();
     bob_->applyTorque(btVector3(0, -(f.theta - p_.c_theta * thetadot), 0));
     cart_->applyCentralForce(btVector3(f.x - p_.c_x * xdot, 0, 0));
+  }
+
+  btTypedConstraint* pivot_joint() const {
+    return ball_ ? static_cast<btTypedConstraint*>(ball_joint_.get()) : hinge_.get();
+  }
+
+  // The ball joint's state: the bob's centre at L u(theta, phi), moving at
+  // L du/dt, turning at u x du/dt (no spin about the rod), oriented by
+  // R_y(-theta) R_x(phi), which takes its +z (towards P and the pivot) to -u
+  // and is the hinge's rotation at phi = 0; the cart as on the hinge.
+  void set_ball_state(const State& state) {
+    if (state.dof() != 3) {
+      throw std::logic_error(
+          fmt::format("Bullet adapter (rigidbody): a ball joint's state has 3 coordinates, not {}",
+                      state.dof()));
+    }
+    const double theta = state.q(spherical::kTheta);
+    const double phi = state.q(spherical::kPhi);
+    const BallPose pose =
+        ball_pose(p_.L, theta, phi, state.qdot(spherical::kTheta), state.qdot(spherical::kPhi));
+    btTransform bob;
+    bob.setIdentity();
+    bob.setRotation(btQuaternion(btVector3(0, -1, 0), theta) *
+                    btQuaternion(btVector3(1, 0, 0), phi));
+    bob.setOrigin(p_.L * btVector3(pose.u[0], pose.u[1], pose.u[2]));
+    bob_->setCenterOfMassTransform(bob);
+    bob_->setLinearVelocity(btVector3(pose.velocity[0], pose.velocity[1], pose.velocity[2]));
+    bob_->setAngularVelocity(
+        btVector3(pose.angular_velocity[0], pose.angular_velocity[1], pose.angular_velocity[2]));
+    btTransform cart;
+    cart.setIdentity();
+    cart.setOrigin(btVector3(state.q(spherical::kX), 0, -p_.a));
+    cart_->setCenterOfMassTransform(cart);
+    cart_->setLinearVelocity(btVector3(state.qdot(spherical::kX), 0, 0));
+    cart_->setAngularVelocity(btVector3(0, 0, 0));
+    bob_->clearForces();
+    cart_->clearForces();
+    ball_branch_ = theta;
+    reset_counters();
+  }
+
+  // (theta, phi) and their rates from the bob's centre and its velocity
+  // (read_spherical_pendulum), x and xdot from the cart.
+  State ball_state() const {
+    const btVector3& c = bob_->getCenterOfMassPosition();
+    const btVector3& v = bob_->getLinearVelocity();
+    const double b[3] = {c.x(), c.y(), c.z()};
+    const double bv[3] = {v.x(), v.y(), v.z()};
+    State s(3);
+    s.q(spherical::kTheta) = ball_branch_;
+    read_spherical_pendulum(b, bv, s);
+    s.q(spherical::kX) = cart_->getCenterOfMassPosition().x();
+    s.qdot(spherical::kX) = cart_->getLinearVelocity().x();
+    ball_branch_ = s.q(spherical::kTheta);
+    return s;
+  }
+
+  // Trap (sign, docs/engine-traps.md), for the ball joint: on a test pose
+  // out of the x-z plane, the bob's centre must be at L u, the joint's pivot
+  // on the bob at the world's origin and at rest, P at a u, the cart on its
+  // rail, no spin; and the state must read back.
+  void check_ball_geometry() {
+    const State test{0.3, -0.2, 0.05, 0.7, 0.4, -0.2};
+    set_state(test);
+    const BallPose pose = ball_pose(p_.L, test.q(0), test.q(1), test.qdot(0), test.qdot(1));
+    const btVector3 u(pose.u[0], pose.u[1], pose.u[2]);
+    const double tol = 1e-12 * (1.0 + p_.L);
+    const btTransform& bob = bob_->getCenterOfMassTransform();
+    const btVector3 pivot = bob * ball_joint_->getPivotInA();
+    const btVector3 pivot_velocity = bob_->getVelocityInLocalPoint(pivot - bob.getOrigin());
+    const btVector3 p = bob.getOrigin() + bob.getBasis() * btVector3(0, 0, p_.L - p_.a);
+    const State q = state();
+    bool ok = near(bob.getOrigin(), p_.L * u, tol) && near(pivot, btVector3(0, 0, 0), tol) &&
+              near(ball_joint_->getPivotInB(), btVector3(0, 0, 0), tol) &&
+              pivot_velocity.length() <= tol && near(p, p_.a * u, tol) &&
+              near(cart_->getCenterOfMassPosition(), btVector3(test.q(2), 0, -p_.a), tol) &&
+              std::abs(spin()) <= 1e-12;
+    for (std::size_t i = 0; i < test.values().size(); ++i) {
+      ok = ok && std::abs(q[i] - test[i]) <= 1e-12;
+    }
+    if (!ok) {
+      throw sign_convention_error(
+          "Bullet adapter (rigidbody, ball joint)", test.q(0), test.q(2),
+          fmt::format("the bob is at {}, the joint's pivot at {}, P at {}, the spin {} rad/s, "
+                      "and the state reads ({}, {}, {}, {}, {}, {})",
+                      vector_text(bob.getOrigin()), vector_text(pivot), vector_text(p), spin(),
+                      q[0], q[1], q[2], q[3], q[4], q[5]));
+    }
   }
 
   std::unique_ptr<btRigidBody> make_body(double mass, const btVector3& inertia,
@@ -233,11 +363,15 @@ class RigidbodySimulation final : public RigidbodyBase {
 
   // Destroyed in reverse order, after the destructor has emptied the world
   // and before the base's world: the joints, the bodies, the shape.
+  bool ball_;  // the spherical system: a point-to-point joint
+  // The branch theta is unwrapped onto: the last read's (state() is const).
+  mutable double ball_branch_ = 0.0;
   std::unique_ptr<btEmptyShape> shape_;
   std::unique_ptr<btRigidBody> ground_;
   std::unique_ptr<btRigidBody> bob_;
   std::unique_ptr<btRigidBody> cart_;
-  std::unique_ptr<btHingeConstraint> hinge_;
+  std::unique_ptr<btHingeConstraint> hinge_;             // the planar system's
+  std::unique_ptr<btPoint2PointConstraint> ball_joint_;  // the spherical system's
   std::unique_ptr<btSliderConstraint> slider_;
 };
 
@@ -258,19 +392,32 @@ BuildResult build_rigidbody(const Scenario& s, double dt, const EngineOptions& o
       !why.empty()) {
     return {nullptr, std::move(why), {}};
   }
+  if (s.parameters.joint == Joint::kBall && s.parameters.T0 != 0.0) {
+    return {nullptr,
+            "Bullet's ball joint takes no torque T0: a torque about a fixed axis would drive the "
+            "spin about the rod, which the spherical system holds at 0 (docs/model.md)",
+            {}};
+  }
   auto sim = std::make_unique<RigidbodySimulation>(s, dt, settings);
   EngineInfo info = common_info(dt);
   info.insert(
       info.end(),
       {
           {"integrator", "btDiscreteDynamicsWorld: semi-implicit Euler, sequential-impulse joints"},
-          {"joints", "btHingeConstraint, btSliderConstraint"},
+          {"joints", s.parameters.joint == Joint::kBall
+                         ? "btPoint2PointConstraint, btSliderConstraint"
+                         : "btHingeConstraint, btSliderConstraint"},
           {"solver_iterations", fmt::format("{}", settings.iterations)},
           {"erp", fmt::format("{}", settings.erp)},
           {"spring", "forces at the attachment points, of the step's starting state"},
           {"sleeping", "disabled (DISABLE_DEACTIVATION)"},
       });
-  if (is_damped(s.parameters) || is_forced(s.parameters)) {
+  if (s.parameters.joint == Joint::kBall && (is_damped(s.parameters) || is_forced(s.parameters))) {
+    info.emplace_back("joint_damping_and_forcing",
+                      "applyTorque -c_theta omega on the bob and applyCentralForce on the cart "
+                      "before each step, from the starting velocities and the step's starting "
+                      "time (explicit)");
+  } else if (is_damped(s.parameters) || is_forced(s.parameters)) {
     info.emplace_back("joint_damping_and_forcing",
                       "applyTorque on the bob about (0, -1, 0) and applyCentralForce on the cart "
                       "before each step, from the starting velocities and the step's starting "

@@ -445,6 +445,13 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
                   const EngineOptions& options) {
   const std::string name = fmt::format("chipmunk:{}", variant.name);
   check_engine_options(name, options, variant.options);
+  // The spherical system (README, "Ball joint"): refused, in one line.
+  if (s.parameters.joint == Joint::kBall) {
+    return {nullptr,
+            "Chipmunk is a 2D engine: it has no ball joint and no motion out of the x-z plane "
+            "(phi), so it cannot build the spherical system",
+            {}};
+  }
   // Trap (zero inertia, docs/engine-traps.md): Chipmunk's velocity
   // update asserts a positive moment about the body's centre of gravity,
   // and Debian's debug build aborts the process on it. The bob is the
