@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <numbers>
 #include <string>
 
 #include <fmt/format.h>
@@ -16,6 +17,7 @@
 #include "core/integrators.h"
 #include "engines/registry.h"
 #include "tests/engines/allocation_counter.h"
+#include "tests/engines/ball_joint_support.h"
 #include "tests/support.h"
 
 namespace modalbench {
@@ -42,6 +44,158 @@ RunResult run_with(const std::string& variant, const Scenario& s, const EngineOp
 Scenario short_paper(const char* duration) {
   const Override o[] = {{"duration", duration}};
   return find_scenario("paper", o);
+}
+
+// The ball joint (README, "Ball joint"): a dBallJoint at the pivot. Its
+// state reads back out of the x-z plane, with no spin, in both variants.
+TEST(OdeBallJoint, StateReadsBackOutOfThePlane) {
+  const Scenario s = testing::spherical_scenario();
+  for (const char* variant : {"step", "quickstep"}) {
+    const BuildResult b = build(variant, s);
+    ASSERT_TRUE(b.simulation);
+    EXPECT_EQ(info_value(b.info, "joint"), "dBallJoint at the pivot");
+    Simulation& sim = *b.simulation;
+    const State start = s.initial_state();
+    ASSERT_EQ(sim.state().dof(), 3u);
+    for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(sim.state()[i], start[i], 1e-15) << i;
+    const State pose{-0.4, 0.25, -0.03, 0.9, -0.6, 0.1};
+    sim.set_state(pose);
+    for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(sim.state()[i], pose[i], 1e-14) << i;
+    EXPECT_LT(std::abs(sim.spin()), 1e-15);
+  }
+}
+
+// On a planar start (phi0 = phidot0 = 0) the ball joint is the hinge:
+// dWorldStep gives the same numbers bit for bit (the ball's three rows are
+// the hinge's three point rows, and its two axis rows carry no load in the
+// plane), and phi stays exactly 0. QuickStep's SOR, stopped at 20
+// iterations over a different set of rows, ends elsewhere: measured 1.5e-4
+// rad in theta, 4.5e-5 m in x over 10 s (README, "Ball joint").
+TEST(OdeBallJoint, OnAPlanarStartTheBallIsTheHinge) {
+  const Scenario flat = testing::spherical_scenario(5.0, 0.0);
+  const testing::BallAgainstHinge step = testing::ball_against_hinge("ode:step", flat);
+  EXPECT_EQ(step.theta, 0.0);
+  EXPECT_EQ(step.x, 0.0);
+  EXPECT_EQ(step.phi, 0.0);
+  const testing::BallAgainstHinge quick = testing::ball_against_hinge("ode:quickstep", flat);
+  EXPECT_EQ(quick.phi, 0.0);
+  EXPECT_GT(quick.theta, 1e-5);
+  EXPECT_LT(quick.theta, 3e-4);
+  // With damping: the ball's torque -c_theta omega is the hinge's joint
+  // torque, bit for bit again in dWorldStep.
+  Scenario damped = testing::spherical_from("damped", 0.0);
+  damped.duration = 5.0;
+  const testing::BallAgainstHinge d = testing::ball_against_hinge("ode:step", damped);
+  EXPECT_EQ(d.theta, 0.0);
+  EXPECT_EQ(d.x, 0.0);
+}
+
+// dWorldStep's error against the fine reference falls as dt (first order):
+// measured over 2 s of `spherical`, 3.785e-4, 1.892e-4, 9.456e-5 rad in theta
+// at dt 2e-3, 1e-3, 5e-4 (phi 2.61e-4, 1.30e-4, 6.50e-5).
+TEST(OdeBallJoint, StepErrorFallsAtFirstOrder) {
+  const Scenario s = testing::spherical_scenario(5.0, 3.0, 0.02, 2.0);
+  for (std::size_t i : {spherical::kTheta, spherical::kPhi}) {
+    const double coarse = testing::max_error("ode:step", s, 2e-3, i);
+    const double mid = testing::max_error("ode:step", s, 1e-3, i);
+    const double fine = testing::max_error("ode:step", s, 5e-4, i);
+    EXPECT_NEAR(coarse / mid, 2.0, 0.05) << i;
+    EXPECT_NEAR(mid / fine, 2.0, 0.05) << i;
+  }
+}
+
+// dWorldStep does not take core's general::semi_implicit_euler_step on the
+// spherical system: it turns the bob by the rotation exp(dt omega') (ODE's
+// body rotation update), not theta and phi by dt times their new rates, and
+// the two first-order schemes differ by O(dt): 6.85e-6 rad in theta over 10 s
+// of `spherical` at dt 1e-3, 3.39e-6 at 5e-4 (2.9e-3 on spherical-large). It
+// takes the rotation-group semi-implicit Euler (ball_joint_support.h's
+// rotation_semi_implicit_euler_step) but for the bob's centre moving along
+// its tangent and pulled back by the ERP, as on the hinge: 4.46e-7 at dt
+// 1e-3, 1.11e-7 at 5e-4 (falling as dt^2).
+TEST(OdeBallJoint, StepTakesTheRotationSemiImplicitEulerNotCores) {
+  const Scenario s = testing::spherical_scenario();
+  double to_rotation[2];
+  double to_core[2];
+  int k = 0;
+  for (double dt : {1e-3, 5e-4}) {
+    const testing::BallRun r = testing::run_variant("ode:step", s, dt);
+    to_rotation[k] =
+        testing::max_difference(r.states, testing::rotation_semi_implicit_euler(s, dt), 0);
+    to_core[k] = testing::max_difference(r.states, testing::core_semi_implicit_euler(s, dt), 0);
+    ++k;
+  }
+  EXPECT_LT(to_rotation[0], 6e-7);
+  EXPECT_NEAR(to_rotation[0] / to_rotation[1], 4.0, 0.2);
+  EXPECT_GT(to_core[0], 5e-6);
+  EXPECT_NEAR(to_core[0] / to_core[1], 2.0, 0.1);
+  // The damping (-c_theta omega) and the forcing (F0 on the cart) are the
+  // same scheme's: measured 1.2e-7 and 5.3e-8 rad from it.
+  for (const char* planar : {"damped", "forced"}) {
+    const Scenario d = testing::spherical_from(planar);
+    const testing::BallRun r = testing::run_variant("ode:step", d, 1e-3);
+    EXPECT_LT(testing::max_difference(r.states, testing::rotation_semi_implicit_euler(d, 1e-3), 0),
+              2e-7)
+        << planar;
+  }
+}
+
+// The spin about the rod starts at 0 and the system conserves it: dWorldStep
+// keeps it to 3.9e-12 rad/s over 10 s of `spherical` (6.6e-9 on
+// spherical-large); QuickStep, unconverged, lets it reach 2.0e-4 (1.6e-2),
+// the bob turning about its own centre out of step with its swing, as on the
+// hinge (QuickStepReportsItsUnconvergedHinge).
+TEST(OdeBallJoint, SpinStaysZero) {
+  const Scenario s = testing::spherical_scenario();
+  const Scenario large = testing::spherical_scenario(30.0, 20.0);
+  EXPECT_LT(testing::run_variant("ode:step", s, 1e-3).max_abs_spin, 1e-11);
+  EXPECT_LT(testing::run_variant("ode:step", large, 1e-3).max_abs_spin, 2e-8);
+  const double quick = testing::run_variant("ode:quickstep", s, 1e-3).max_abs_spin;
+  EXPECT_GT(quick, 1e-5);
+  EXPECT_LT(quick, 1e-3);
+}
+
+// The joints drift only as far as the ERP lets them: over 10 s of
+// `spherical` at dt 1e-3 the bob is at most 2.14e-7 m beyond L (9.6e-6 on
+// spherical-large), the cart 2.9e-11 m off its rail.
+TEST(OdeBallJoint, StepReportsSmallConstraintDrift) {
+  const testing::BallRun r = testing::run_variant("ode:step", testing::spherical_scenario(), 1e-3);
+  EXPECT_GT(r.max_pivot_drift, 1e-8);
+  EXPECT_LT(r.max_pivot_drift, 3e-7);
+  EXPECT_LT(r.max_rail_drift, 1e-10);
+}
+
+// The out-of-plane mode on a phi-only start (theta0 = x0 = 0, phi0 3 deg):
+// dWorldStep's frequency is the fine reference's to 9.2e-7 (the scheme's
+// (omega dt)^2 / 24 = 1.0e-6); the reference's is omega_phi less the
+// amplitude's phi0^2 / 16 = 1.71e-4 (the nonlinear pendulum's). QuickStep's
+// is 3.1e-4 low.
+TEST(OdeBallJoint, OutOfPlaneFrequencyIsOmegaPhi) {
+  const Scenario s = testing::spherical_scenario(0.0, 3.0, 0.0);
+  const double reference = testing::crossing_frequency(testing::fine_reference(s, 1e-3), 1, 1e-3);
+  const double omega = testing::omega_phi(s.parameters);
+  const double phi0 = 3.0 * std::numbers::pi / 180.0;
+  EXPECT_NEAR(1.0 - reference / omega, phi0 * phi0 / 16.0, 1e-5);
+  const double step =
+      testing::crossing_frequency(testing::run_variant("ode:step", s, 1e-3).states, 1, 1e-3);
+  EXPECT_LT(std::abs(step / reference - 1.0), 1.5e-6);
+  const double quick =
+      testing::crossing_frequency(testing::run_variant("ode:quickstep", s, 1e-3).states, 1, 1e-3);
+  EXPECT_LT(std::abs(quick / reference - 1.0), 1e-3);
+}
+
+// T0 is refused for the ball joint, with the reason, before ODE is called.
+TEST(OdeBallJoint, RefusesTheTorqueT0) {
+  Scenario s = testing::spherical_from("forced");
+  s.parameters.T0 = 0.5;
+  for (const char* variant : {"step", "quickstep"}) {
+    const EngineVariant ev = find_variant(std::string("ode:") + variant);
+    const BuildResult b = ev.engine->build(s, *ev.variant, s.dt, {});
+    EXPECT_FALSE(b.simulation);
+    EXPECT_NE(b.refusal.find("T0"), std::string::npos) << b.refusal;
+    EXPECT_NE(b.refusal.find("spin"), std::string::npos) << b.refusal;
+    EXPECT_EQ(b.refusal.find('\n'), std::string::npos) << b.refusal;
+  }
 }
 
 // QuickStep shuffles its rows with ODE's global generator: with the seed
