@@ -15,6 +15,7 @@
 #include "core/metrics.h"
 #include "engines/registry.h"
 #include "tests/engines/allocation_counter.h"
+#include "tests/engines/ball_joint_support.h"
 #include "tests/support.h"
 
 namespace modalbench {
@@ -47,6 +48,177 @@ PlanarState semi_implicit_euler(const Parameters& p, PlanarState s0, double dt,
                                 std::int64_t steps) {
   for (std::int64_t i = 0; i < steps; ++i) s0 = semi_implicit_euler_step(p, s0, dt);
   return s0;
+}
+
+// The ball joint (README, "Ball joint"): btMultiBody's spherical link and
+// btRigidBody's btPoint2PointConstraint. bullet:rigidbody's Gauss-Seidel
+// leaves the point-to-point joint far from converged at Bullet's default 10
+// iterations (RigidbodyBallJointNeedsIterationsToConverge): its checks of the
+// scheme run at 1000, which converge on `spherical`.
+const EngineOptions kConvergedBall = {{"iterations", "1000"}};
+
+const EngineOptions& ball_options(const std::string& variant) {
+  static const EngineOptions kNone;
+  return variant == "rigidbody" ? kConvergedBall : kNone;
+}
+
+// The state reads back out of the x-z plane, with no spin, in both variants.
+TEST(BulletBallJoint, StateReadsBackOutOfThePlane) {
+  const Scenario s = testing::spherical_scenario();
+  for (const char* variant : kVariants) {
+    const BuildResult b = build(variant, s, s.dt);
+    ASSERT_TRUE(b.simulation) << b.refusal;
+    Simulation& sim = *b.simulation;
+    const State start = s.initial_state();
+    ASSERT_EQ(sim.state().dof(), 3u);
+    for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(sim.state()[i], start[i], 1e-15) << i;
+    const State pose{-0.4, 0.25, -0.03, 0.9, -0.6, 0.1};
+    sim.set_state(pose);
+    for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(sim.state()[i], pose[i], 1e-14) << variant;
+    EXPECT_LT(std::abs(sim.spin()), 1e-15) << variant;
+  }
+  EXPECT_EQ(info_value(build("multibody", s, s.dt).info, "joint"),
+            "spherical link (setupSpherical), quaternion position");
+  EXPECT_EQ(info_value(build("rigidbody", s, s.dt).info, "joints"),
+            "btPoint2PointConstraint, btSliderConstraint");
+}
+
+// On a planar start (phi0 = phidot0 = 0) the ball joint is the hinge, phi
+// exactly 0: the spherical link to 7.2e-16 rad (the quaternion's round-off),
+// the point-to-point joint at 1000 iterations to 1.6e-14; with damping
+// (-c_theta omega against the hinge's joint torque) 3.6e-16 and 9.4e-15.
+TEST(BulletBallJoint, OnAPlanarStartTheBallIsTheHinge) {
+  Scenario damped = testing::spherical_from("damped", 0.0);
+  damped.duration = 5.0;
+  for (const char* variant : kVariants) {
+    const std::string name = std::string("bullet:") + variant;
+    for (const Scenario& flat : {testing::spherical_scenario(5.0, 0.0), damped}) {
+      const testing::BallAgainstHinge d =
+          testing::ball_against_hinge(name, flat, ball_options(variant));
+      EXPECT_EQ(d.phi, 0.0) << name;
+      EXPECT_LT(d.theta, 5e-14) << name << " " << flat.name;
+      EXPECT_LT(d.x, 5e-14) << name << " " << flat.name;
+    }
+  }
+}
+
+// The error against the fine reference falls as dt (first order): over 2 s
+// of `spherical`, 3.79e-4, 1.89e-4, 9.46e-5 rad in theta at dt 2e-3, 1e-3,
+// 5e-4 in both (rigidbody at 1000 iterations).
+TEST(BulletBallJoint, ErrorFallsAtFirstOrder) {
+  const Scenario s = testing::spherical_scenario(5.0, 3.0, 0.02, 2.0);
+  for (const char* variant : kVariants) {
+    const std::string name = std::string("bullet:") + variant;
+    for (std::size_t i : {spherical::kTheta, spherical::kPhi}) {
+      const double coarse = testing::max_error(name, s, 2e-3, i, ball_options(variant));
+      const double mid = testing::max_error(name, s, 1e-3, i, ball_options(variant));
+      const double fine = testing::max_error(name, s, 5e-4, i, ball_options(variant));
+      EXPECT_NEAR(coarse / mid, 2.0, 0.05) << name << " " << i;
+      EXPECT_NEAR(mid / fine, 2.0, 0.05) << name << " " << i;
+    }
+  }
+}
+
+// Neither takes core's general::semi_implicit_euler_step on the spherical
+// system. btMultiBody takes the rotation-group semi-implicit Euler
+// (ball_joint_support.h's rotation_semi_implicit_euler_step): the joint
+// velocity omega from the forces of the step's start, then the quaternion
+// turned by exp(dt omega') (its pQuatUpdateFun): to round-off, 2.7e-15 rad
+// over 10 s of `spherical` (1.7e-14 on spherical-large, 2.8e-15 damped,
+// 6.5e-16 forced), against 6.7e-6 from core's, which moves theta and phi by
+// dt times their new rates (O(dt): 3.4e-6 at dt 5e-4). The rigid bodies take
+// it as ODE's dWorldStep does, the bob's centre moving along its tangent and
+// pulled back by the ERP: 4.46e-7 from it (falling as dt^2).
+TEST(BulletBallJoint, SchemeIsTheRotationSemiImplicitEulerNotCores) {
+  for (const Scenario& s : {testing::spherical_scenario(), testing::spherical_scenario(30.0, 20.0),
+                            testing::spherical_from("damped"), testing::spherical_from("forced")}) {
+    const auto rotation = testing::rotation_semi_implicit_euler(s, 1e-3);
+    const testing::BallRun r = testing::run_variant("bullet:multibody", s, 1e-3);
+    // Round-off over 10^4 steps: at most 1.7e-14 rad in the angles and
+    // 1.1e-13 rad/s in the rates (spherical-large, its rates up to 2 rad/s).
+    for (std::size_t i = 0; i < 6; ++i) {
+      EXPECT_LT(testing::max_difference(r.states, rotation, i), i < 3 ? 1e-13 : 5e-13)
+          << s.name << " " << i;
+    }
+  }
+  const Scenario s = testing::spherical_scenario();
+  const testing::BallRun multibody = testing::run_variant("bullet:multibody", s, 1e-3);
+  const double to_core =
+      testing::max_difference(multibody.states, testing::core_semi_implicit_euler(s, 1e-3), 0);
+  EXPECT_GT(to_core, 5e-6);
+  EXPECT_LT(to_core, 1e-5);
+  const testing::BallRun rigid = testing::run_variant("bullet:rigidbody", s, 1e-3, kConvergedBall);
+  const double to_rotation =
+      testing::max_difference(rigid.states, testing::rotation_semi_implicit_euler(s, 1e-3), 0);
+  EXPECT_GT(to_rotation, 1e-7);
+  EXPECT_LT(to_rotation, 6e-7);
+}
+
+// The spin about the rod stays 0: btMultiBody's to 2.0e-15 rad/s over 10 s of
+// `spherical` (7.2e-14 on spherical-large), the rigid bodies' at 1000
+// iterations to 4.4e-12 (1.4e-4 on spherical-large, still unconverged there).
+TEST(BulletBallJoint, SpinStaysZero) {
+  const Scenario s = testing::spherical_scenario();
+  EXPECT_LT(testing::run_variant("bullet:multibody", s, 1e-3).max_abs_spin, 1e-14);
+  EXPECT_LT(testing::run_variant("bullet:multibody", testing::spherical_scenario(30.0, 20.0), 1e-3)
+                .max_abs_spin,
+            5e-13);
+  EXPECT_LT(testing::run_variant("bullet:rigidbody", s, 1e-3, kConvergedBall).max_abs_spin, 1e-11);
+}
+
+// The out-of-plane mode on a phi-only start: the frequency is the fine
+// reference's (omega_phi less the amplitude's phi0^2 / 16) to 1.0e-6, the
+// scheme's (omega dt)^2 / 24.
+TEST(BulletBallJoint, OutOfPlaneFrequencyIsTheReferences) {
+  const Scenario s = testing::spherical_scenario(0.0, 3.0, 0.0);
+  const double reference = testing::crossing_frequency(testing::fine_reference(s, 1e-3), 1, 1e-3);
+  for (const char* variant : kVariants) {
+    const std::string name = std::string("bullet:") + variant;
+    const double f = testing::crossing_frequency(
+        testing::run_variant(name, s, 1e-3, ball_options(variant)).states, 1, 1e-3);
+    EXPECT_LT(std::abs(f / reference - 1.0), 1.5e-6) << name;
+  }
+}
+
+// Trap (point-to-point rows, README): btPoint2PointConstraint's three rows
+// are the world's axes; with the bob's inertia about its own centre 2.5e-4
+// of m1 L^2, they couple as the rod tilts, and Bullet's Gauss-Seidel (with
+// no warm start for joints) converges slowly. At its default 10 iterations,
+// over 10 s of `spherical` at dt 1e-3: RMS theta error 1.02e-2 rad (1.09e-4
+// at 1000), the bob 1.86e-4 m off its sphere (2.14e-7), the spin 7.1e-4
+// rad/s (4.4e-12), and 2.7e-2 rad from the hinge on a planar start. 1000
+// iterations agree with 20000 to 7e-14 rad here; on spherical-large 1000
+// are still 6.6e-4 rad from 20000.
+TEST(BulletBallJoint, RigidbodyBallJointNeedsIterationsToConverge) {
+  const Scenario s = testing::spherical_scenario();
+  const auto reference = testing::fine_reference(s, 1e-3);
+  const testing::BallRun defaults = testing::run_variant("bullet:rigidbody", s, 1e-3);
+  const testing::BallRun converged =
+      testing::run_variant("bullet:rigidbody", s, 1e-3, kConvergedBall);
+  const double rms_default = testing::rms_difference(defaults.states, reference, 0);
+  const double rms_converged = testing::rms_difference(converged.states, reference, 0);
+  EXPECT_GT(rms_default, 50.0 * rms_converged);
+  EXPECT_GT(defaults.max_pivot_drift, 100.0 * converged.max_pivot_drift);
+  EXPECT_GT(defaults.max_abs_spin, 1e-4);
+  // Converged: ODE's dWorldStep's numbers, which solves the same rows directly.
+  const testing::BallRun ode = testing::run_variant("ode:step", s, 1e-3);
+  EXPECT_LT(testing::max_difference(converged.states, ode.states, 0), 1e-9);
+  EXPECT_GT(
+      testing::ball_against_hinge("bullet:rigidbody", testing::spherical_scenario(5.0, 0.0)).theta,
+      1e-2);
+}
+
+// T0 is refused for the ball joint in both variants, with the reason.
+TEST(BulletBallJoint, RefusesTheTorqueT0) {
+  Scenario s = testing::spherical_from("forced");
+  s.parameters.T0 = 0.5;
+  for (const char* variant : kVariants) {
+    const BuildResult b = build(variant, s, s.dt);
+    EXPECT_FALSE(b.simulation) << variant;
+    EXPECT_NE(b.refusal.find("T0"), std::string::npos) << b.refusal;
+    EXPECT_NE(b.refusal.find("spin"), std::string::npos) << b.refusal;
+    EXPECT_EQ(b.refusal.find('\n'), std::string::npos) << b.refusal;
+  }
 }
 
 // Damping and forcing (README, Damping and forcing): the forcing's time is

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <string_view>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -244,6 +245,34 @@ TEST(ChipmunkTest, TimeIsStepsTimesDtAndStepsAllocateNothing) {
   EXPECT_EQ(testing::allocations(), before);
   EXPECT_EQ(b.simulation->time(), 100'000 * 1e-4);
   EXPECT_EQ(testing::statistic(*b.simulation, "dynamics_evaluations"), 100'000.0);
+}
+
+// The engine's first variant, for its engine and its list of variants.
+EngineVariant all_of(std::string_view engine) {
+  for (const EngineVariant& ev : all_variants()) {
+    if (ev.engine->name == engine) return ev;
+  }
+  ADD_FAILURE() << engine << " is not registered";
+  return {};
+}
+
+// The spherical system (README, "Ball joint"): a 2D engine has no ball
+// joint and no out-of-plane motion; every variant refuses it in one line
+// that says so.
+TEST(ChipmunkTest, RefusesTheBallJointAsA2dEngine) {
+  Scenario s = find_scenario("paper");
+  s.parameters.joint = Joint::kBall;
+  s.initial.phi0_deg = 3.0;
+  const EngineVariant any = all_of("chipmunk");
+  ASSERT_TRUE(any.engine);
+  for (const Variant& v : any.engine->variants) {
+    const BuildResult b = any.engine->build(s, v, s.dt, {});
+    EXPECT_FALSE(b.simulation) << v.name;
+    EXPECT_NE(b.refusal.find("Chipmunk is a 2D engine"), std::string::npos) << b.refusal;
+    EXPECT_NE(b.refusal.find("ball joint"), std::string::npos) << b.refusal;
+    EXPECT_EQ(b.refusal.find('\n'), std::string::npos) << b.refusal;
+    EXPECT_THROW(run(EngineVariant{any.engine, &v}, s, {}), RefusedError);
+  }
 }
 
 }  // namespace
