@@ -23,12 +23,13 @@
 
 namespace modalbench::testing {
 
-/// The issue's `spherical` (theta0 5 deg, phi0 3 deg, x0 0.02 m, 10 s, dt
-/// 1e-3 on the `paper` parameters), or any other start on the ball joint.
+/// The built-in `spherical` (theta0 5 deg, phi0 3 deg, x0 0.02 m, 10 s, dt
+/// 1e-3 on the `paper` parameters), or another start on its ball joint
+/// (theta0 30, phi0 20: `spherical-large`).
 inline Scenario spherical_scenario(double theta0_deg = 5.0, double phi0_deg = 3.0, double x0 = 0.02,
                                    double duration = 10.0) {
-  Scenario s = find_scenario("paper");
-  s.parameters.joint = Joint::kBall;
+  Scenario s = find_scenario("spherical");
+  EXPECT_EQ(s.parameters.joint, Joint::kBall);
   s.initial.theta0_deg = theta0_deg;
   s.initial.phi0_deg = phi0_deg;
   s.initial.x0 = x0;
