@@ -31,7 +31,7 @@ inline void read_pendulum(double x, double z, double vx, double vz, PlanarState&
 /// which is the same angle without asin's loss of precision near 90 deg, and
 /// their rates from the same b and v (thetadot = (b_x v_z - b_z v_x) / rho^2,
 /// the planar formula; phidot = (rho^2 v_y - b_y (b_x v_x + b_z v_z)) /
-/// (rho |b|^2)). Trap (rates from the orbit, ODE's README): the rates are
+/// (rho |b|^2)). Trap (rates from the orbit, ODE's README, "Ball joint"): the rates are
 /// those of the angles read, so that a drifting |b| (a ball joint held only
 /// by its solver) cannot make them disagree. The cart's x and xdot are the
 /// caller's.

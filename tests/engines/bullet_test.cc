@@ -180,7 +180,7 @@ TEST(BulletBallJoint, OutOfPlaneFrequencyIsTheReferences) {
   }
 }
 
-// Trap (point-to-point rows, README): btPoint2PointConstraint's three rows
+// Trap (point-to-point rows, README, "Ball joint"): btPoint2PointConstraint's three rows
 // are the world's axes; with the bob's inertia about its own centre 2.5e-4
 // of m1 L^2, they couple as the rod tilts, and Bullet's Gauss-Seidel (with
 // no warm start for joints) converges slowly. At its default 10 iterations,
