@@ -433,18 +433,21 @@ TEST(BulletTest, RigidbodyOptionsAreRecordedAndTakeEffect) {
 // statistics() reading is not part of the step and is left out.
 TEST(BulletTest, StepAndReadBackAllocateNothing) {
   for (const char* variant : kVariants) {
-    const auto sim = build_or_fail(variant, scenario("paper"), 1e-3);
-    ASSERT_TRUE(sim);
-    sim->step();  // anything Bullet sets up lazily, on the first step
-    const long before = testing::allocations();
-    double sum = 0.0;
-    for (int i = 0; i < 1000; ++i) {
-      sim->step();
-      sum += sim->state().theta() + sim->time();
-      if (const auto drift = sim->constraint_drift()) sum += drift->pivot;
+    for (const char* name : {"paper", "spherical-damped"}) {
+      const auto sim = build_or_fail(variant, scenario(name), 1e-3);
+      ASSERT_TRUE(sim);
+      sim->step();  // anything Bullet sets up lazily, on the first step
+      const long before = testing::allocations();
+      double sum = 0.0;
+      for (int i = 0; i < 1000; ++i) {
+        sim->step();
+        // The ball joint's state (three coordinates) is held inline too.
+        sum += sim->state().theta() + sim->time() + sim->spin();
+        if (const auto drift = sim->constraint_drift()) sum += drift->pivot;
+      }
+      EXPECT_EQ(testing::allocations() - before, 0) << variant << " " << name;
+      EXPECT_TRUE(std::isfinite(sum));
     }
-    EXPECT_EQ(testing::allocations() - before, 0) << variant;
-    EXPECT_TRUE(std::isfinite(sum));
   }
 }
 

@@ -445,23 +445,26 @@ TEST(OdeTest, StepsAllocateNothingInOde) {
   dSetAllocHandler(nullptr);
   dSetReallocHandler(nullptr);
   for (const char* variant : {"step", "quickstep"}) {
-    const BuildResult b = build(variant, find_scenario("paper"));
-    ASSERT_TRUE(b.simulation);
-    b.simulation->step();
-    dSetAllocHandler(&counting_alloc);
-    dSetReallocHandler(&counting_realloc);
-    g_ode_allocations = 0;
-    const long before = testing::allocations();
-    double sum = 0.0;
-    for (int i = 0; i < 1000; ++i) {
+    for (const char* name : {"paper", "spherical-damped"}) {
+      const BuildResult b = build(variant, find_scenario(name));
+      ASSERT_TRUE(b.simulation);
       b.simulation->step();
-      sum += b.simulation->state().theta() + b.simulation->time();
+      dSetAllocHandler(&counting_alloc);
+      dSetReallocHandler(&counting_realloc);
+      g_ode_allocations = 0;
+      const long before = testing::allocations();
+      double sum = 0.0;
+      for (int i = 0; i < 1000; ++i) {
+        b.simulation->step();
+        // The ball joint's state (three coordinates) is held inline too.
+        sum += b.simulation->state().theta() + b.simulation->time() + b.simulation->spin();
+      }
+      dSetAllocHandler(nullptr);
+      dSetReallocHandler(nullptr);
+      EXPECT_EQ(g_ode_allocations, 0) << variant << " " << name;
+      EXPECT_EQ(testing::allocations() - before, 0) << variant << " " << name;
+      EXPECT_TRUE(std::isfinite(sum));
     }
-    dSetAllocHandler(nullptr);
-    dSetReallocHandler(nullptr);
-    EXPECT_EQ(g_ode_allocations, 0) << variant;
-    EXPECT_EQ(testing::allocations() - before, 0) << variant;
-    EXPECT_TRUE(std::isfinite(sum));
   }
 }
 
