@@ -3,36 +3,49 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <span>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <boost/math/tools/minima.hpp>
 
+#include "core/spherical.h"
+
 namespace modalbench {
+
+std::vector<std::string> value_names(const Parameters& p) {
+  std::vector<std::string> out;
+  for (std::string_view c : coordinate_names(p)) out.emplace_back(c);
+  for (std::string_view c : coordinate_names(p)) out.push_back(std::string(c) + "dot");
+  return out;
+}
 
 namespace {
 
-PerCoordinate as_array(const PlanarState& s) { return {s.theta, s.x, s.thetadot, s.xdot}; }
-
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// Samples of the two modal coordinates, decimated.
+/// Samples of the N modal coordinates, decimated.
+template <int N>
 struct ModalSamples {
   std::vector<double> t;
-  std::vector<double> eta[2];
+  std::vector<double> eta[static_cast<std::size_t>(N)];
 };
 
-ModalSamples modal_samples(const ModalSolution& modes, const Trajectory& tr,
-                           std::size_t max_samples) {
+template <int N>
+ModalSamples<N> modal_samples(const ModalSolution& modes, const Trajectory& tr,
+                              std::size_t max_samples) {
+  using VecN = Eigen::Matrix<double, N, 1>;
   const std::size_t n = tr.t.size();
   const std::size_t stride = std::max<std::size_t>(1, (n + max_samples - 1) / max_samples);
-  const Eigen::Matrix2d inverse = modes.shapes.inverse();
-  ModalSamples out;
+  const Eigen::Matrix<double, N, N> shapes = modes.shapes;
+  const Eigen::Matrix<double, N, N> inverse = shapes.inverse();
+  ModalSamples<N> out;
   for (std::size_t k = 0; k < n; k += stride) {
-    const Eigen::Vector2d eta = inverse * Eigen::Vector2d(tr.q[k].theta, tr.q[k].x);
+    VecN q;
+    for (int i = 0; i < N; ++i) q(i) = tr.q[k].q(static_cast<std::size_t>(i));
+    const VecN eta = inverse * q;
     out.t.push_back(tr.t[k]);
-    out.eta[0].push_back(eta(0));
-    out.eta[1].push_back(eta(1));
+    for (int i = 0; i < N; ++i) out.eta[i].push_back(eta(i));
   }
   return out;
 }
@@ -41,7 +54,7 @@ ModalSamples modal_samples(const ModalSolution& modes, const Trajectory& tr,
 /// frequency a search holds while it moves the other's, computed once
 /// instead of in each fit.
 struct FixedMode {
-  int mode = -1;  ///< which of the two, or -1 for none
+  int mode = -1;  ///< which mode, or -1 for none
   std::vector<double> c, s;
 };
 
@@ -58,17 +71,27 @@ FixedMode fixed_mode(const std::vector<double>& t, int mode, double w) {
   return f;
 }
 
+/// The held modes' bases by mode (null: computed), for N modes.
+template <int N>
+using HeldModes = std::array<const FixedMode*, static_cast<std::size_t>(N)>;
+
 /// Least-squares fit of y by c0 + sum_j a_j cos(w_j t) + b_j sin(w_j t) for
 /// the frequencies w (those > 0), on every `stride`-th sample, the basis of
-/// `fixed`'s mode taken from it. Returns the residual sum of squares and,
-/// through `amplitudes`, hypot(a_j, b_j).
+/// each mode `held` holds taken from it. Returns the residual sum of squares
+/// and, through `amplitudes`, hypot(a_j, b_j).
+template <int N>
 double sinusoid_fit(const std::vector<double>& t, const std::vector<double>& y,
-                    const Eigen::Vector2d& w, Eigen::Vector2d* amplitudes = nullptr,
-                    std::size_t stride = 1, const FixedMode* fixed = nullptr) {
-  constexpr int kMax = 5;
+                    const Eigen::Matrix<double, N, 1>& w,
+                    Eigen::Matrix<double, N, 1>* amplitudes = nullptr, std::size_t stride = 1,
+                    const HeldModes<N>& held = {}) {
+  // 1 + 2 N columns at most; for more than two modes a row to spare, which
+  // keeps GCC 12 from a false array-bounds warning on the 7-vector's packet
+  // loads (two modes keep the planar fit's 5 x 5 arithmetic).
+  constexpr int kMax = N == 2 ? 5 : 2 * N + 2;
   int columns = 1;
-  int column_of[2] = {-1, -1};
-  for (int j = 0; j < 2; ++j) {
+  int column_of[static_cast<std::size_t>(N)];
+  for (int j = 0; j < N; ++j) column_of[j] = -1;
+  for (int j = 0; j < N; ++j) {
     if (w(j) > 0.0) {
       column_of[j] = columns;
       columns += 2;
@@ -80,8 +103,9 @@ double sinusoid_fit(const std::vector<double>& t, const std::vector<double>& y,
   Eigen::Matrix<double, kMax, 1> basis = Eigen::Matrix<double, kMax, 1>::Zero();
   for (std::size_t k = 0; k < t.size(); k += stride) {
     basis(0) = 1.0;
-    for (int j = 0; j < 2; ++j) {
+    for (int j = 0; j < N; ++j) {
       if (column_of[j] < 0) continue;
+      const FixedMode* fixed = held[static_cast<std::size_t>(j)];
       if (fixed != nullptr && fixed->mode == j) {
         basis(column_of[j]) = fixed->c[k];
         basis(column_of[j] + 1) = fixed->s[k];
@@ -96,7 +120,7 @@ double sinusoid_fit(const std::vector<double>& t, const std::vector<double>& y,
   }
   const Eigen::VectorXd c = ata.topLeftCorner(columns, columns).ldlt().solve(aty.head(columns));
   if (amplitudes != nullptr) {
-    for (int j = 0; j < 2; ++j) {
+    for (int j = 0; j < N; ++j) {
       (*amplitudes)(j) = column_of[j] < 0 ? 0.0 : std::hypot(c(column_of[j]), c(column_of[j] + 1));
     }
   }
@@ -112,30 +136,37 @@ struct DampedFit {
 
 /// Fits y(t) = c + sum_j e^(sigma_j tau) (a_j cos w_j tau + b_j sin w_j tau),
 /// tau = t - t_mid, by Gauss-Newton: mode i's c, a, b, sigma and w are free;
-/// the other mode's a and b are free with its sigma and w held.
+/// the other modes' a and b are free with their sigma and w held.
+template <int N>
 DampedFit damped_sinusoid_fit(const std::vector<double>& t, const std::vector<double>& y, int i,
-                              const Eigen::Vector2d& w0, const Eigen::Vector2d& sigma0,
-                              double t_mid) {
-  const int j = 1 - i;
-  const bool other = w0(j) > 0.0;
-  const int np = other ? 7 : 5;  // c, a_i, b_i, sigma_i, w_i [, a_j, b_j]
-  using Vec = Eigen::Matrix<double, 7, 1>;
-  using Mat = Eigen::Matrix<double, 7, 7>;
+                              const Eigen::Matrix<double, N, 1>& w0,
+                              const Eigen::Matrix<double, N, 1>& sigma0, double t_mid) {
+  // c, a_i, b_i, sigma_i, w_i [, a_j, b_j for each other mode j present]
+  constexpr int kMaxParameters = 2 * N + 3;
+  constexpr int kMaxLinear = 2 * N + 1;
+  std::vector<int> others;
+  for (int j = 0; j < N; ++j) {
+    if (j != i && w0(j) > 0.0) others.push_back(j);
+  }
+  const int np = 5 + 2 * static_cast<int>(others.size());
+  using Vec = Eigen::Matrix<double, kMaxParameters, 1>;
+  using Mat = Eigen::Matrix<double, kMaxParameters, kMaxParameters>;
   // Start from the constant-amplitude linear fit at w0.
   Vec p = Vec::Zero();
   p(3) = sigma0(i);
   p(4) = w0(i);
-  // The other mode's terms, its sigma and w held: the same at every
+  // The other modes' terms, their sigma and w held: the same at every
   // evaluation, so computed once.
-  std::vector<double> other_c, other_s;
-  if (other) {
-    other_c.reserve(t.size());
-    other_s.reserve(t.size());
+  std::vector<std::vector<double>> other_c(others.size()), other_s(others.size());
+  for (std::size_t o = 0; o < others.size(); ++o) {
+    const int j = others[o];
+    other_c[o].reserve(t.size());
+    other_s[o].reserve(t.size());
     for (double tk : t) {
       const double tau = tk - t_mid;
       const double ej = std::exp(sigma0(j) * tau);
-      other_c.push_back(ej * std::cos(w0(j) * tau));
-      other_s.push_back(ej * std::sin(w0(j) * tau));
+      other_c[o].push_back(ej * std::cos(w0(j) * tau));
+      other_s[o].push_back(ej * std::sin(w0(j) * tau));
     }
   }
   auto residual_and_normal = [&](const Vec& q, Mat* jtj, Vec* jtr) {
@@ -156,10 +187,11 @@ DampedFit damped_sinusoid_fit(const std::vector<double>& t, const std::vector<do
       g(2) = ei * si;
       g(3) = tau * ei * osc;
       g(4) = tau * ei * (q(2) * ci - q(1) * si);
-      if (other) {
-        g(5) = other_c[k];
-        g(6) = other_s[k];
-        model += q(5) * g(5) + q(6) * g(6);
+      for (std::size_t o = 0; o < others.size(); ++o) {
+        const int c = 5 + 2 * static_cast<int>(o);
+        g(c) = other_c[o][k];
+        g(c + 1) = other_s[o][k];
+        model += q(c) * g(c) + q(c + 1) * g(c + 1);
       }
       const double r = y[k] - model;
       rss += r * r;
@@ -176,10 +208,11 @@ DampedFit damped_sinusoid_fit(const std::vector<double>& t, const std::vector<do
     Mat jtj;
     Vec jtr;
     residual_and_normal(p, &jtj, &jtr);
-    const int lin[5] = {0, 1, 2, 5, 6};
-    const int nl = other ? 5 : 3;
-    Eigen::Matrix<double, 5, 5> a;
-    Eigen::Matrix<double, 5, 1> b;
+    int lin[static_cast<std::size_t>(kMaxLinear)] = {0, 1, 2};
+    for (int r = 3; r < kMaxLinear; ++r) lin[r] = r + 2;
+    const int nl = 3 + 2 * static_cast<int>(others.size());
+    Eigen::Matrix<double, kMaxLinear, kMaxLinear> a;
+    Eigen::Matrix<double, kMaxLinear, 1> b;
     for (int r = 0; r < nl; ++r) {
       b(r) = jtr(lin[r]);
       for (int c2 = 0; c2 < nl; ++c2) a(r, c2) = jtj(lin[r], lin[c2]);
@@ -222,11 +255,21 @@ DampedFit damped_sinusoid_fit(const std::vector<double>& t, const std::vector<do
 
 ErrorStats trajectory_errors(const Trajectory& tr, const Trajectory& reference) {
   ErrorStats e;
-  PerCoordinate sum_sq{};
+  // One value per State value: the reference's, or the trajectory's if the
+  // reference has none.
+  const std::size_t values = !reference.q.empty() ? reference.q.front().values().size()
+                             : !tr.q.empty()      ? tr.q.front().values().size()
+                                                  : 0;
+  PerCoordinate sum_sq(values, 0.0);
+  e.rms.assign(values, 0.0);
+  e.max.assign(values, 0.0);
+  e.rms_normalized.assign(values, 0.0);
+  e.max_normalized.assign(values, 0.0);
+  e.peak.assign(values, 0.0);
   for (std::size_t k = 0; k < tr.t.size(); ++k) {
-    const PerCoordinate r = as_array(reference.q[k]);
-    const PerCoordinate q = as_array(tr.q[k]);
-    for (std::size_t c = 0; c < 4; ++c) {
+    const std::span<const double> r = reference.q[k].values();
+    const std::span<const double> q = tr.q[k].values();
+    for (std::size_t c = 0; c < values; ++c) {
       const double d = std::abs(q[c] - r[c]);
       sum_sq[c] += d * d;
       e.max[c] = std::max(e.max[c], d);
@@ -234,7 +277,7 @@ ErrorStats trajectory_errors(const Trajectory& tr, const Trajectory& reference) 
     }
   }
   const double n = static_cast<double>(std::max<std::size_t>(1, tr.t.size()));
-  for (std::size_t c = 0; c < 4; ++c) {
+  for (std::size_t c = 0; c < values; ++c) {
     e.rms[c] = std::sqrt(sum_sq[c] / n);
     e.rms_normalized[c] = e.peak[c] > 0.0 ? e.rms[c] / e.peak[c] : kNaN;
     e.max_normalized[c] = e.peak[c] > 0.0 ? e.max[c] / e.peak[c] : kNaN;
@@ -247,7 +290,7 @@ EnergyDrift energy_drift(const Parameters& p, const Trajectory& tr) {
   if (tr.q.empty()) return d;
   const double e0 = energy(p, tr.q.front());
   const double scale = e0 > 0.0 ? e0 : 1.0;
-  for (const PlanarState& s : tr.q) {
+  for (const State& s : tr.q) {
     d.max_abs = std::max(d.max_abs, std::abs(energy(p, s) - e0) / scale);
   }
   d.final_value = (energy(p, tr.q.back()) - e0) / scale;
@@ -259,7 +302,7 @@ EnergyDrift energy_error(const Parameters& p, const Trajectory& tr, const Trajec
   if (tr.q.empty() || reference.q.size() != tr.q.size()) return d;
   double scale = energy(p, tr.q.front());
   if (!(scale > 0.0)) {
-    for (const PlanarState& s : reference.q) scale = std::max(scale, energy(p, s));
+    for (const State& s : reference.q) scale = std::max(scale, energy(p, s));
   }
   if (!(scale > 0.0)) scale = 1.0;
   for (std::size_t k = 0; k < tr.q.size(); ++k) {
@@ -270,45 +313,66 @@ EnergyDrift energy_error(const Parameters& p, const Trajectory& tr, const Trajec
   return d;
 }
 
-Eigen::Vector2d damping_ratio(const ModalFit& fit) {
+Eigen::VectorXd damping_ratio(const ModalFit& fit) {
   return -fit.growth_rate.cwiseQuotient(fit.omega);
 }
 
-ModalFit fit_modes(const ModalSolution& modes, const Trajectory& tr, std::size_t max_samples) {
+namespace {
+
+template <int N>
+ModalFit fit_modes_of(const ModalSolution& modes, const Trajectory& tr, std::size_t max_samples) {
+  using VecN = Eigen::Matrix<double, N, 1>;
   ModalFit fit;
-  fit.omega = Eigen::Vector2d::Constant(kNaN);
-  fit.amplitude = Eigen::Vector2d::Zero();
-  fit.growth_rate = Eigen::Vector2d::Constant(kNaN);
+  fit.omega = VecN::Constant(kNaN);
+  fit.amplitude = VecN::Zero();
+  fit.growth_rate = VecN::Constant(kNaN);
   if (tr.t.size() < 16) return fit;
-  const ModalSamples s = modal_samples(modes, tr, max_samples);
+  const ModalSamples<N> s = modal_samples<N>(modes, tr, max_samples);
   const std::size_t n = s.t.size();
   const double span = s.t.back() - s.t.front();
   if (!(span > 0.0)) return fit;
 
   // Each mode's frequency is searched within 15 % of the eigen-solution's
-  // (a 60 degree swing lowers it by 7 %), and never past the midpoint to the
-  // other mode, so that the two cannot swap. The scan uses every
-  // `scan_stride`-th sample, still 8 per period of the fastest mode, then
-  // Brent's method refines on all of them.
-  const Eigen::Vector2d guess = modes.omega;
-  Eigen::Vector2d w = guess;
-  const double mid = 0.5 * (guess(0) + guess(1));
-  const double lo[2] = {0.85 * guess(0), std::max(mid, 0.85 * guess(1))};
-  const double hi[2] = {std::min(mid, 1.15 * guess(0)), 1.15 * guess(1)};
+  // (a 60 degree swing lowers it by 7 %), and never past the midpoint to a
+  // neighbouring mode (the modes ascend), so that two cannot swap. The scan
+  // uses every `scan_stride`-th sample, still 8 per period of the fastest
+  // mode, then Brent's method refines on all of them.
+  const VecN guess = modes.omega;
+  VecN w = guess;
+  double lo[static_cast<std::size_t>(N)], hi[static_cast<std::size_t>(N)];
+  for (int i = 0; i < N; ++i) {
+    lo[i] = 0.85 * guess(i);
+    hi[i] = 1.15 * guess(i);
+    if (i > 0) lo[i] = std::max(0.5 * (guess(i - 1) + guess(i)), lo[i]);
+    if (i + 1 < N) hi[i] = std::min(0.5 * (guess(i) + guess(i + 1)), hi[i]);
+  }
   const double grid = std::numbers::pi / (4.0 * span);  // a quarter of the main lobe
   const double sample_dt = span / static_cast<double>(n - 1);
   const double fastest_period = 2 * std::numbers::pi / (1.15 * guess.maxCoeff());
   const std::size_t scan_stride =
       std::clamp<std::size_t>(static_cast<std::size_t>(fastest_period / (8 * sample_dt)), 1,
                               std::max<std::size_t>(1, n / 256));
-  for (int i = 0; i < 2; ++i) {
+  // The other modes' bases at their current frequencies, for mode i's search.
+  const auto hold_others = [&](int i, std::vector<FixedMode>& bases) {
+    bases.clear();
+    bases.reserve(N);
+    HeldModes<N> held{};
+    for (int j = 0; j < N; ++j) {
+      if (j == i) continue;
+      bases.push_back(fixed_mode(s.t, j, w(j)));
+      held[static_cast<std::size_t>(j)] = &bases.back();
+    }
+    return held;
+  };
+  std::vector<FixedMode> bases;
+  for (int i = 0; i < N; ++i) {
     if (!(guess(i) > 0.0)) continue;
-    const FixedMode held = fixed_mode(s.t, 1 - i, w(1 - i));
+    const HeldModes<N> held = hold_others(i, bases);
     // On the scan's subset of samples.
     auto coarse = [&](double wi) {
-      Eigen::Vector2d trial = w;
+      VecN trial = w;
       trial(i) = wi;
-      return sinusoid_fit(s.t, s.eta[i], trial, nullptr, scan_stride, &held);
+      return sinusoid_fit<N>(s.t, s.eta[i], trial, nullptr, scan_stride, held);
     };
     double best = w(i);
     double best_residual = coarse(best);
@@ -324,13 +388,13 @@ ModalFit fit_modes(const ModalSolution& modes, const Trajectory& tr, std::size_t
   // Refine both on every sample, twice: each fit sees the other mode at its
   // refined frequency.
   for (int pass = 0; pass < 2; ++pass) {
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < N; ++i) {
       if (!(guess(i) > 0.0)) continue;
-      const FixedMode held = fixed_mode(s.t, 1 - i, w(1 - i));
+      const HeldModes<N> held = hold_others(i, bases);
       auto residual = [&](double wi) {
-        Eigen::Vector2d trial = w;
+        VecN trial = w;
         trial(i) = wi;
-        return sinusoid_fit(s.t, s.eta[i], trial, nullptr, 1, &held);
+        return sinusoid_fit<N>(s.t, s.eta[i], trial, nullptr, 1, held);
       };
       const double step = pass == 0 ? grid : grid / 8;
       w(i) = boost::math::tools::brent_find_minima(residual, w(i) - step, w(i) + step,
@@ -339,40 +403,73 @@ ModalFit fit_modes(const ModalSolution& modes, const Trajectory& tr, std::size_t
     }
   }
 
-  Eigen::Vector2d own = Eigen::Vector2d::Zero();
-  for (int i = 0; i < 2; ++i) {
-    Eigen::Vector2d a;
-    sinusoid_fit(s.t, s.eta[i], w, &a);
+  VecN own = VecN::Zero();
+  for (int i = 0; i < N; ++i) {
+    VecN a;
+    sinusoid_fit<N>(s.t, s.eta[i], w, &a);
     own(i) = a(i);
   }
   const double largest = own.maxCoeff();
-  bool present[2];
-  for (int i = 0; i < 2; ++i) present[i] = guess(i) > 0.0 && own(i) > 1e-6 * largest;
+  bool present[static_cast<std::size_t>(N)];
+  for (int i = 0; i < N; ++i) present[i] = guess(i) > 0.0 && own(i) > 1e-6 * largest;
 
   // Last, each mode as a damped sinusoid, e^(sigma t) (a cos wt + b sin wt),
   // by Gauss-Newton from the frequencies above: a linear one-step integrator
   // turns each mode of a linear system into exactly that, so neither the
   // frequency nor the growth rate is biased by a changing amplitude (a
   // constant-amplitude fit is off by ~(sigma T)^2 in frequency).
-  Eigen::Vector2d sigma = Eigen::Vector2d::Zero();
+  VecN sigma = VecN::Zero();
   const double t_mid = 0.5 * (tr.t.front() + tr.t.back());  // the amplitudes' time
   for (int pass = 0; pass < 2; ++pass) {
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < N; ++i) {
       if (!present[i]) continue;
-      const DampedFit d = damped_sinusoid_fit(s.t, s.eta[i], i, w, sigma, t_mid);
+      const DampedFit d = damped_sinusoid_fit<N>(s.t, s.eta[i], i, w, sigma, t_mid);
       if (!d.converged) continue;
       w(i) = d.omega;
       sigma(i) = d.sigma;
       own(i) = d.amplitude;
     }
   }
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < N; ++i) {
     if (!present[i]) continue;  // absent or static
     fit.omega(i) = w(i);
     fit.amplitude(i) = own(i);
     fit.growth_rate(i) = sigma(i);
   }
   return fit;
+}
+
+}  // namespace
+
+ModalFit fit_modes(const ModalSolution& modes, const Trajectory& tr, std::size_t max_samples) {
+  return modes.count() == 2 ? fit_modes_of<2>(modes, tr, max_samples)
+                            : fit_modes_of<3>(modes, tr, max_samples);
+}
+
+double precession_rate(const Parameters& p, const Trajectory& tr) {
+  if (p.joint != Joint::kBall || tr.t.size() < 2) return kNaN;
+  // Least squares of the unwrapped azimuth (modulo pi: the plane's two
+  // directions are one) against t, about the means.
+  const double t_mean = 0.5 * (tr.t.front() + tr.t.back());
+  double previous = swing_plane_azimuth(p, tr.q.front());
+  double unwrapped = previous;
+  double sum_t = 0.0, sum_a = 0.0, sum_tt = 0.0, sum_ta = 0.0;
+  const double n = static_cast<double>(tr.t.size());
+  for (std::size_t k = 0; k < tr.t.size(); ++k) {
+    const double a = swing_plane_azimuth(p, tr.q[k]);
+    double step = a - previous;
+    step -= std::numbers::pi * std::round(step / std::numbers::pi);
+    unwrapped += step;
+    previous = a;
+    const double tk = tr.t[k] - t_mean;
+    sum_t += tk;
+    sum_a += unwrapped;
+    sum_tt += tk * tk;
+    sum_ta += tk * unwrapped;
+  }
+  const double denominator = sum_tt - sum_t * sum_t / n;
+  if (!(denominator > 0.0)) return kNaN;
+  return (sum_ta - sum_t * sum_a / n) / denominator;
 }
 
 }  // namespace modalbench

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -16,18 +17,27 @@
 
 namespace modalbench {
 
-/// A sampled trajectory: states at increasing times.
+/// A sampled trajectory: states at increasing times, all of one system's
+/// coordinates.
 struct Trajectory {
   std::vector<double> t;
-  std::vector<PlanarState> q;
+  std::vector<State> q;
 };
 
-/// One value per coordinate: theta, x, thetadot, xdot.
-using PerCoordinate = std::array<double, 4>;
+/// One value per value of the system's State, positions then rates (theta,
+/// x, thetadot, xdot for the planar system), named by value_names.
+using PerCoordinate = std::vector<double>;
 
-/// The coordinates' names, in PerCoordinate order.
+/// The names of a State's values in order, positions then rates: theta, x,
+/// thetadot, xdot for the hinge; theta, phi, x, thetadot, phidot, xdot for
+/// the ball joint.
+std::vector<std::string> value_names(const Parameters& p);
+
+/// The planar system's value_names, in PerCoordinate order.
 inline constexpr std::array<const char*, 4> kCoordinateNames = {"theta", "x", "thetadot", "xdot"};
 
+/// Each value's error statistics; every member has one value per State
+/// value of the trajectories compared.
 struct ErrorStats {
   PerCoordinate rms{};             ///< root mean square of (trajectory - reference)
   PerCoordinate max{};             ///< largest |trajectory - reference|
@@ -55,21 +65,22 @@ EnergyDrift energy_drift(const Parameters& p, const Trajectory& trajectory);
 EnergyDrift energy_error(const Parameters& p, const Trajectory& trajectory,
                          const Trajectory& reference);
 
-/// Frequencies, amplitudes and growth rates of the modal coordinates.
+/// Frequencies, amplitudes and growth rates of the modal coordinates, one
+/// value per mode.
 struct ModalFit {
-  Eigen::Vector2d omega;      ///< rad/s; NaN where a mode is absent or static
-  Eigen::Vector2d amplitude;  ///< of each modal coordinate's own mode, mid-horizon
+  Eigen::VectorXd omega;      ///< rad/s; NaN where a mode is absent or static
+  Eigen::VectorXd amplitude;  ///< of each modal coordinate's own mode, mid-horizon
   /// Growth rate of each mode's amplitude, 1/s (negative: numerical
   /// damping, positive: numerical excitation); NaN where not measurable.
-  Eigen::Vector2d growth_rate;
+  Eigen::VectorXd growth_rate;
 };
 
 /// Each mode's damping ratio as the fit measures it, -growth_rate / omega
 /// (NaN where the fit has none).
-Eigen::Vector2d damping_ratio(const ModalFit& fit);
+Eigen::VectorXd damping_ratio(const ModalFit& fit);
 
 /// Projects the trajectory onto the modal coordinates (eta = Phi^-1 q) and
-/// fits each with sinusoids at both modes' frequencies: least squares at a
+/// fits each with sinusoids at every mode's frequency: least squares at a
 /// scan of frequencies around the eigen-solution's, Brent's method, then
 /// Gauss-Newton on a damped sinusoid e^(sigma t) (a cos wt + b sin wt) for
 /// the growth rate. Accurate to ~1e-9 relative on a clean signal of a few
@@ -77,5 +88,11 @@ Eigen::Vector2d damping_ratio(const ModalFit& fit);
 /// `max_samples` samples.
 ModalFit fit_modes(const ModalSolution& modes, const Trajectory& trajectory,
                    std::size_t max_samples = 4096);
+
+/// The swing plane's mean precession rate over the trajectory, rad/s: the
+/// least-squares slope of swing_plane_azimuth (core/spherical.h), unwrapped
+/// modulo pi, against time (positive: counter-clockwise seen from above).
+/// NaN for a planar trajectory or fewer than 2 samples.
+double precession_rate(const Parameters& p, const Trajectory& trajectory);
 
 }  // namespace modalbench

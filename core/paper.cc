@@ -31,8 +31,10 @@ bool PrintedValue::agrees() const {
   return std::abs(computed - printed) <= half_ulp * (1.0 + 1e-9);
 }
 
-bool is_paper_configuration(const Parameters& p, const PlanarState& s0) {
+bool is_paper_configuration(const Parameters& p, const State& state) {
   const Parameters paper{};  // the defaults are the paper's values
+  if (p.joint != Joint::kHinge || state.dof() != 2) return false;
+  const PlanarState s0 = state;
   return p.m1 == paper.m1 && p.m2 == paper.m2 && p.k == paper.k && p.L == paper.L &&
          p.a == paper.a && p.g == paper.g &&
          std::abs(s0.theta - 5.0 * std::numbers::pi / 180.0) < 1e-15 && s0.x == 0.02 &&

@@ -39,8 +39,9 @@ struct PrintedValue {
 
 /// The paper's parameters (m1 = 4, m2 = 6, k = 100, L = 0.4, a = 0.2,
 /// g = 9.81), whatever bob_radius, and its initial state (5 deg, 0.02 m, at
-/// rest). The paper's printed values refer to this configuration only.
-bool is_paper_configuration(const Parameters& p, const PlanarState& s0);
+/// rest), on the hinge. The paper's printed values refer to this
+/// configuration only.
+bool is_paper_configuration(const Parameters& p, const State& s0);
 
 /// Every number of the paper's section 4 beside the model's value, for a
 /// response from the paper's configuration.

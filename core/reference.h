@@ -1,7 +1,8 @@
 // The nonlinear reference: the equations of motion of docs/model.md (with
-// its damping and forcing) integrated by a high-order adaptive method to a tolerance far below any
-// engine's error, with dense output so that it can be evaluated at any time
-// (engines are compared with it at their own step times).
+// its damping and forcing) integrated by a high-order adaptive method to a
+// tolerance far below any engine's error, with dense output so that it can be
+// evaluated at any time (engines are compared with it at their own step
+// times). Any system: the planar (theta, x), the spherical (theta, phi, x).
 #pragma once
 
 #include <cstddef>
@@ -10,6 +11,7 @@
 #include <boost/math/interpolators/septic_hermite.hpp>
 
 #include "core/model.h"
+#include "core/state.h"
 
 namespace modalbench {
 
@@ -23,13 +25,14 @@ struct ReferenceOptions {
 /// An immutable, thread-safe trajectory on [0, t_end]. Copies share storage.
 class NonlinearReference {
  public:
-  /// Integrates from s0 at t = 0 to t_end > 0. Throws std::invalid_argument
-  /// for a t_end that is not positive and finite.
-  NonlinearReference(const Parameters& p, const PlanarState& s0, double t_end,
+  /// Integrates from s0 (coordinate_names(p)) at t = 0 to t_end > 0. Throws
+  /// std::invalid_argument for a t_end that is not positive and finite, or
+  /// an s0 that is not of the system's coordinates.
+  NonlinearReference(const Parameters& p, const State& s0, double t_end,
                      ReferenceOptions options = {});
 
   /// The state at time t in [0, t_end]; throws std::out_of_range outside.
-  PlanarState state(double t) const;
+  State state(double t) const;
 
   double t_end() const { return t_end_; }
   const Parameters& parameters() const { return p_; }
@@ -46,7 +49,7 @@ class NonlinearReference {
   using Interpolant = boost::math::interpolators::septic_hermite<std::vector<double>>;
   // Built by the constructor's helper before the members are initialised.
   struct Nodes;
-  static Nodes integrate(const Parameters& p, const PlanarState& s0, double t_end,
+  static Nodes integrate(const Parameters& p, const State& s0, double t_end,
                          ReferenceOptions options);
   NonlinearReference(const Parameters& p, double t_end, Nodes&& nodes);
   double energy_balance_error(const std::vector<double>& nodes) const;
@@ -55,10 +58,9 @@ class NonlinearReference {
   double t_end_;
   std::size_t steps_;
   double max_energy_error_;
-  // Positions as septic Hermite interpolants through (q, q', q'', q''') at
-  // every node: 8th order between nodes; velocities are their derivatives.
-  Interpolant theta_;
-  Interpolant x_;
+  // Each position as a septic Hermite interpolant through (q, q', q'', q''')
+  // at every node: 8th order between nodes; rates are their derivatives.
+  std::vector<Interpolant> coordinates_;
 };
 
 }  // namespace modalbench

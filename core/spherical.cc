@@ -1,6 +1,10 @@
 #include "core/spherical.h"
 
 #include <cmath>
+#include <numbers>
+#include <type_traits>
+
+#include <boost/math/differentiation/autodiff.hpp>
 
 namespace modalbench {
 
@@ -13,27 +17,55 @@ double spherical_spring_elongation(const Parameters& p, const State& s) {
 }
 
 State spherical_derivative(const Parameters& p, const State& s, double t) {
-  const double st = std::sin(s.q(kTheta));
-  const double ct = std::cos(s.q(kTheta));
-  const double sp = std::sin(s.q(kPhi));
-  const double cp = std::cos(s.q(kPhi));
-  const double thetadot = s.qdot(kTheta);
-  const double phidot = s.qdot(kPhi);
-  const double e = s.q(kX) - p.a * st * cp;
-  const double inertia = pivot_inertia(p);
-  const double mgl = p.m1 * p.g * p.L;
-  // Lagrange's equations divided by the mass matrix diag(I cos^2 phi, I, m2);
-  // the damping's generalised forces are -c_theta (cos^2 phi thetadot,
-  // phidot), so that it divides out to -c_theta / I on both angles.
-  const double thetaddot = 2.0 * sp / cp * phidot * thetadot +
-                           (-mgl * st + p.k * p.a * e * ct) / (inertia * cp) -
-                           p.c_theta * thetadot / inertia;
-  const double phiddot = -sp * cp * thetadot * thetadot -
-                         (mgl * ct + p.k * p.a * e * st) * sp / inertia -
-                         p.c_theta * phidot / inertia;
-  double force = -p.k * e - p.c_x * s.qdot(kX);
-  if (p.F0 != 0.0) force += p.F0 * std::sin(p.Omega * t);
-  return {thetadot, phidot, s.qdot(kX), thetaddot, phiddot, force / p.m2};
+  const std::array<double, 3> a = spherical_accelerations<double>(
+      p, s.q(kTheta), s.q(kPhi), s.q(kX), s.qdot(kTheta), s.qdot(kPhi), s.qdot(kX), t);
+  return {s.qdot(kTheta), s.qdot(kPhi), s.qdot(kX), a[0], a[1], a[2]};
+}
+
+std::array<double, 3> spherical_jerk(const Parameters& p, const State& s, double t) {
+  namespace ad = boost::math::differentiation;
+  const State d = spherical_derivative(p, s, t);
+  // Every variable as a function of a time offset tau at tau = 0: its value
+  // plus its rate times tau; d/dtau of the accelerations is the jerk.
+  const auto tau = ad::make_fvar<double, 1>(0.0);
+  using F = std::remove_cvref_t<decltype(tau)>;
+  const auto along = [&](double value, double rate) -> F { return value + rate * tau; };
+  const std::array<F, 3> a = spherical_accelerations<F>(
+      p, along(s.q(kTheta), s.qdot(kTheta)), along(s.q(kPhi), s.qdot(kPhi)),
+      along(s.q(kX), s.qdot(kX)), along(s.qdot(kTheta), d.qdot(kTheta)),
+      along(s.qdot(kPhi), d.qdot(kPhi)), along(s.qdot(kX), d.qdot(kX)), along(t, 1.0));
+  return {a[0].derivative(1), a[1].derivative(1), a[2].derivative(1)};
+}
+
+std::array<double, 3> bob_direction(const State& s) {
+  const double st = std::sin(s.q(kTheta)), ct = std::cos(s.q(kTheta));
+  const double sp = std::sin(s.q(kPhi)), cp = std::cos(s.q(kPhi));
+  return {st * cp, sp, -ct * cp};
+}
+
+std::array<double, 3> bob_direction_rate(const State& s) {
+  const double st = std::sin(s.q(kTheta)), ct = std::cos(s.q(kTheta));
+  const double sp = std::sin(s.q(kPhi)), cp = std::cos(s.q(kPhi));
+  const double td = s.qdot(kTheta), pd = s.qdot(kPhi);
+  return {ct * cp * td - st * sp * pd, cp * pd, st * cp * td + ct * sp * pd};
+}
+
+double swing_plane_azimuth(const Parameters& p, const State& s) {
+  const std::array<double, 3> u = bob_direction(s);
+  const std::array<double, 3> v = bob_direction_rate(s);
+  const double w2 = p.m1 * p.g * p.L / pivot_inertia(p);
+  const double axx = w2 * u[0] * u[0] + v[0] * v[0];
+  const double ayy = w2 * u[1] * u[1] + v[1] * v[1];
+  const double axy = w2 * u[0] * u[1] + v[0] * v[1];
+  const double azimuth = 0.5 * std::atan2(2.0 * axy, axx - ayy);
+  // atan2 in [-pi, pi]: -pi/2 is the same axis as +pi/2.
+  return azimuth <= -0.5 * std::numbers::pi ? 0.5 * std::numbers::pi : azimuth;
+}
+
+double vertical_angular_momentum(const Parameters& p, const State& s) {
+  const std::array<double, 3> u = bob_direction(s);
+  const std::array<double, 3> v = bob_direction_rate(s);
+  return pivot_inertia(p) * (u[0] * v[1] - u[1] * v[0]);
 }
 
 double spherical_kinetic_energy(const Parameters& p, const State& s) {

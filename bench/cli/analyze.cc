@@ -1,7 +1,8 @@
 // modalbench analyze: the eigen-solution of a scenario, laid out like the
 // paper's section 4, with the paper's printed values and errata beside it
 // when the scenario is the paper's configuration; for a damped or forced
-// scenario also the state-space solution of docs/model.md's section 8.
+// scenario also the state-space solution of docs/model.md's section 8. Any
+// system: the planar one's two modes, the spherical one's three.
 #include <cmath>
 #include <complex>
 #include <string>
@@ -10,17 +11,61 @@
 #include <fmt/format.h>
 #include "bench/cli/commands.h"
 #include "bench/records/json.h"
+#include "core/metrics.h"
 #include "core/modal.h"
 #include "core/paper.h"
+#include "core/spherical.h"
 
 namespace modalbench::cli {
 
 namespace {
 
-constexpr const char* kUnits[4] = {"rad", "m", "rad/s", "m/s"};
+bool is_ball(const Parameters& p) { return p.joint == Joint::kBall; }
 
-Json matrix_json(const Eigen::Matrix2d& m) {
-  return Json::array({Json::array({m(0, 0), m(0, 1)}), Json::array({m(1, 0), m(1, 1)})});
+// The unit of value `row` of a State (positions, then rates): x is the last
+// coordinate, in m; the angles in rad.
+const char* unit(const Parameters& p, int row) {
+  const int n = static_cast<int>(coordinate_count(p));
+  const bool rate = row >= n;
+  const bool cart = row % n == n - 1;
+  if (cart) return rate ? "m/s" : "m";
+  return rate ? "rad/s" : "rad";
+}
+
+Json matrix_json(const Eigen::MatrixXd& m) {
+  Json out = Json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    Json row = Json::array();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    out.push_back(row);
+  }
+  return out;
+}
+
+// [v(0), v(1), ...]; NaN becomes null.
+Json list_json(const Eigen::VectorXd& v) {
+  Json out = Json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v(i));
+  return out;
+}
+
+// "(theta, x)" or "(theta, phi, x)".
+std::string coordinate_list(const Parameters& p) {
+  std::string out;
+  for (std::string_view c : coordinate_names(p)) out += (out.empty() ? "" : ", ") + std::string(c);
+  return "(" + out + ")";
+}
+
+// Prints "  M = [ a b ]    K = [ c d ]" and the further rows.
+void print_matrices(const char* left, const Eigen::MatrixXd& a, const char* right,
+                    const Eigen::MatrixXd& b) {
+  for (Eigen::Index r = 0; r < a.rows(); ++r) {
+    std::string line = r == 0 ? fmt::format("  {} = [", left) : std::string("      [");
+    for (Eigen::Index c = 0; c < a.cols(); ++c) line += fmt::format(" {:>10.6g}", a(r, c));
+    line += r == 0 ? fmt::format(" ]    {} = [", right) : std::string(" ]        [");
+    for (Eigen::Index c = 0; c < b.cols(); ++c) line += fmt::format(" {:>10.6g}", b(r, c));
+    fmt::print("{} ]\n", line);
+  }
 }
 
 // The state-space modes: of the damped, forced response when there is one,
@@ -31,15 +76,17 @@ DampedModes state_space_modes(const Scenario& s, const ModalResponse& r) {
 
 Json analysis_json(const Scenario& s, const ModalResponse& r) {
   const ModalSolution& m = r.modes;
+  const int n = m.count();
   const DampedModes d = state_space_modes(s, r);
   Json shapes = Json::array();
-  for (int i = 0; i < 2; ++i) shapes.push_back(Json::array({m.shapes(0, i), m.shapes(1, i)}));
+  for (int i = 0; i < n; ++i) shapes.push_back(list_json(m.shapes.col(i)));
   const ModalResponse::Terms terms = r.terms();
+  const std::vector<std::string> names = value_names(s.parameters);
   Json response = Json::object();
-  for (int row = 0; row < 4; ++row) {
-    response[kCoordinateNames[static_cast<std::size_t>(row)]] = {
-        {"cos", Json::array({terms.cos(row, 0), terms.cos(row, 1)})},
-        {"sin", Json::array({terms.sin(row, 0), terms.sin(row, 1)})}};
+  for (int row = 0; row < 2 * n; ++row) {
+    response[names[static_cast<std::size_t>(row)]] = {
+        {"cos", list_json(terms.cos.row(row).transpose())},
+        {"sin", list_json(terms.sin.row(row).transpose())}};
   }
   Json out = {
       {"scenario", s.name},
@@ -54,22 +101,32 @@ Json analysis_json(const Scenario& s, const ModalResponse& r) {
       {"mass_matrix", matrix_json(m.mass)},
       {"stiffness_matrix", matrix_json(m.stiffness)},
       {"characteristic_polynomial", m.characteristic_polynomial},
-      {"eigenvalues", pair_json(m.eigenvalues)},
-      {"omega_rad_s", pair_json(m.omega)},
-      {"frequency_hz", pair_json(m.frequency_hz)},
+      {"eigenvalues", list_json(m.eigenvalues)},
+      {"omega_rad_s", list_json(m.omega)},
+      {"frequency_hz", list_json(m.frequency_hz)},
       {"mode_shapes", shapes},
-      {"modal_amplitudes", pair_json(r.amplitude)},  // NaN (a drifting mode) -> null
-      {"modal_phases", pair_json(r.phase)},
+      {"modal_amplitudes", list_json(r.amplitude)},  // NaN (a drifting mode) -> null
+      {"modal_phases", list_json(r.phase)},
       {"modal_coefficients",
-       {{"cos", pair_json(r.cos_coefficient)}, {"sin", pair_json(r.sin_coefficient)}}},
+       {{"cos", list_json(r.cos_coefficient)}, {"sin", list_json(r.sin_coefficient)}}},
       {"response", response},
       {"damping_matrix", matrix_json(d.damping)},
-      {"damping_ratio", pair_json(d.damping_ratio)},  // NaN (omega = 0) -> null
-      {"damped_omega_rad_s", pair_json(d.damped_omega)},
-      {"natural_omega_rad_s", pair_json(d.omega)},
+      {"damping_ratio", list_json(d.damping_ratio)},  // NaN (omega = 0) -> null
+      {"damped_omega_rad_s", list_json(d.damped_omega)},
+      {"natural_omega_rad_s", list_json(d.omega)},
   };
+  if (is_ball(s.parameters)) {
+    // The spherical system's coordinates, and which mode is phi's.
+    Json coordinates = Json::array();
+    for (std::string_view c : coordinate_names(s.parameters)) coordinates.push_back(c);
+    out["coordinates"] = coordinates;
+    for (int i = 0; i < n; ++i) {
+      if (m.shapes(0, i) == 0.0 && m.shapes(1, i) == 1.0) out["phi_mode"] = i + 1;
+    }
+    out["omega_phi_rad_s"] = phi_omega(s.parameters);
+  }
   Json eigenvalues = Json::array();
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 2 * n; ++k) {
     eigenvalues.push_back(Json::array({d.eigenvalues(k).real(), d.eigenvalues(k).imag()}));
   }
   out["state_eigenvalues"] = eigenvalues;
@@ -82,20 +139,24 @@ Json analysis_json(const Scenario& s, const ModalResponse& r) {
     params["T0"] = p.T0;
     params["Omega"] = p.Omega;
     Json shapes_c = Json::array();
-    for (int i = 0; i < 2; ++i) {
-      shapes_c.push_back(
-          Json::array({Json::array({d.shapes(0, i).real(), d.shapes(0, i).imag()}),
-                       Json::array({d.shapes(1, i).real(), d.shapes(1, i).imag()})}));
+    for (int i = 0; i < n; ++i) {
+      Json shape = Json::array();
+      for (int row = 0; row < n; ++row) {
+        shape.push_back(Json::array({d.shapes(row, i).real(), d.shapes(row, i).imag()}));
+      }
+      shapes_c.push_back(shape);
     }
     out["complex_mode_shapes"] = shapes_c;
   }
   if (is_forced(p)) {
     const SteadyState ss = steady_state(p, p.Omega);
-    out["steady_state"] = {{"omega_rad_s", p.Omega},
-                           {"theta_amp", ss.theta.amplitude},
-                           {"theta_phase", ss.theta.phase},
-                           {"x_amp", ss.x.amplitude},
-                           {"x_phase", ss.x.phase}};
+    Json steady = {{"omega_rad_s", p.Omega}};
+    for (std::size_t c = 0; c < ss.coordinates.size(); ++c) {
+      const std::string name(coordinate_names(p)[c]);
+      steady[name + "_amp"] = ss.coordinates[c].amplitude;
+      steady[name + "_phase"] = ss.coordinates[c].phase;
+    }
+    out["steady_state"] = steady;
   }
   if (is_paper_configuration(s.parameters, s.initial_state())) {
     Json rows = Json::array();
@@ -151,16 +212,27 @@ std::string transient_term(const DampedResponse& d, int row, int j) {
 void print_damped(const Scenario& s, const ModalResponse& r) {
   const Parameters& p = s.parameters;
   const DampedModes d = state_space_modes(s, r);
+  const int n = d.count();
   fmt::print(
       "\nDamping and forcing (docs/model.md, section 8): M q'' + C q' + K q = f sin(Omega t)\n");
-  fmt::print("  C = [ {:>10.6g} {:>10.6g} ]    f = (T0, F0) = ({} N m, {} N), Omega = {} rad/s\n",
-             d.damping(0, 0), d.damping(0, 1), p.T0, p.F0, p.Omega);
-  fmt::print("      [ {:>10.6g} {:>10.6g} ]\n\n", d.damping(1, 0), d.damping(1, 1));
+  for (int row = 0; row < n; ++row) {
+    std::string line = row == 0 ? "  C = [" : "      [";
+    for (int c = 0; c < n; ++c) line += fmt::format(" {:>10.6g}", d.damping(row, c));
+    line += " ]";
+    if (row == 0) {
+      line += is_ball(p) ? fmt::format("    f = (0, 0, F0) = (0, 0, {} N), Omega = {} rad/s", p.F0,
+                                       p.Omega)
+                         : fmt::format("    f = (T0, F0) = ({} N m, {} N), Omega = {} rad/s", p.T0,
+                                       p.F0, p.Omega);
+    }
+    fmt::print("{}\n", line);
+  }
+  fmt::print("\n");
   fmt::print("PlanarState-space eigenvalues of A = [[0, I], [-M^-1 K, -M^-1 C]]\n");
   fmt::print(
       "  mode  lambda (1/s)                          omega = |lambda| (rad/s)  zeta          "
       "omega_d (rad/s)\n");
-  for (int j = 0; j < 2; ++j) {
+  for (int j = 0; j < n; ++j) {
     const std::complex<double> la = d.eigenvalues(2 * j);
     const std::complex<double> lb = d.eigenvalues(2 * j + 1);
     const std::string lambda =
@@ -170,10 +242,13 @@ void print_damped(const Scenario& s, const ModalResponse& r) {
     fmt::print("  {:<4}  {:<36}  {:<24.10g}  {:<12.8g}  {:.10g}\n", j + 1, lambda, d.omega(j),
                d.damping_ratio(j), d.damped_omega(j));
   }
-  fmt::print("Complex mode shapes: phi_j = (1, x/theta)\n");
-  for (int j = 0; j < 2; ++j) {
-    const std::complex<double> ratio = d.shapes(1, j);
-    if (d.shapes(0, j) == 0.0) {
+  fmt::print("Complex mode shapes: phi_j = {}\n",
+             is_ball(p) ? "(1, 0, x/theta) or (0, 1, 0)" : "(1, x/theta)");
+  for (int j = 0; j < n; ++j) {
+    const std::complex<double> ratio = d.shapes(n - 1, j);
+    if (is_ball(p) && d.shapes(0, j) == 0.0 && d.shapes(1, j) == 1.0) {
+      fmt::print("  mode {}: phi alone, theta = x = 0\n", j + 1);
+    } else if (d.shapes(0, j) == 0.0) {
       fmt::print("  mode {}: the cart alone, theta = 0\n", j + 1);
     } else {
       fmt::print(
@@ -185,9 +260,11 @@ void print_damped(const Scenario& s, const ModalResponse& r) {
   if (is_forced(p)) {
     const SteadyState ss = steady_state(p, p.Omega);
     fmt::print("\nSteady state at Omega = {} rad/s (amplitude sin(Omega t + phase))\n", p.Omega);
-    fmt::print("  theta: amplitude {:.10g} rad, phase {:.10g} rad\n", ss.theta.amplitude,
-               ss.theta.phase);
-    fmt::print("  x:     amplitude {:.10g} m, phase {:.10g} rad\n", ss.x.amplitude, ss.x.phase);
+    for (std::size_t c = 0; c < ss.coordinates.size(); ++c) {
+      fmt::print("  {:<6} amplitude {:.10g} {}, phase {:.10g} rad\n",
+                 std::string(coordinate_names(p)[c]) + ":", ss.coordinates[c].amplitude,
+                 unit(p, static_cast<int>(c)), ss.coordinates[c].phase);
+    }
   }
   if (!r.damped) return;
   fmt::print("\nResponse: z(t) = exp(A t) (z0 - z_ss(0)) + z_ss(t)\n");
@@ -196,28 +273,30 @@ void print_damped(const Scenario& s, const ModalResponse& r) {
     return;
   }
   const SteadyState ss = is_forced(p) ? steady_state(p, p.Omega) : SteadyState{};
-  for (int row = 0; row < 2; ++row) {
+  for (int row = 0; row < n; ++row) {
     std::string line;
-    for (int j = 0; j < 2; ++j) {
+    for (int j = 0; j < n; ++j) {
       const std::string t = transient_term(*r.damped, row, j);
       if (t.empty()) continue;
       line += (line.empty() ? "" : " + ") + t;
     }
-    const Harmonic& h = row == 0 ? ss.theta : ss.x;
+    const Harmonic h =
+        ss.coordinates.empty() ? Harmonic{} : ss.coordinates[static_cast<std::size_t>(row)];
     if (h.amplitude != 0.0) {
       line += fmt::format("{}{:.6g} sin({:.6g} t {} {:.6g})", line.empty() ? "" : " + ",
                           h.amplitude, p.Omega, h.phase < 0 ? '-' : '+', std::abs(h.phase));
     }
     fmt::print("  {:<8} = {} {}\n",
-               fmt::format("{}(t)", kCoordinateNames[static_cast<std::size_t>(row)]),
-               line.empty() ? "0" : line, kUnits[row]);
+               fmt::format("{}(t)", coordinate_names(p)[static_cast<std::size_t>(row)]),
+               line.empty() ? "0" : line, unit(p, row));
   }
 }
 
 void print_text(const Scenario& s, const ModalResponse& r) {
   const Parameters& p = s.parameters;
   const ModalSolution& m = r.modes;
-  const PlanarState s0 = s.initial_state();
+  const int n = m.count();
+  const State s0 = s.initial_state();
   fmt::print("Scenario '{}' ({}): {}\n\n", s.name, s.source, s.description);
 
   fmt::print("Parameters\n");
@@ -230,31 +309,48 @@ void print_text(const Scenario& s, const ModalResponse& r) {
   fmt::print("Initial conditions\n");
   fmt::print(
       "  theta0 = {} deg ({:.8g} rad), x0 = {:.8g} m, thetadot0 = {} rad/s, xdot0 = {:.8g} "
-      "m/s{}\n\n",
-      s.initial.theta0_deg, s0.theta, s0.x, s0.thetadot, s0.xdot,
+      "m/s{}\n",
+      s.initial.theta0_deg, s0.theta(), s0.x(), s0.thetadot(), s0.xdot(),
       s.initial.excite_mode != 0 ? fmt::format(" (on mode {}'s shape)", s.initial.excite_mode)
                                  : "");
+  if (is_ball(p)) {
+    fmt::print("  phi0 = {} deg ({:.8g} rad), phidot0 = {} rad/s\n", s.initial.phi0_deg, s0.q(1),
+               s0.qdot(1));
+  }
+  fmt::print("\n");
 
-  fmt::print("Linearised equations (paper eq. 7): M q'' + K q = 0, q = (theta, x)\n");
-  fmt::print("  M = [ {:>10.6g} {:>10.6g} ]    K = [ {:>10.6g} {:>10.6g} ]\n", m.mass(0, 0),
-             m.mass(0, 1), m.stiffness(0, 0), m.stiffness(0, 1));
-  fmt::print("      [ {:>10.6g} {:>10.6g} ]        [ {:>10.6g} {:>10.6g} ]\n\n", m.mass(1, 0),
-             m.mass(1, 1), m.stiffness(1, 0), m.stiffness(1, 1));
+  fmt::print("Linearised equations (paper eq. 7): M q'' + K q = 0, q = {}\n", coordinate_list(p));
+  print_matrices("M", m.mass, "K", m.stiffness);
+  fmt::print("\n");
 
-  const auto& c = m.characteristic_polynomial;
+  const std::vector<double>& c = m.characteristic_polynomial;
   fmt::print("Characteristic equation (eq. 11): det(K - lambda M) = 0\n");
-  fmt::print("  {:.8g} lambda^2 {} {:.8g} lambda {} {:.8g} = 0\n\n", c[0], c[1] < 0 ? '-' : '+',
-             std::abs(c[1]), c[2] < 0 ? '-' : '+', std::abs(c[2]));
+  {
+    // c_n lambda^n - |c_(n-1)| lambda^(n-1) ... + |c_0| = 0
+    const std::size_t degree = c.size() - 1;
+    std::string line = fmt::format("{:.8g}", c[0]);
+    for (std::size_t j = 0; j <= degree; ++j) {
+      if (j > 0) line += fmt::format(" {} {:.8g}", c[j] < 0 ? '-' : '+', std::abs(c[j]));
+      const std::size_t power = degree - j;
+      if (power > 1) line += fmt::format(" lambda^{}", power);
+      if (power == 1) line += " lambda";
+    }
+    fmt::print("  {} = 0\n\n", line);
+  }
 
   fmt::print("Natural frequencies (section 4.1)\n");
   fmt::print("  mode  lambda (rad^2/s^2)  omega (rad/s)  f (Hz)\n");
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < n; ++i) {
     fmt::print("  {:<4}  {:<18.8g}  {:<13.8g}  {:.8g}\n", i + 1, m.eigenvalues(i), m.omega(i),
                m.frequency_hz(i));
   }
-  fmt::print("\nMode shapes (section 4.2): phi_i = (1, x/theta)\n");
-  for (int i = 0; i < 2; ++i) {
-    if (m.shapes(0, i) == 0.0) {
+  fmt::print("\nMode shapes (section 4.2): phi_i = {}\n",
+             is_ball(p) ? "(1, 0, x/theta), or (0, 1, 0) for phi's (omega_phi^2 = m1 g L / I)"
+                        : "(1, x/theta)");
+  for (int i = 0; i < n; ++i) {
+    if (is_ball(p) && m.shapes(0, i) == 0.0 && m.shapes(1, i) == 1.0) {
+      fmt::print("  mode {}: phi alone, theta = x = 0 (out of the x-z plane)\n", i + 1);
+    } else if (m.shapes(0, i) == 0.0) {
       fmt::print("  mode {}: the cart alone, theta = 0\n", i + 1);
     } else {
       fmt::print("  mode {}: x = {:.8g} theta (m/rad)\n", i + 1, m.ratio(i));
@@ -263,7 +359,7 @@ void print_text(const Scenario& s, const ModalResponse& r) {
   fmt::print(
       "\nModal amplitudes and phases (section 4.3): q(t) = sum_i phi_i R_i cos(omega_i t "
       "+ psi_i)\n");
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < n; ++i) {
     if (std::isnan(r.amplitude(i))) {
       fmt::print("  mode {}: omega = 0, eta = {:.8g} + {:.8g} t (drifts)\n", i + 1,
                  r.cos_coefficient(i), r.sin_coefficient(i));
@@ -279,15 +375,15 @@ void print_text(const Scenario& s, const ModalResponse& r) {
     fmt::print("\nResponse (eq. 16, with correct coefficients)\n");
   }
   const ModalResponse::Terms terms = r.terms();
-  for (int row = 0; row < 4; ++row) {
+  const std::vector<std::string> names = value_names(p);
+  for (int row = 0; row < 2 * n; ++row) {
     std::string line;
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < n; ++i) {
       line += term(terms.cos(row, i), "cos", m.omega(i), line.empty());
       line += term(terms.sin(row, i), "sin", m.omega(i), line.empty());
     }
-    fmt::print("  {:<11} = {} {}\n",
-               fmt::format("{}(t)", kCoordinateNames[static_cast<std::size_t>(row)]),
-               line.empty() ? "0" : line, kUnits[row]);
+    fmt::print("  {:<11} = {} {}\n", fmt::format("{}(t)", names[static_cast<std::size_t>(row)]),
+               line.empty() ? "0" : line, unit(p, row));
   }
 
   if (is_damped(p) || is_forced(p)) print_damped(s, r);

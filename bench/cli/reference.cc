@@ -4,12 +4,15 @@
 #include <algorithm>
 #include <cstdint>
 #include <iterator>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "bench/cli/commands.h"
 #include "bench/common/output_file.h"
 #include "core/error.h"
+#include "core/metrics.h"
 #include "core/modal.h"
 #include "core/parse.h"
 #include "core/reference.h"
@@ -38,7 +41,7 @@ int run_reference(const ReferenceOptions& options) {
 
   // The last sample may pass the duration by round-off: cover it.
   const double t_end = std::max(s.duration, static_cast<double>(samples) * s.dt);
-  const PlanarState s0 = s.initial_state();
+  const State s0 = s.initial_state();
   const NonlinearReference reference(s.parameters, s0, t_end);
   const ModalResponse linear = linear_response(s.parameters, s0);
 
@@ -48,16 +51,24 @@ int run_reference(const ReferenceOptions& options) {
     out.write({buffer.data(), buffer.size()});
     buffer.clear();
   };
-  fmt::format_to(std::back_inserter(buffer),
-                 "t,theta,x,thetadot,xdot,theta_lin,x_lin,thetadot_lin,xdot_lin,energy\n");
+  // The system's values, then the linear response's (_lin), then the energy:
+  // t,theta,x,thetadot,xdot,theta_lin,... for the planar system,
+  // t,theta,phi,x,thetadot,phidot,xdot,theta_lin,... for the spherical one.
+  const std::vector<std::string> names = value_names(s.parameters);
+  fmt::format_to(std::back_inserter(buffer), "t");
+  for (const std::string& name : names) fmt::format_to(std::back_inserter(buffer), ",{}", name);
+  for (const std::string& name : names) fmt::format_to(std::back_inserter(buffer), ",{}_lin", name);
+  fmt::format_to(std::back_inserter(buffer), ",energy\n");
   for (std::int64_t i = 0; i <= samples; ++i) {
     // t from the index, not accumulated: no drift over a long run.
     const double t = static_cast<double>(i) * s.dt;
-    const PlanarState q = reference.state(t);
-    const PlanarState l = linear.state(t);
+    const State q = reference.state(t);
+    const State l = linear.state(t);
     // {} prints the shortest representation that reads back to the same double.
-    fmt::format_to(std::back_inserter(buffer), "{},{},{},{},{},{},{},{},{},{}\n", t, q.theta, q.x,
-                   q.thetadot, q.xdot, l.theta, l.x, l.thetadot, l.xdot, energy(s.parameters, q));
+    fmt::format_to(std::back_inserter(buffer), "{}", t);
+    for (double v : q.values()) fmt::format_to(std::back_inserter(buffer), ",{}", v);
+    for (double v : l.values()) fmt::format_to(std::back_inserter(buffer), ",{}", v);
+    fmt::format_to(std::back_inserter(buffer), ",{}\n", energy(s.parameters, q));
     if (buffer.size() > (1 << 16)) flush();
   }
   flush();

@@ -23,7 +23,7 @@ double final_theta_error(Step step, double dt, double span, const NonlinearRefer
   PlanarState s = ref.state(0.0);
   const auto n = std::lround(span / dt);
   for (long i = 0; i < n; ++i) s = step(p, s, dt, static_cast<double>(i) * dt);
-  return std::abs(s.theta - ref.state(static_cast<double>(n) * dt).theta);
+  return std::abs(s.theta - ref.state(static_cast<double>(n) * dt).theta());
 }
 
 // log2 of the final theta error at 2 dt over that at dt, over 2 s of paper.

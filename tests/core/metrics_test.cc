@@ -29,9 +29,9 @@ TEST(MetricsTest, ErrorsOfAHandMadeTrajectory) {
   Trajectory ref = constant({0.0, 0.0, 0.0, 0.0}, 4);
   ref.q[0] = {2.0, 1.0, 0.0, -4.0};  // peaks: 2, 1, 0, 4
   Trajectory tr = ref;
-  tr.q[1].theta += 3.0;
-  tr.q[2].theta -= 4.0;
-  tr.q[3].x += 0.5;
+  tr.q[1].q(0) += 3.0;
+  tr.q[2].q(0) -= 4.0;
+  tr.q[3].q(1) += 0.5;
   const ErrorStats e = trajectory_errors(tr, ref);
   EXPECT_DOUBLE_EQ(e.rms[0], std::sqrt((9.0 + 16.0) / 4.0));
   EXPECT_DOUBLE_EQ(e.max[0], 4.0);
@@ -57,8 +57,8 @@ TEST(MetricsTest, IdenticalTrajectoriesHaveNoError) {
 TEST(MetricsTest, EnergyDriftIsRelativeToTheStart) {
   const Parameters p = paper_with_bob();
   Trajectory t = constant({0.0, 0.0, 1.0, 0.0}, 3);  // E = 1/2 I
-  t.q[1].thetadot = std::sqrt(1.1);                  // +10 %
-  t.q[2].thetadot = std::sqrt(0.95);                 // -5 %
+  t.q[1].qdot(0) = std::sqrt(1.1);                   // +10 %
+  t.q[2].qdot(0) = std::sqrt(0.95);                  // -5 %
   const EnergyDrift d = energy_drift(p, t);
   EXPECT_NEAR(d.max_abs, 0.1, 1e-14);
   EXPECT_NEAR(d.final_value, -0.05, 1e-14);
@@ -90,6 +90,10 @@ TEST(MetricsTest, FitRecoversTheEigenFrequenciesOfTheLinearResponse) {
 
 // Two modes at frequencies off the eigen-solution's (as a large amplitude
 // shifts them), each with amplitude growth rate sigma.
+// GCC 12 sees the State's small_vector move, inlined here, as reading past
+// its inline buffer (it does not: the buffer holds the values).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wstringop-overread"
 Trajectory synthetic(const ModalSolution& modes, const double (&w)[2], const double (&sigma)[2]) {
   Trajectory t;
   for (int k = 0; k <= 10000; ++k) {
@@ -100,10 +104,11 @@ Trajectory synthetic(const ModalSolution& modes, const double (&w)[2], const dou
     }
     const Eigen::Vector2d q = modes.shapes * eta;
     t.t.push_back(time);
-    t.q.push_back({q(0), q(1), 0.0, 0.0});
+    t.q.push_back(PlanarState{q(0), q(1), 0.0, 0.0});
   }
   return t;
 }
+#pragma GCC diagnostic pop
 
 TEST(MetricsTest, FitFindsFrequenciesOffTheEigenSolution) {
   const ModalSolution modes = solve_modes(paper_with_bob());

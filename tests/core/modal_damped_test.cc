@@ -410,7 +410,7 @@ TEST(DampedModalTest, UndampedUnforcedResponseIsUnchangedBitForBit) {
     EXPECT_FALSE(r.damped.has_value());
     for (int j = 0; j < 3; ++j) {
       const double t = times[j];
-      EXPECT_EQ(r.state(t), before[i][j]) << "start " << i << ", t = " << t;
+      EXPECT_EQ(r.state(t), State(before[i][j])) << "start " << i << ", t = " << t;
       // eta_i = A_i cos(w t) + B_i sin(w t), q = Phi eta.
       Eigen::Vector2d eta;
       Eigen::Vector2d etadot;
@@ -423,7 +423,7 @@ TEST(DampedModalTest, UndampedUnforcedResponseIsUnchangedBitForBit) {
       }
       const Eigen::Vector2d q = r.modes.shapes * eta;
       const Eigen::Vector2d qdot = r.modes.shapes * etadot;
-      EXPECT_EQ(r.state(t), (PlanarState{q(0), q(1), qdot(0), qdot(1)}));
+      EXPECT_EQ(r.state(t), State(PlanarState{q(0), q(1), qdot(0), qdot(1)}));
     }
   }
 }

@@ -132,7 +132,7 @@ TEST(ReferenceTest, LargeAmplitudeDepartsFromTheEigenSolution) {
   const ModalResponse lin = linear_response(p, s0);
   double worst = 0.0;
   for (int i = 0; i <= 1000; ++i) {
-    worst = std::max(worst, std::abs(ref.state(i * 1e-2).theta - lin.state(i * 1e-2).theta));
+    worst = std::max(worst, std::abs(ref.state(i * 1e-2).theta() - lin.state(i * 1e-2).theta()));
   }
   EXPECT_GT(worst, 0.3);  // rad
 }
@@ -140,7 +140,7 @@ TEST(ReferenceTest, LargeAmplitudeDepartsFromTheEigenSolution) {
 TEST(ReferenceTest, StartsExactlyAtTheInitialStateAndCoversTheSpan) {
   const PlanarState s0{5 * kDeg, 0.02, 0.1, -0.2};
   const NonlinearReference ref(paper_with_bob(), s0, 3.0);
-  EXPECT_EQ(ref.state(0.0), s0);
+  EXPECT_EQ(ref.state(0.0), State(s0));
   EXPECT_EQ(ref.t_end(), 3.0);
   EXPECT_NO_THROW(ref.state(3.0));
   EXPECT_THROW(ref.state(3.0 + 1e-9), std::out_of_range);
@@ -150,7 +150,7 @@ TEST(ReferenceTest, StartsExactlyAtTheInitialStateAndCoversTheSpan) {
 
 TEST(ReferenceTest, AtRestStaysAtRest) {
   const NonlinearReference ref(paper_with_bob(), PlanarState{}, 5.0);
-  EXPECT_EQ(ref.state(2.5), PlanarState{});
+  EXPECT_EQ(ref.state(2.5), State(PlanarState{}));
   EXPECT_EQ(ref.max_relative_energy_error(), 0.0);
 }
 
@@ -170,7 +170,8 @@ TEST(ReferenceTest, DefaultToleranceIsConverged) {
   const NonlinearReference tight(p, s0, 10.0, {.tolerance = 1e-15});
   double worst = 0.0;
   for (int i = 0; i <= 1000; ++i) {
-    worst = std::max(worst, std::abs(standard.state(i * 1e-2).theta - tight.state(i * 1e-2).theta));
+    worst =
+        std::max(worst, std::abs(standard.state(i * 1e-2).theta() - tight.state(i * 1e-2).theta()));
   }
   EXPECT_LT(worst, 1e-11);
 }

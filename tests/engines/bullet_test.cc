@@ -250,7 +250,7 @@ TEST(BulletTest, RigidbodyOptionsAreRecordedAndTakeEffect) {
   EXPECT_EQ(info_value(a.engine_info, "erp"), "0.2");
   EXPECT_EQ(info_value(b.engine_info, "solver_iterations"), "100");
   EXPECT_EQ(info_value(c.engine_info, "erp"), "0.8");
-  EXPECT_NEAR(a.trajectory.q.back().theta, b.trajectory.q.back().theta, 1e-12);
+  EXPECT_NEAR(a.trajectory.q.back().theta(), b.trajectory.q.back().theta(), 1e-12);
   // A stiffer ERP pulls the bob back onto its circle faster.
   ASSERT_TRUE(a.constraint_drift && c.constraint_drift);
   EXPECT_LT(c.constraint_drift->pivot, 0.5 * a.constraint_drift->pivot);

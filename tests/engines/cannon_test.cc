@@ -55,7 +55,7 @@ double from_core(const std::string& variant, const Scenario& s, const EngineOpti
 double max_theta_difference(const RunResult& a, const RunResult& b) {
   double worst = 0.0;
   for (std::size_t k = 0; k < a.trajectory.q.size(); ++k) {
-    worst = std::max(worst, std::abs(a.trajectory.q[k].theta - b.trajectory.q[k].theta));
+    worst = std::max(worst, std::abs(a.trajectory.q[k].theta() - b.trajectory.q[k].theta()));
   }
   return worst;
 }

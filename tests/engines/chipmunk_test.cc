@@ -111,8 +111,8 @@ TEST(ChipmunkTest, IterationsConvergeAtOneHere) {
   EXPECT_EQ(info_value(hundred.engine_info, "iterations"), "100");
   double worst = 0.0;
   for (std::size_t k = 0; k < ten.trajectory.q.size(); ++k) {
-    worst = std::max({worst, std::abs(one.trajectory.q[k].theta - ten.trajectory.q[k].theta),
-                      std::abs(hundred.trajectory.q[k].theta - ten.trajectory.q[k].theta)});
+    worst = std::max({worst, std::abs(one.trajectory.q[k].theta() - ten.trajectory.q[k].theta()),
+                      std::abs(hundred.trajectory.q[k].theta() - ten.trajectory.q[k].theta())});
   }
   RecordProperty("max_theta_difference", fmt::format("{:.3e}", worst));
   EXPECT_LT(worst, 1e-12);

@@ -115,9 +115,9 @@ TEST(OdeTest, QuickStepConvergesToStep) {
   double unconverged = 0.0;
   for (std::size_t k = 0; k < step.trajectory.q.size(); ++k) {
     converged =
-        std::max(converged, std::abs(many.trajectory.q[k].theta - step.trajectory.q[k].theta));
+        std::max(converged, std::abs(many.trajectory.q[k].theta() - step.trajectory.q[k].theta()));
     unconverged =
-        std::max(unconverged, std::abs(twenty.trajectory.q[k].theta - step.trajectory.q[k].theta));
+        std::max(unconverged, std::abs(twenty.trajectory.q[k].theta() - step.trajectory.q[k].theta()));
   }
   EXPECT_LT(converged, 1e-12);
   EXPECT_GT(unconverged, 1e-4);
