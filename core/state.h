@@ -10,7 +10,17 @@
 #include <initializer_list>
 #include <span>
 
+// GCC 12 warns, wrongly, that moving a small_vector may read past its inline
+// buffer (-Wstringop-overread on a copy it cannot see is never taken); the
+// warning is silenced for the library's own code only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wstringop-overread"
+#endif
 #include <boost/container/small_vector.hpp>
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 namespace modalbench {
 

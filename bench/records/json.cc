@@ -93,9 +93,10 @@ Json parameters_json(const Parameters& p, const InitialConditions& initial) {
   return j;
 }
 
-Json per_coordinate_json(const PerCoordinate& v) {
+Json per_coordinate_json(const PerCoordinate& v, const Parameters& p) {
+  const std::vector<std::string> names = value_names(p);
   Json out = Json::object();
-  for (std::size_t c = 0; c < v.size(); ++c) out[kCoordinateNames[c]] = v[c];
+  for (std::size_t c = 0; c < v.size() && c < names.size(); ++c) out[names[c]] = v[c];
   return out;
 }
 

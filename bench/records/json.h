@@ -43,8 +43,9 @@ void read_parameters(const JsonField& j, Parameters& p, InitialConditions& initi
 Json parameters_json(const Scenario& s);
 Json parameters_json(const Parameters& p, const InitialConditions& initial);
 
-/// {"theta": v[0], "x": v[1], "thetadot": v[2], "xdot": v[3]}.
-Json per_coordinate_json(const PerCoordinate& v);
+/// {"theta": v[0], "x": v[1], "thetadot": v[2], "xdot": v[3]} for the
+/// hinge: one member per value_names(p).
+Json per_coordinate_json(const PerCoordinate& v, const Parameters& p);
 
 /// [v(0), v(1)]; NaN becomes null.
 Json pair_json(const Eigen::Vector2d& v);

@@ -3,20 +3,26 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 namespace modalbench {
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-Json pair_json(const ModePair& v) { return Json::array({v[0], v[1]}); }
+Json modes_json(const ModeValues& v) {
+  Json out = Json::array();
+  for (double x : v) out.push_back(x);
+  return out;
+}
 
-Json errors_json(const ErrorStats& e) {
-  return {{"rms", per_coordinate_json(e.rms)},
-          {"max", per_coordinate_json(e.max)},
-          {"rms_normalized", per_coordinate_json(e.rms_normalized)},
-          {"max_normalized", per_coordinate_json(e.max_normalized)},
-          {"reference_peak", per_coordinate_json(e.peak)}};
+Json errors_json(const ErrorStats& e, const Parameters& p) {
+  return {{"rms", per_coordinate_json(e.rms, p)},
+          {"max", per_coordinate_json(e.max, p)},
+          {"rms_normalized", per_coordinate_json(e.rms_normalized, p)},
+          {"max_normalized", per_coordinate_json(e.max_normalized, p)},
+          {"reference_peak", per_coordinate_json(e.peak, p)}};
 }
 
 Json text_fields_json(const TextFields& fields) {
@@ -25,36 +31,37 @@ Json text_fields_json(const TextFields& fields) {
   return out;
 }
 
-// A pair that older files may lack (NaN, NaN); required ones are read
-// with `required`.
-ModePair read_pair(const JsonField& j, const char* key, bool required) {
-  if (!required && !j.has(key)) return {kNaN, kNaN};
+// One value per mode (`modes` of them), which older files may lack (all
+// NaN); required ones are read with `required`.
+ModeValues read_modes(const JsonField& j, const char* key, bool required, std::size_t modes) {
+  if (!required && !j.has(key)) return ModeValues(modes, kNaN);
   const JsonField p = j[key];
-  if (p.size() != 2) p.fail("a list of 2 numbers or nulls");
-  ModePair out;
-  for (std::size_t i = 0; i < 2; ++i) {
+  if (p.size() != modes) p.fail(fmt::format("a list of {} numbers or nulls, one per mode", modes));
+  ModeValues out(modes);
+  for (std::size_t i = 0; i < modes; ++i) {
     const Json& v = p.element(i).number_or_null();
     out[i] = v.is_null() ? kNaN : v.get<double>();
   }
   return out;
 }
 
-PerCoordinate read_per_coordinate(const JsonField& j) {
-  PerCoordinate out{};
+PerCoordinate read_per_coordinate(const JsonField& j, const std::vector<std::string>& names) {
+  PerCoordinate out(names.size());
   for (std::size_t c = 0; c < out.size(); ++c) {
-    const Json& v = j[kCoordinateNames[c]].number_or_null();
+    const Json& v = j[names[c].c_str()].number_or_null();
     out[c] = v.is_null() ? kNaN : v.get<double>();
   }
   return out;
 }
 
-ErrorStats read_errors(const JsonField& j) {
+ErrorStats read_errors(const JsonField& j, const Parameters& p) {
+  const std::vector<std::string> names = value_names(p);
   ErrorStats e;
-  e.rms = read_per_coordinate(j["rms"]);
-  e.max = read_per_coordinate(j["max"]);
-  e.rms_normalized = read_per_coordinate(j["rms_normalized"]);
-  e.max_normalized = read_per_coordinate(j["max_normalized"]);
-  e.peak = read_per_coordinate(j["reference_peak"]);
+  e.rms = read_per_coordinate(j["rms"], names);
+  e.max = read_per_coordinate(j["max"], names);
+  e.rms_normalized = read_per_coordinate(j["rms_normalized"], names);
+  e.max_normalized = read_per_coordinate(j["max_normalized"], names);
+  e.peak = read_per_coordinate(j["reference_peak"], names);
   return e;
 }
 
@@ -96,18 +103,19 @@ Json to_json(const JobMetrics& m) {
       {"diverged", m.diverged},
       {"diverged_at", optional_json(m.diverged_at)},
       {"errors",
-       {{"vs_nonlinear", errors_json(m.vs_nonlinear)}, {"vs_linear", errors_json(m.vs_linear)}}},
+       {{"vs_nonlinear", errors_json(m.vs_nonlinear, m.parameters)},
+        {"vs_linear", errors_json(m.vs_linear, m.parameters)}}},
       {"energy_drift", {{"final", m.energy.final_value}, {"max_abs", m.energy.max_abs}}},
-      {"omega_rad_s", pair_json(m.omega)},
-      {"measured_omega_rad_s", pair_json(m.measured_omega)},
-      {"reference_omega_rad_s", pair_json(m.reference_omega)},
-      {"measured_omega_relative_error", pair_json(m.measured_omega_relative_error)},
-      {"modal_damping", pair_json(m.modal_damping)},
-      {"reference_modal_damping", pair_json(m.reference_modal_damping)},
-      {"modal_amplitudes", pair_json(m.modal_amplitudes)},
-      {"damping_ratio", pair_json(m.damping_ratio)},
-      {"measured_damping_ratio", pair_json(m.measured_damping_ratio)},
-      {"reference_damping_ratio", pair_json(m.reference_damping_ratio)},
+      {"omega_rad_s", modes_json(m.omega)},
+      {"measured_omega_rad_s", modes_json(m.measured_omega)},
+      {"reference_omega_rad_s", modes_json(m.reference_omega)},
+      {"measured_omega_relative_error", modes_json(m.measured_omega_relative_error)},
+      {"modal_damping", modes_json(m.modal_damping)},
+      {"reference_modal_damping", modes_json(m.reference_modal_damping)},
+      {"modal_amplitudes", modes_json(m.modal_amplitudes)},
+      {"damping_ratio", modes_json(m.damping_ratio)},
+      {"measured_damping_ratio", modes_json(m.measured_damping_ratio)},
+      {"reference_damping_ratio", modes_json(m.reference_damping_ratio)},
       {"reference",
        {{"method", m.reference_method},
         {"max_relative_energy_error", m.reference_max_relative_energy_error}}},
@@ -125,6 +133,7 @@ Json to_json(const JobMetrics& m) {
                               : Json(nullptr)},
   };
   if (m.variant_info) out["variant_info"] = to_json(*m.variant_info);
+  if (m.spin_max_abs) out["spin_max_abs"] = *m.spin_max_abs;
   if (m.truncated) {
     out["truncated"] = *m.truncated;
     out["truncated_at"] = optional_json(m.truncated_at);
@@ -165,23 +174,25 @@ JobMetrics metrics_from_json(const Json& json, const std::string& file) {
   m.diverged = j.has("diverged") && j["diverged"].boolean();
   j["diverged_at"].number_or_null();
   m.diverged_at = j.optional_number("diverged_at");
-  m.vs_nonlinear = read_errors(j["errors"]["vs_nonlinear"]);
-  m.vs_linear = read_errors(j["errors"]["vs_linear"]);
+  m.vs_nonlinear = read_errors(j["errors"]["vs_nonlinear"], m.parameters);
+  m.vs_linear = read_errors(j["errors"]["vs_linear"], m.parameters);
+  // One mode per coordinate.
+  const std::size_t modes = coordinate_count(m.parameters);
   const JsonField e = j["energy_drift"];
   m.energy.final_value = e.number_or_nan("final");
   e["final"].number_or_null();
   m.energy.max_abs = e.number_or_nan("max_abs");
   e["max_abs"].number_or_null();
-  m.omega = read_pair(j, "omega_rad_s", false);
-  m.measured_omega = read_pair(j, "measured_omega_rad_s", true);
-  m.reference_omega = read_pair(j, "reference_omega_rad_s", true);
-  m.measured_omega_relative_error = read_pair(j, "measured_omega_relative_error", false);
-  m.modal_damping = read_pair(j, "modal_damping", false);
-  m.reference_modal_damping = read_pair(j, "reference_modal_damping", false);
-  m.modal_amplitudes = read_pair(j, "modal_amplitudes", false);
-  m.damping_ratio = read_pair(j, "damping_ratio", false);
-  m.measured_damping_ratio = read_pair(j, "measured_damping_ratio", false);
-  m.reference_damping_ratio = read_pair(j, "reference_damping_ratio", false);
+  m.omega = read_modes(j, "omega_rad_s", false, modes);
+  m.measured_omega = read_modes(j, "measured_omega_rad_s", true, modes);
+  m.reference_omega = read_modes(j, "reference_omega_rad_s", true, modes);
+  m.measured_omega_relative_error = read_modes(j, "measured_omega_relative_error", false, modes);
+  m.modal_damping = read_modes(j, "modal_damping", false, modes);
+  m.reference_modal_damping = read_modes(j, "reference_modal_damping", false, modes);
+  m.modal_amplitudes = read_modes(j, "modal_amplitudes", false, modes);
+  m.damping_ratio = read_modes(j, "damping_ratio", false, modes);
+  m.measured_damping_ratio = read_modes(j, "measured_damping_ratio", false, modes);
+  m.reference_damping_ratio = read_modes(j, "reference_damping_ratio", false, modes);
   m.damping_ratios_recorded = j.has("measured_damping_ratio") && j.has("reference_damping_ratio");
   if (j.has("reference")) {
     const JsonField r = j["reference"];
@@ -207,6 +218,7 @@ JobMetrics metrics_from_json(const Json& json, const std::string& file) {
         d["total"].number(), d.optional_number("per_step"), d.string_or_empty("counted")};
   }
   if (j.has("variant_info")) m.variant_info = read_variant_info(j["variant_info"]);
+  if (j.has("spin_max_abs")) m.spin_max_abs = j["spin_max_abs"].number();
   if (j.has("truncated")) {
     m.truncated = j["truncated"].boolean();
     m.truncated_at = j.optional_number("truncated_at");

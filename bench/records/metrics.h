@@ -22,6 +22,9 @@ namespace modalbench {
 
 /// [mode 1, mode 2]; NaN where the file holds null.
 using ModePair = std::array<double, 2>;
+/// One value per mode of the system, in the order of its modes (omega
+/// ascending): two for the planar system, three for the spherical one.
+using ModeValues = std::vector<double>;
 
 /// Text settings in a stable order (engine_info, engine_options).
 using TextFields = std::vector<std::pair<std::string, std::string>>;
@@ -46,9 +49,9 @@ struct JobMetrics {
   std::optional<double> diverged_at;
   ErrorStats vs_nonlinear, vs_linear;
   EnergyDrift energy;
-  ModePair omega{}, measured_omega{}, reference_omega{}, measured_omega_relative_error{};
-  ModePair modal_damping{}, reference_modal_damping{}, modal_amplitudes{};
-  ModePair damping_ratio{}, measured_damping_ratio{}, reference_damping_ratio{};
+  ModeValues omega, measured_omega, reference_omega, measured_omega_relative_error;
+  ModeValues modal_damping, reference_modal_damping, modal_amplitudes;
+  ModeValues damping_ratio, measured_damping_ratio, reference_damping_ratio;
   /// Whether the file holds measured_damping_ratio and reference_damping_ratio
   /// (older files lack them; the writer writes them always).
   bool damping_ratios_recorded = true;
@@ -60,6 +63,9 @@ struct JobMetrics {
     double pivot_max_abs = 0.0, rail_max_abs = 0.0;
   };
   std::optional<Drift> constraint_drift;  ///< engines in maximal coordinates only
+  /// The ball joint's largest |spin| about the rod over the run, rad/s
+  /// (docs/model.md, section 10); none for the hinge.
+  std::optional<double> spin_max_abs;
   std::vector<std::pair<std::string, double>> engine_statistics;
   struct Evaluations {
     double total = 0.0;

@@ -37,6 +37,18 @@ const std::vector<std::string> kSummaryColumns = {"engine",
                                                   "folder",
                                                   "format_version"};
 
+namespace {
+
+// The summary's table has two modes' columns, the planar system's; a
+// system of more modes (the ball joint's three) lists its first two there,
+// and all of them in its metrics.json.
+ModePair first_two(const ModeValues& v) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  return {!v.empty() ? v[0] : kNaN, v.size() > 1 ? v[1] : kNaN};
+}
+
+}  // namespace
+
 SummaryRow::Measured summary_fields(const JobMetrics& m) {
   SummaryRow::Measured s;
   s.steps = m.steps;
@@ -45,15 +57,15 @@ SummaryRow::Measured summary_fields(const JobMetrics& m) {
   s.diverged_at = m.diverged_at;
   s.rms_theta_vs_nonlinear = m.vs_nonlinear.rms[0];
   s.rms_theta_vs_nonlinear_normalized = m.vs_nonlinear.rms_normalized[0];
-  s.rms_x_vs_nonlinear = m.vs_nonlinear.rms[1];
+  s.rms_x_vs_nonlinear = m.vs_nonlinear.rms[coordinate_count(m.parameters) - 1];
   s.rms_theta_vs_linear = m.vs_linear.rms[0];
   s.energy_drift_final = m.energy.final_value;
   s.energy_drift_max_abs = m.energy.max_abs;
-  s.measured_omega = m.measured_omega;
-  s.reference_omega = m.reference_omega;
-  s.exact_zeta = m.damping_ratio;
-  s.measured_zeta = m.measured_damping_ratio;
-  s.reference_zeta = m.reference_damping_ratio;
+  s.measured_omega = first_two(m.measured_omega);
+  s.reference_omega = first_two(m.reference_omega);
+  s.exact_zeta = first_two(m.damping_ratio);
+  s.measured_zeta = first_two(m.measured_damping_ratio);
+  s.reference_zeta = first_two(m.reference_damping_ratio);
   if (m.dynamics_evaluations) s.dynamics_evaluations_per_step = m.dynamics_evaluations->per_step;
   s.engine_version = m.info("engine_version");
   return s;

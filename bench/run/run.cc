@@ -44,9 +44,8 @@ std::int64_t checked_steps(const Scenario& scenario, double dt) {
 // diverged at once).
 double reference_end(double last_time, double dt) { return std::max(last_time, dt); }
 
-std::shared_ptr<const References> references_at(const Parameters& p, const PlanarState& s0,
-                                                double dt, std::vector<double> times,
-                                                double t_end) {
+std::shared_ptr<const References> references_at(const Parameters& p, const State& s0, double dt,
+                                                std::vector<double> times, double t_end) {
   NonlinearReference reference(p, s0, t_end);
   ModalResponse linear = linear_response(p, s0);
   Trajectory reference_samples = sample(times, [&](double t) { return reference.state(t); });
@@ -59,8 +58,8 @@ std::shared_ptr<const References> references_at(const Parameters& p, const Plana
 
 }  // namespace
 
-std::shared_ptr<const References> References::at(const Parameters& p, const PlanarState& s0,
-                                                 double dt, std::vector<double> times) {
+std::shared_ptr<const References> References::at(const Parameters& p, const State& s0, double dt,
+                                                 std::vector<double> times) {
   const double t_end = reference_end(times.back(), dt);
   return references_at(p, s0, dt, std::move(times), t_end);
 }
@@ -76,27 +75,51 @@ std::shared_ptr<const References> References::make(const Scenario& scenario, dou
 namespace {
 
 // z + h z'.
-PlanarState shifted(const PlanarState& z, const PlanarState& rate, double h) {
-  return {z.theta + h * rate.theta, z.x + h * rate.x, z.thetadot + h * rate.thetadot,
-          z.xdot + h * rate.xdot};
+State shifted(const State& z, const State& rate, double h) {
+  State out = z;
+  for (std::size_t i = 0; i < out.values().size(); ++i) out[i] += h * rate[i];
+  return out;
 }
 
 // z' of the linearised system at time t: A z + (0, M^-1 f sin(Omega t)).
+// The planar system's in fixed-size matrices, as it always was; any other's
+// in dynamic ones.
 class LinearRate {
  public:
   explicit LinearRate(const Parameters& p)
-      : p_(p), a_(state_matrix(p)), mass_inverse_(mass_matrix(p).inverse()) {}
-  PlanarState operator()(const PlanarState& z, double t) const {
-    const Accelerations f = forcing(p_, t);
-    Eigen::Vector4d rate = a_ * Eigen::Vector4d(z.theta, z.x, z.thetadot, z.xdot);
-    rate.tail<2>() += mass_inverse_ * Eigen::Vector2d(f.theta, f.x);
-    return {rate(0), rate(1), rate(2), rate(3)};
+      : p_(p),
+        planar_(p.joint == Joint::kHinge),
+        a_(state_matrix(p)),
+        mass_inverse_(linear_mass_matrix(p).inverse()),
+        forcing_(linear_forcing_amplitudes(p)) {
+    if (planar_) {
+      a4_ = a_;
+      mass_inverse2_ = mass_matrix(p).inverse();
+    }
+  }
+  State operator()(const State& z, double t) const {
+    if (planar_) {
+      const Accelerations f = forcing(p_, t);
+      Eigen::Vector4d rate = a4_ * Eigen::Vector4d(z[0], z[1], z[2], z[3]);
+      rate.tail<2>() += mass_inverse2_ * Eigen::Vector2d(f.theta, f.x);
+      return {rate(0), rate(1), rate(2), rate(3)};
+    }
+    const auto n = static_cast<Eigen::Index>(z.dof());
+    Eigen::VectorXd rate = a_ * Eigen::Map<const Eigen::VectorXd>(z.values().data(), 2 * n);
+    if (is_forced(p_)) rate.tail(n) += mass_inverse_ * forcing_ * std::sin(p_.Omega * t);
+    State out(z.dof());
+    for (Eigen::Index i = 0; i < 2 * n; ++i) out[static_cast<std::size_t>(i)] = rate(i);
+    return out;
   }
 
  private:
   Parameters p_;
-  Eigen::Matrix4d a_;
-  Eigen::Matrix2d mass_inverse_;
+  bool planar_;
+  Eigen::MatrixXd a_;
+  Eigen::MatrixXd mass_inverse_;
+  Eigen::VectorXd forcing_;
+  Eigen::Matrix4d a4_ = Eigen::Matrix4d::Zero();
+  Eigen::Matrix2d mass_inverse2_ = Eigen::Matrix2d::Zero();
 };
 
 }  // namespace
@@ -121,8 +144,8 @@ std::shared_ptr<const References> References::resampled(std::vector<double> at_t
     const LinearRate linear_rate(parameters);
     for (std::size_t k = 0; k < at_times.size(); ++k) {
       const double h = at_times[k] - times[k];
-      const PlanarState& z = reference_samples.q[k];
-      const PlanarState& l = linear_samples.q[k];
+      const State& z = reference_samples.q[k];
+      const State& l = linear_samples.q[k];
       nonlinear.q.push_back(h == 0.0 ? z : shifted(z, derivative(parameters, z, times[k]), h));
       eigen.q.push_back(h == 0.0 ? l : shifted(l, linear_rate(l, times[k]), h));
     }
@@ -203,7 +226,7 @@ std::string one_line_summary(const std::string& text) {
 void measure(RunResult& r, const std::shared_ptr<const References>& nominal) {
   const Scenario& scenario = r.scenario;
   const Trajectory& tr = r.trajectory;
-  const PlanarState s0 = scenario.initial_state();
+  const State s0 = scenario.initial_state();
   // The references at the trajectory's own times. `nominal` serves when
   // those are its k dt; a clock that sums dt drifts from k dt by round-off,
   // and is compared with the same reference sampled at its own times. Any
@@ -293,7 +316,7 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
   r.engine_options = settings.options;
   Simulation& sim = *built.simulation;
 
-  const PlanarState s0 = scenario.initial_state();
+  const State s0 = scenario.initial_state();
   sim.set_state(s0);
   Trajectory& tr = r.trajectory;
   const auto capacity = static_cast<std::size_t>(r.planned_steps) + 1;
@@ -311,11 +334,13 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
   };
   if (drift) *drift = {};
 
+  // The ball joint's spin about the rod, which the system holds at 0.
+  const bool ball = scenario.parameters.joint == Joint::kBall;
   sim.expect_steps(r.planned_steps);
   const auto start = std::chrono::steady_clock::now();
   for (std::int64_t i = 0; i < r.planned_steps; ++i) {
     sim.step();
-    const PlanarState s = sim.state();
+    const State s = sim.state();
     if (divergent(s)) {
       r.diverged = true;
       r.diverged_at = sim.time();
@@ -324,6 +349,7 @@ RunResult run(const EngineVariant& ev, const Scenario& scenario, const RunSettin
     tr.t.push_back(sim.time());
     tr.q.push_back(s);
     if (drift) track_drift();
+    if (ball) r.spin_max_abs = std::max(r.spin_max_abs, std::abs(sim.spin()));
   }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.constraint_drift = drift;

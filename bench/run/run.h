@@ -36,7 +36,7 @@ class RefusedError : public InputError {
 /// sharing never changes a result.
 struct References {
   Parameters parameters;
-  PlanarState initial;
+  State initial;
   double dt = 0.0;
   std::vector<double> times;     ///< k dt, k = 0..N, or an engine's own step times
   NonlinearReference reference;  ///< covers `times`, and one step beyond k dt's
@@ -52,7 +52,7 @@ struct References {
   static std::shared_ptr<const References> make(const Scenario& scenario, double dt);
   /// Builds them at any `times` (an engine's own, from s0 at time 0), the
   /// reference integrated to the last of them.
-  static std::shared_ptr<const References> at(const Parameters& p, const PlanarState& s0, double dt,
+  static std::shared_ptr<const References> at(const Parameters& p, const State& s0, double dt,
                                               std::vector<double> times);
   /// The same reference, eigen-solution and fit, sampled at `times` (as many
   /// as this has, each within the reference's span): what an engine whose
@@ -102,6 +102,9 @@ struct RunResult {
   ModalFit measured;       ///< from the engine's trajectory
   ModalFit reference_fit;  ///< the same estimator on the nonlinear reference
   double reference_energy_error = 0.0;
+  /// The ball joint's largest |Simulation::spin()| over the run, rad/s (0
+  /// for the hinge, which has none).
+  double spin_max_abs = 0.0;
   /// Largest |drift| over the run, for maximal-coordinate engines.
   std::optional<ConstraintDrift> constraint_drift;
   std::vector<std::pair<std::string, double>> engine_statistics;

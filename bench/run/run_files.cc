@@ -17,27 +17,35 @@ namespace {
 void write_trajectory(const RunResult& r, const std::string& path, std::int64_t every, int digits) {
   OutputFile out(path);
   fmt::memory_buffer b;
-  fmt::format_to(std::back_inserter(b),
-                 "t,theta,x,thetadot,xdot,theta_ref,x_ref,thetadot_ref,xdot_ref,theta_lin,x_lin,"
-                 "thetadot_lin,xdot_lin\n");
+  // t, then each value of the state, of the reference and of the linear
+  // solution (t,theta,x,thetadot,xdot,theta_ref,... for the hinge).
+  const std::vector<std::string> names = value_names(r.scenario.parameters);
+  b.push_back('t');
+  for (const char* suffix : {"", "_ref", "_lin"}) {
+    for (const std::string& name : names)
+      fmt::format_to(std::back_inserter(b), ",{}{}", name, suffix);
+  }
+  b.push_back('\n');
   const std::size_t n = r.trajectory.t.size();
   const auto stride = static_cast<std::size_t>(every);
+  auto put = [&](double v, bool last) {
+    // 0 digits: the shortest text that reads back as the same double.
+    if (digits > 0) {
+      fmt::format_to(std::back_inserter(b), "{:.{}g}", v, digits);
+    } else {
+      fmt::format_to(std::back_inserter(b), "{}", v);
+    }
+    b.push_back(last ? '\n' : ',');
+  };
   for (std::size_t k = 0; k < n; ++k) {
     if (k % stride != 0 && k + 1 != n) continue;  // always keep the last step
-    const PlanarState& q = r.trajectory.q[k];
-    const PlanarState& e = r.reference().q[k];
-    const PlanarState& l = r.linear().q[k];
-    const double row[13] = {
-        r.trajectory.t[k], q.theta, q.x,     q.thetadot, q.xdot,     e.theta, e.x,
-        e.thetadot,        e.xdot,  l.theta, l.x,        l.thetadot, l.xdot};
-    for (std::size_t c = 0; c < 13; ++c) {
-      // 0 digits: the shortest text that reads back as the same double.
-      if (digits > 0) {
-        fmt::format_to(std::back_inserter(b), "{:.{}g}", row[c], digits);
-      } else {
-        fmt::format_to(std::back_inserter(b), "{}", row[c]);
+    put(r.trajectory.t[k], false);
+    const State* rows[] = {&r.trajectory.q[k], &r.reference().q[k], &r.linear().q[k]};
+    for (std::size_t row = 0; row < 3; ++row) {
+      const std::span<const double> values = rows[row]->values();
+      for (std::size_t c = 0; c < values.size(); ++c) {
+        put(values[c], row == 2 && c + 1 == values.size());
       }
-      b.push_back(c + 1 < 13 ? ',' : '\n');
     }
     if (b.size() > (1 << 16)) {
       out.write({b.data(), b.size()});
@@ -48,7 +56,7 @@ void write_trajectory(const RunResult& r, const std::string& path, std::int64_t 
   out.commit();
 }
 
-ModePair mode_pair(const Eigen::Vector2d& v) { return {v(0), v(1)}; }
+ModeValues mode_values(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
 }  // namespace
 
@@ -72,25 +80,26 @@ JobMetrics job_metrics(const RunResult& r) {
   m.vs_nonlinear = r.vs_nonlinear;
   m.vs_linear = r.vs_linear;
   m.energy = r.energy;
-  m.omega = mode_pair(r.modes.omega);
-  m.measured_omega = mode_pair(r.measured.omega);
-  m.reference_omega = mode_pair(r.reference_fit.omega);
+  m.omega = mode_values(r.modes.omega);
+  m.measured_omega = mode_values(r.measured.omega);
+  m.reference_omega = mode_values(r.reference_fit.omega);
   m.measured_omega_relative_error =
-      mode_pair((r.measured.omega - r.reference_fit.omega).cwiseQuotient(r.reference_fit.omega));
-  m.modal_damping = mode_pair(r.measured.growth_rate);
-  m.reference_modal_damping = mode_pair(r.reference_fit.growth_rate);
-  m.modal_amplitudes = mode_pair(r.measured.amplitude);
+      mode_values((r.measured.omega - r.reference_fit.omega).cwiseQuotient(r.reference_fit.omega));
+  m.modal_damping = mode_values(r.measured.growth_rate);
+  m.reference_modal_damping = mode_values(r.reference_fit.growth_rate);
+  m.modal_amplitudes = mode_values(r.measured.amplitude);
   // An undamped system's exact damping ratios are 0.
   m.damping_ratio = r.references->linear.damped
-                        ? mode_pair(r.references->linear.damped->modes.damping_ratio)
-                        : ModePair{0.0, 0.0};
-  m.measured_damping_ratio = mode_pair(damping_ratio(r.measured));
-  m.reference_damping_ratio = mode_pair(damping_ratio(r.reference_fit));
+                        ? mode_values(r.references->linear.damped->modes.damping_ratio)
+                        : ModeValues(static_cast<std::size_t>(r.modes.omega.size()), 0.0);
+  m.measured_damping_ratio = mode_values(damping_ratio(r.measured));
+  m.reference_damping_ratio = mode_values(damping_ratio(r.reference_fit));
   m.reference_method =
       "Boost.Odeint Runge-Kutta-Fehlberg 7(8), tolerance 1e-13, septic Hermite dense output";
   m.reference_max_relative_energy_error = r.reference_energy_error;
   m.engine_info = r.engine_info;
   m.engine_options.assign(r.engine_options.begin(), r.engine_options.end());
+  if (r.scenario.parameters.joint == Joint::kBall) m.spin_max_abs = r.spin_max_abs;
   if (r.constraint_drift) {
     m.constraint_drift = JobMetrics::Drift{r.constraint_drift->pivot, r.constraint_drift->rail};
   }

@@ -206,7 +206,7 @@ double core_rms_theta_error(const Scenario& s, double dt, bool hold_forcing) {
   const std::int64_t n = s.steps(dt);
   for (std::int64_t i = 0; i <= n; ++i) {
     const double t = static_cast<double>(i) * dt;
-    const double e = q.theta - ref.state(std::min(t, s.duration)).theta;
+    const double e = q.theta - ref.state(std::min(t, s.duration)).theta();
     sum += e * e;
     if (i == n) break;
     if (hold_forcing) {

@@ -193,7 +193,8 @@ TEST_P(ConformanceTest, FirstOrderVariantsMatchTheirCoreSchemeAndNoOther) {
 // wrong time makes a symplectic engine's step explicit in that force:
 // Chipmunk with the spring set before cpSpaceStep (its positions move
 // first) gives +0.11.
-double secular_energy_change(const Parameters& p, const std::vector<PlanarState>& q, double dt) {
+template <typename States>
+double secular_energy_change(const Parameters& p, const States& q, double dt) {
   const auto window = static_cast<std::size_t>(std::lround(1.0 / dt));
   const double e0 = energy(p, q.front());
   double first = 0.0;

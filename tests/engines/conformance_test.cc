@@ -217,7 +217,7 @@ TEST_P(ConformanceTest, BlowUpIsReportedAsDivergence) {
   if (r.diverged) {
     EXPECT_GT(r.diverged_at, 0.0);
     EXPECT_LT(r.steps, r.planned_steps + 1);
-    for (const PlanarState& q : r.trajectory.q) ASSERT_TRUE(std::isfinite(q.theta));
+    for (const State& q : r.trajectory.q) ASSERT_TRUE(std::isfinite(q.theta()));
   } else {
     EXPECT_EQ(r.steps, r.planned_steps);
   }
