@@ -18,6 +18,7 @@ modalbench_test(core_test
   core/modal_damped_test.cc
   core/paper_test.cc
   core/reference_test.cc
+  core/spherical_test.cc
 )
 modalbench_test(scenarios_test
   scenarios/scenario_test.cc
