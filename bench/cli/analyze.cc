@@ -228,7 +228,7 @@ void print_damped(const Scenario& s, const ModalResponse& r) {
     fmt::print("{}\n", line);
   }
   fmt::print("\n");
-  fmt::print("PlanarState-space eigenvalues of A = [[0, I], [-M^-1 K, -M^-1 C]]\n");
+  fmt::print("State-space eigenvalues of A = [[0, I], [-M^-1 K, -M^-1 C]]\n");
   fmt::print(
       "  mode  lambda (1/s)                          omega = |lambda| (rad/s)  zeta          "
       "omega_d (rad/s)\n");

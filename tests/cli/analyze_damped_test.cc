@@ -104,7 +104,7 @@ TEST_F(AnalyzeDampedTest, ResonantSteadyStateAtTheFirstNaturalFrequency) {
 TEST_F(AnalyzeDampedTest, TextNamesTheDampedQuantities) {
   const Result r = analyze_text("--scenario forced");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* s : {"M q'' + C q' + K q = f sin(Omega t)", "PlanarState-space eigenvalues",
+  for (const char* s : {"M q'' + C q' + K q = f sin(Omega t)", "State-space eigenvalues",
                         "-0.08220525557 +- 3.362544306 i", "-0.0792335514 +- 6.009510502 i",
                         "0.024440035", "0.013183547", "Steady state at Omega = 4.5 rad/s",
                         "theta: amplitude 0.03655183838 rad, phase -3.103894357 rad",
