@@ -243,6 +243,10 @@ TEST(ScoreSampling, DivergedRowsEndTheTrajectory) {
 
 // core's own scheme stepped through `s` from its initial state at t = k dt,
 // measured as `run` measures an engine: the metrics a run of it would give.
+// GCC 12 sees a State's small_vector move, inlined into the trajectory's
+// growth, as reading past its inline buffer (it does not).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wstringop-overread"
 modalbench::RunResult core_run(const modalbench::Scenario& s, bool rk4, std::int64_t every = 1) {
   modalbench::RunResult r;
   r.engine = "core";
@@ -272,6 +276,7 @@ modalbench::RunResult core_run(const modalbench::Scenario& s, bool rk4, std::int
                       every == 1 && !r.diverged ? modalbench::References::make(s, s.dt) : nullptr);
   return r;
 }
+#pragma GCC diagnostic pop
 
 // The largest difference of any coordinate between a file's rows and a
 // trajectory at the same times.
