@@ -37,13 +37,17 @@ std::vector<std::string> value_names(const Parameters& p);
 inline constexpr std::array<const char*, 4> kCoordinateNames = {"theta", "x", "thetadot", "xdot"};
 
 /// Each value's error statistics; every member has one value per State
-/// value of the trajectories compared.
+/// value of the trajectories compared (trajectory_errors sizes them). A
+/// default ErrorStats holds the planar system's four values, all 0.
 struct ErrorStats {
-  PerCoordinate rms{};             ///< root mean square of (trajectory - reference)
-  PerCoordinate max{};             ///< largest |trajectory - reference|
-  PerCoordinate rms_normalized{};  ///< rms / peak |reference|
-  PerCoordinate max_normalized{};  ///< max / peak |reference|
-  PerCoordinate peak{};            ///< peak |reference| of each coordinate
+  PerCoordinate rms = planar_zeros();             ///< root mean square of (trajectory - reference)
+  PerCoordinate max = planar_zeros();             ///< largest |trajectory - reference|
+  PerCoordinate rms_normalized = planar_zeros();  ///< rms / peak |reference|
+  PerCoordinate max_normalized = planar_zeros();  ///< max / peak |reference|
+  PerCoordinate peak = planar_zeros();            ///< peak |reference| of each coordinate
+
+ private:
+  static PerCoordinate planar_zeros() { return PerCoordinate(kCoordinateNames.size(), 0.0); }
 };
 
 /// Errors of `trajectory` against `reference`, sampled at the same times.

@@ -40,7 +40,7 @@ ModePair read_pair(const JsonField& j, const char* key, bool required) {
 }
 
 PerCoordinate read_per_coordinate(const JsonField& j) {
-  PerCoordinate out{};
+  PerCoordinate out(kCoordinateNames.size(), 0.0);  // the planar system's values
   for (std::size_t c = 0; c < out.size(); ++c) {
     const Json& v = j[kCoordinateNames[c]].number_or_null();
     out[c] = v.is_null() ? kNaN : v.get<double>();
