@@ -121,18 +121,27 @@ Json metrics_json(const RunResult& r) { return to_json(job_metrics(r)); }
 std::string measurements_text(const RunResult& r) {
   const ErrorStats& n = r.vs_nonlinear;
   const ErrorStats& l = r.vs_linear;
+  const bool ball = r.scenario.parameters.joint == Joint::kBall;
+  const std::size_t x = coordinate_count(r.scenario.parameters) - 1;
   std::string text = fmt::format(
       "  theta error vs nonlinear reference: rms {:.3e} rad ({:.3e} of peak), max {:.3e} rad\n"
-      "  theta error vs eigen-solution:      rms {:.3e} rad ({:.3e} of peak), max {:.3e} rad\n"
+      "  theta error vs eigen-solution:      rms {:.3e} rad ({:.3e} of peak), max {:.3e} rad\n",
+      n.rms[0], n.rms_normalized[0], n.max[0], l.rms[0], l.rms_normalized[0], l.max[0]);
+  if (ball) {
+    text += fmt::format(
+        "  phi error vs nonlinear reference:   rms {:.3e} rad ({:.3e} of peak), max {:.3e} rad\n",
+        n.rms[1], n.rms_normalized[1], n.max[1]);
+  }
+  text += fmt::format(
       "  x error vs nonlinear reference:     rms {:.3e} m ({:.3e} of peak), max {:.3e} m\n"
       "  energy drift: final {:.3e}, largest {:.3e} (relative)\n",
-      n.rms[0], n.rms_normalized[0], n.max[0], l.rms[0], l.rms_normalized[0], l.max[0], n.rms[1],
-      n.rms_normalized[1], n.max[1], r.energy.final_value, r.energy.max_abs);
+      n.rms[x], n.rms_normalized[x], n.max[x], r.energy.final_value, r.energy.max_abs);
+  if (ball) text += fmt::format("  spin about the rod: largest {:.3e} rad/s\n", r.spin_max_abs);
   if (r.constraint_drift) {
     text += fmt::format("  constraint drift: pivot {:.3e} m, rail {:.3e} m (largest)\n",
                         r.constraint_drift->pivot, r.constraint_drift->rail);
   }
-  for (int i = 0; i < 2; ++i) {
+  for (Eigen::Index i = 0; i < r.modes.omega.size(); ++i) {
     text += fmt::format(
         "  mode {}: omega measured {:.9g} rad/s, reference {:.9g}, eigen {:.9g}; "
         "growth rate {:.3e} 1/s\n",

@@ -384,10 +384,10 @@ TEST(OdeTest, SettingsDefaultToOdesAndAreRecorded) {
 // The options reach the solver: each changes the trajectory.
 TEST(OdeTest, OptionsChangeTheResult) {
   const Scenario s = short_paper("2");
-  const PlanarState step = run_with("step", s, {}).trajectory.q.back();
+  const State step = run_with("step", s, {}).trajectory.q.back();
   EXPECT_NE(run_with("step", s, {{"erp", "0.5"}}).trajectory.q.back(), step);
   EXPECT_NE(run_with("step", s, {{"cfm", "1e-4"}}).trajectory.q.back(), step);
-  const PlanarState quick = run_with("quickstep", s, {}).trajectory.q.back();
+  const State quick = run_with("quickstep", s, {}).trajectory.q.back();
   EXPECT_NE(run_with("quickstep", s, {{"iterations", "50"}}).trajectory.q.back(), quick);
   EXPECT_NE(run_with("quickstep", s, {{"erp", "0.5"}}).trajectory.q.back(), quick);
 }
