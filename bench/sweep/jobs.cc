@@ -62,9 +62,8 @@ class ReferenceCache {
  private:
   const std::shared_ptr<const References>* find(const Job& job) const {
     for (const auto& r : cache_) {
-      if (r->parameters == job.resolved.parameters &&
-          r->initial == job.resolved.initial_state() && r->dt == job.dt &&
-          r->times.size() == static_cast<std::size_t>(job.steps) + 1) {
+      if (r->parameters == job.resolved.parameters && r->initial == job.resolved.initial_state() &&
+          r->dt == job.dt && r->times.size() == static_cast<std::size_t>(job.steps) + 1) {
         return &r;
       }
     }

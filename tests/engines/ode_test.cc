@@ -270,8 +270,8 @@ TEST(OdeTest, QuickStepConvergesToStep) {
   for (std::size_t k = 0; k < step.trajectory.q.size(); ++k) {
     converged =
         std::max(converged, std::abs(many.trajectory.q[k].theta() - step.trajectory.q[k].theta()));
-    unconverged =
-        std::max(unconverged, std::abs(twenty.trajectory.q[k].theta() - step.trajectory.q[k].theta()));
+    unconverged = std::max(unconverged,
+                           std::abs(twenty.trajectory.q[k].theta() - step.trajectory.q[k].theta()));
   }
   EXPECT_LT(converged, 1e-12);
   EXPECT_GT(unconverged, 1e-4);
