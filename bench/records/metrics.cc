@@ -134,6 +134,10 @@ Json to_json(const JobMetrics& m) {
   };
   if (m.variant_info) out["variant_info"] = to_json(*m.variant_info);
   if (m.spin_max_abs) out["spin_max_abs"] = *m.spin_max_abs;
+  if (m.precession_rate) {
+    out["precession_rate_rad_s"] = {{"measured", m.precession_rate->first},
+                                    {"reference", m.precession_rate->second}};
+  }
   if (m.truncated) {
     out["truncated"] = *m.truncated;
     out["truncated_at"] = optional_json(m.truncated_at);
@@ -219,6 +223,10 @@ JobMetrics metrics_from_json(const Json& json, const std::string& file) {
   }
   if (j.has("variant_info")) m.variant_info = read_variant_info(j["variant_info"]);
   if (j.has("spin_max_abs")) m.spin_max_abs = j["spin_max_abs"].number();
+  if (j.has("precession_rate_rad_s")) {
+    const JsonField rate = j["precession_rate_rad_s"];
+    m.precession_rate = {rate.number_or_nan("measured"), rate.number_or_nan("reference")};
+  }
   if (j.has("truncated")) {
     m.truncated = j["truncated"].boolean();
     m.truncated_at = j.optional_number("truncated_at");

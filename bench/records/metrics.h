@@ -66,6 +66,9 @@ struct JobMetrics {
   /// The ball joint's largest |spin| about the rod over the run, rad/s
   /// (docs/model.md, section 10); none for the hinge.
   std::optional<double> spin_max_abs;
+  /// The ball joint's swing-plane precession rate of the run and of the
+  /// reference over the same times, rad/s; none for the hinge.
+  std::optional<std::pair<double, double>> precession_rate;
   std::vector<std::pair<std::string, double>> engine_statistics;
   struct Evaluations {
     double total = 0.0;

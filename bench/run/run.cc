@@ -253,6 +253,10 @@ void measure(RunResult& r, const std::shared_ptr<const References>& nominal) {
                  ? energy_error(scenario.parameters, tr, r.reference())
                  : energy_drift(scenario.parameters, tr);
   r.measured = fit_modes(r.modes, tr);
+  if (scenario.parameters.joint == Joint::kBall) {
+    r.precession_rate = precession_rate(scenario.parameters, tr);
+    r.reference_precession_rate = precession_rate(scenario.parameters, r.reference());
+  }
 }
 
 namespace {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -105,6 +106,11 @@ struct RunResult {
   /// The ball joint's largest |Simulation::spin()| over the run, rad/s (0
   /// for the hinge, which has none).
   double spin_max_abs = 0.0;
+  /// The ball joint's swing-plane precession rate (core's precession_rate)
+  /// of the trajectory and of the reference over the same times, rad/s;
+  /// NaN for the hinge.
+  double precession_rate = std::numeric_limits<double>::quiet_NaN();
+  double reference_precession_rate = std::numeric_limits<double>::quiet_NaN();
   /// Largest |drift| over the run, for maximal-coordinate engines.
   std::optional<ConstraintDrift> constraint_drift;
   std::vector<std::pair<std::string, double>> engine_statistics;

@@ -99,7 +99,10 @@ JobMetrics job_metrics(const RunResult& r) {
   m.reference_max_relative_energy_error = r.reference_energy_error;
   m.engine_info = r.engine_info;
   m.engine_options.assign(r.engine_options.begin(), r.engine_options.end());
-  if (r.scenario.parameters.joint == Joint::kBall) m.spin_max_abs = r.spin_max_abs;
+  if (r.scenario.parameters.joint == Joint::kBall) {
+    m.spin_max_abs = r.spin_max_abs;
+    m.precession_rate = {r.precession_rate, r.reference_precession_rate};
+  }
   if (r.constraint_drift) {
     m.constraint_drift = JobMetrics::Drift{r.constraint_drift->pivot, r.constraint_drift->rail};
   }
@@ -136,7 +139,11 @@ std::string measurements_text(const RunResult& r) {
       "  x error vs nonlinear reference:     rms {:.3e} m ({:.3e} of peak), max {:.3e} m\n"
       "  energy drift: final {:.3e}, largest {:.3e} (relative)\n",
       n.rms[x], n.rms_normalized[x], n.max[x], r.energy.final_value, r.energy.max_abs);
-  if (ball) text += fmt::format("  spin about the rod: largest {:.3e} rad/s\n", r.spin_max_abs);
+  if (ball) {
+    text += fmt::format("  spin about the rod: largest {:.3e} rad/s\n", r.spin_max_abs);
+    text += fmt::format("  swing-plane precession: {:.6g} rad/s, reference {:.6g} rad/s\n",
+                        r.precession_rate, r.reference_precession_rate);
+  }
   if (r.constraint_drift) {
     text += fmt::format("  constraint drift: pivot {:.3e} m, rail {:.3e} m (largest)\n",
                         r.constraint_drift->pivot, r.constraint_drift->rail);

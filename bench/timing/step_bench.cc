@@ -35,10 +35,10 @@ namespace {
 // what the engine does. Reset::kNever (--modalbench_reset=never) lets the
 // run go on, to check that the reset does not change the timing.
 
-std::string divergence_message(const PlanarState& s, std::int64_t steps, double dt) {
+std::string divergence_message(const State& s, std::int64_t steps, double dt) {
   return fmt::format(
       "diverged within the scenario's duration: after {} steps of dt {} s, theta = {}, x = {}",
-      steps, dt, s.theta, s.x);
+      steps, dt, s.theta(), s.x());
 }
 
 std::int64_t steps_per_reset(const Scenario& s, double dt, Reset reset) {
@@ -109,14 +109,14 @@ void run_step_case(benchmark::State& state, const StepCase& c) {
   const std::unique_ptr<Simulation> built = build_case(state, c.ev, s, dt);
   if (!built) return;
   Simulation& sim = *built;
-  const PlanarState initial = s.initial_state();
+  const State initial = s.initial_state();
   sim.set_state(initial);
   const std::int64_t interval = steps_per_reset(s, dt, c.reset);
   std::int64_t since_reset = 0;
   std::int64_t resets = 0;
   // Checks the state before a reset (and at the end); false ends the run.
   auto bounded = [&] {
-    const PlanarState q = sim.state();
+    const State q = sim.state();
     if (!divergent(q)) return true;
     state.SkipWithError(divergence_message(q, since_reset, dt).c_str());
     return false;
@@ -225,7 +225,7 @@ Simulation* warm_driver(benchmark::State& state, const StepCase& c, const Scenar
 void run_driver_case(benchmark::State& state, const StepCase& c) {
   const Scenario s = find_scenario(c.scenario);
   const double dt = c.dt > 0.0 ? c.dt : s.dt;
-  const PlanarState initial = s.initial_state();
+  const State initial = s.initial_state();
   const bool readback = c.timed == Timed::kStepReadback;
   const std::int64_t interval = steps_per_reset(s, dt, c.reset);
   Simulation* warm = warm_driver(state, c, s, dt, interval);
@@ -240,7 +240,7 @@ void run_driver_case(benchmark::State& state, const StepCase& c) {
     for (auto _ : state) {
       if (left == 0) {
         if (since_reset == interval) {
-          const PlanarState q = sim.state();
+          const State q = sim.state();
           if (divergent(q)) {
             state.SkipWithError(divergence_message(q, since_reset, dt).c_str());
             break;
@@ -306,7 +306,7 @@ void run_overhead_case(benchmark::State& state, const EngineVariant& ev, Reset r
   }
   Simulation& adapter = *a.simulation;
   Simulation& engine = *e.simulation;
-  const PlanarState initial = s.initial_state();
+  const State initial = s.initial_state();
   adapter.set_state(initial);
   engine.set_state(initial);
   const std::int64_t interval = steps_per_reset(s, s.dt, reset);
@@ -482,9 +482,11 @@ void register_step_benchmarks(std::span<const double> sweep_dts, Reset reset) {
     add(fmt::format("overhead/{}/paper", ev.full_name()),
         [ev, reset](benchmark::State& st) { run_overhead_case(st, ev, reset); });
   }
-  // The cost floor, on every scenario.
+  // The cost floor, on every planar scenario: core's planar steps (the
+  // ball joint's general ones are not the floor of a tuned step).
   for (const BuiltinScenario& b : builtin_scenarios()) {
     const std::string name(b.name);
+    if (find_scenario(name).parameters.joint != Joint::kHinge) continue;
     add(fmt::format("floor/rk4/{}", name),
         [name, reset](benchmark::State& st) { run_floor_case<rk4_step>(st, name, reset); });
     add(fmt::format("floor/semi-implicit-euler/{}", name), [name, reset](benchmark::State& st) {

@@ -98,9 +98,13 @@ TEST_F(BenchTest, EveryRegisteredVariantHasItsBenchmarks) {
     EXPECT_TRUE(listed.contains(fmt::format("engine_step/{}/paper", v))) << v;
     EXPECT_TRUE(listed.contains(fmt::format("overhead/{}/paper", v))) << v;
   }
+  // The floor is core's planar steps: the planar scenarios only.
   for (const auto& s : modalbench::builtin_scenarios()) {
-    EXPECT_TRUE(listed.contains(fmt::format("floor/rk4/{}", s.name))) << s.name;
-    EXPECT_TRUE(listed.contains(fmt::format("floor/semi-implicit-euler/{}", s.name))) << s.name;
+    const bool planar = modalbench::find_scenario(std::string(s.name)).parameters.joint ==
+                        modalbench::Joint::kHinge;
+    EXPECT_EQ(listed.contains(fmt::format("floor/rk4/{}", s.name)), planar) << s.name;
+    EXPECT_EQ(listed.contains(fmt::format("floor/semi-implicit-euler/{}", s.name)), planar)
+        << s.name;
   }
 }
 
