@@ -49,9 +49,15 @@ struct JobMetrics {
   std::optional<double> diverged_at;
   ErrorStats vs_nonlinear, vs_linear;
   EnergyDrift energy;
-  ModeValues omega, measured_omega, reference_omega, measured_omega_relative_error;
-  ModeValues modal_damping, reference_modal_damping, modal_amplitudes;
-  ModeValues damping_ratio, measured_damping_ratio, reference_damping_ratio;
+  // Two zeros unless set: the planar system's two modes, as a record that
+  // sets none of them holds.
+  ModeValues omega = ModeValues(2, 0.0), measured_omega = ModeValues(2, 0.0),
+             reference_omega = ModeValues(2, 0.0),
+             measured_omega_relative_error = ModeValues(2, 0.0);
+  ModeValues modal_damping = ModeValues(2, 0.0), reference_modal_damping = ModeValues(2, 0.0),
+             modal_amplitudes = ModeValues(2, 0.0);
+  ModeValues damping_ratio = ModeValues(2, 0.0), measured_damping_ratio = ModeValues(2, 0.0),
+             reference_damping_ratio = ModeValues(2, 0.0);
   /// Whether the file holds measured_damping_ratio and reference_damping_ratio
   /// (older files lack them; the writer writes them always).
   bool damping_ratios_recorded = true;
