@@ -120,11 +120,14 @@ Json run_json(const std::string& args, const fs::path& dir) {
 TEST(ResultsFormat, MetricsTableListsExactlyTheFieldsWritten) {
   const fs::path dir = fresh_test_dir("results_format_test");
   // Reduced coordinates (no constraint drift), maximal coordinates (with),
-  // and a scored file (the external fields).
+  // the ball joint, and a scored file (the external fields).
   std::set<std::string> seen;
   leaves(run_json("run --engine mujoco:euler --scenario paper --duration 0.1 --json", dir), "",
          seen);
   leaves(run_json("run --engine ode:quickstep --scenario damped --duration 0.1 --json", dir), "",
+         seen);
+  // The ball joint's own fields (phi, the joint, the spin, the precession).
+  leaves(run_json("run --engine mujoco:euler --scenario spherical --duration 0.5 --json", dir), "",
          seen);
   const fs::path file = dir / "t.csv";
   {
