@@ -77,6 +77,14 @@ std::string zero_inertia_refusal(const Scenario& s, std::string_view why) {
       s.parameters.bob_radius, why);
 }
 
+std::string ball_torque_refusal(const Scenario& s, std::string_view joint) {
+  if (s.parameters.joint != Joint::kBall || s.parameters.T0 == 0.0) return "";
+  return fmt::format(
+      "{} takes no torque T0: a torque about a fixed axis would drive the spin about the rod, "
+      "which the spherical system holds at 0 (docs/model.md, section 10)",
+      joint);
+}
+
 double number_option(std::string_view engine, const EngineOptions& options, std::string_view name,
                      double fallback, double min, double max) {
   const auto it = options.find(std::string(name));

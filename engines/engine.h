@@ -232,6 +232,13 @@ void check_engine_options(std::string_view engine, const EngineOptions& options,
 /// `why` the engine cannot; empty when the bob has inertia.
 std::string zero_inertia_refusal(const Scenario& s, std::string_view why);
 
+/// For adapters of a ball joint: the refusal of a scenario that puts the
+/// torque T0 on it (about a fixed axis it would drive the spin the
+/// spherical system holds at 0), naming `joint`, the engine's joint
+/// ("Bullet's spherical link"); empty otherwise. The scenario loader
+/// refuses such a file; this holds for a Scenario built in code.
+std::string ball_torque_refusal(const Scenario& s, std::string_view joint);
+
 /// For adapters: the state of `dof` coordinates a simulation reports once
 /// its run has left the model (every value NaN), which the harness counts as
 /// divergence.

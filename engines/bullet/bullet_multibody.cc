@@ -322,11 +322,8 @@ class MultibodySimulation final : public MultibodyBase {
 BuildResult build_multibody(const Scenario& s, double dt) {
   if (std::string refusal = check_dt(dt); !refusal.empty()) return {nullptr, refusal, {}};
   const bool ball = s.parameters.joint == Joint::kBall;
-  if (ball && s.parameters.T0 != 0.0) {
-    return {nullptr,
-            "Bullet's spherical link takes no torque T0: a torque about a fixed axis would drive "
-            "the spin about the rod, which the spherical system holds at 0 (docs/model.md)",
-            {}};
+  if (std::string why = ball_torque_refusal(s, "Bullet's spherical link"); !why.empty()) {
+    return {nullptr, std::move(why), {}};
   }
   auto sim = std::make_unique<MultibodySimulation>(s, dt);
   EngineInfo info = common_info(dt);

@@ -392,11 +392,8 @@ BuildResult build_rigidbody(const Scenario& s, double dt, const EngineOptions& o
       !why.empty()) {
     return {nullptr, std::move(why), {}};
   }
-  if (s.parameters.joint == Joint::kBall && s.parameters.T0 != 0.0) {
-    return {nullptr,
-            "Bullet's ball joint takes no torque T0: a torque about a fixed axis would drive the "
-            "spin about the rod, which the spherical system holds at 0 (docs/model.md)",
-            {}};
+  if (std::string why = ball_torque_refusal(s, "Bullet's ball joint"); !why.empty()) {
+    return {nullptr, std::move(why), {}};
   }
   auto sim = std::make_unique<RigidbodySimulation>(s, dt, settings);
   EngineInfo info = common_info(dt);

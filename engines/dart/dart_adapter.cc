@@ -437,11 +437,8 @@ BuildResult build(const Scenario& s, const Variant& /*variant*/, double dt,
                   const EngineOptions& options) {
   check_engine_options(kEngineName, options, {});
   const bool ball = s.parameters.joint == Joint::kBall;
-  if (ball && s.parameters.T0 != 0.0) {
-    return {nullptr,
-            "a ball joint takes no torque T0: about a fixed axis it would drive the spin about "
-            "the rod, which the spherical system keeps at 0",
-            {}};
+  if (std::string why = ball_torque_refusal(s, "DART's BallJoint"); !why.empty()) {
+    return {nullptr, std::move(why), {}};
   }
   // Trap (zero inertia on a BallJoint, README): a point-mass bob has no
   // inertia about the rod, so the BallJoint's articulated inertia is

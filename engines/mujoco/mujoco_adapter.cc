@@ -494,11 +494,8 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
     return {nullptr, std::move(why), {}};
   }
   const bool ball = s.parameters.joint == Joint::kBall;
-  if (ball && s.parameters.T0 != 0.0) {
-    return {nullptr,
-            "a ball joint takes no torque T0: about a fixed axis it would drive the spin about "
-            "the rod, which the spherical system keeps at 0",
-            {}};
+  if (std::string why = ball_torque_refusal(s, "MuJoCo's ball joint"); !why.empty()) {
+    return {nullptr, std::move(why), {}};
   }
   install_callbacks();
   std::unique_ptr<mjModel, ModelDeleter> model(

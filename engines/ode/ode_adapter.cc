@@ -565,11 +565,8 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
       !why.empty()) {
     return {nullptr, std::move(why), {}};
   }
-  if (s.parameters.joint == Joint::kBall && s.parameters.T0 != 0.0) {
-    return {nullptr,
-            "ODE's ball joint takes no torque T0: a torque about a fixed axis would drive the "
-            "spin about the rod, which the spherical system holds at 0 (docs/model.md)",
-            {}};
+  if (std::string why = ball_torque_refusal(s, "ODE's ball joint"); !why.empty()) {
+    return {nullptr, std::move(why), {}};
   }
   prepare_thread();
   // Trap (float builds, docs/engine-traps.md): the library linked in must

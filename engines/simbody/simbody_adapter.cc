@@ -168,11 +168,8 @@ BuildResult build(const Scenario& s, const Variant& variant, double dt,
   // here: a variant's declared options are in every run's record, planar
   // ones too.
   const bool euler_angles = false;
-  if (ball && s.parameters.T0 != 0.0) {
-    return {nullptr,
-            "a ball joint takes no torque T0: about a fixed axis it would drive the spin about "
-            "the rod, which the spherical system keeps at 0",
-            {}};
+  if (std::string why = ball_torque_refusal(s, "Simbody's Ball mobiliser"); !why.empty()) {
+    return {nullptr, std::move(why), {}};
   }
   // Trap (zero inertia on a Ball, README): about the rod a point-mass bob
   // has no inertia at all, so a Ball's mass matrix is singular there (the
